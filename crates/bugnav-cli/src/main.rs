@@ -1,0 +1,43 @@
+//! `bugnav`: the command-line program. Thin glue: it parses flags, calls the libraries
+//! and writes files; all behaviour lives in `bugnav-core` and `bugnav-sim`.
+
+mod output;
+mod run;
+
+use clap::{Parser, Subcommand};
+
+/// bugnav: simulate and compare bug algorithms for robot navigation
+/// (McGuire, de Croon and Tuyls, "A Comparative Study of Bug Algorithms for Robot
+/// Navigation").
+#[derive(Debug, Parser)]
+#[command(name = "bugnav", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Simulate one robot in one map and write its trajectory, summary and picture.
+    Run(run::RunArgs),
+    /// List the behaviours, one line each.
+    Algos,
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => run::run(&args),
+        Command::Algos => {
+            for a in bugnav_sim::registry::ALGORITHMS {
+                println!("{:<6} {}", a.name, a.summary);
+            }
+            Ok(())
+        }
+    };
+    if let Err(e) = result {
+        // One line: the chain of causes, outermost first.
+        eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,183 @@
+//! `bugnav run`: one episode, written out.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+use serde::Serialize;
+
+use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, run_episode};
+use bugnav_sim::registry::{self, AlgorithmInfo};
+use bugnav_sim::seeds::{Purpose, derive};
+use bugnav_sim::{Map, World};
+use bugnav_viz::{Picture, Track};
+
+use crate::output::write_atomic;
+
+fn parse_algo(name: &str) -> Result<&'static AlgorithmInfo, String> {
+    registry::find(name).map_err(|e| e.to_string())
+}
+
+fn positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        Ok(x) => Err(format!("must be a positive number, found {x}")),
+        Err(e) => Err(format!("not a number: {e}")),
+    }
+}
+
+/// Flags of `bugnav run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Map file (bugnav TOML; see examples/maps/).
+    #[arg(long, value_name = "FILE")]
+    map: PathBuf,
+    /// Behaviour to run (`bugnav algos` lists them).
+    #[arg(long, value_name = "NAME", value_parser = parse_algo)]
+    algo: &'static AlgorithmInfo,
+    /// Seed of the run's random streams: the same seed gives the same run, byte for byte.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Folder for trajectory.csv, summary.json and run.svg (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "out/run")]
+    out: PathBuf,
+    /// Time limit, simulated seconds (the paper's protocol: 300).
+    #[arg(long, value_name = "S", default_value_t = 300.0, value_parser = positive)]
+    time_limit: f64,
+    /// The run succeeds when the true distance to the target is below this, m.
+    #[arg(long, value_name = "M", default_value_t = 1.0, value_parser = positive)]
+    goal_radius: f64,
+    /// Control ticks per second (the authors ran 10).
+    #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = positive)]
+    tick_rate: f64,
+}
+
+/// What summary.json holds.
+#[derive(Debug, Serialize)]
+struct Summary<'a> {
+    bugnav_version: &'static str,
+    map: String,
+    map_name: &'a str,
+    algorithm: &'static str,
+    seed: u64,
+    controller_seed: u64,
+    time_limit_s: f64,
+    goal_radius_m: f64,
+    tick_rate_hz: f64,
+    outcome: &'static str,
+    reason: &'a str,
+    ticks: u32,
+    time_s: f64,
+    path_length_m: f64,
+    contacts: u32,
+    contact_ticks: u32,
+    final_distance_m: f64,
+    min_distance_m: f64,
+}
+
+/// The trajectory as CSV: one row per control tick, then a final row with the outcome.
+pub fn trajectory_csv(res: &EpisodeResult) -> String {
+    let mut s = String::from("tick,time_s,x,y,heading,est_x,est_y,state,v_cmd,w_cmd,blocked\n");
+    for p in &res.trajectory {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            p.tick,
+            p.time,
+            p.pose.position.x,
+            p.pose.position.y,
+            p.pose.heading,
+            p.estimate.x,
+            p.estimate.y,
+            p.state,
+            p.cmd.v,
+            p.cmd.w,
+            u8::from(p.blocked)
+        );
+    }
+    s
+}
+
+fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
+    let mut pic = Picture::new(map, title);
+    pic.track(Track {
+        points: res.trajectory.iter().map(|p| p.estimate).collect(),
+        label: "estimated (odometry)".into(),
+        color: "#ff7f0e",
+        dashed: true,
+    });
+    pic.track(Track {
+        points: res.trajectory.iter().map(|p| p.pose.position).collect(),
+        label: "true trajectory".into(),
+        color: "#1f77b4",
+        dashed: false,
+    });
+    pic.render()
+}
+
+/// Runs `bugnav run`.
+pub fn run(args: &RunArgs) -> Result<()> {
+    let map = Map::load(&args.map)?;
+    let world = World::new(map);
+    let cfg = EpisodeConfig {
+        tick_rate: args.tick_rate,
+        time_limit: args.time_limit,
+        goal_radius: args.goal_radius,
+        ..EpisodeConfig::default()
+    };
+    let controller_seed = derive(args.seed, Purpose::Controller, &[]);
+    let mut controller = (args.algo.build)(controller_seed);
+    let res = run_episode(&world, controller.as_mut(), &cfg);
+
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create --out {}", args.out.display()))?;
+    let out = |name: &str| -> PathBuf { Path::new(&args.out).join(name) };
+    write_atomic(&out("trajectory.csv"), trajectory_csv(&res).as_bytes())?;
+    let title = format!(
+        "{} in {}: {} ({:.1} s)",
+        args.algo.name,
+        world.map.name,
+        res.outcome.as_str(),
+        res.time
+    );
+    write_atomic(
+        &out("run.svg"),
+        picture(&world.map, &res, &title).as_bytes(),
+    )?;
+    let summary = Summary {
+        bugnav_version: env!("CARGO_PKG_VERSION"),
+        map: args.map.display().to_string(),
+        map_name: &world.map.name,
+        algorithm: args.algo.name,
+        seed: args.seed,
+        controller_seed,
+        time_limit_s: cfg.time_limit,
+        goal_radius_m: cfg.goal_radius,
+        tick_rate_hz: cfg.tick_rate,
+        outcome: res.outcome.as_str(),
+        reason: &res.reason,
+        ticks: res.ticks,
+        time_s: res.time,
+        path_length_m: res.path_length,
+        contacts: res.contacts,
+        contact_ticks: res.contact_ticks,
+        final_distance_m: res.final_distance,
+        min_distance_m: res.min_distance,
+    };
+    let mut json = serde_json::to_string_pretty(&summary)?;
+    json.push('\n');
+    write_atomic(&out("summary.json"), json.as_bytes())?;
+    println!(
+        "{} in {}: {} after {:.1} s, path {:.2} m, {} contacts ({}); wrote {}",
+        args.algo.name,
+        args.map.display(),
+        res.outcome.as_str(),
+        res.time,
+        res.path_length,
+        res.contacts,
+        res.reason,
+        args.out.display()
+    );
+    Ok(())
+}

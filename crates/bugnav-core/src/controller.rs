@@ -1,0 +1,98 @@
+//! The one interface every behaviour implements and the simulator drives.
+
+use crate::geometry::Vec2;
+use crate::sensors::Scan;
+
+/// A motion command in the authors' "twist units" (reference section 1.1).
+///
+/// The controllers were tuned in these units: `v = 1` is full forward speed and
+/// `w = 2.5` the turn-in-place rate. On the FootBot one unit is 0.34349 m/s (or rad/s);
+/// the simulator applies that scale, so a controller never needs to know it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Twist {
+    /// Forward speed, twist units (1.0 = the authors' MAX_FORWARD_SPEED).
+    pub v: f64,
+    /// Turn rate, twist units, anticlockwise positive.
+    pub w: f64,
+}
+
+impl Twist {
+    /// Standing still.
+    pub const STOP: Twist = Twist { v: 0.0, w: 0.0 };
+    /// A command of forward speed `v` and turn rate `w`.
+    pub const fn new(v: f64, w: f64) -> Self {
+        Self { v, w }
+    }
+}
+
+/// What the controller knows of the target: where it is relative to the robot's
+/// *estimated* position (reference section 1.3). It is never computed from the true pose.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetReading {
+    /// Target minus estimated position, world axes, m.
+    pub rel: Vec2,
+    /// Distance to the target as the controller perceives it, m (may carry
+    /// distance-to-target noise).
+    pub range: f64,
+    /// Bearing of the target relative to the heading, rad, in (-pi, pi].
+    pub bearing: f64,
+}
+
+/// Everything a controller sees in one control tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Observation {
+    /// Control tick counter, starting at 0 for the first tick of a run.
+    pub tick: u32,
+    /// The 24 range readings.
+    pub scan: Scan,
+    /// Heading, rad, in (-pi, pi]. The authors read it from ARGoS's positioning
+    /// sensor, i.e. noise-free.
+    pub heading: f64,
+    /// Estimated position (dead reckoning), world frame, m.
+    pub position: Vec2,
+    /// The target, relative to the estimated position.
+    pub target: TargetReading,
+}
+
+impl Observation {
+    /// An observation in open space, heading 0, target 10 m straight ahead: handy for
+    /// examples and tests.
+    pub const fn empty() -> Self {
+        Self {
+            tick: 0,
+            scan: Scan::open(),
+            heading: 0.0,
+            position: Vec2::ZERO,
+            target: TargetReading {
+                rel: Vec2::new(10.0, 0.0),
+                range: 10.0,
+                bearing: 0.0,
+            },
+        }
+    }
+}
+
+/// A navigation behaviour: one call per control tick.
+///
+/// Implementations are plain state machines. They own everything they remember (so that
+/// the state's size is the memory the algorithm needs on a robot) and any random stream
+/// they draw from, seeded at construction.
+///
+/// ```
+/// use bugnav_core::{Controller, Observation, Twist};
+/// /// Drives straight ahead forever.
+/// struct Straight;
+/// impl Controller for Straight {
+///     fn step(&mut self, _obs: &Observation) -> Twist { Twist::new(1.0, 0.0) }
+///     fn state_label(&self) -> &'static str { "forward" }
+/// }
+/// let mut c = Straight;
+/// assert_eq!(c.step(&Observation::empty()), Twist::new(1.0, 0.0));
+/// ```
+pub trait Controller {
+    /// Computes this tick's command from this tick's observation.
+    fn step(&mut self, obs: &Observation) -> Twist;
+    /// A short name of the current state (recorded per tick in trajectories), e.g.
+    /// `"wall_following"`. Should name the state the last `step` ended in.
+    fn state_label(&self) -> &'static str;
+}

@@ -1,0 +1,105 @@
+//! Minimal 2-D vector maths for the controllers (no dependency, `no_std`).
+
+use core::ops::{Add, Mul, Neg, Sub};
+
+/// A point or vector in the plane, metres.
+///
+/// ```
+/// use bugnav_core::Vec2;
+/// let v = Vec2::new(3.0, 4.0);
+/// assert_eq!(v.norm(), 5.0);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Vec2 {
+    /// x coordinate, m.
+    pub x: f64,
+    /// y coordinate, m.
+    pub y: f64,
+}
+
+impl Vec2 {
+    /// The vector (x, y).
+    pub const fn new(x: f64, y: f64) -> Self {
+        Self { x, y }
+    }
+    /// The zero vector.
+    pub const ZERO: Vec2 = Vec2::new(0.0, 0.0);
+    /// Unit vector at angle `a` (rad, anticlockwise from +x).
+    pub fn from_angle(a: f64) -> Self {
+        Self::new(libm::cos(a), libm::sin(a))
+    }
+    /// Dot product.
+    pub fn dot(self, o: Vec2) -> f64 {
+        self.x * o.x + self.y * o.y
+    }
+    /// z component of the cross product.
+    pub fn cross(self, o: Vec2) -> f64 {
+        self.x * o.y - self.y * o.x
+    }
+    /// Squared length.
+    pub fn norm2(self) -> f64 {
+        self.dot(self)
+    }
+    /// Length.
+    pub fn norm(self) -> f64 {
+        libm::sqrt(self.norm2())
+    }
+    /// This vector rotated by `a` radians anticlockwise.
+    pub fn rotated(self, a: f64) -> Self {
+        let (s, c) = (libm::sin(a), libm::cos(a));
+        Self::new(c * self.x - s * self.y, s * self.x + c * self.y)
+    }
+    /// The vector turned 90 degrees anticlockwise.
+    pub fn perp(self) -> Self {
+        Self::new(-self.y, self.x)
+    }
+    /// True when both coordinates are finite.
+    pub fn is_finite(self) -> bool {
+        self.x.is_finite() && self.y.is_finite()
+    }
+}
+
+impl Add for Vec2 {
+    type Output = Vec2;
+    fn add(self, o: Vec2) -> Vec2 {
+        Vec2::new(self.x + o.x, self.y + o.y)
+    }
+}
+impl Sub for Vec2 {
+    type Output = Vec2;
+    fn sub(self, o: Vec2) -> Vec2 {
+        Vec2::new(self.x - o.x, self.y - o.y)
+    }
+}
+impl Mul<f64> for Vec2 {
+    type Output = Vec2;
+    fn mul(self, k: f64) -> Vec2 {
+        Vec2::new(self.x * k, self.y * k)
+    }
+}
+impl Neg for Vec2 {
+    type Output = Vec2;
+    fn neg(self) -> Vec2 {
+        Vec2::new(-self.x, -self.y)
+    }
+}
+
+/// Wraps an angle to (-pi, pi], the convention of the ARGoS positioning sensor
+/// (reference section 1.2, item 4).
+///
+/// ```
+/// use bugnav_core::geometry::wrap_angle;
+/// assert!((wrap_angle(3.5) - (3.5 - 2.0 * core::f64::consts::PI)).abs() < 1e-12);
+/// assert_eq!(wrap_angle(core::f64::consts::PI), core::f64::consts::PI);
+/// ```
+pub fn wrap_angle(a: f64) -> f64 {
+    use core::f64::consts::PI;
+    if a > -PI && a <= PI {
+        return a;
+    }
+    let mut r = libm::fmod(a + PI, 2.0 * PI);
+    if r <= 0.0 {
+        r += 2.0 * PI;
+    }
+    r - PI
+}

@@ -1,0 +1,210 @@
+//! The RANSAC wall estimate used by the bugs' hit test (reference section 1.2, item 3).
+//!
+//! The paper (section 3.3) says a RANSAC line fit through the front wedge estimates the
+//! wall's angle and so the true distance to it. The authors' code did this with
+//! scikit-learn's `RANSACRegressor` on unusual inputs, and bugnav reproduces that
+//! procedure step by step, with a seeded stream instead of numpy's unseeded global one:
+//!
+//! 1. Only rays under 2 m count; with fewer than [`MIN_RAYS`] there is no estimate.
+//! 2. Each in-range wedge ray i gives the point (x_i, y_i) = (r_i sin(theta_i), r_i):
+//!    y is the raw range, not r cos(theta) (reference section 10, item 2).
+//! 3. RANSAC fits y = a x + b: trials of 2 distinct points, inliers are points whose
+//!    absolute residual is strictly below the median absolute deviation of y; the best
+//!    trial has the most inliers (ties broken by R^2 on its inliers); at most 100 trials,
+//!    stopping early as soon as the trial count reaches scikit-learn's dynamic bound for
+//!    a 0.99 probability of an outlier-free sample.
+//! 4. The slope is a least-squares refit on the best trial's inliers; the wall angle is
+//!    alpha = atan(slope).
+//! 5. The distance is d = mean over all in-range wedge rays of r_i cos(alpha + theta_i).
+//!
+//! The authors' unused second RANSAC pass (on the first pass's outliers) only consumed
+//! random numbers; it is left out.
+
+use crate::rng::Pcg32;
+use crate::sensors::{MAX_RANGE, RAY_ANGLES, Scan, WEDGE_LEN, WEDGE_START};
+
+/// The fit needs at least this many wedge rays under 2 m.
+pub const MIN_RAYS: usize = 6;
+/// scikit-learn's default `max_trials`.
+pub const MAX_TRIALS: u32 = 100;
+/// scikit-learn's default `stop_probability`.
+pub const STOP_PROBABILITY: f64 = 0.99;
+
+/// The wall in front, as estimated from the wedge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallEstimate {
+    /// The estimated perpendicular distance `d_hat` to the wall, m.
+    pub distance: f64,
+    /// The fitted wall angle `alpha = atan(slope)`, rad.
+    pub angle: f64,
+}
+
+/// Least-squares line through points, as scikit-learn's `LinearRegression` (with an
+/// intercept) computes it: returns (slope, intercept). With no spread in x the
+/// minimum-norm solution is slope 0 through the mean of y.
+fn least_squares(xs: &[f64], ys: &[f64], mask: impl Fn(usize) -> bool) -> (f64, f64) {
+    let (mut n, mut sx, mut sy) = (0.0, 0.0, 0.0);
+    for i in 0..xs.len() {
+        if mask(i) {
+            n += 1.0;
+            sx += xs[i];
+            sy += ys[i];
+        }
+    }
+    let (mx, my) = (sx / n, sy / n);
+    let (mut sxx, mut sxy) = (0.0, 0.0);
+    for i in 0..xs.len() {
+        if mask(i) {
+            let dx = xs[i] - mx;
+            sxx += dx * dx;
+            sxy += dx * (ys[i] - my);
+        }
+    }
+    let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    (slope, my - slope * mx)
+}
+
+/// R^2 of the line on the masked points, with scikit-learn's conventions for zero
+/// variance (1 for a perfect fit, else 0).
+fn r2(xs: &[f64], ys: &[f64], line: (f64, f64), mask: impl Fn(usize) -> bool) -> f64 {
+    let (mut n, mut sy) = (0.0, 0.0);
+    for i in 0..xs.len() {
+        if mask(i) {
+            n += 1.0;
+            sy += ys[i];
+        }
+    }
+    let my = sy / n;
+    let (mut ss_res, mut ss_tot) = (0.0, 0.0);
+    for i in 0..xs.len() {
+        if mask(i) {
+            let e = ys[i] - (line.0 * xs[i] + line.1);
+            ss_res += e * e;
+            ss_tot += (ys[i] - my) * (ys[i] - my);
+        }
+    }
+    match (ss_res == 0.0, ss_tot == 0.0) {
+        (true, _) => 1.0,
+        (false, true) => 0.0,
+        (false, false) => 1.0 - ss_res / ss_tot,
+    }
+}
+
+/// Median of a small slice (sorted in place). Insertion sort: at most 20 values.
+fn median(v: &mut [f64]) -> f64 {
+    for i in 1..v.len() {
+        let mut j = i;
+        while j > 0 && v[j - 1] > v[j] {
+            v.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// scikit-learn's `_dynamic_max_trials` for 2-point samples.
+fn dynamic_max_trials(n_inliers: usize, n_samples: usize) -> f64 {
+    let inlier_ratio = n_inliers as f64 / n_samples as f64;
+    let nom = 1.0 - STOP_PROBABILITY;
+    let denom = 1.0 - inlier_ratio * inlier_ratio;
+    if denom == 1.0 {
+        f64::INFINITY
+    } else if denom == 0.0 {
+        1.0
+    } else {
+        libm::ceil(libm::log(nom) / libm::log(denom)).abs()
+    }
+}
+
+/// Estimates the wall ahead from the wedge rays of `scan`, drawing from `rng`.
+///
+/// Returns `None` when fewer than [`MIN_RAYS`] wedge rays are in range, or when no
+/// trial finds a consensus set (scikit-learn raises an error there).
+///
+/// ```
+/// use bugnav_core::{Scan, Range, rng::Pcg32, ransac::estimate_wall, sensors::*};
+/// // A flat wall 0.5 m ahead of every wedge ray's origin, perpendicular to the heading.
+/// let mut scan = Scan::open();
+/// for i in WEDGE_START..WEDGE_START + WEDGE_LEN {
+///     scan.rays[i] = Range::Hit(0.5 / RAY_ANGLES[i].cos());
+/// }
+/// let est = estimate_wall(&scan, &mut Pcg32::new(1)).unwrap();
+/// assert!((est.distance - 0.5).abs() < 0.05, "{est:?}");
+/// ```
+pub fn estimate_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallEstimate> {
+    let mut xs = [0.0; WEDGE_LEN];
+    let mut ys = [0.0; WEDGE_LEN];
+    let mut thetas = [0.0; WEDGE_LEN];
+    let mut n = 0;
+    for (k, r) in scan.wedge().iter().enumerate() {
+        if let Some(d) = r.distance().filter(|d| *d < MAX_RANGE) {
+            let theta = RAY_ANGLES[WEDGE_START + k];
+            xs[n] = d * libm::sin(theta);
+            ys[n] = d;
+            thetas[n] = theta;
+            n += 1;
+        }
+    }
+    if n < MIN_RAYS {
+        return None;
+    }
+    let (xs, ys, thetas) = (&xs[..n], &ys[..n], &thetas[..n]);
+
+    // Residual threshold: the median absolute deviation of y.
+    let mut tmp = [0.0; WEDGE_LEN];
+    tmp[..n].copy_from_slice(ys);
+    let med = median(&mut tmp[..n]);
+    for i in 0..n {
+        tmp[i] = libm::fabs(ys[i] - med);
+    }
+    let threshold = median(&mut tmp[..n]);
+
+    let mut best_inliers = 0usize;
+    let mut best_score = f64::NEG_INFINITY;
+    let mut best_mask = [false; WEDGE_LEN];
+    let mut max_trials = MAX_TRIALS as f64;
+    let mut trial = 0u32;
+    while (trial as f64) < max_trials {
+        trial += 1;
+        let i = rng.below(n as u32) as usize;
+        let mut j = rng.below(n as u32 - 1) as usize;
+        if j >= i {
+            j += 1;
+        }
+        let line = least_squares(xs, ys, |k| k == i || k == j);
+        let mut mask = [false; WEDGE_LEN];
+        let mut count = 0;
+        for k in 0..n {
+            if libm::fabs(ys[k] - (line.0 * xs[k] + line.1)) < threshold {
+                mask[k] = true;
+                count += 1;
+            }
+        }
+        if count == 0 || count < best_inliers {
+            continue;
+        }
+        let score = r2(xs, ys, line, |k| mask[k]);
+        if count == best_inliers && score < best_score {
+            continue;
+        }
+        best_inliers = count;
+        best_score = score;
+        best_mask = mask;
+        max_trials = max_trials.min(dynamic_max_trials(best_inliers, n));
+    }
+    if best_inliers == 0 {
+        return None;
+    }
+    let (slope, _) = least_squares(xs, ys, |k| best_mask[k]);
+    let angle = libm::atan(slope);
+    let sum: f64 = (0..n).map(|k| ys[k] * libm::cos(angle + thetas[k])).sum();
+    Some(WallEstimate {
+        distance: sum / n as f64,
+        angle,
+    })
+}

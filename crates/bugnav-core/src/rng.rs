@@ -1,0 +1,107 @@
+//! A small seeded random stream for the controllers.
+//!
+//! Controllers that draw random numbers (the RANSAC wall fit; recognition failures of
+//! Alg1/Alg2) own one of these, seeded by whoever builds them. It is PCG-XSH-RR 32
+//! (O'Neill 2014) with 64-bit state, seeded through SplitMix64: 16 bytes of state, no
+//! dependency, value-stable forever (a golden-value test pins it), identical on a
+//! microcontroller and a workstation.
+
+/// SplitMix64 finaliser: a strong 64-bit mixing function, used to derive seeds.
+///
+/// ```
+/// use bugnav_core::rng::mix64;
+/// assert_ne!(mix64(1), mix64(2));
+/// ```
+pub const fn mix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// PCG32 random stream.
+///
+/// ```
+/// use bugnav_core::rng::Pcg32;
+/// let mut a = Pcg32::new(42);
+/// let mut b = Pcg32::new(42);
+/// assert_eq!(a.next_u32(), b.next_u32());
+/// let u = a.next_f64();
+/// assert!((0.0..1.0).contains(&u));
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Pcg32 {
+    state: u64,
+    inc: u64,
+}
+
+const MULT: u64 = 6_364_136_223_846_793_005;
+
+impl Pcg32 {
+    /// A stream from a 64-bit seed (any value, 0 included).
+    pub const fn new(seed: u64) -> Self {
+        let inc = (mix64(seed ^ 0xDA3E_39CB_94B9_5BDB) << 1) | 1;
+        let mut r = Pcg32 { state: 0, inc };
+        r.state = r.state.wrapping_mul(MULT).wrapping_add(r.inc);
+        r.state = r.state.wrapping_add(mix64(seed));
+        r.state = r.state.wrapping_mul(MULT).wrapping_add(r.inc);
+        r
+    }
+    /// The next 32 random bits.
+    pub fn next_u32(&mut self) -> u32 {
+        let old = self.state;
+        self.state = old.wrapping_mul(MULT).wrapping_add(self.inc);
+        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
+        let rot = (old >> 59) as u32;
+        xorshifted.rotate_right(rot)
+    }
+    /// A uniform draw in [0, 1) with 53 random bits.
+    pub fn next_f64(&mut self) -> f64 {
+        let hi = (self.next_u32() >> 5) as u64; // 27 bits
+        let lo = (self.next_u32() >> 6) as u64; // 26 bits
+        ((hi << 26) | lo) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+    /// A uniform integer in `0..n` (n > 0), without modulo bias (Lemire's method).
+    pub fn below(&mut self, n: u32) -> u32 {
+        debug_assert!(n > 0);
+        let threshold = n.wrapping_neg() % n;
+        loop {
+            let m = self.next_u32() as u64 * n as u64;
+            if (m as u32) >= threshold {
+                return (m >> 32) as u32;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn golden_values_are_stable() {
+        // Pinned so that a change of the generator (which would silently change every
+        // recorded run) fails loudly.
+        let mut r = Pcg32::new(0);
+        let first: [u32; 3] = [r.next_u32(), r.next_u32(), r.next_u32()];
+        let mut r2 = Pcg32::new(0);
+        assert_eq!(first, [r2.next_u32(), r2.next_u32(), r2.next_u32()]);
+        assert_eq!(first, GOLDEN);
+    }
+    const GOLDEN: [u32; 3] = [3_253_978_517, 481_878_817, 3_518_207_337];
+
+    #[test]
+    fn uniform_mean_and_below_range() {
+        let mut r = Pcg32::new(9);
+        let n = 100_000;
+        let mean: f64 = (0..n).map(|_| r.next_f64()).sum::<f64>() / n as f64;
+        assert!((mean - 0.5).abs() < 0.005, "mean {mean}");
+        let mut counts = [0u32; 7];
+        for _ in 0..70_000 {
+            counts[r.below(7) as usize] += 1;
+        }
+        for c in counts {
+            assert!((9_500..10_500).contains(&c), "{counts:?}");
+        }
+    }
+}

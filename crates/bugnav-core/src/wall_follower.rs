@@ -1,0 +1,352 @@
+//! The wall follower that every bug algorithm shares (paper section 3.3, Fig. 10,
+//! appendix B, Algs. 6 and 7), as the authors' code ran it (reference section 2).
+//!
+//! The paper's pseudo-code gives the intent: turn away from a wall until aligned, follow
+//! it at `d_ref` using the two-ray perpendicular distance of the paper's equation (1),
+//! and make a wide turn when the front ray loses the wall at an outer corner. The code
+//! that produced the published results differs in detail, and bugnav follows the code:
+//!
+//! - "too close" is `r_min < d_ref + 0.1`, not `< d_ref` (reference 10.3);
+//! - "aligned" is `|r_s - r_f cos 60deg| < 0.1`;
+//! - the alignment turn rate is 0.15, not the turn-in-place rate 2.5 (10.3);
+//! - around an outer corner the robot first drives straight for `d90` (0.805 m, with a
+//!   one-tick stop after it) and then arcs with radius `r_s,lost + 0.3`, and it only
+//!   accepts re-alignment within 1.5 rad of the heading it had when it lost the wall
+//!   (10.4). The "rotate phase" of that manoeuvre compares `psi - (psi + 1.5)` with `-1.5`
+//!   in IEEE doubles, literally, as the code did: its outcome depends on rounding.
+//!
+//! Headings are the raw (-pi, pi] sensor values; like the code, the follower never wraps
+//! heading differences.
+//!
+//! The one deliberate change: the authors held one follower object per controller class
+//! for a whole batch, so its constants changed after the first leave of the process
+//! (reference section 2, "Which d_ref is in effect"; style.md "What to avoid"). Here a
+//! follower belongs to one controller of one run, and its constants are parameters:
+//! [`WallFollowerParams::BUGS`] (d_ref 0.4, d90 0.805) is what the bugs ran with after
+//! that first leave, [`WallFollowerParams::WF_ONLY`] (0.5 / 0.875) what WF-only ran with.
+
+use crate::controller::Twist;
+use crate::sensors::{Scan, Side};
+
+/// The follower's constants. Speeds and rates are twist units (see [`Twist`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallFollowerParams {
+    /// Preferred distance from the wall, `d_ref`, m.
+    pub d_ref: f64,
+    /// Straight run before arcing around an outer corner, `d90`, m.
+    pub d90: f64,
+    /// Band around `d_ref` inside which the follower only fine-tunes alignment (`t_d`), m.
+    pub band: f64,
+    /// Tolerance of the alignment test `r_s ~ r_f cos(beta)`, m.
+    pub align_tolerance: f64,
+    /// "Too close" margin: a wall ahead within `d_ref + margin` starts a turn, m.
+    pub obstacle_margin: f64,
+    /// Forward speed `c_v`.
+    pub forward_speed: f64,
+    /// Turn-in-place rate `c_omega`.
+    pub turn_rate: f64,
+    /// Alignment and distance-keeping turn rate.
+    pub correction_rate: f64,
+    /// The speed the manoeuvre timers assume, m/s (the code's 0.35).
+    pub assumed_speed: f64,
+    /// Control ticks per second the timers assume.
+    pub ticks_per_second: f64,
+}
+
+impl WallFollowerParams {
+    /// The bugs' constants as they ran (after `init()`): d_ref 0.4 m, d90 0.805 m.
+    pub const BUGS: WallFollowerParams = WallFollowerParams {
+        d_ref: 0.4,
+        d90: 2.3 * 0.35,
+        band: 0.1,
+        align_tolerance: 0.1,
+        obstacle_margin: 0.1,
+        forward_speed: 1.0,
+        turn_rate: 2.5,
+        correction_rate: 0.15,
+        assumed_speed: 0.35,
+        ticks_per_second: 10.0,
+    };
+    /// WF-only's constants as they ran (class defaults, `init()` never called):
+    /// d_ref 0.5 m, d90 0.875 m.
+    pub const WF_ONLY: WallFollowerParams = WallFollowerParams {
+        d_ref: 0.5,
+        d90: 2.5 * 0.35,
+        ..Self::BUGS
+    };
+}
+
+/// `close(a, b, m)` of the authors' code: `b - m < a < b + m`, strict.
+fn close(a: f64, b: f64, m: f64) -> bool {
+    b - m < a && a < b + m
+}
+
+/// The angle between the side ray and the front ray, as the code used it (60 degrees;
+/// the geometric angle of the layout is 60.2 degrees).
+const BETA: f64 = core::f64::consts::FRAC_PI_3;
+/// "Front lost": the front ray reads more than this (i.e. out of range), m.
+const FRONT_LOST: f64 = 2.0;
+/// In distance mode, a front ray beyond this means "no wall ahead on that side", m.
+const FRONT_FAR: f64 = 1.8;
+/// Heading offset of the corner manoeuvre, rad.
+const CORNER_TURN: f64 = 1.5;
+/// The angle of the front ray used in the corner distance `D`, rad.
+const FRONT_RAY_ANGLE: f64 = 0.52;
+/// Extra arc radius around an outer corner, m.
+const ARC_EXTRA: f64 = 0.3;
+/// Subtracted from the side range when the front is lost while aligning, m.
+const LOST_SIDE_SHRINK: f64 = 0.2;
+/// A stored side range above this was "out of range" (1000 in the code).
+const SIDE_WAS_OUT: f64 = 999.0;
+
+/// The follower's states (paper Fig. 10g), named as in the code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WfState {
+    /// Just (re)started: becomes `RotateToAlignWall` on the next call.
+    StartWallFollowing,
+    /// Turning in place, away from the wall, until aligned with it.
+    RotateToAlignWall,
+    /// Driving along the wall at `d_ref`, keeping aligned.
+    WallFollowing,
+    /// Going around an outer corner: straight for `D`, then an arc towards the wall.
+    RotateAroundCorner,
+}
+
+impl WfState {
+    /// Label for trajectories.
+    pub const fn label(self) -> &'static str {
+        match self {
+            WfState::StartWallFollowing => "start_wall_following",
+            WfState::RotateToAlignWall => "rotate_to_align_wall",
+            WfState::WallFollowing => "wall_following",
+            WfState::RotateAroundCorner => "rotate_around_corner",
+        }
+    }
+}
+
+/// The signals the follower reads each tick (reference section 2, "Inputs each tick").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WfInputs {
+    /// Side ray on the wall's side, `r_s` (as-run value: 1000 when out of range).
+    pub side: f64,
+    /// Front (+/-30 degree) ray on the wall's side, `r_f`.
+    pub front: f64,
+    /// Closest wedge reading, `r_min`.
+    pub closest: f64,
+    /// Raw heading, rad.
+    pub heading: f64,
+    /// Tick counter.
+    pub tick: u32,
+}
+
+impl WfInputs {
+    /// The inputs for `side` from a scan.
+    pub fn from_scan(scan: &Scan, side: Side, heading: f64, tick: u32) -> Self {
+        WfInputs {
+            side: scan.side(side),
+            front: scan.front(side),
+            closest: scan.closest_in_wedge(),
+            heading,
+            tick,
+        }
+    }
+}
+
+/// The wall follower: a state machine of about 80 bytes.
+///
+/// ```
+/// use bugnav_core::{Observation, Side};
+/// use bugnav_core::wall_follower::{WallFollower, WallFollowerParams, WfInputs, WfState};
+/// let mut wf = WallFollower::new(WallFollowerParams::BUGS);
+/// let obs = Observation::empty();
+/// let inputs = WfInputs::from_scan(&obs.scan, Side::Left, 0.0, 0);
+/// let first = wf.step(Side::Left, inputs);
+/// assert_eq!(wf.state(), WfState::RotateToAlignWall);
+/// assert_eq!(first.v, 0.0); // turning in place, away from the (left) wall
+/// // Nothing in range: the front ray is "lost", so the follower starts a corner manoeuvre.
+/// let cmd = wf.step(Side::Left, WfInputs { tick: 1, ..inputs });
+/// assert_eq!(wf.state(), WfState::RotateAroundCorner);
+/// assert!(cmd.v >= 0.0);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallFollower {
+    params: WallFollowerParams,
+    state: WfState,
+    /// Tick at which the current state was entered (`t0`).
+    state_start: u32,
+    /// Side range and heading of the previous call.
+    prev_side: Option<f64>,
+    prev_heading: Option<f64>,
+    /// Corner manoeuvre memory: side range and heading when the wall was lost, the
+    /// turn reference heading, the straight distance `D`, and whether the rotate phase
+    /// is over.
+    side_lost: f64,
+    heading_lost: f64,
+    heading_turn: f64,
+    corner_distance: f64,
+    aligned: bool,
+}
+
+impl WallFollower {
+    /// A follower in its start state.
+    pub const fn new(params: WallFollowerParams) -> Self {
+        WallFollower {
+            params,
+            state: WfState::StartWallFollowing,
+            state_start: 0,
+            prev_side: None,
+            prev_heading: None,
+            side_lost: 0.0,
+            heading_lost: 0.0,
+            heading_turn: 0.0,
+            corner_distance: 0.0,
+            aligned: false,
+        }
+    }
+
+    /// The code's `init()`: back to the start state (called by the bugs on every leave
+    /// and on Alg1/Alg2's reversal). The previous-tick memory is kept, as in the code.
+    pub fn restart(&mut self) {
+        self.state = WfState::StartWallFollowing;
+    }
+
+    /// The current state.
+    pub const fn state(&self) -> WfState {
+        self.state
+    }
+
+    /// The constants.
+    pub const fn params(&self) -> &WallFollowerParams {
+        &self.params
+    }
+
+    fn enter(&mut self, s: WfState, tick: u32) {
+        self.state = s;
+        self.state_start = tick;
+    }
+
+    /// Ticks the corner manoeuvre drives straight for distance `d`.
+    fn straight_ticks(&self, d: f64) -> f64 {
+        d / self.params.assumed_speed * self.params.ticks_per_second
+    }
+
+    fn turn_in_corner(&self, s: f64) -> Twist {
+        Twist::new(0.0, -self.params.turn_rate * s)
+    }
+
+    /// One tick: transitions first (in the code's order, later rules overriding earlier
+    /// ones), then the action of the resulting state.
+    pub fn step(&mut self, side: Side, inp: WfInputs) -> Twist {
+        let p = self.params;
+        let s = side.sign();
+        let prev_side = self.prev_side.unwrap_or(inp.side);
+        let prev_heading = self.prev_heading.unwrap_or(inp.heading);
+        let aligned_with_wall = close(inp.side, inp.front * libm::cos(BETA), p.align_tolerance);
+        let too_close = inp.closest < p.d_ref + p.obstacle_margin;
+        let front_lost = inp.front > FRONT_LOST;
+
+        match self.state {
+            WfState::StartWallFollowing => self.enter(WfState::RotateToAlignWall, inp.tick),
+            WfState::RotateToAlignWall => {
+                if aligned_with_wall {
+                    self.enter(WfState::WallFollowing, inp.tick);
+                }
+                if front_lost {
+                    self.side_lost = prev_side - LOST_SIDE_SHRINK;
+                    self.heading_lost = prev_heading;
+                    self.heading_turn = inp.heading + CORNER_TURN;
+                    self.aligned = false;
+                    self.corner_distance = self.side_lost
+                        * libm::sin(self.heading_turn - self.heading_lost - FRONT_RAY_ANGLE);
+                    self.enter(WfState::RotateAroundCorner, inp.tick);
+                }
+            }
+            WfState::WallFollowing => {
+                let mut heading_for_lost = prev_heading;
+                if too_close {
+                    heading_for_lost = inp.heading;
+                    self.enter(WfState::RotateToAlignWall, inp.tick);
+                }
+                if front_lost {
+                    self.side_lost = prev_side;
+                    self.heading_lost = heading_for_lost;
+                    self.heading_turn = inp.heading + CORNER_TURN;
+                    self.corner_distance = p.d90;
+                    self.aligned = true;
+                    self.enter(WfState::RotateAroundCorner, inp.tick);
+                }
+            }
+            WfState::RotateAroundCorner => {
+                if aligned_with_wall && close(self.heading_lost, inp.heading, CORNER_TURN) {
+                    self.enter(WfState::WallFollowing, inp.tick);
+                }
+                if too_close {
+                    // The code also stores lost-side values here, but every path back into
+                    // RotateAroundCorner overwrites them first: they have no effect.
+                    self.enter(WfState::RotateToAlignWall, inp.tick);
+                }
+            }
+        }
+
+        let cmd = match self.state {
+            WfState::StartWallFollowing => Twist::STOP,
+            WfState::RotateToAlignWall => self.turn_in_corner(s),
+            WfState::WallFollowing => self.follow(s, inp),
+            WfState::RotateAroundCorner => self.around_corner(s, inp),
+        };
+        self.prev_side = Some(inp.side);
+        self.prev_heading = Some(inp.heading);
+        cmd
+    }
+
+    /// `twistWallFollowing`: full speed, bang-bang turn to hold `d_ref` and alignment.
+    fn follow(&self, s: f64, inp: WfInputs) -> Twist {
+        let p = self.params;
+        let (rs, rf) = (inp.side, inp.front);
+        // Paper eq. (1): perpendicular distance from the two rays.
+        let h = rs * rf * libm::sin(BETA)
+            / libm::sqrt(rs * rs + rf * rf - 2.0 * rs * rf * libm::cos(BETA));
+        let r_eq = rf * libm::cos(BETA);
+        let c = p.correction_rate;
+        let w = if libm::fabs(h - p.d_ref) < p.band {
+            // Alignment mode: turned towards the wall means r_s > r_eq; turn away.
+            if rs > r_eq - 0.05 { -c * s } else { c * s }
+        } else if h > p.d_ref {
+            c * s
+        } else if h < p.d_ref && rf < FRONT_FAR {
+            -c * s
+        } else if h < p.d_ref && rf > FRONT_FAR {
+            c * s
+        } else {
+            0.0
+        };
+        Twist::new(p.forward_speed, w)
+    }
+
+    /// The ROTATE_AROUND_CORNER action (reference section 2, steps 1-5).
+    fn around_corner(&mut self, s: f64, inp: WfInputs) -> Twist {
+        let p = self.params;
+        let mut cmd = Twist::STOP;
+        // Literal IEEE comparison of the code; see the module docs.
+        if !self.aligned && inp.heading - self.heading_turn > -CORNER_TURN {
+            return self.turn_in_corner(s);
+        }
+        if !self.aligned {
+            self.aligned = true;
+            self.state_start = inp.tick;
+        }
+        let d = self.corner_distance.min(p.d90);
+        let elapsed = (inp.tick - self.state_start) as f64;
+        let bound = self.straight_ticks(d);
+        if elapsed < bound {
+            cmd = Twist::new(p.forward_speed, 0.0);
+        } else if elapsed > bound {
+            let radius = self.side_lost + ARC_EXTRA;
+            if self.side_lost > SIDE_WAS_OUT {
+                self.side_lost = p.d_ref;
+            }
+            cmd = Twist::new(p.forward_speed, s / radius);
+        }
+        cmd
+    }
+}

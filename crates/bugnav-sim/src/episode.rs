@@ -1,0 +1,238 @@
+//! One episode: a robot, a controller, a world, until the goal or the time limit
+//! (paper section 4; reference sections 1.3 and 5).
+//!
+//! Each control tick, in the order ARGoS ran them:
+//! 1. the goal test on the **true** distance (below the goal radius ends the run);
+//! 2. odometry integrates the previous command (see [`crate::odometry`]);
+//! 3. the sensors scan from the true pose;
+//! 4. the controller gets an [`Observation`] whose target range and bearing come from
+//!    the *estimated* position, and returns a command;
+//! 5. the robot moves for one tick, blocked by walls.
+
+use bugnav_core::geometry::wrap_angle;
+use bugnav_core::{Controller, Observation, TargetReading, Twist};
+
+use crate::geometry::Vec2;
+use crate::odometry::DeadReckoning;
+use crate::robot::{Pose, RobotParams};
+use crate::sensors::RangeSensors;
+use crate::world::{QueryScratch, World};
+
+/// How an episode is run. The defaults are the paper's protocol as run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EpisodeConfig {
+    /// Control ticks per second.
+    pub tick_rate: f64,
+    /// Time limit, s.
+    pub time_limit: f64,
+    /// The run succeeds once the true centre-to-centre distance is below this, m.
+    pub goal_radius: f64,
+    /// The robot.
+    pub robot: RobotParams,
+    /// Odometry step per tick per twist unit, m.
+    pub odometry_step_per_unit: f64,
+    /// Keep the per-tick trajectory (off for benchmarks and large sweeps).
+    pub record_trajectory: bool,
+}
+
+impl Default for EpisodeConfig {
+    fn default() -> Self {
+        EpisodeConfig {
+            tick_rate: 10.0,
+            time_limit: 300.0,
+            goal_radius: 1.0,
+            robot: RobotParams::default(),
+            odometry_step_per_unit: crate::odometry::AS_RUN_STEP_PER_UNIT,
+            record_trajectory: true,
+        }
+    }
+}
+
+/// How the episode ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// The true distance to the target fell below the goal radius.
+    ReachedGoal,
+    /// The time limit passed first.
+    TimeLimit,
+}
+
+impl Outcome {
+    /// A stable lower-case name.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Outcome::ReachedGoal => "reached_goal",
+            Outcome::TimeLimit => "time_limit",
+        }
+    }
+}
+
+/// One recorded control tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Tick number.
+    pub tick: u32,
+    /// Time, s.
+    pub time: f64,
+    /// True pose at the start of the tick.
+    pub pose: Pose,
+    /// Estimated position the controller saw.
+    pub estimate: Vec2,
+    /// The controller's state after this tick's decision (or the outcome, on the
+    /// final row).
+    pub state: &'static str,
+    /// The command it returned.
+    pub cmd: Twist,
+    /// Whether this tick's motion was blocked by a wall.
+    pub blocked: bool,
+}
+
+/// The record of one episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeResult {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Why, in words.
+    pub reason: String,
+    /// Control ticks run.
+    pub ticks: u32,
+    /// Simulated time, s.
+    pub time: f64,
+    /// Length of the true path, m.
+    pub path_length: f64,
+    /// Number of separate contacts (runs of consecutive blocked ticks).
+    pub contacts: u32,
+    /// Ticks in which a wall blocked the commanded motion.
+    pub contact_ticks: u32,
+    /// True distance to the target at the end, m.
+    pub final_distance: f64,
+    /// Smallest true distance to the target during the run, m.
+    pub min_distance: f64,
+    /// Per-tick record (empty unless `record_trajectory`).
+    pub trajectory: Vec<Sample>,
+}
+
+/// Runs one episode of `controller` in `world`.
+///
+/// ```
+/// use bugnav_sim::{Map, World, episode::{run_episode, EpisodeConfig}};
+/// use bugnav_core::algorithms::wf::WallFollowOnly;
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
+/// let world = World::new(Map::load(path).unwrap());
+/// let cfg = EpisodeConfig { time_limit: 10.0, ..EpisodeConfig::default() };
+/// let res = run_episode(&world, &mut WallFollowOnly::as_run(0), &cfg);
+/// assert_eq!(res.ticks, 100);
+/// assert_eq!(res.trajectory.len(), 101);
+/// ```
+pub fn run_episode<C: Controller + ?Sized>(
+    world: &World,
+    controller: &mut C,
+    cfg: &EpisodeConfig,
+) -> EpisodeResult {
+    let dt = 1.0 / cfg.tick_rate;
+    let max_ticks = (cfg.time_limit * cfg.tick_rate).round() as u32;
+    let sensors = RangeSensors::footbot(cfg.robot.radius);
+    let target = world.map.target_position();
+    let mut scratch = QueryScratch::default();
+    let mut pose = Pose {
+        position: world.map.start_position(),
+        heading: wrap_angle(world.map.start.heading),
+    };
+    let mut odo = DeadReckoning {
+        position: pose.position,
+        step_per_unit: cfg.odometry_step_per_unit,
+    };
+    let mut prev_cmd = Twist::STOP;
+    let mut trajectory = Vec::with_capacity(if cfg.record_trajectory {
+        max_ticks as usize + 1
+    } else {
+        0
+    });
+    let (mut path_length, mut contacts, mut contact_ticks, mut was_blocked) =
+        (0.0, 0u32, 0u32, false);
+    let mut min_distance = f64::INFINITY;
+    let mut tick = 0u32;
+    let outcome = loop {
+        let distance = (pose.position - target).norm();
+        min_distance = min_distance.min(distance);
+        if distance < cfg.goal_radius {
+            break Outcome::ReachedGoal;
+        }
+        if tick >= max_ticks {
+            break Outcome::TimeLimit;
+        }
+        odo.update(prev_cmd, pose.heading);
+        let rel = target - odo.position;
+        let local = rel.rotated(-pose.heading);
+        let obs = Observation {
+            tick,
+            scan: sensors.scan(world, &pose, &mut scratch),
+            heading: pose.heading,
+            position: odo.position,
+            target: TargetReading {
+                rel,
+                range: rel.norm(),
+                bearing: local.y.atan2(local.x),
+            },
+        };
+        let cmd = controller.step(&obs);
+        let motion = cfg.robot.step(world, pose, cmd, dt, &mut scratch);
+        if cfg.record_trajectory {
+            trajectory.push(Sample {
+                tick,
+                time: tick as f64 * dt,
+                pose,
+                estimate: odo.position,
+                state: controller.state_label(),
+                cmd,
+                blocked: motion.blocked,
+            });
+        }
+        if motion.blocked {
+            contact_ticks += 1;
+            if !was_blocked {
+                contacts += 1;
+            }
+        }
+        was_blocked = motion.blocked;
+        path_length += motion.moved;
+        pose = motion.pose;
+        prev_cmd = cmd;
+        tick += 1;
+    };
+    let time = tick as f64 * dt;
+    let final_distance = (pose.position - target).norm();
+    if cfg.record_trajectory {
+        trajectory.push(Sample {
+            tick,
+            time,
+            pose,
+            estimate: odo.position,
+            state: outcome.as_str(),
+            cmd: Twist::STOP,
+            blocked: false,
+        });
+    }
+    let reason = match outcome {
+        Outcome::ReachedGoal => format!(
+            "true distance {final_distance:.3} m fell below the goal radius {} m at t = {time:.1} s",
+            cfg.goal_radius
+        ),
+        Outcome::TimeLimit => format!(
+            "time limit of {} s reached {final_distance:.3} m from the target (closest approach {min_distance:.3} m)",
+            cfg.time_limit
+        ),
+    };
+    EpisodeResult {
+        outcome,
+        reason,
+        ticks: tick,
+        time,
+        path_length,
+        contacts,
+        contact_ticks,
+        final_distance,
+        min_distance,
+        trajectory,
+    }
+}

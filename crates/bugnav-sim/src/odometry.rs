@@ -1,0 +1,53 @@
+//! Dead reckoning as the authors coded it (reference section 4, "Odometry").
+//!
+//! Each tick, before the controller runs, the estimate advances by `0.035 * v` metres
+//! along the robot's (true, noise-free) heading, where `v` is the *previous* tick's
+//! commanded forward speed in twist units. Two consequences are kept on purpose,
+//! because they are part of how the published results came about:
+//! - the model assumes 0.035 m per tick per unit while the robot really moves 0.03435 m,
+//!   a +1.9 % scale error even without noise;
+//! - it integrates the command even while a wall blocks the robot.
+//!
+//! One plain bug is fixed: the authors did not reset the last command between runs, so
+//! a run's first step used the previous run's last command. Here a run starts at rest.
+//! Noise models arrive with the studies.
+
+use bugnav_core::Twist;
+
+use crate::geometry::Vec2;
+
+/// The as-run odometry step per tick per twist unit of forward speed, m.
+pub const AS_RUN_STEP_PER_UNIT: f64 = 0.035;
+
+/// A dead-reckoning position estimate.
+///
+/// ```
+/// use bugnav_sim::odometry::DeadReckoning;
+/// use bugnav_core::{Twist, Vec2};
+/// let mut odo = DeadReckoning::new(Vec2::ZERO);
+/// odo.update(Twist::new(1.0, 0.0), 0.0);
+/// assert_eq!(odo.position, Vec2::new(0.035, 0.0));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeadReckoning {
+    /// The estimated position, world frame.
+    pub position: Vec2,
+    /// Metres per tick per unit of commanded forward speed.
+    pub step_per_unit: f64,
+}
+
+impl DeadReckoning {
+    /// An estimate starting at `start`, with the as-run step.
+    pub fn new(start: Vec2) -> Self {
+        DeadReckoning {
+            position: start,
+            step_per_unit: AS_RUN_STEP_PER_UNIT,
+        }
+    }
+
+    /// Integrates the previous tick's command along the current heading.
+    pub fn update(&mut self, previous: Twist, heading: f64) {
+        let step = self.step_per_unit * previous.v;
+        self.position = self.position + Vec2::from_angle(heading) * step;
+    }
+}
