@@ -43,13 +43,13 @@ pub struct RunArgs {
     #[arg(long, value_name = "DIR", default_value = "out/run")]
     out: PathBuf,
     /// Time limit, simulated seconds (the paper's protocol: 300).
-    #[arg(long, value_name = "S", default_value_t = 300.0, value_parser = positive)]
+    #[arg(long, value_name = "S", default_value_t = 300.0, value_parser = positive, allow_negative_numbers = true)]
     time_limit: f64,
     /// The run succeeds when the true distance to the target is below this, m.
-    #[arg(long, value_name = "M", default_value_t = 1.0, value_parser = positive)]
+    #[arg(long, value_name = "M", default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
     goal_radius: f64,
     /// Control ticks per second (the authors ran 10).
-    #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = positive)]
+    #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = positive, allow_negative_numbers = true)]
     tick_rate: f64,
 }
 

@@ -1,0 +1,217 @@
+//! End-to-end tests of the `bugnav` program: outputs, determinism, and errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bugnav(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bugnav"))
+        .args(args)
+        .output()
+        .expect("bugnav runs")
+}
+
+fn repo(p: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(p)
+        .display()
+        .to_string()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bugnav-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn run_writes_trajectory_summary_and_picture_identically_twice() {
+    let (a, b) = (tmp("a"), tmp("b"));
+    for out in [&a, &b] {
+        let o = bugnav(&[
+            "run",
+            "--map",
+            &repo("examples/maps/mirrored_g.toml"),
+            "--algo",
+            "wf",
+            "--seed",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let line = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(line.lines().count(), 1, "one-line outcome expected: {line}");
+        assert!(line.contains("time_limit"), "{line}");
+    }
+    for f in ["trajectory.csv", "summary.json", "run.svg"] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(!x.is_empty(), "{f} is empty");
+        assert!(x == y, "{f} differs between two identical runs");
+    }
+    let csv = std::fs::read_to_string(a.join("trajectory.csv")).unwrap();
+    assert!(csv.starts_with("tick,time_s,x,y,heading,est_x,est_y,state,"));
+    assert_eq!(csv.lines().count(), 1 + 3001);
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"], "time_limit");
+    assert_eq!(summary["algorithm"], "wf");
+    assert_eq!(summary["ticks"], 3000);
+    assert!(
+        std::fs::read_to_string(a.join("run.svg"))
+            .unwrap()
+            .contains("<polyline")
+    );
+}
+
+#[test]
+fn algos_lists_each_behaviour_on_one_line() {
+    let o = bugnav(&["algos"]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.lines().any(|l| l.starts_with("wf ")), "{text}");
+}
+
+#[test]
+fn unknown_algo_lists_the_valid_names() {
+    let o = bugnav(&[
+        "run",
+        "--map",
+        &repo("examples/maps/room_box.toml"),
+        "--algo",
+        "bug9",
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("unknown algorithm 'bug9'") && err.contains("valid names: wf"),
+        "{err}"
+    );
+}
+
+/// Writes `text` as a map file and runs `bugnav run` on it; returns stderr.
+fn run_bad_map(name: &str, text: &str) -> String {
+    let dir = tmp(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let o = bugnav(&[
+        "run",
+        "--map",
+        path.to_str().unwrap(),
+        "--algo",
+        "wf",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{name}: expected exit 1");
+    assert!(!out.exists(), "{name}: output written for a bad map");
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{name}: not one line: {err}"
+    );
+    assert!(
+        err.contains(path.to_str().unwrap()),
+        "{name}: file not named: {err}"
+    );
+    assert!(!err.contains("panicked"), "{name}: {err}");
+    err
+}
+
+const GOOD: &str = r#"
+[arena]
+min = [-5.0, -5.0]
+max = [5.0, 5.0]
+[start]
+position = [-4.0, -4.0]
+[target]
+position = [4.0, 4.0]
+[[walls]]
+type = "box"
+center = [0.0, 0.0]
+size = [1.0, 1.0]
+"#;
+
+#[test]
+fn malformed_and_inconsistent_maps_give_one_line_errors() {
+    let cases = [
+        (
+            "syntax",
+            GOOD.replace("max = [5.0, 5.0]", "max = [5.0, 5.0"),
+            "line 5, column 1: missing comma",
+        ),
+        (
+            "start_in_wall",
+            GOOD.replace("[-4.0, -4.0]", "[0.1, 0.2]"),
+            "start (0.1, 0.2) is inside",
+        ),
+        (
+            "nan",
+            GOOD.replace("size = [1.0, 1.0]", "size = [nan, 1.0]"),
+            "finite",
+        ),
+        (
+            "negative_size",
+            GOOD.replace("size = [1.0, 1.0]", "size = [-1.0, 1.0]"),
+            "size must be positive",
+        ),
+        (
+            "negative_arena",
+            GOOD.replace("max = [5.0, 5.0]", "max = [-6.0, 5.0]"),
+            "must exceed min",
+        ),
+        (
+            "unknown_key",
+            GOOD.replace("[start]", "[start]\nheadng = 1.0"),
+            "unknown field `headng`",
+        ),
+        (
+            "missing_target",
+            GOOD.replace("[target]\nposition = [4.0, 4.0]", ""),
+            "missing field `target`",
+        ),
+        (
+            "target_outside",
+            GOOD.replace("[4.0, 4.0]", "[40.0, 4.0]"),
+            "not inside the arena",
+        ),
+    ];
+    for (name, text, expect) in cases {
+        let err = run_bad_map(name, &text);
+        assert!(
+            err.contains(expect),
+            "{name}: expected '{expect}' in: {err}"
+        );
+    }
+    // A file that does not exist, and one that is not text.
+    let o = bugnav(&["run", "--map", "/no/such/map.toml", "--algo", "wf"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/no/such/map.toml: cannot read"));
+    let err = run_bad_map("binary", "\u{0}\u{1}\u{2}garbage");
+    assert!(err.contains("line 1"), "{err}");
+}
+
+#[test]
+fn impossible_parameters_are_rejected_by_flag() {
+    let o = bugnav(&[
+        "run",
+        "--map",
+        &repo("examples/maps/room_box.toml"),
+        "--algo",
+        "wf",
+        "--time-limit",
+        "-3",
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--time-limit") && err.contains("positive"),
+        "{err}"
+    );
+}
