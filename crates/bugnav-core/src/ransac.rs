@@ -208,3 +208,60 @@ pub fn estimate_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallEstimate> {
         angle,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensors::{Range, WEDGE_LEN};
+
+    /// A scan of an infinite straight wall at perpendicular distance `d` from the ring
+    /// origin, turned by `phi` (0 = square ahead), seen from the wedge rays' origin.
+    fn wall_scan(d: f64, phi: f64) -> Scan {
+        let mut scan = Scan::open();
+        for i in WEDGE_START..WEDGE_START + WEDGE_LEN {
+            let c = libm::cos(RAY_ANGLES[i] - phi);
+            if c > 0.0 && d / c <= MAX_RANGE {
+                scan.rays[i] = Range::Hit(d / c);
+            }
+        }
+        scan
+    }
+
+    #[test]
+    fn square_wall_gives_its_distance() {
+        // On (r sin theta, r) a square wall is the hyperbola y = sqrt(d^2 + x^2), not a
+        // line, so the fitted angle is only roughly 0; the distance is what the hit test uses.
+        for d in [0.3, 0.5, 0.8, 1.2] {
+            let est = estimate_wall(&wall_scan(d, 0.0), &mut Pcg32::new(3)).unwrap();
+            assert!((est.distance - d).abs() < 0.02 * d, "d {d}: {est:?}");
+            assert!(est.angle.abs() < 0.2, "d {d}: {est:?}");
+        }
+    }
+
+    #[test]
+    fn slanted_wall_distance_is_close_for_small_angles() {
+        // The authors' (r sin theta, r) fit is not exact for slanted walls; it stays within
+        // a few centimetres of the true distance for small slants, which is what the hit
+        // test needs.
+        for phi in [-0.2, -0.1, 0.1, 0.2] {
+            let est = estimate_wall(&wall_scan(0.5, phi), &mut Pcg32::new(5)).unwrap();
+            assert!((est.distance - 0.5).abs() < 0.06, "phi {phi}: {est:?}");
+        }
+    }
+
+    #[test]
+    fn needs_six_rays_and_is_reproducible_from_its_seed() {
+        let mut scan = Scan::open();
+        for i in WEDGE_START..WEDGE_START + 5 {
+            scan.rays[i] = Range::Hit(1.0);
+        }
+        assert_eq!(estimate_wall(&scan, &mut Pcg32::new(1)), None);
+        // A noisy-looking wall: same seed, same estimate; the stream advances.
+        let mut s = wall_scan(0.6, 0.15);
+        s.rays[10] = Range::Hit(0.3);
+        s.rays[15] = Range::Hit(1.7);
+        let a = estimate_wall(&s, &mut Pcg32::new(11));
+        assert_eq!(a, estimate_wall(&s, &mut Pcg32::new(11)));
+        assert!(a.is_some());
+    }
+}

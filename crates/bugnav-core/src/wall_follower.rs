@@ -350,3 +350,125 @@ impl WallFollower {
         cmd
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inputs(side: f64, front: f64, closest: f64, heading: f64, tick: u32) -> WfInputs {
+        WfInputs {
+            side,
+            front,
+            closest,
+            heading,
+            tick,
+        }
+    }
+
+    /// Drives a fresh follower into WallFollowing: aligned readings (r_s = r_f cos 60).
+    fn following(params: WallFollowerParams) -> WallFollower {
+        let mut wf = WallFollower::new(params);
+        wf.step(Side::Left, inputs(0.5, 1.0, 0.9, 0.0, 0));
+        wf.step(Side::Left, inputs(0.5, 1.0, 0.9, 0.0, 1));
+        assert_eq!(wf.state(), WfState::WallFollowing);
+        wf
+    }
+
+    #[test]
+    fn outer_corner_drives_d90_straight_stops_one_tick_then_arcs() {
+        let mut wf = following(WallFollowerParams::BUGS);
+        // Front ray lost: outer corner. D = d90 = 0.805 m = exactly 23 ticks at 0.35 m/s.
+        let mut cmds = [Twist::STOP; 30];
+        for (k, c) in cmds.iter_mut().enumerate() {
+            *c = wf.step(Side::Left, inputs(0.45, 1000.0, 1000.0, 0.0, 2 + k as u32));
+            assert_eq!(wf.state(), WfState::RotateAroundCorner);
+        }
+        for c in &cmds[..23] {
+            assert_eq!(*c, Twist::new(1.0, 0.0));
+        }
+        assert_eq!(
+            cmds[23],
+            Twist::STOP,
+            "the code's one-tick stop at t - t0 = 23"
+        );
+        // Arc towards the wall (left, +w) of radius r_s,lost + 0.3, r_s,lost being the
+        // previous tick's side range (0.5).
+        assert_eq!(cmds[24], Twist::new(1.0, 1.0 / (0.5 + 0.3)));
+    }
+
+    #[test]
+    fn right_side_is_the_mirror_image() {
+        let mut l = WallFollower::new(WallFollowerParams::BUGS);
+        let mut r = WallFollower::new(WallFollowerParams::BUGS);
+        for k in 0..40 {
+            let (side, front) = (0.3 + 0.01 * k as f64, if k < 20 { 0.9 } else { 1000.0 });
+            let a = l.step(Side::Left, inputs(side, front, 0.8, 0.1, k));
+            let b = r.step(Side::Right, inputs(side, front, 0.8, -0.1, k));
+            assert_eq!(a.v, b.v);
+            assert_eq!(a.w, -b.w, "tick {k}");
+            assert_eq!(l.state(), r.state());
+        }
+    }
+
+    #[test]
+    fn too_close_ahead_turns_away_from_the_wall() {
+        let mut wf = following(WallFollowerParams::BUGS);
+        let c = wf.step(Side::Left, inputs(0.5, 1.0, 0.45, 0.0, 2));
+        assert_eq!(wf.state(), WfState::RotateToAlignWall);
+        assert_eq!(
+            c,
+            Twist::new(0.0, -2.5),
+            "clockwise: away from a wall on the left"
+        );
+    }
+
+    #[test]
+    fn distance_keeping_turns_towards_a_far_wall_and_away_from_a_near_one() {
+        let p = WallFollowerParams::BUGS;
+        // h from eq. (1) with r_s = r_f cos 60 (aligned): h = r_s.
+        let mut far = following(p);
+        assert_eq!(far.step(Side::Left, inputs(0.8, 1.6, 1.5, 0.0, 2)).w, 0.15);
+        let mut near = following(p);
+        assert_eq!(
+            near.step(Side::Left, inputs(0.2, 0.4, 1.5, 0.0, 2)).w,
+            -0.15
+        );
+    }
+
+    /// The rotate phase of the corner manoeuvre compares `psi - (psi + 1.5)` with -1.5 in
+    /// IEEE doubles (reference section 2): it never turns for psi < 0.5, and turns for
+    /// some headings above, depending on rounding.
+    #[test]
+    fn rotate_phase_keeps_the_literal_double_comparison() {
+        let enter_from_align = |psi: f64| {
+            let mut wf = WallFollower::new(WallFollowerParams::BUGS);
+            wf.step(Side::Left, inputs(0.5, 0.5, 0.45, psi, 0)); // -> RotateToAlignWall
+            // Front lost while aligning -> RotateAroundCorner, not yet aligned.
+            let c = wf.step(Side::Left, inputs(0.5, 1000.0, 1000.0, psi, 1));
+            assert_eq!(wf.state(), WfState::RotateAroundCorner);
+            c
+        };
+        let quirk = |psi: f64| psi - (psi + 1.5) > -1.5;
+        for k in 0..500 {
+            let psi = k as f64 * 0.001;
+            assert!(!quirk(psi));
+            assert_ne!(enter_from_align(psi), Twist::new(0.0, -2.5), "psi {psi}");
+        }
+        let turning = || {
+            (0..1000)
+                .map(|k| 1.5 + k as f64 * 0.0005)
+                .filter(|p| quirk(*p))
+        };
+        // Evaluated directly, about a fifth of the headings in [1.5, 2) make the test true
+        // (208 of these 1 000). The reference's per-band percentages (12/25/82/50 %) do not
+        // match a direct evaluation; the literal expression is what matters.
+        assert!(
+            turning().count() > 100,
+            "only {} turning headings",
+            turning().count()
+        );
+        for psi in turning().take(20) {
+            assert_eq!(enter_from_align(psi), Twist::new(0.0, -2.5), "psi {psi}");
+        }
+    }
+}
