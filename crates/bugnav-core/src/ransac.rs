@@ -20,6 +20,8 @@
 //! The authors' unused second RANSAC pass (on the first pass's outliers) only consumed
 //! random numbers; it is left out.
 
+#![allow(clippy::needless_range_loop)] // index loops over parallel fixed-size arrays read clearer here
+
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, RAY_ANGLES, Scan, WEDGE_LEN, WEDGE_START};
 

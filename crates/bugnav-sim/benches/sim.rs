@@ -49,7 +49,7 @@ fn main() {
         if world.clearance(p) > 0.1 && !world.inside_wall(p) {
             poses.push(Pose {
                 position: p,
-                heading: -3.14159 + 6.28318 * rng.next_f64(),
+                heading: -std::f64::consts::PI + std::f64::consts::TAU * rng.next_f64(),
             });
         }
     }

@@ -290,17 +290,17 @@ impl Map {
             ));
         }
         for (i, w) in self.walls.iter().enumerate() {
-            if let Wall::Box { size, .. } = w {
-                if !(size[0] > 0.0 && size[1] > 0.0) {
-                    return err(format!(
-                        "walls[{i}]: box size must be positive, found {size:?}"
-                    ));
-                }
+            if let Wall::Box { size, .. } = w
+                && !(size[0] > 0.0 && size[1] > 0.0)
+            {
+                return err(format!(
+                    "walls[{i}]: box size must be positive, found {size:?}"
+                ));
             }
-            if let Wall::Segment { from, to } = w {
-                if from == to {
-                    return err(format!("walls[{i}]: segment has zero length"));
-                }
+            if let Wall::Segment { from, to } = w
+                && from == to
+            {
+                return err(format!("walls[{i}]: segment has zero length"));
             }
         }
         let clearance = |p: Vec2, r: f64, what: &str| -> Result<(), MapError> {

@@ -100,17 +100,16 @@ impl RobotParams {
                 let mut hit: Option<(f64, Vec2)> = None;
                 for &i in &scratch.candidates {
                     if let Some(h) = sweep_disc_segment(p, delta, r, &world.segments()[i as usize])
+                        && hit.is_none_or(|b| h.0 < b.0)
                     {
-                        if hit.is_none_or(|b| h.0 < b.0) {
-                            hit = Some(h);
-                        }
+                        hit = Some(h);
                     }
                 }
                 for c in world.circles() {
-                    if let Some(h) = sweep_disc_circle(p, delta, r, c) {
-                        if hit.is_none_or(|b| h.0 < b.0) {
-                            hit = Some(h);
-                        }
+                    if let Some(h) = sweep_disc_circle(p, delta, r, c)
+                        && hit.is_none_or(|b| h.0 < b.0)
+                    {
+                        hit = Some(h);
                     }
                 }
                 match hit {
