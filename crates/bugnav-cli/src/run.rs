@@ -7,16 +7,34 @@ use anyhow::{Context, Result};
 use clap::Args;
 use serde::Serialize;
 
+use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
 use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, run_episode};
-use bugnav_sim::registry::{self, AlgorithmInfo};
+use bugnav_sim::registry::{self, AlgorithmInfo, ControllerParams};
 use bugnav_sim::seeds::{Purpose, derive};
 use bugnav_sim::{Map, World};
-use bugnav_viz::{Picture, Track};
+use bugnav_viz::{Marker, Picture, Track};
 
 use crate::output::write_atomic;
 
 fn parse_algo(name: &str) -> Result<&'static AlgorithmInfo, String> {
     registry::find(name).map_err(|e| e.to_string())
+}
+
+fn probability(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
+        Ok(x) => Err(format!("must be a probability in [0, 1], found {x}")),
+        Err(e) => Err(format!("not a number: {e}")),
+    }
+}
+
+/// How false negatives are drawn (see the Alg1/Alg2 docs).
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum FnModel {
+    /// One draw per wall-following segment, as in the authors' code from 30 Mar 2018 (default).
+    PerSegment,
+    /// A fresh draw every wall-following tick, as in the authors' code of 12 Mar 2018.
+    PerTick,
 }
 
 fn positive(s: &str) -> Result<f64, String> {
@@ -51,6 +69,16 @@ pub struct RunArgs {
     /// Control ticks per second (the authors ran 10).
     #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = positive, allow_negative_numbers = true)]
     tick_rate: f64,
+    /// Alg1/Alg2: probability of a false hit-point recognition, per wall-following tick
+    /// and at each hit (the paper's levels, as run: 0 to 0.0025).
+    #[arg(long, value_name = "P", default_value_t = 0.0, value_parser = probability, allow_negative_numbers = true)]
+    false_positive: f64,
+    /// Alg1/Alg2: probability that a true hit-point match is missed (paper: 0 to 1).
+    #[arg(long, value_name = "P", default_value_t = 0.0, value_parser = probability, allow_negative_numbers = true)]
+    false_negative: f64,
+    /// Alg1/Alg2: how false negatives are drawn.
+    #[arg(long, value_enum, default_value_t = FnModel::PerSegment)]
+    fn_model: FnModel,
 }
 
 /// What summary.json holds.
@@ -72,17 +100,30 @@ struct Summary<'a> {
     path_length_m: f64,
     contacts: u32,
     contact_ticks: u32,
+    hits: u32,
+    leaves: u32,
+    reversals: u32,
+    false_positive: f64,
+    false_negative: f64,
     final_distance_m: f64,
     min_distance_m: f64,
 }
 
 /// The trajectory as CSV: one row per control tick, then a final row with the outcome.
 pub fn trajectory_csv(res: &EpisodeResult) -> String {
-    let mut s = String::from("tick,time_s,x,y,heading,est_x,est_y,state,v_cmd,w_cmd,blocked\n");
+    let mut s = String::from(
+        "tick,time_s,x,y,heading,est_x,est_y,range,state,events,v_cmd,w_cmd,blocked\n",
+    );
     for p in &res.trajectory {
+        let e = p.events;
+        let events: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
+            .iter()
+            .filter(|(on, _)| *on)
+            .map(|(_, name)| *name)
+            .collect();
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             p.tick,
             p.time,
             p.pose.position.x,
@@ -90,7 +131,9 @@ pub fn trajectory_csv(res: &EpisodeResult) -> String {
             p.pose.heading,
             p.estimate.x,
             p.estimate.y,
+            p.range,
             p.state,
+            events.join("+"),
             p.cmd.v,
             p.cmd.w,
             u8::from(p.blocked)
@@ -113,6 +156,22 @@ fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
         color: "#1f77b4",
         dashed: false,
     });
+    for p in res.trajectory.iter().filter(|p| p.events.any()) {
+        let at = format!("at t = {:.1} s", p.time);
+        for (on, kind, color) in [
+            (p.events.hit, "hit", "#d62728"),
+            (p.events.leave, "leave", "#2ca02c"),
+            (p.events.reversal, "reversal", "#9467bd"),
+        ] {
+            if on {
+                pic.marker(Marker {
+                    position: p.pose.position,
+                    label: format!("{kind} point {at}"),
+                    color,
+                });
+            }
+        }
+    }
     pic.render()
 }
 
@@ -127,7 +186,19 @@ pub fn run(args: &RunArgs) -> Result<()> {
         ..EpisodeConfig::default()
     };
     let controller_seed = derive(args.seed, Purpose::Controller, &[]);
-    let mut controller = (args.algo.build)(controller_seed);
+    let model = match args.fn_model {
+        FnModel::PerSegment => FalseNegativeModel::PerSegment,
+        FnModel::PerTick => FalseNegativeModel::PerTick,
+    };
+    let recognition = RecognitionFailures {
+        false_positive: args.false_positive,
+        false_negative: args.false_negative,
+        model,
+    };
+    let mut controller = (args.algo.build)(&ControllerParams {
+        seed: controller_seed,
+        recognition,
+    });
     let res = run_episode(&world, controller.as_mut(), &cfg);
 
     std::fs::create_dir_all(&args.out)
@@ -162,6 +233,11 @@ pub fn run(args: &RunArgs) -> Result<()> {
         path_length_m: res.path_length,
         contacts: res.contacts,
         contact_ticks: res.contact_ticks,
+        hits: res.hits,
+        leaves: res.leaves,
+        reversals: res.reversals,
+        false_positive: args.false_positive,
+        false_negative: args.false_negative,
         final_distance_m: res.final_distance,
         min_distance_m: res.min_distance,
     };
@@ -169,12 +245,15 @@ pub fn run(args: &RunArgs) -> Result<()> {
     json.push('\n');
     write_atomic(&out("summary.json"), json.as_bytes())?;
     println!(
-        "{} in {}: {} after {:.1} s, path {:.2} m, {} contacts ({}); wrote {}",
+        "{} in {}: {} after {:.1} s, path {:.2} m, {} hits, {} leaves, {} reversals, {} contacts ({}); wrote {}",
         args.algo.name,
         args.map.display(),
         res.outcome.as_str(),
         res.time,
         res.path_length,
+        res.hits,
+        res.leaves,
+        res.reversals,
         res.contacts,
         res.reason,
         args.out.display()

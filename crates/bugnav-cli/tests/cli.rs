@@ -53,7 +53,7 @@ fn run_writes_trajectory_summary_and_picture_identically_twice() {
         assert!(x == y, "{f} differs between two identical runs");
     }
     let csv = std::fs::read_to_string(a.join("trajectory.csv")).unwrap();
-    assert!(csv.starts_with("tick,time_s,x,y,heading,est_x,est_y,state,"));
+    assert!(csv.starts_with("tick,time_s,x,y,heading,est_x,est_y,range,state,events,"));
     assert_eq!(csv.lines().count(), 1 + 3001);
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(a.join("summary.json")).unwrap()).unwrap();
@@ -212,6 +212,88 @@ fn impossible_parameters_are_rejected_by_flag() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         err.contains("--time-limit") && err.contains("positive"),
+        "{err}"
+    );
+}
+
+#[test]
+fn every_bug_runs_from_the_cli_and_marks_hits_and_leaves() {
+    for algo in ["com", "com1", "bug2", "alg1", "alg2", "wf"] {
+        let out = tmp(&format!("algo-{algo}"));
+        let o = bugnav(&[
+            "run",
+            "--map",
+            &repo("examples/maps/one_wall.toml"),
+            "--algo",
+            algo,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            o.status.success(),
+            "{algo}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        let svg = std::fs::read_to_string(out.join("run.svg")).unwrap();
+        let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        if algo == "wf" {
+            assert_eq!(summary["hits"], 0);
+            continue;
+        }
+        assert_eq!(summary["outcome"], "reached_goal", "{algo}");
+        assert!(
+            summary["hits"].as_u64().unwrap() >= 1 && summary["leaves"].as_u64().unwrap() >= 1,
+            "{algo}"
+        );
+        assert!(
+            svg.contains("hit point at t =") && svg.contains("leave point at t ="),
+            "{algo}: markers missing"
+        );
+        assert!(
+            csv.contains(",hit,") && csv.contains(",leave,"),
+            "{algo}: events missing in trajectory.csv"
+        );
+    }
+}
+
+#[test]
+fn recognition_flags_reach_alg2_and_bad_probabilities_are_refused() {
+    let out = tmp("fp");
+    let o = bugnav(&[
+        "run",
+        "--map",
+        &repo("examples/maps/one_wall.toml"),
+        "--algo",
+        "alg2",
+        "--false-positive",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["reversals"].as_u64().unwrap() >= 1);
+    assert!(
+        std::fs::read_to_string(out.join("run.svg"))
+            .unwrap()
+            .contains("reversal point")
+    );
+    let o = bugnav(&[
+        "run",
+        "--map",
+        &repo("examples/maps/one_wall.toml"),
+        "--algo",
+        "alg2",
+        "--false-negative",
+        "1.5",
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--false-negative") && err.contains("probability"),
         "{err}"
     );
 }

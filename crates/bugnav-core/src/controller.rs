@@ -72,6 +72,30 @@ impl Observation {
     }
 }
 
+/// What happened in one tick, for trajectories, pictures and run summaries.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Events {
+    /// An obstacle was hit: a hit point was recorded and wall following began.
+    pub hit: bool,
+    /// The obstacle was left: wall following ended towards the target.
+    pub leave: bool,
+    /// The local wall-following direction was reversed.
+    pub reversal: bool,
+}
+
+impl Events {
+    /// Nothing happened.
+    pub const NONE: Events = Events {
+        hit: false,
+        leave: false,
+        reversal: false,
+    };
+    /// True if anything happened.
+    pub const fn any(self) -> bool {
+        self.hit || self.leave || self.reversal
+    }
+}
+
 /// A navigation behaviour: one call per control tick.
 ///
 /// Implementations are plain state machines. They own everything they remember (so that
@@ -95,4 +119,9 @@ pub trait Controller {
     /// A short name of the current state (recorded per tick in trajectories), e.g.
     /// `"wall_following"`. Should name the state the last `step` ended in.
     fn state_label(&self) -> &'static str;
+    /// What happened in the last `step` (hit, leave, reversal). Behaviours without hit
+    /// points keep the default: nothing.
+    fn events(&self) -> Events {
+        Events::NONE
+    }
 }

@@ -2,7 +2,7 @@
 //!
 //! - ray casts per second: single 2 m rays from random free poses in the mirrored-G map,
 //!   through the grid (`World::cast_ray`) and for full 24-ray scans (`RangeSensors::scan`);
-//! - simulated ticks per second: whole 300 s episodes of each behaviour in the G map
+//! - simulated ticks per second: whole episodes (at most 300 s) of each behaviour in the G map
 //!   (sensing, controller, collision-checked motion, odometry), trajectory recording off
 //!   and on.
 //!
@@ -91,12 +91,16 @@ fn main() {
             };
             let mut ticks = 0;
             let rate = best_rate(1, budget, || {
-                let mut c = (algo.build)(7);
+                let mut c = (algo.build)(&registry::ControllerParams {
+                    seed: 7,
+                    ..Default::default()
+                });
                 ticks = run_episode(&world, c.as_mut(), &cfg).ticks;
             });
             println!(
-                "{:<6} 300 s episode in the G map{}: {:>8.3} ms = {:>10.0} simulated ticks/s",
+                "{:<5} episode in the G map ({:>4} ticks{}): {:>7.3} ms = {:>8.0} simulated ticks/s",
                 algo.name,
+                ticks,
                 if record { ", recorded" } else { "          " },
                 1e3 / rate,
                 rate * ticks as f64

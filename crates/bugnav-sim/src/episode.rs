@@ -10,7 +10,7 @@
 //! 5. the robot moves for one tick, blocked by walls.
 
 use bugnav_core::geometry::wrap_angle;
-use bugnav_core::{Controller, Observation, TargetReading, Twist};
+use bugnav_core::{Controller, Events, Observation, TargetReading, Twist};
 
 use crate::geometry::Vec2;
 use crate::odometry::DeadReckoning;
@@ -78,6 +78,10 @@ pub struct Sample {
     pub pose: Pose,
     /// Estimated position the controller saw.
     pub estimate: Vec2,
+    /// Range to the target the controller saw, m.
+    pub range: f64,
+    /// What the controller reported for this tick (hit, leave, reversal).
+    pub events: Events,
     /// The controller's state after this tick's decision (or the outcome, on the
     /// final row).
     pub state: &'static str,
@@ -104,6 +108,12 @@ pub struct EpisodeResult {
     pub contacts: u32,
     /// Ticks in which a wall blocked the commanded motion.
     pub contact_ticks: u32,
+    /// Hit points recorded.
+    pub hits: u32,
+    /// Leave points.
+    pub leaves: u32,
+    /// Reversals of the local direction.
+    pub reversals: u32,
     /// True distance to the target at the end, m.
     pub final_distance: f64,
     /// Smallest true distance to the target during the run, m.
@@ -150,6 +160,7 @@ pub fn run_episode<C: Controller + ?Sized>(
     });
     let (mut path_length, mut contacts, mut contact_ticks, mut was_blocked) =
         (0.0, 0u32, 0u32, false);
+    let (mut hits, mut leaves, mut reversals) = (0u32, 0u32, 0u32);
     let mut min_distance = f64::INFINITY;
     let mut tick = 0u32;
     let outcome = loop {
@@ -176,6 +187,10 @@ pub fn run_episode<C: Controller + ?Sized>(
             },
         };
         let cmd = controller.step(&obs);
+        let events = controller.events();
+        hits += u32::from(events.hit);
+        leaves += u32::from(events.leave);
+        reversals += u32::from(events.reversal);
         let motion = cfg.robot.step(world, pose, cmd, dt, &mut scratch);
         if cfg.record_trajectory {
             trajectory.push(Sample {
@@ -183,6 +198,8 @@ pub fn run_episode<C: Controller + ?Sized>(
                 time: tick as f64 * dt,
                 pose,
                 estimate: odo.position,
+                range: obs.target.range,
+                events,
                 state: controller.state_label(),
                 cmd,
                 blocked: motion.blocked,
@@ -208,6 +225,8 @@ pub fn run_episode<C: Controller + ?Sized>(
             time,
             pose,
             estimate: odo.position,
+            range: (target - odo.position).norm(),
+            events: Events::NONE,
             state: outcome.as_str(),
             cmd: Twist::STOP,
             blocked: false,
@@ -231,6 +250,9 @@ pub fn run_episode<C: Controller + ?Sized>(
         path_length,
         contacts,
         contact_ticks,
+        hits,
+        leaves,
+        reversals,
         final_distance,
         min_distance,
         trajectory,

@@ -5,11 +5,23 @@
 //! `--algo`, `bugnav algos` and the studies all read this table.
 
 use bugnav_core::Controller;
-use bugnav_core::algorithms::wf::WallFollowOnly;
+use bugnav_core::algorithms::common::RecognitionFailures;
+use bugnav_core::algorithms::{
+    alg1::Alg1, alg2::Alg2, bug2::Bug2, com::Com, com1, wf::WallFollowOnly,
+};
 use thiserror::Error;
 
 /// A controller for one run, ready to be stepped by the simulator.
 pub type BoxedController = Box<dyn Controller + Send>;
+
+/// What a controller is built from, for one run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ControllerParams {
+    /// Seed of the controller's own random streams (RANSAC, recognition failures).
+    pub seed: u64,
+    /// Hit-point recognition failures (used by Alg1 and Alg2).
+    pub recognition: RecognitionFailures,
+}
 
 /// One registered behaviour.
 #[derive(Clone, Copy, Debug)]
@@ -18,16 +30,43 @@ pub struct AlgorithmInfo {
     pub name: &'static str,
     /// A one-line description.
     pub summary: &'static str,
-    /// Builds a fresh controller for one run from its random seed.
-    pub build: fn(seed: u64) -> BoxedController,
+    /// Builds a fresh controller for one run.
+    pub build: fn(&ControllerParams) -> BoxedController,
 }
 
 /// Every registered behaviour, in the order `bugnav algos` lists them.
-pub const ALGORITHMS: &[AlgorithmInfo] = &[AlgorithmInfo {
-    name: "wf",
-    summary: "wall following only: turn to the target, drive to the first wall, follow it (left-hand) forever",
-    build: |seed| Box::new(WallFollowOnly::as_run(seed)),
-}];
+pub const ALGORITHMS: &[AlgorithmInfo] = &[
+    AlgorithmInfo {
+        name: "wf",
+        summary: "wall following only: turn to the target, drive to the first wall, follow it (left-hand) forever",
+        build: |p| Box::new(WallFollowOnly::as_run(p.seed)),
+    },
+    AlgorithmInfo {
+        name: "com",
+        summary: "Com: head for the target; follow a wall until the way towards the target is free; no memory",
+        build: |p| Box::new(Com::as_run(p.seed)),
+    },
+    AlgorithmInfo {
+        name: "com1",
+        summary: "Com1 (Class1): as Com, but leave only closer to the target than at the last hit point",
+        build: |p| Box::new(com1::as_run(p.seed)),
+    },
+    AlgorithmInfo {
+        name: "bug2",
+        summary: "Bug2: follow a wall until back on the start-target M-line, closer than at the hit point",
+        build: |p| Box::new(Bug2::as_run(p.seed)),
+    },
+    AlgorithmInfo {
+        name: "alg1",
+        summary: "Alg1: Bug2 that reverses its wall-following direction at a stored hit point",
+        build: |p| Box::new(Alg1::as_run(p.recognition, p.seed)),
+    },
+    AlgorithmInfo {
+        name: "alg2",
+        summary: "Alg2: Com1 that reverses its wall-following direction at a stored hit point",
+        build: |p| Box::new(Alg2::as_run(p.recognition, p.seed)),
+    },
+];
 
 /// An `--algo` name that is not registered.
 #[derive(Debug, Error)]
@@ -45,9 +84,10 @@ pub fn valid_names() -> Vec<&'static str> {
 /// Looks a behaviour up by name.
 ///
 /// ```
-/// let wf = bugnav_sim::registry::find("wf").unwrap();
-/// let _controller = (wf.build)(1);
-/// let err = bugnav_sim::registry::find("bug9").unwrap_err();
+/// use bugnav_sim::registry::{find, ControllerParams};
+/// let wf = find("wf").unwrap();
+/// let _controller = (wf.build)(&ControllerParams::default());
+/// let err = find("bug9").unwrap_err();
 /// assert!(err.to_string().contains("wf"));
 /// ```
 pub fn find(name: &str) -> Result<&'static AlgorithmInfo, UnknownAlgorithm> {

@@ -6,8 +6,58 @@
 //! | file | behaviour | paper |
 //! |---|---|---|
 //! | [`wf`] | wall following only | section 3.3, Fig. 11a; reference 3.2 |
+//! | [`com`] | Com, the "common sense" algorithm | section 2.2, Alg. 1 |
+//! | [`com1`] | Com1 (Class1; the authors' `i_bug`) | section 2.2, Alg. 2 |
+//! | [`bug2`] | Bug2 | section 2.2, Alg. 3 |
+//! | [`alg1`] | Alg1 | section 2.2, Alg. 4 |
+//! | [`alg2`] | Alg2 | section 2.2, Alg. 5 |
+//!
+//! [`common`] holds what they share, written once.
 
+pub mod alg1;
+pub mod alg2;
+pub mod bug2;
+pub mod com;
+pub mod com1;
+pub mod common;
 pub mod wf;
 
 /// Rotation towards the goal ends when the bearing is within this, rad (reference 3.1).
 pub const BEARING_TOLERANCE: f64 = 0.05;
+
+/// The most memory any behaviour's whole state may take, bytes (checked by a test that
+/// prints every size). Alg1 and Alg2 are the largest (about 560 bytes): half of theirs is
+/// the list of [`common::HIT_POINT_CAPACITY`] hit points; the wall follower takes 152,
+/// 80 of which are its constants.
+pub const MAX_STATE_BYTES: usize = 576;
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use core::mem::size_of;
+
+    #[test]
+    fn every_controller_state_fits_in_max_state_bytes() {
+        let sizes = [
+            ("wf", size_of::<wf::WallFollowOnly>()),
+            ("com", size_of::<com::Com>()),
+            ("com1", size_of::<com::Com>()),
+            ("bug2", size_of::<bug2::Bug2>()),
+            ("alg1", size_of::<alg1::Alg1>()),
+            ("alg2", size_of::<alg2::Alg2>()),
+            (
+                "(wall follower)",
+                size_of::<crate::wall_follower::WallFollower>(),
+            ),
+            (
+                "(hit-point list)",
+                size_of::<common::HitPointList<{ common::HIT_POINT_CAPACITY }>>(),
+            ),
+        ];
+        for (name, bytes) in sizes {
+            std::println!("size_of {name:<18} {bytes:>4} bytes");
+            assert!(bytes <= MAX_STATE_BYTES, "{name}: {bytes} bytes");
+        }
+    }
+}

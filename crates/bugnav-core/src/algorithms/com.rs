@@ -1,0 +1,195 @@
+//! Com, the "common sense" algorithm of Lumelsky and Stepanov (paper section 2.2,
+//! Fig. 2a; pseudo-code Alg. 1; reference section 3.2, `com_bug`), and the engine of
+//! Com1 ([`super::com1`]), which adds one condition.
+//!
+//! ```text
+//!              bearing ok                 hit (d_hat < d_ref + 0.1): store H
+//! RotateToGoal ----------> Forward ------------------------------------> WallFollowing
+//!      ^   \______________ wall ahead (d_hat < d_ref + 0.1) __________________^ |
+//!      |                                                                        |
+//!      +---- leave: the way towards T is free, away from H by 0.05 ------------+
+//!            [Com1: and d(x, T) < d(H, T)]
+//! ```
+//!
+//! "The way towards T is free" is, as the authors coded it, "the front ray on the wall
+//! side reads out of range" (reference 10.6): an outer corner or the end of a wall. The
+//! target direction itself is never examined; the only check is that a wall seen by
+//! RANSAC while turning back sends the robot straight back to wall following.
+//! Com has no memory: in the trap of the paper's Fig. 3(a) it circles forever.
+
+use super::BEARING_TOLERANCE;
+use super::common::{
+    CornerTurn, HitPoint, away_from, start_as_hit_point, stream_seeds, wall_distance,
+};
+use crate::controller::{Controller, Events, Observation, Twist};
+use crate::rng::Pcg32;
+use crate::sensors::{MAX_RANGE, Side};
+use crate::wall_follower::{WallFollower, WallFollowerParams, WfInputs};
+
+/// The leave test's "away from H" margin, m.
+pub const LEAVE_MARGIN: f64 = 0.05;
+/// The hit threshold above `d_ref`: hit when `d_hat < d_ref + 0.1`.
+pub const HIT_MARGIN: f64 = 0.1;
+
+/// The states of Com and Com1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    /// Turning (or arcing around the corner) back towards the target.
+    RotateToGoal,
+    /// Driving straight at the target.
+    Forward,
+    /// Following the obstacle's boundary.
+    WallFollowing,
+}
+
+/// Which of the two algorithms this is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variant {
+    /// Com: leave as soon as the way is free.
+    Com,
+    /// Com1: leave only where the range to the target is below the range at the hit.
+    Com1,
+}
+
+/// Com (or Com1).
+///
+/// ```
+/// use bugnav_core::{Controller, Observation, algorithms::com::Com};
+/// let mut com = Com::as_run(1);
+/// com.step(&Observation::empty());
+/// assert_eq!(com.state_label(), "forward"); // the target is straight ahead
+/// ```
+#[derive(Clone, Debug)]
+pub struct Com {
+    variant: Variant,
+    state: State,
+    state_start: u32,
+    follower: WallFollower,
+    ransac: Pcg32,
+    hit: HitPoint,
+    last_bearing: f64,
+    first_rotation: bool,
+    events: Events,
+}
+
+impl Com {
+    /// Com as run: left-hand wall following with the bugs' constants.
+    pub fn as_run(seed: u64) -> Self {
+        Self::new(Variant::Com, WallFollowerParams::BUGS, seed)
+    }
+
+    /// Com or Com1 with the given follower constants; `seed` seeds the RANSAC fit.
+    pub fn new(variant: Variant, params: WallFollowerParams, seed: u64) -> Self {
+        Com {
+            variant,
+            state: State::RotateToGoal,
+            state_start: 0,
+            follower: WallFollower::new(params),
+            ransac: Pcg32::new(stream_seeds(seed).0),
+            hit: start_as_hit_point(Default::default(), f64::INFINITY),
+            last_bearing: 0.0,
+            first_rotation: true,
+            events: Events::NONE,
+        }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// How Com turns back to the target: straight 23 ticks, then an arc of
+    /// d_ref + 0.2; Com1 straight 20 ticks, arc d_ref + 0.4 (reference 3.1).
+    fn corner(&self) -> CornerTurn {
+        let d_ref = self.follower.params().d_ref;
+        match self.variant {
+            Variant::Com => CornerTurn {
+                straight_ticks: 23,
+                arc_radius: d_ref + 0.2,
+            },
+            Variant::Com1 => CornerTurn {
+                straight_ticks: 20,
+                arc_radius: d_ref + 0.4,
+            },
+        }
+    }
+
+    fn enter(&mut self, s: State, tick: u32) {
+        self.state = s;
+        self.state_start = tick;
+    }
+}
+
+impl Controller for Com {
+    fn step(&mut self, obs: &Observation) -> Twist {
+        const SIDE: Side = Side::Left;
+        let p = *self.follower.params();
+        self.events = Events::NONE;
+        if obs.tick == 0 {
+            self.hit = start_as_hit_point(obs.position, obs.target.range);
+        }
+        match self.state {
+            State::RotateToGoal => {
+                let mut next = None;
+                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                    next = Some(State::Forward);
+                }
+                if wall_distance(&obs.scan, &mut self.ransac) < p.d_ref + HIT_MARGIN {
+                    next = Some(State::WallFollowing);
+                }
+                if let Some(s) = next {
+                    self.first_rotation = false;
+                    self.enter(s, obs.tick);
+                }
+            }
+            State::Forward => {
+                if wall_distance(&obs.scan, &mut self.ransac) < p.d_ref + HIT_MARGIN {
+                    self.hit = HitPoint {
+                        position: obs.position,
+                        range: obs.target.range,
+                    };
+                    self.events.hit = true;
+                    self.enter(State::WallFollowing, obs.tick);
+                }
+            }
+            State::WallFollowing => {
+                let way_is_free = obs.scan.front(SIDE) >= MAX_RANGE;
+                let closer = match self.variant {
+                    Variant::Com => true,
+                    Variant::Com1 => obs.target.range < self.hit.range,
+                };
+                if way_is_free && closer && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
+                {
+                    self.last_bearing = obs.target.bearing;
+                    self.follower.restart();
+                    self.events.leave = true;
+                    self.enter(State::RotateToGoal, obs.tick);
+                }
+            }
+        }
+        match self.state {
+            State::RotateToGoal => {
+                let elapsed = obs.tick - self.state_start;
+                self.corner()
+                    .twist(&p, SIDE, self.first_rotation, self.last_bearing, elapsed)
+            }
+            State::Forward => Twist::new(p.forward_speed, 0.0),
+            State::WallFollowing => self.follower.step(
+                SIDE,
+                WfInputs::from_scan(&obs.scan, SIDE, obs.heading, obs.tick),
+            ),
+        }
+    }
+
+    fn state_label(&self) -> &'static str {
+        match self.state {
+            State::RotateToGoal => "rotate_to_goal",
+            State::Forward => "forward",
+            State::WallFollowing => self.follower.state().label(),
+        }
+    }
+
+    fn events(&self) -> Events {
+        self.events
+    }
+}

@@ -1,0 +1,303 @@
+//! The pieces the bugs share, each written once: the hit test's wall estimate, hit
+//! points and the authors' box tests on them, the M-line, the two ways of turning back
+//! to the target, and the recognition failures of Alg1/Alg2 (reference section 3.1).
+
+use crate::controller::Twist;
+use crate::geometry::Vec2;
+use crate::ransac::estimate_wall;
+use crate::rng::{Pcg32, mix64};
+use crate::sensors::{AS_RUN_OUT_OF_RANGE, Scan, Side};
+use crate::wall_follower::WallFollowerParams;
+
+/// The RANSAC distance to the wall ahead (`d_hat`), or 1000 when there is no estimate,
+/// as the authors' code had it.
+pub fn wall_distance(scan: &Scan, rng: &mut Pcg32) -> f64 {
+    estimate_wall(scan, rng).map_or(AS_RUN_OUT_OF_RANGE, |e| e.distance)
+}
+
+/// Seeds of the two streams a bug owns, derived from its one seed: one for the RANSAC
+/// fit, one for recognition failures, so that neither shifts the other.
+pub fn stream_seeds(seed: u64) -> (u64, u64) {
+    (
+        mix64(seed ^ 0x5241_4E53_4143),
+        mix64(seed ^ 0x5245_434F_474E),
+    )
+}
+
+/// A hit point: where (estimated position) and how far from the target it was.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HitPoint {
+    /// Estimated position at the hit, m.
+    pub position: Vec2,
+    /// Perceived range to the target at the hit, `r_H`, m.
+    pub range: f64,
+}
+
+/// "Away from H by m" of the authors' code: outside the axis-aligned square of
+/// half-width `m` around `h` (`|dx| >= m` or `|dy| >= m`).
+pub fn away_from(h: Vec2, p: Vec2, m: f64) -> bool {
+    libm::fabs(h.x - p.x) >= m || libm::fabs(h.y - p.y) >= m
+}
+
+/// Half-width of the square in which a position "matches" a stored hit point, m (the
+/// wall follower's `location_precision`).
+pub const MATCH_HALF_WIDTH: f64 = 0.5;
+
+/// "Matches a stored hit point": inside the 1 m x 1 m square around it.
+pub fn matches(h: Vec2, p: Vec2) -> bool {
+    libm::fabs(h.x - p.x) < MATCH_HALF_WIDTH && libm::fabs(h.y - p.y) < MATCH_HALF_WIDTH
+}
+
+/// How many hit points Alg1 and Alg2 remember.
+pub const HIT_POINT_CAPACITY: usize = 16;
+
+/// A fixed-capacity memory of hit points, without heap.
+///
+/// When full, a new hit point overwrites the oldest one (a ring buffer): loops are
+/// detected against the most recent obstacles, and memory stays bounded on a
+/// microcontroller. 16 points cover every run of the paper's study many times over.
+///
+/// ```
+/// use bugnav_core::{Vec2, algorithms::common::HitPointList};
+/// let mut list = HitPointList::<2>::new();
+/// for x in [0.0, 5.0, 10.0] { list.push(Vec2::new(x, 0.0)); }
+/// assert_eq!(list.len(), 2);
+/// assert!(!list.any_matches(Vec2::new(0.1, 0.0))); // the oldest was overwritten
+/// assert!(list.any_matches(Vec2::new(10.2, 0.3)));
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct HitPointList<const N: usize> {
+    points: [Vec2; N],
+    len: usize,
+    next: usize,
+}
+
+impl<const N: usize> HitPointList<N> {
+    /// An empty list.
+    pub const fn new() -> Self {
+        HitPointList {
+            points: [Vec2::ZERO; N],
+            len: 0,
+            next: 0,
+        }
+    }
+    /// Remembers `p`, overwriting the oldest point when full.
+    pub fn push(&mut self, p: Vec2) {
+        self.points[self.next] = p;
+        self.next = (self.next + 1) % N;
+        self.len = (self.len + 1).min(N);
+    }
+    /// Number of remembered points.
+    pub const fn len(&self) -> usize {
+        self.len
+    }
+    /// True when nothing is remembered.
+    pub const fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// True if `p` matches any remembered hit point.
+    pub fn any_matches(&self, p: Vec2) -> bool {
+        self.points[..self.len].iter().any(|h| matches(*h, p))
+    }
+}
+
+impl<const N: usize> Default for HitPointList<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The M-line: the straight line from the start to the target (paper section 2.2).
+///
+/// The authors compared slopes, `(T.y - y)/(T.x - x)` against the start's, within 0.1
+/// (Bug2) or 0.02 (Alg1), and required `T.x - x > 0`. Their reference slope mixed a
+/// relative and an absolute vector, correct only for the paper's diagonal start and
+/// target, and a slope cannot describe a vertical line. bugnav measures the same thing
+/// in the line's own frame: the angle, seen from the target, between the robot and the
+/// start, within a tolerance of half the slope tolerance (for the paper's slope-1 line
+/// a slope difference of 0.1 is 0.05 rad to first order), on the start's side of the
+/// target. It agrees with the code on the paper's layout and works for any M-line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MLine {
+    /// Unit direction from the start to the target.
+    dir: Vec2,
+}
+
+impl MLine {
+    /// The M-line from the target's position relative to the start.
+    pub fn new(target_from_start: Vec2) -> Self {
+        let n = target_from_start.norm();
+        MLine {
+            dir: if n > 0.0 {
+                target_from_start * (1.0 / n)
+            } else {
+                Vec2::new(1.0, 0.0)
+            },
+        }
+    }
+    /// Angle between the line and the direction from the robot to the target, rad
+    /// (`rel` = target minus robot). Zero on the line.
+    pub fn angle_off(&self, rel: Vec2) -> f64 {
+        libm::atan2(self.dir.cross(rel), self.dir.dot(rel))
+    }
+    /// True if the robot (target at `rel` from it) is on the line within `tolerance`
+    /// rad, on the start's side of the target.
+    pub fn contains(&self, rel: Vec2, tolerance: f64) -> bool {
+        self.dir.dot(rel) > 0.0 && libm::fabs(self.angle_off(rel)) < tolerance
+    }
+}
+
+/// Com, Com1 and Alg2's way back to the target after a leave (reference 3.1, "corner
+/// logic of ROTATE_TO_GOAL"): turn in place away from the wall if this is the run's
+/// first rotation or the target was on the open side when leaving; otherwise the target
+/// is behind the corner, so drive straight for a while and arc around the corner
+/// towards the wall side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CornerTurn {
+    /// Ticks of straight driving before the arc.
+    pub straight_ticks: u32,
+    /// Radius of the arc around the corner, m.
+    pub arc_radius: f64,
+}
+
+impl CornerTurn {
+    /// The command, `elapsed` ticks after entering ROTATE_TO_GOAL.
+    pub fn twist(
+        &self,
+        p: &WallFollowerParams,
+        side: Side,
+        first_rotation: bool,
+        last_bearing: f64,
+        elapsed: u32,
+    ) -> Twist {
+        let s = side.sign();
+        let target_on_open_side = last_bearing * s < 0.0;
+        if first_rotation || target_on_open_side {
+            Twist::new(0.0, -p.turn_rate * s)
+        } else if elapsed < self.straight_ticks {
+            Twist::new(p.forward_speed, 0.0)
+        } else {
+            Twist::new(p.forward_speed, s / self.arc_radius)
+        }
+    }
+}
+
+/// Bug2 and Alg1's way back to the target: turn in place towards the side the target
+/// was on when leaving (clockwise if it was straight ahead or behind, as at the start).
+pub fn turn_towards(p: &WallFollowerParams, last_bearing: f64) -> Twist {
+    Twist::new(
+        0.0,
+        if last_bearing > 0.0 {
+            p.turn_rate
+        } else {
+            -p.turn_rate
+        },
+    )
+}
+
+/// How false negatives are drawn (reference section 4): the authors' committed code
+/// changed between the experiments, and the paper's FN data cannot tell which ran.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FalseNegativeModel {
+    /// Commit `2d7ed26` (default): one draw gates the hit-time check, then one draw holds
+    /// for the whole wall-following segment; false positives are also tested at the hit.
+    PerSegment,
+    /// Commit `676effa`: fresh false-positive and false-negative draws every
+    /// wall-following tick, and no test at the hit (a true match there always reverses).
+    PerTick,
+}
+
+/// Hit-point recognition failures of Alg1/Alg2 (paper section 4.3; reference section 4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RecognitionFailures {
+    /// Probability of a false positive: per wall-following tick, and at each hit.
+    pub false_positive: f64,
+    /// Probability that a true match is missed (per segment or per tick, see `model`).
+    pub false_negative: f64,
+    /// How false negatives are drawn.
+    pub model: FalseNegativeModel,
+}
+
+impl RecognitionFailures {
+    /// Perfect recognition.
+    pub const NONE: RecognitionFailures = RecognitionFailures {
+        false_positive: 0.0,
+        false_negative: 0.0,
+        model: FalseNegativeModel::PerSegment,
+    };
+}
+
+impl Default for RecognitionFailures {
+    fn default() -> Self {
+        Self::NONE
+    }
+}
+
+/// Recognition of stored hit points, with failures drawn from the bug's own stream.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Recognition {
+    failures: RecognitionFailures,
+    rng: Pcg32,
+    /// The false-negative draw held for the current segment.
+    u_fn: f64,
+}
+
+impl Recognition {
+    /// Recognition with these failure rates, drawing from a stream seeded by `seed`.
+    pub fn new(failures: RecognitionFailures, seed: u64) -> Self {
+        Recognition {
+            failures,
+            rng: Pcg32::new(seed),
+            u_fn: 1.0,
+        }
+    }
+
+    /// At a hit: does the robot believe it is at a stored hit point? `matches` is the
+    /// truth (the hit point matches a stored one).
+    pub fn at_hit(&mut self, matches: bool) -> bool {
+        let f = self.failures;
+        match f.model {
+            FalseNegativeModel::PerSegment => {
+                let u_fp = self.rng.next_f64();
+                let u_fn = self.rng.next_f64();
+                let recognised = (matches && u_fn > f.false_negative) || u_fp < f.false_positive;
+                self.u_fn = self.rng.next_f64(); // held for the segment that starts here
+                recognised
+            }
+            FalseNegativeModel::PerTick => matches,
+        }
+    }
+
+    /// During a wall-following tick: the same question, for the current position.
+    pub fn while_following(&mut self, matches: bool) -> bool {
+        let f = self.failures;
+        let u_fp = self.rng.next_f64();
+        let u_fn = match f.model {
+            FalseNegativeModel::PerSegment => self.u_fn,
+            FalseNegativeModel::PerTick => self.rng.next_f64(),
+        };
+        (matches && u_fn > f.false_negative) || u_fp < f.false_positive
+    }
+}
+
+/// The hit point a bug assumes before its first real hit: the start, at the start's
+/// range (the authors' code left these unset; a leave test before any hit then compares
+/// against the start).
+pub fn start_as_hit_point(position: Vec2, range: f64) -> HitPoint {
+    HitPoint { position, range }
+}
+
+/// Alg1/Alg2's reversal turn ends once the heading has changed by more than this, rad
+/// (the code's 3.04; the paper's "18 degrees" is a typo for 180).
+pub const REVERSAL_ANGLE: f64 = 3.04;
+
+/// Alg1/Alg2's ROTATE_180 and TURN_COMP turn: in place, in the turn-away sense of the
+/// side followed before the reversal (`new_side` is the side after it).
+pub fn reversal_turn(p: &WallFollowerParams, new_side: Side) -> Twist {
+    Twist::new(0.0, p.turn_rate * new_side.sign())
+}
+
+/// True once the reversal turn that started at heading `start` is complete.
+pub fn reversal_complete(start: f64, heading: f64) -> bool {
+    libm::fabs(crate::geometry::wrap_angle(heading - start)) > REVERSAL_ANGLE
+}
