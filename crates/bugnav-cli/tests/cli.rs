@@ -18,6 +18,10 @@ fn repo(p: &str) -> String {
         .to_string()
 }
 
+fn summary(out: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap()
+}
+
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("bugnav-cli-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -55,8 +59,7 @@ fn run_writes_trajectory_summary_and_picture_identically_twice() {
     let csv = std::fs::read_to_string(a.join("trajectory.csv")).unwrap();
     assert!(csv.starts_with("tick,time_s,x,y,heading,est_x,est_y,range,state,events,"));
     assert_eq!(csv.lines().count(), 1 + 3001);
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(a.join("summary.json")).unwrap()).unwrap();
+    let summary = summary(&a);
     assert_eq!(summary["outcome"], "time_limit");
     assert_eq!(summary["algorithm"], "wf");
     assert_eq!(summary["ticks"], 3000);
@@ -234,8 +237,7 @@ fn every_bug_runs_from_the_cli_and_marks_hits_and_leaves() {
             "{algo}: {}",
             String::from_utf8_lossy(&o.stderr)
         );
-        let summary: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        let summary = summary(&out);
         let svg = std::fs::read_to_string(out.join("run.svg")).unwrap();
         let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
         if algo == "wf" {
@@ -273,8 +275,7 @@ fn recognition_flags_reach_alg2_and_bad_probabilities_are_refused() {
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success());
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let summary = summary(&out);
     assert!(summary["reversals"].as_u64().unwrap() >= 1);
     assert!(
         std::fs::read_to_string(out.join("run.svg"))

@@ -25,7 +25,7 @@
 //! [`WallFollowerParams::BUGS`] (d_ref 0.4, d90 0.805) is what the bugs ran with after
 //! that first leave, [`WallFollowerParams::WF_ONLY`] (0.5 / 0.875) what WF-only ran with.
 
-use crate::controller::Twist;
+use crate::controller::{Observation, Twist};
 use crate::sensors::{Scan, Side};
 
 /// The follower's constants. Speeds and rates are twist units (see [`Twist`]).
@@ -234,6 +234,14 @@ impl WallFollower {
         Twist::new(0.0, -self.params.turn_rate * s)
     }
 
+    /// One tick of following the wall on `side`, reading the inputs from `obs`.
+    pub fn follow(&mut self, side: Side, obs: &Observation) -> Twist {
+        self.step(
+            side,
+            WfInputs::from_scan(&obs.scan, side, obs.heading, obs.tick),
+        )
+    }
+
     /// One tick: transitions first (in the code's order, later rules overriding earlier
     /// ones), then the action of the resulting state.
     pub fn step(&mut self, side: Side, inp: WfInputs) -> Twist {
@@ -291,7 +299,7 @@ impl WallFollower {
         let cmd = match self.state {
             WfState::StartWallFollowing => Twist::STOP,
             WfState::RotateToAlignWall => self.turn_in_corner(s),
-            WfState::WallFollowing => self.follow(s, inp),
+            WfState::WallFollowing => self.along_wall(s, inp),
             WfState::RotateAroundCorner => self.around_corner(s, inp),
         };
         self.prev_side = Some(inp.side);
@@ -300,7 +308,7 @@ impl WallFollower {
     }
 
     /// `twistWallFollowing`: full speed, bang-bang turn to hold `d_ref` and alignment.
-    fn follow(&self, s: f64, inp: WfInputs) -> Twist {
+    fn along_wall(&self, s: f64, inp: WfInputs) -> Twist {
         let p = self.params;
         let (rs, rf) = (inp.side, inp.front);
         // Paper eq. (1): perpendicular distance from the two rays.

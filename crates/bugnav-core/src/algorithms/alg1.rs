@@ -16,11 +16,10 @@
 //!                                                                 once per segment, away from H
 //! ```
 //!
-//! As run: hit points enter the list only when the robot leaves (the current hit point
-//! is never "recognised"); both the leave test and the recognition test run every
-//! wall-following tick, the second overriding the first; a reversal right at a hit just
-//! flips the side, with no turn. Recognition can fail (paper section 4.3): see
-//! [`RecognitionFailures`], drawn from the controller's own seeded stream.
+//! As run: both the leave test and the recognition test run every wall-following tick,
+//! the second overriding the first. The reversal itself (hit points stored on leaving,
+//! a flip at a hit, a turnaround while following, recognition failures of the paper's
+//! section 4.3) is Alg2's too: see [`Reversal`].
 //!
 //! One plain bug fixed: on the tick of a reversal at a hit, the authors' code fed the
 //! old side's rays to the follower together with the new side; here the follower always
@@ -28,36 +27,21 @@
 
 use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
+pub use super::common::ReversingState as State;
 use super::common::{
-    HIT_POINT_CAPACITY, HitPoint, HitPointList, MLine, Recognition, RecognitionFailures, away_from,
-    reversal_complete, reversal_turn, start_as_hit_point, stream_seeds, turn_towards,
-    wall_distance,
+    HitPoint, MLine, Phase, RecognitionFailures, Reversal, away_from, start_as_hit_point,
+    stream_seeds, turn_towards, wall_distance,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams, WfInputs};
+use crate::wall_follower::{WallFollower, WallFollowerParams};
 
 /// M-line tolerance, rad (the code's slope tolerance 0.02).
 pub const M_LINE_TOLERANCE: f64 = 0.01;
-/// The leave and reversal tests' "away from H" margin, m.
-pub const AWAY_MARGIN: f64 = 0.5;
-
-/// The states of Alg1.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    /// Turning in place towards the target.
-    RotateToGoal,
-    /// Driving straight at the target.
-    Forward,
-    /// Following the obstacle's boundary.
-    WallFollowing,
-    /// Turning about (the paper's "change_local_direction").
-    Rotate180,
-    /// One more tick of the turn.
-    TurnComp,
-}
+/// The leave test's "away from H" margin, m.
+pub const LEAVE_MARGIN: f64 = 0.5;
 
 /// Alg1.
 ///
@@ -70,17 +54,12 @@ pub enum State {
 /// ```
 #[derive(Clone, Debug)]
 pub struct Alg1 {
-    state: State,
-    state_start: u32,
-    side: Side,
+    phase: Phase<State>,
     follower: WallFollower,
     ransac: Pcg32,
-    recognition: Recognition,
+    reversal: Reversal,
     m_line: MLine,
     hit: HitPoint,
-    hit_points: HitPointList<HIT_POINT_CAPACITY>,
-    reversed_in_segment: bool,
-    reversal_heading: f64,
     last_bearing: f64,
     events: Events,
 }
@@ -96,17 +75,12 @@ impl Alg1 {
     pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         Alg1 {
-            state: State::RotateToGoal,
-            state_start: 0,
-            side: Side::Left,
+            phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
             ransac: Pcg32::new(ransac),
-            recognition: Recognition::new(failures, recognition),
+            reversal: Reversal::new(failures, recognition),
             m_line: MLine::new(Vec2::new(1.0, 0.0)),
             hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
-            hit_points: HitPointList::new(),
-            reversed_in_segment: false,
-            reversal_heading: 0.0,
             last_bearing: 0.0,
             events: Events::NONE,
         }
@@ -114,17 +88,12 @@ impl Alg1 {
 
     /// The current state.
     pub fn state(&self) -> State {
-        self.state
+        self.phase.state
     }
 
-    /// The side of the wall being followed.
+    /// The side of the wall being followed (the local direction).
     pub fn side(&self) -> Side {
-        self.side
-    }
-
-    fn enter(&mut self, s: State, tick: u32) {
-        self.state = s;
-        self.state_start = tick;
+        self.reversal.side()
     }
 }
 
@@ -136,12 +105,11 @@ impl Controller for Alg1 {
             self.m_line = MLine::new(obs.target.rel);
             self.hit = start_as_hit_point(obs.position, obs.target.range);
         }
-        match self.state {
+        match self.phase.state {
             State::RotateToGoal => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
-                    self.reversed_in_segment = false;
-                    self.side = Side::Left;
-                    self.enter(State::Forward, obs.tick);
+                    self.reversal.new_segment();
+                    self.phase.enter(State::Forward, obs.tick);
                 }
             }
             State::Forward => {
@@ -151,69 +119,48 @@ impl Controller for Alg1 {
                         range: obs.target.range,
                     };
                     self.events.hit = true;
-                    if self
-                        .recognition
-                        .at_hit(self.hit_points.any_matches(obs.position))
-                    {
-                        self.reversed_in_segment = true;
-                        self.side = self.side.flipped();
-                        self.events.reversal = true;
-                    }
-                    self.enter(State::WallFollowing, obs.tick);
+                    self.events.reversal = self.reversal.at_hit(obs.position);
+                    self.phase.enter(State::WallFollowing, obs.tick);
                 }
             }
             State::WallFollowing => {
                 if self.m_line.contains(obs.target.rel, M_LINE_TOLERANCE)
                     && obs.target.range < self.hit.range
-                    && away_from(self.hit.position, obs.position, AWAY_MARGIN)
+                    && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
                 {
                     self.last_bearing = obs.target.bearing;
                     self.follower.restart();
-                    self.hit_points.push(self.hit.position);
+                    self.reversal.remember(self.hit.position);
                     self.events.leave = true;
-                    self.enter(State::RotateToGoal, obs.tick);
+                    self.phase.enter(State::RotateToGoal, obs.tick);
                 }
-                let recognised = self
-                    .recognition
-                    .while_following(self.hit_points.any_matches(obs.position));
-                if recognised
-                    && !self.reversed_in_segment
-                    && away_from(self.hit.position, obs.position, AWAY_MARGIN)
+                if self
+                    .reversal
+                    .while_following(obs.position, self.hit.position, obs.heading)
                 {
                     self.follower.restart();
-                    self.side = self.side.flipped();
-                    self.reversal_heading = obs.heading;
                     self.events.reversal = true;
-                    self.enter(State::Rotate180, obs.tick);
+                    self.phase.enter(State::Rotate180, obs.tick);
                 }
             }
             State::Rotate180 => {
-                if reversal_complete(self.reversal_heading, obs.heading) {
-                    self.reversed_in_segment = true;
-                    self.enter(State::TurnComp, obs.tick);
+                if self.reversal.turn_complete(obs.heading) {
+                    self.phase.enter(State::TurnComp, obs.tick);
                 }
             }
-            State::TurnComp => self.enter(State::WallFollowing, obs.tick),
+            State::TurnComp => self.phase.enter(State::WallFollowing, obs.tick),
         }
-        match self.state {
+        let side = self.reversal.side();
+        match self.phase.state {
             State::RotateToGoal => turn_towards(&p, self.last_bearing),
             State::Forward => Twist::new(p.forward_speed, 0.0),
-            State::WallFollowing => self.follower.step(
-                self.side,
-                WfInputs::from_scan(&obs.scan, self.side, obs.heading, obs.tick),
-            ),
-            State::Rotate180 | State::TurnComp => reversal_turn(&p, self.side),
+            State::WallFollowing => self.follower.follow(side, obs),
+            State::Rotate180 | State::TurnComp => self.reversal.turn(&p),
         }
     }
 
     fn state_label(&self) -> &'static str {
-        match self.state {
-            State::RotateToGoal => "rotate_to_goal",
-            State::Forward => "forward",
-            State::WallFollowing => self.follower.state().label(),
-            State::Rotate180 => "rotate_180",
-            State::TurnComp => "turn_comp",
-        }
+        self.phase.state.label(&self.follower)
     }
 
     fn events(&self) -> Events {

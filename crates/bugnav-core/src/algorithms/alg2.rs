@@ -19,37 +19,20 @@
 //! As run: in wall following the recognition test runs first and the leave test second
 //! (which can override it), the leave test reading the front ray of the side followed at
 //! the start of the tick; the turn back to the target is Com's corner logic with an arc
-//! of d_ref + 0.3. Recognition failures as in [`super::alg1`].
+//! of d_ref + 0.3. The reversal machinery is Alg1's: see [`Reversal`].
 
 use super::BEARING_TOLERANCE;
 use super::com::{HIT_MARGIN, LEAVE_MARGIN};
+pub use super::common::ReversingState as State;
 use super::common::{
-    CornerTurn, HIT_POINT_CAPACITY, HitPoint, HitPointList, Recognition, RecognitionFailures,
-    away_from, reversal_complete, reversal_turn, start_as_hit_point, stream_seeds, wall_distance,
+    CornerTurn, HitPoint, Phase, RecognitionFailures, Reversal, away_from, start_as_hit_point,
+    stream_seeds, wall_distance,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams, WfInputs};
-
-/// The reversal test's "away from H" margin, m.
-pub const REVERSAL_MARGIN: f64 = 0.5;
-
-/// The states of Alg2.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    /// Turning (or arcing around the corner) back towards the target.
-    RotateToGoal,
-    /// Driving straight at the target.
-    Forward,
-    /// Following the obstacle's boundary.
-    WallFollowing,
-    /// Turning about (the paper's "change_local_direction").
-    Rotate180,
-    /// One more tick of the turn.
-    TurnComp,
-}
+use crate::wall_follower::{WallFollower, WallFollowerParams};
 
 /// Alg2.
 ///
@@ -62,16 +45,11 @@ pub enum State {
 /// ```
 #[derive(Clone, Debug)]
 pub struct Alg2 {
-    state: State,
-    state_start: u32,
-    side: Side,
+    phase: Phase<State>,
     follower: WallFollower,
     ransac: Pcg32,
-    recognition: Recognition,
+    reversal: Reversal,
     hit: HitPoint,
-    hit_points: HitPointList<HIT_POINT_CAPACITY>,
-    reversed_in_segment: bool,
-    reversal_heading: f64,
     last_bearing: f64,
     first_rotation: bool,
     events: Events,
@@ -88,16 +66,11 @@ impl Alg2 {
     pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         Alg2 {
-            state: State::RotateToGoal,
-            state_start: 0,
-            side: Side::Left,
+            phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
             ransac: Pcg32::new(ransac),
-            recognition: Recognition::new(failures, recognition),
+            reversal: Reversal::new(failures, recognition),
             hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
-            hit_points: HitPointList::new(),
-            reversed_in_segment: false,
-            reversal_heading: 0.0,
             last_bearing: 0.0,
             first_rotation: true,
             events: Events::NONE,
@@ -106,12 +79,12 @@ impl Alg2 {
 
     /// The current state.
     pub fn state(&self) -> State {
-        self.state
+        self.phase.state
     }
 
-    /// The side of the wall being followed.
+    /// The side of the wall being followed (the local direction).
     pub fn side(&self) -> Side {
-        self.side
+        self.reversal.side()
     }
 
     /// The turn back to the target: straight 23 ticks, then an arc of d_ref + 0.3.
@@ -120,11 +93,6 @@ impl Alg2 {
             straight_ticks: 23,
             arc_radius: self.follower.params().d_ref + 0.3,
         }
-    }
-
-    fn enter(&mut self, s: State, tick: u32) {
-        self.state = s;
-        self.state_start = tick;
     }
 }
 
@@ -135,16 +103,15 @@ impl Controller for Alg2 {
         if obs.tick == 0 {
             self.hit = start_as_hit_point(obs.position, obs.target.range);
         }
-        match self.state {
+        match self.phase.state {
             State::RotateToGoal => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.first_rotation = false;
-                    self.reversed_in_segment = false;
-                    self.side = Side::Left;
-                    self.enter(State::Forward, obs.tick);
+                    self.reversal.new_segment();
+                    self.phase.enter(State::Forward, obs.tick);
                 } else if wall_distance(&obs.scan, &mut self.ransac) < p.d_ref + HIT_MARGIN {
                     self.first_rotation = false;
-                    self.enter(State::WallFollowing, obs.tick);
+                    self.phase.enter(State::WallFollowing, obs.tick);
                 }
             }
             State::Forward => {
@@ -154,31 +121,19 @@ impl Controller for Alg2 {
                         range: obs.target.range,
                     };
                     self.events.hit = true;
-                    if self
-                        .recognition
-                        .at_hit(self.hit_points.any_matches(obs.position))
-                    {
-                        self.reversed_in_segment = true;
-                        self.side = self.side.flipped();
-                        self.events.reversal = true;
-                    }
-                    self.enter(State::WallFollowing, obs.tick);
+                    self.events.reversal = self.reversal.at_hit(obs.position);
+                    self.phase.enter(State::WallFollowing, obs.tick);
                 }
             }
             State::WallFollowing => {
-                let front = obs.scan.front(self.side); // before any reversal this tick
-                let recognised = self
-                    .recognition
-                    .while_following(self.hit_points.any_matches(obs.position));
-                if recognised
-                    && !self.reversed_in_segment
-                    && away_from(self.hit.position, obs.position, REVERSAL_MARGIN)
+                let front = obs.scan.front(self.reversal.side()); // before any reversal this tick
+                if self
+                    .reversal
+                    .while_following(obs.position, self.hit.position, obs.heading)
                 {
                     self.follower.restart();
-                    self.side = self.side.flipped();
-                    self.reversal_heading = obs.heading;
                     self.events.reversal = true;
-                    self.enter(State::Rotate180, obs.tick);
+                    self.phase.enter(State::Rotate180, obs.tick);
                 }
                 if front >= MAX_RANGE
                     && obs.target.range < self.hit.range
@@ -186,47 +141,33 @@ impl Controller for Alg2 {
                 {
                     self.last_bearing = obs.target.bearing;
                     self.follower.restart();
-                    self.hit_points.push(self.hit.position);
+                    self.reversal.remember(self.hit.position);
                     self.events.leave = true;
-                    self.enter(State::RotateToGoal, obs.tick);
+                    self.phase.enter(State::RotateToGoal, obs.tick);
                 }
             }
             State::Rotate180 => {
-                if reversal_complete(self.reversal_heading, obs.heading) {
-                    self.reversed_in_segment = true;
-                    self.enter(State::TurnComp, obs.tick);
+                if self.reversal.turn_complete(obs.heading) {
+                    self.phase.enter(State::TurnComp, obs.tick);
                 }
             }
-            State::TurnComp => self.enter(State::WallFollowing, obs.tick),
+            State::TurnComp => self.phase.enter(State::WallFollowing, obs.tick),
         }
-        match self.state {
+        let side = self.reversal.side();
+        match self.phase.state {
             State::RotateToGoal => {
-                let elapsed = obs.tick - self.state_start;
-                self.corner().twist(
-                    &p,
-                    self.side,
-                    self.first_rotation,
-                    self.last_bearing,
-                    elapsed,
-                )
+                let elapsed = self.phase.elapsed(obs.tick);
+                self.corner()
+                    .twist(&p, side, self.first_rotation, self.last_bearing, elapsed)
             }
             State::Forward => Twist::new(p.forward_speed, 0.0),
-            State::WallFollowing => self.follower.step(
-                self.side,
-                WfInputs::from_scan(&obs.scan, self.side, obs.heading, obs.tick),
-            ),
-            State::Rotate180 | State::TurnComp => reversal_turn(&p, self.side),
+            State::WallFollowing => self.follower.follow(side, obs),
+            State::Rotate180 | State::TurnComp => self.reversal.turn(&p),
         }
     }
 
     fn state_label(&self) -> &'static str {
-        match self.state {
-            State::RotateToGoal => "rotate_to_goal",
-            State::Forward => "forward",
-            State::WallFollowing => self.follower.state().label(),
-            State::Rotate180 => "rotate_180",
-            State::TurnComp => "turn_comp",
-        }
+        self.phase.state.label(&self.follower)
     }
 
     fn events(&self) -> Events {

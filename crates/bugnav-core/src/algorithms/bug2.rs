@@ -18,6 +18,7 @@
 //! test was only correct for a diagonal M-line).
 
 use super::BEARING_TOLERANCE;
+pub use super::common::State;
 use super::common::{
     HitPoint, MLine, away_from, start_as_hit_point, stream_seeds, turn_towards, wall_distance,
 };
@@ -25,23 +26,12 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams, WfInputs};
+use crate::wall_follower::{WallFollower, WallFollowerParams};
 
 /// M-line tolerance, rad (the code's slope tolerance 0.1).
 pub const M_LINE_TOLERANCE: f64 = 0.05;
 /// The leave test's "away from H" margin, m.
 pub const LEAVE_MARGIN: f64 = 0.5;
-
-/// The states of Bug2.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    /// Turning in place towards the target.
-    RotateToGoal,
-    /// Driving straight at the target.
-    Forward,
-    /// Following the obstacle's boundary.
-    WallFollowing,
-}
 
 /// Bug2.
 ///
@@ -127,19 +117,12 @@ impl Controller for Bug2 {
         match self.state {
             State::RotateToGoal => turn_towards(&p, self.last_bearing),
             State::Forward => Twist::new(p.forward_speed, 0.0),
-            State::WallFollowing => self.follower.step(
-                SIDE,
-                WfInputs::from_scan(&obs.scan, SIDE, obs.heading, obs.tick),
-            ),
+            State::WallFollowing => self.follower.follow(SIDE, obs),
         }
     }
 
     fn state_label(&self) -> &'static str {
-        match self.state {
-            State::RotateToGoal => "rotate_to_goal",
-            State::Forward => "forward",
-            State::WallFollowing => self.follower.state().label(),
-        }
+        self.state.label(&self.follower)
     }
 
     fn events(&self) -> Events {

@@ -18,29 +18,19 @@
 //! Com has no memory: in the trap of the paper's Fig. 3(a) it circles forever.
 
 use super::BEARING_TOLERANCE;
+pub use super::common::State;
 use super::common::{
-    CornerTurn, HitPoint, away_from, start_as_hit_point, stream_seeds, wall_distance,
+    CornerTurn, HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, wall_distance,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams, WfInputs};
+use crate::wall_follower::{WallFollower, WallFollowerParams};
 
 /// The leave test's "away from H" margin, m.
 pub const LEAVE_MARGIN: f64 = 0.05;
 /// The hit threshold above `d_ref`: hit when `d_hat < d_ref + 0.1`.
 pub const HIT_MARGIN: f64 = 0.1;
-
-/// The states of Com and Com1.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    /// Turning (or arcing around the corner) back towards the target.
-    RotateToGoal,
-    /// Driving straight at the target.
-    Forward,
-    /// Following the obstacle's boundary.
-    WallFollowing,
-}
 
 /// Which of the two algorithms this is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,8 +52,7 @@ pub enum Variant {
 #[derive(Clone, Debug)]
 pub struct Com {
     variant: Variant,
-    state: State,
-    state_start: u32,
+    phase: Phase<State>,
     follower: WallFollower,
     ransac: Pcg32,
     hit: HitPoint,
@@ -82,8 +71,7 @@ impl Com {
     pub fn new(variant: Variant, params: WallFollowerParams, seed: u64) -> Self {
         Com {
             variant,
-            state: State::RotateToGoal,
-            state_start: 0,
+            phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
             ransac: Pcg32::new(stream_seeds(seed).0),
             hit: start_as_hit_point(Default::default(), f64::INFINITY),
@@ -95,7 +83,7 @@ impl Com {
 
     /// The current state.
     pub fn state(&self) -> State {
-        self.state
+        self.phase.state
     }
 
     /// How Com turns back to the target: straight 23 ticks, then an arc of
@@ -113,11 +101,6 @@ impl Com {
             },
         }
     }
-
-    fn enter(&mut self, s: State, tick: u32) {
-        self.state = s;
-        self.state_start = tick;
-    }
 }
 
 impl Controller for Com {
@@ -128,7 +111,7 @@ impl Controller for Com {
         if obs.tick == 0 {
             self.hit = start_as_hit_point(obs.position, obs.target.range);
         }
-        match self.state {
+        match self.phase.state {
             State::RotateToGoal => {
                 let mut next = None;
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
@@ -139,7 +122,7 @@ impl Controller for Com {
                 }
                 if let Some(s) = next {
                     self.first_rotation = false;
-                    self.enter(s, obs.tick);
+                    self.phase.enter(s, obs.tick);
                 }
             }
             State::Forward => {
@@ -149,7 +132,7 @@ impl Controller for Com {
                         range: obs.target.range,
                     };
                     self.events.hit = true;
-                    self.enter(State::WallFollowing, obs.tick);
+                    self.phase.enter(State::WallFollowing, obs.tick);
                 }
             }
             State::WallFollowing => {
@@ -163,30 +146,23 @@ impl Controller for Com {
                     self.last_bearing = obs.target.bearing;
                     self.follower.restart();
                     self.events.leave = true;
-                    self.enter(State::RotateToGoal, obs.tick);
+                    self.phase.enter(State::RotateToGoal, obs.tick);
                 }
             }
         }
-        match self.state {
+        match self.phase.state {
             State::RotateToGoal => {
-                let elapsed = obs.tick - self.state_start;
+                let elapsed = self.phase.elapsed(obs.tick);
                 self.corner()
                     .twist(&p, SIDE, self.first_rotation, self.last_bearing, elapsed)
             }
             State::Forward => Twist::new(p.forward_speed, 0.0),
-            State::WallFollowing => self.follower.step(
-                SIDE,
-                WfInputs::from_scan(&obs.scan, SIDE, obs.heading, obs.tick),
-            ),
+            State::WallFollowing => self.follower.follow(SIDE, obs),
         }
     }
 
     fn state_label(&self) -> &'static str {
-        match self.state {
-            State::RotateToGoal => "rotate_to_goal",
-            State::Forward => "forward",
-            State::WallFollowing => self.follower.state().label(),
-        }
+        self.phase.state.label(&self.follower)
     }
 
     fn events(&self) -> Events {

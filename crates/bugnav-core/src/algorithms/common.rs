@@ -7,7 +7,82 @@ use crate::geometry::Vec2;
 use crate::ransac::estimate_wall;
 use crate::rng::{Pcg32, mix64};
 use crate::sensors::{AS_RUN_OUT_OF_RANGE, Scan, Side};
-use crate::wall_follower::WallFollowerParams;
+use crate::wall_follower::{WallFollower, WallFollowerParams};
+
+/// The states of WF-only and of the bugs that never reverse (Com, Com1, Bug2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    /// Turning (or arcing around a corner) towards the target.
+    RotateToGoal,
+    /// Driving straight at the target.
+    Forward,
+    /// Following the obstacle's boundary.
+    WallFollowing,
+}
+
+impl State {
+    /// The label recorded in trajectories; in wall following, the follower's state.
+    pub fn label(self, follower: &WallFollower) -> &'static str {
+        match self {
+            State::RotateToGoal => "rotate_to_goal",
+            State::Forward => "forward",
+            State::WallFollowing => follower.state().label(),
+        }
+    }
+}
+
+/// The states of Alg1 and Alg2: [`State`] plus the turnaround of a reversal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReversingState {
+    /// Turning (or arcing around a corner) towards the target.
+    RotateToGoal,
+    /// Driving straight at the target.
+    Forward,
+    /// Following the obstacle's boundary.
+    WallFollowing,
+    /// Turning about (the paper's "change_local_direction").
+    Rotate180,
+    /// One more tick of the turn.
+    TurnComp,
+}
+
+impl ReversingState {
+    /// The label recorded in trajectories; in wall following, the follower's state.
+    pub fn label(self, follower: &WallFollower) -> &'static str {
+        match self {
+            ReversingState::RotateToGoal => "rotate_to_goal",
+            ReversingState::Forward => "forward",
+            ReversingState::WallFollowing => follower.state().label(),
+            ReversingState::Rotate180 => "rotate_180",
+            ReversingState::TurnComp => "turn_comp",
+        }
+    }
+}
+
+/// A state together with the tick it was entered (the code's `t0`), for the timers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Phase<S> {
+    /// The current state.
+    pub state: S,
+    /// Tick at which it was entered.
+    pub since: u32,
+}
+
+impl<S> Phase<S> {
+    /// Starts in `state` at tick 0.
+    pub const fn new(state: S) -> Self {
+        Phase { state, since: 0 }
+    }
+    /// Enters `state` at `tick`.
+    pub fn enter(&mut self, state: S, tick: u32) {
+        self.state = state;
+        self.since = tick;
+    }
+    /// Ticks since the state was entered.
+    pub fn elapsed(&self, tick: u32) -> u32 {
+        tick - self.since
+    }
+}
 
 /// The RANSAC distance to the wall ahead (`d_hat`), or 1000 when there is no estimate,
 /// as the authors' code had it.
@@ -291,13 +366,98 @@ pub fn start_as_hit_point(position: Vec2, range: f64) -> HitPoint {
 /// (the code's 3.04; the paper's "18 degrees" is a typo for 180).
 pub const REVERSAL_ANGLE: f64 = 3.04;
 
-/// Alg1/Alg2's ROTATE_180 and TURN_COMP turn: in place, in the turn-away sense of the
-/// side followed before the reversal (`new_side` is the side after it).
-pub fn reversal_turn(p: &WallFollowerParams, new_side: Side) -> Twist {
-    Twist::new(0.0, p.turn_rate * new_side.sign())
+/// A reversal while following needs the robot this far from the current hit point
+/// (the axis-aligned box test), m.
+pub const REVERSAL_MARGIN: f64 = 0.5;
+
+/// What Alg1 and Alg2 add to Bug2 and Com1: the local direction, a memory of hit
+/// points, and the reversal of the direction at a stored one (reference section 3.2).
+///
+/// - Hit points enter the memory only when the robot leaves ([`Reversal::remember`]),
+///   so the current hit point is never "recognised".
+/// - At a hit, a recognised hit point flips the side at once, with no turn
+///   ([`Reversal::at_hit`]).
+/// - While following, a recognised hit point, once per segment and away from the
+///   current hit point, starts a turn about ([`Reversal::while_following`]) in the
+///   turn-away sense of the old side, which ends past 3.04 rad plus one tick.
+/// - Recognition can fail: [`RecognitionFailures`], drawn from the bug's own stream.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reversal {
+    side: Side,
+    recognition: Recognition,
+    hit_points: HitPointList<HIT_POINT_CAPACITY>,
+    reversed_in_segment: bool,
+    start_heading: f64,
 }
 
-/// True once the reversal turn that started at heading `start` is complete.
-pub fn reversal_complete(start: f64, heading: f64) -> bool {
-    libm::fabs(crate::geometry::wrap_angle(heading - start)) > REVERSAL_ANGLE
+impl Reversal {
+    /// Left-hand following, nothing remembered, failures drawn from `seed`'s stream.
+    pub fn new(failures: RecognitionFailures, seed: u64) -> Self {
+        Reversal {
+            side: Side::Left,
+            recognition: Recognition::new(failures, seed),
+            hit_points: HitPointList::new(),
+            reversed_in_segment: false,
+            start_heading: 0.0,
+        }
+    }
+
+    /// The side of the wall being followed.
+    pub fn side(&self) -> Side {
+        self.side
+    }
+
+    /// At a hit at `position`: if the robot believes it has been here before, flip the
+    /// side (no turn). Returns whether it reversed.
+    pub fn at_hit(&mut self, position: Vec2) -> bool {
+        let reversed = self
+            .recognition
+            .at_hit(self.hit_points.any_matches(position));
+        if reversed {
+            self.reversed_in_segment = true;
+            self.side = self.side.flipped();
+        }
+        reversed
+    }
+
+    /// A wall-following tick at `position` (current hit point `hit`, heading `heading`):
+    /// starts a turnaround and flips the side if a stored hit point is recognised, once
+    /// per segment and away from `hit`. Returns whether it did.
+    pub fn while_following(&mut self, position: Vec2, hit: Vec2, heading: f64) -> bool {
+        let recognised = self
+            .recognition
+            .while_following(self.hit_points.any_matches(position));
+        let start =
+            recognised && !self.reversed_in_segment && away_from(hit, position, REVERSAL_MARGIN);
+        if start {
+            self.side = self.side.flipped();
+            self.start_heading = heading;
+        }
+        start
+    }
+
+    /// True once the turnaround is complete (then no more reversals in this segment).
+    pub fn turn_complete(&mut self, heading: f64) -> bool {
+        let done =
+            libm::fabs(crate::geometry::wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE;
+        self.reversed_in_segment |= done;
+        done
+    }
+
+    /// The turnaround's command: in place, in the turn-away sense of the old side.
+    pub fn turn(&self, p: &WallFollowerParams) -> Twist {
+        Twist::new(0.0, p.turn_rate * self.side.sign())
+    }
+
+    /// Stores the hit point `hit` on leaving its obstacle.
+    pub fn remember(&mut self, hit: Vec2) {
+        self.hit_points.push(hit);
+    }
+
+    /// Back to free space towards the target: left-hand following again, and a new
+    /// segment may reverse once more.
+    pub fn new_segment(&mut self) {
+        self.reversed_in_segment = false;
+        self.side = Side::Left;
+    }
 }

@@ -26,7 +26,7 @@ pub mod wf;
 pub const BEARING_TOLERANCE: f64 = 0.05;
 
 /// The most memory any behaviour's whole state may take, bytes (checked by a test that
-/// prints every size). Alg1 and Alg2 are the largest (about 560 bytes): half of theirs is
+/// prints every size). Alg1 and Alg2 are the largest (about 570 bytes): half of theirs is
 /// the list of [`common::HIT_POINT_CAPACITY`] hit points; the wall follower takes 152,
 /// 80 of which are its constants.
 pub const MAX_STATE_BYTES: usize = 576;

@@ -15,9 +15,10 @@
 //! 0.875 m ([`WallFollowerParams::WF_ONLY`]).
 
 use super::BEARING_TOLERANCE;
+pub use super::common::State;
 use crate::controller::{Controller, Observation, Twist};
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams, WfInputs};
+use crate::wall_follower::{WallFollower, WallFollowerParams};
 
 /// Which state a run starts in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,17 +27,6 @@ pub enum StartState {
     RotateToGoal,
     /// Drive straight ahead first (the authors' code after May 2018).
     Forward,
-}
-
-/// The states of WF-only.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    /// Turning in place until the target is ahead.
-    RotateToGoal,
-    /// Driving straight until a wall is near.
-    Forward,
-    /// Following the wall, forever.
-    WallFollowing,
 }
 
 /// The WF-only behaviour.
@@ -107,18 +97,11 @@ impl Controller for WallFollowOnly {
         match self.state {
             State::RotateToGoal => Twist::new(0.0, -p.turn_rate * s),
             State::Forward => Twist::new(p.forward_speed, 0.0),
-            State::WallFollowing => self.follower.step(
-                self.side,
-                WfInputs::from_scan(&obs.scan, self.side, obs.heading, obs.tick),
-            ),
+            State::WallFollowing => self.follower.follow(self.side, obs),
         }
     }
 
     fn state_label(&self) -> &'static str {
-        match self.state {
-            State::RotateToGoal => "rotate_to_goal",
-            State::Forward => "forward",
-            State::WallFollowing => self.follower.state().label(),
-        }
+        self.state.label(&self.follower)
     }
 }
