@@ -1,0 +1,1 @@
+//! Plain occupancy images (PNG, PGM): to be written.
