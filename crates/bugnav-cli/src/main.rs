@@ -1,7 +1,8 @@
 //! `bugnav`: the command-line program. Thin glue: it parses flags, calls the libraries
 //! and writes files; all behaviour lives in `bugnav-core` and `bugnav-sim`.
 
-mod output;
+mod env;
+mod maps;
 mod run;
 
 use clap::{Parser, Subcommand};
@@ -22,12 +23,16 @@ enum Command {
     Run(run::RunArgs),
     /// List the behaviours, one line each.
     Algos,
+    /// Environments: generate (the paper's Fig. 9 generator), convert between formats, A* optimum.
+    #[command(subcommand)]
+    Env(env::EnvCommand),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run::run(&args),
+        Command::Env(cmd) => env::run(&cmd),
         Command::Algos => {
             for a in bugnav_sim::registry::ALGORITHMS {
                 println!("{:<6} {}", a.name, a.summary);

@@ -14,7 +14,7 @@ use bugnav_sim::seeds::{Purpose, derive};
 use bugnav_sim::{Map, World};
 use bugnav_viz::{Marker, Picture, Track};
 
-use crate::output::write_atomic;
+use bugnav_mapio::write_atomic;
 
 fn parse_algo(name: &str) -> Result<&'static AlgorithmInfo, String> {
     registry::find(name).map_err(|e| e.to_string())
@@ -48,9 +48,11 @@ fn positive(s: &str) -> Result<f64, String> {
 /// Flags of `bugnav run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Map file (bugnav TOML; see examples/maps/).
+    /// Map file: bugnav TOML (see examples/maps/), map_server YAML, PNG or PGM.
     #[arg(long, value_name = "FILE")]
     map: PathBuf,
+    #[command(flatten)]
+    map_args: crate::maps::MapArgs,
     /// Behaviour to run (`bugnav algos` lists them).
     #[arg(long, value_name = "NAME", value_parser = parse_algo)]
     algo: &'static AlgorithmInfo,
@@ -177,7 +179,7 @@ fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
 
 /// Runs `bugnav run`.
 pub fn run(args: &RunArgs) -> Result<()> {
-    let map = Map::load(&args.map)?;
+    let map = args.map_args.load(&args.map)?;
     let world = World::new(map);
     let cfg = EpisodeConfig {
         tick_rate: args.tick_rate,

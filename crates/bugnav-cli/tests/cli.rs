@@ -1,32 +1,8 @@
 //! End-to-end tests of the `bugnav` program: outputs, determinism, and errors.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn bugnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bugnav"))
-        .args(args)
-        .output()
-        .expect("bugnav runs")
-}
-
-fn repo(p: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(p)
-        .display()
-        .to_string()
-}
-
-fn summary(out: &Path) -> serde_json::Value {
-    serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bugnav-cli-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
+use common::*;
 
 #[test]
 fn run_writes_trajectory_summary_and_picture_identically_twice() {

@@ -28,7 +28,7 @@ impl Cell {
 /// An occupancy raster.
 ///
 /// ```
-/// use bugnav_env::grid::{Cell, Grid};
+/// use bugnav_mapio::grid::{Cell, Grid};
 /// let mut g = Grid::new(4, 3, 0.5, [-1.0, -1.0]);
 /// g.set(2, 1, Cell::Occupied);
 /// assert_eq!(g.get(2, 1), Cell::Occupied);
@@ -75,7 +75,7 @@ impl Grid {
         let fi = ((p.x - self.origin[0]) / self.resolution).floor();
         let fj = ((p.y - self.origin[1]) / self.resolution).floor();
         (fi >= 0.0 && fj >= 0.0 && (fi as usize) < self.width && (fj as usize) < self.height)
-            .then(|| (fi as usize, fj as usize))
+            .then_some((fi as usize, fj as usize))
     }
 
     /// World position of the centre of cell (i, j).

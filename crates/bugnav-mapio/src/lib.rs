@@ -19,4 +19,5 @@ pub mod options;
 
 pub use error::EnvError;
 pub use grid::{Cell, Grid};
+pub use image::write_atomic;
 pub use options::{Axes, Endpoints, ImageOptions, WallColor};

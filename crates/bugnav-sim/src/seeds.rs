@@ -10,6 +10,8 @@ use bugnav_core::rng::mix64;
 pub enum Purpose {
     /// The controller's own stream (RANSAC, recognition failures).
     Controller = 1,
+    /// The environment generator's streams.
+    Environment = 2,
 }
 
 /// Derives a 64-bit seed from a base seed, a purpose and any number of keys

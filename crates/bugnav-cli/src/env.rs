@@ -1,0 +1,195 @@
+//! `bugnav env`: generate, convert and measure environments.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand};
+
+use bugnav_env::astar::{AStarOptions, PADDED_INFLATION, shortest_path};
+use bugnav_env::generator::{GeneratorParams, generate};
+use bugnav_env::load::{ExportOptions, Format, format_of, save_map};
+use bugnav_sim::Map;
+use bugnav_viz::Picture;
+
+use crate::maps::MapArgs;
+use bugnav_mapio::write_atomic;
+
+/// Environment commands.
+#[derive(Debug, Subcommand)]
+pub enum EnvCommand {
+    /// Generate an indoor environment with the paper's procedural generator (Fig. 9).
+    Generate(GenerateArgs),
+    /// Convert a map between formats, chosen by extension (.toml, .yaml, .png, .pgm, .svg, .argos).
+    Convert(ConvertArgs),
+    /// Print the A* optimal path length from start to target, in metres.
+    Astar(AstarArgs),
+}
+
+fn probability(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
+        _ => Err(format!("must be a probability in [0, 1], found '{s}'")),
+    }
+}
+
+fn non_negative(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!("must be a number >= 0, found '{s}'")),
+    }
+}
+
+/// Flags of `bugnav env generate`. Defaults are the values that produced the paper's maps.
+#[derive(Debug, Args)]
+pub struct GenerateArgs {
+    /// Seed: the same seed gives the same map on any machine.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Write the map here (any writable format: .toml, .yaml, .png, .pgm, .svg, .argos).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Also write a PNG of the occupancy raster.
+    #[arg(long, value_name = "FILE")]
+    png: Option<PathBuf>,
+    /// Also write an SVG picture.
+    #[arg(long, value_name = "FILE")]
+    svg: Option<PathBuf>,
+    /// Probability that a corridor agent goes straight (p_str).
+    #[arg(long, default_value_t = 0.7, value_parser = probability)]
+    p_straight: f64,
+    /// Corridor density threshold t_cor: corridor cells / all cells.
+    #[arg(long, default_value_t = 0.4, value_parser = probability)]
+    corridor_density: f64,
+    /// Probability that a corridor-wall pixel opens a door.
+    #[arg(long, default_value_t = 10.0 / 999.0, value_parser = probability)]
+    door_probability: f64,
+    /// Rooms whose bounding box is at least this fraction of the arena get dividers.
+    #[arg(long, default_value_t = 0.4, value_parser = probability)]
+    room_split: f64,
+    /// Wall thickness of the map, m (0.2; 0.4 as in the odometry-drift runs).
+    #[arg(long, default_value_t = 0.2, value_parser = non_negative)]
+    wall_thickness: f64,
+}
+
+/// Flags of `bugnav env convert`.
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// Input map (.toml, .yaml, .png, .pgm).
+    input: PathBuf,
+    /// Output map (.toml, .yaml + .pgm, .png, .pgm, .svg, .argos).
+    output: PathBuf,
+    /// Raster resolution of image and map_server output, m per pixel.
+    #[arg(long = "out-resolution", value_name = "M", default_value_t = 0.1, value_parser = non_negative)]
+    out_resolution: f64,
+    #[command(flatten)]
+    map: MapArgs,
+}
+
+/// Flags of `bugnav env astar`.
+#[derive(Debug, Args)]
+pub struct AstarArgs {
+    /// Map file.
+    file: PathBuf,
+    /// Raster resolution for planning, m per cell.
+    #[arg(long = "grid", value_name = "M", default_value_t = 0.1, value_parser = non_negative)]
+    grid: f64,
+    /// Grow the walls by this much before planning, m (as run: 0).
+    #[arg(long, value_name = "M", default_value_t = 0.0, value_parser = non_negative)]
+    inflate: f64,
+    /// The paper's variant: padded walls (inflation 0.3 m, the authors' commented-out 3-pixel ball).
+    #[arg(long, conflicts_with = "inflate")]
+    padded: bool,
+    /// Forbid diagonal steps between two diagonally touching wall cells (as run: allowed).
+    #[arg(long)]
+    no_corner_cutting: bool,
+    #[command(flatten)]
+    map: MapArgs,
+}
+
+/// Writes `map` to `path` in the format of its extension.
+pub fn write_map(path: &Path, map: &Map, resolution: f64) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    if format_of(path)? == Format::Svg {
+        let svg = Picture::new(map, &map.name).render();
+        return Ok(write_atomic(path, svg.as_bytes())?);
+    }
+    Ok(save_map(
+        path,
+        map,
+        &ExportOptions {
+            resolution,
+            ..ExportOptions::default()
+        },
+    )?)
+}
+
+/// Runs `bugnav env ...`.
+pub fn run(cmd: &EnvCommand) -> Result<()> {
+    match cmd {
+        EnvCommand::Generate(a) => {
+            let params = GeneratorParams {
+                p_straight: a.p_straight,
+                corridor_density: a.corridor_density,
+                door_probability: a.door_probability,
+                room_split: a.room_split,
+                wall_thickness: a.wall_thickness,
+                ..GeneratorParams::default()
+            };
+            let map = generate(&params, a.seed)?;
+            let astar = shortest_path(&map, &AStarOptions::AS_RUN);
+            for (path, kind) in [(&a.out, "map"), (&a.png, "PNG"), (&a.svg, "SVG")] {
+                if let Some(p) = path {
+                    if kind == "PNG" && format_of(p)? != Format::Png {
+                        bail!("--png {}: the file name must end in .png", p.display());
+                    }
+                    if kind == "SVG" && format_of(p)? != Format::Svg {
+                        bail!("--svg {}: the file name must end in .svg", p.display());
+                    }
+                    write_map(p, &map, params.resolution)?;
+                }
+            }
+            if a.out.is_none() && a.png.is_none() && a.svg.is_none() {
+                print!("{}", map.to_toml());
+                return Ok(());
+            }
+            println!(
+                "seed {}: {} walls, A* {}",
+                a.seed,
+                map.walls.len(),
+                astar.map_or_else(|e| e.to_string(), |l| format!("{l:.2} m"))
+            );
+            Ok(())
+        }
+        EnvCommand::Convert(a) => {
+            let map = a.map.load(&a.input)?;
+            write_map(&a.output, &map, a.out_resolution)?;
+            println!(
+                "{} -> {} ({} walls)",
+                a.input.display(),
+                a.output.display(),
+                map.walls.len()
+            );
+            Ok(())
+        }
+        EnvCommand::Astar(a) => {
+            if a.grid <= 0.0 {
+                bail!("--grid must be positive, found {}", a.grid);
+            }
+            let map = a.map.load(&a.file)?;
+            let opts = AStarOptions {
+                resolution: a.grid,
+                inflation: if a.padded {
+                    PADDED_INFLATION
+                } else {
+                    a.inflate
+                },
+                corner_cutting: !a.no_corner_cutting,
+            };
+            let len = shortest_path(&map, &opts).with_context(|| a.file.display().to_string())?;
+            println!("{len}");
+            Ok(())
+        }
+    }
+}

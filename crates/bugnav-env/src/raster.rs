@@ -1,0 +1,263 @@
+//! Maps to occupancy rasters and back.
+//!
+//! - [`rasterize`]: a cell is blocked when a wall overlaps the cell's interior (exact
+//!   separating-axis tests, so a wall that only touches a cell's edge leaves it free),
+//!   and cells reaching outside the arena are blocked.
+//! - [`walls_from_grid`]: blocked cells become boxes, one per maximal rectangle of a
+//!   greedy decomposition (runs along x, merged along y while they line up), optionally
+//!   thickened to a minimum wall thickness (the authors' 0.1 m lines became 0.2-0.4 m
+//!   boxes in ARGoS; reference section 6.1).
+//!
+//! Without thickening the two are inverse: rasterizing the walls of a grid at its own
+//! resolution and origin gives the grid back, cell for cell (the round-trip tests rely
+//! on it).
+
+use bugnav_core::Vec2;
+use bugnav_mapio::{Cell, Endpoints, Grid};
+use bugnav_sim::map::{Arena, Map, MapError, Start, Target, Wall};
+
+/// Tolerance of the overlap tests, m: shapes must overlap a cell by more than this.
+const EPS: f64 = 1e-9;
+
+/// Projection interval of points on an axis.
+fn project(points: &[Vec2], axis: Vec2) -> (f64, f64) {
+    points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            let d = p.dot(axis);
+            (lo.min(d), hi.max(d))
+        })
+}
+
+/// Separating-axis test of the convex polygon (or segment) `shape` against the
+/// axis-aligned square `[lo, hi]`. A polygon must overlap the square's interior by more
+/// than [`EPS`]; a segment (which has no interior) blocks every cell it touches, so that
+/// a thin wall on a cell boundary blocks both sides.
+fn overlaps_cell(shape: &[Vec2], lo: Vec2, hi: Vec2) -> bool {
+    let thin = shape.len() == 2;
+    let square = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)];
+    let mut axes = vec![Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)];
+    for k in 0..shape.len() {
+        let e = shape[(k + 1) % shape.len()] - shape[k];
+        if e.norm2() > 0.0 {
+            axes.push(e.perp() * (1.0 / e.norm()));
+        }
+    }
+    axes.iter().all(|&a| {
+        let (s0, s1) = project(shape, a);
+        let (c0, c1) = project(&square, a);
+        if thin {
+            s1 >= c0 - EPS && c1 >= s0 - EPS
+        } else {
+            s1 > c0 + EPS && c1 > s0 + EPS
+        }
+    })
+}
+
+fn wall_outline(w: &Wall) -> Vec<Vec2> {
+    match w {
+        Wall::Segment { from, to } => vec![Vec2::new(from[0], from[1]), Vec2::new(to[0], to[1])],
+        Wall::Box { .. } => w.segments().iter().map(|s| s.a).collect(),
+    }
+}
+
+/// The occupancy raster of `map` at `resolution`, covering its arena from `arena.min`.
+///
+/// ```
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
+/// let map = bugnav_sim::Map::load(path).unwrap();
+/// let grid = bugnav_env::raster::rasterize(&map, 0.1);
+/// assert_eq!((grid.width, grid.height), (100, 100));
+/// assert!(grid.blocked_count() > 500); // the 3 x 2 m box
+/// ```
+pub fn rasterize(map: &Map, resolution: f64) -> Grid {
+    let (min, max) = (map.arena.min, map.arena.max);
+    let cells = |extent: f64| ((extent / resolution) - 1e-9).ceil().max(1.0) as usize;
+    let mut grid = Grid::new(
+        cells(max[0] - min[0]),
+        cells(max[1] - min[1]),
+        resolution,
+        min,
+    );
+    // Cells reaching past the arena's edge.
+    for j in 0..grid.height {
+        for i in 0..grid.width {
+            let c = grid.center(i, j);
+            if c.x + resolution / 2.0 > max[0] + EPS || c.y + resolution / 2.0 > max[1] + EPS {
+                grid.set(i, j, Cell::Occupied);
+            }
+        }
+    }
+    for w in &map.walls {
+        let shape = wall_outline(w);
+        let (x0, x1) = (
+            shape.iter().map(|p| p.x).fold(f64::INFINITY, f64::min),
+            shape.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max),
+        );
+        let (y0, y1) = (
+            shape.iter().map(|p| p.y).fold(f64::INFINITY, f64::min),
+            shape.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max),
+        );
+        let index = |v: f64, o: f64, n: usize| {
+            (((v - o) / resolution).floor().max(0.0) as usize).min(n - 1)
+        };
+        for j in index(y0, min[1], grid.height)..=index(y1, min[1], grid.height) {
+            for i in index(x0, min[0], grid.width)..=index(x1, min[0], grid.width) {
+                let lo = Vec2::new(
+                    min[0] + i as f64 * resolution,
+                    min[1] + j as f64 * resolution,
+                );
+                let hi = lo + Vec2::new(resolution, resolution);
+                if overlaps_cell(&shape, lo, hi) {
+                    grid.set(i, j, Cell::Occupied);
+                }
+            }
+        }
+    }
+    grid
+}
+
+/// The blocked cells of `grid` as boxes: maximal runs along x, merged along y.
+/// With `thickness`, a box thinner than that in a direction is widened about its centre.
+///
+/// ```
+/// use bugnav_mapio::{Cell, Grid};
+/// let mut g = Grid::new(5, 5, 0.1, [0.0, 0.0]);
+/// for j in 0..5 { g.set(2, j, Cell::Occupied); } // one vertical line
+/// let walls = bugnav_env::raster::walls_from_grid(&g, None);
+/// assert_eq!(walls.len(), 1);
+/// ```
+pub fn walls_from_grid(grid: &Grid, thickness: Option<f64>) -> Vec<Wall> {
+    // Runs of blocked cells per row: (i0, i1 exclusive).
+    let runs_of = |j: usize| {
+        let mut runs = Vec::new();
+        let mut i = 0;
+        while i < grid.width {
+            if grid.get(i, j).blocked() {
+                let start = i;
+                while i < grid.width && grid.get(i, j).blocked() {
+                    i += 1;
+                }
+                runs.push((start, i));
+            } else {
+                i += 1;
+            }
+        }
+        runs
+    };
+    // Open rectangles: (i0, i1, j0); closed when their run does not continue.
+    let mut open: Vec<(usize, usize, usize)> = Vec::new();
+    let mut rects = Vec::new();
+    for j in 0..=grid.height {
+        let runs = if j < grid.height {
+            runs_of(j)
+        } else {
+            Vec::new()
+        };
+        let mut next = Vec::new();
+        for &(i0, i1, j0) in &open {
+            if runs.contains(&(i0, i1)) {
+                next.push((i0, i1, j0));
+            } else {
+                rects.push((i0, i1, j0, j));
+            }
+        }
+        for &(i0, i1) in &runs {
+            if !next.iter().any(|&(a, b, _)| (a, b) == (i0, i1)) {
+                next.push((i0, i1, j));
+            }
+        }
+        open = next;
+    }
+    rects.sort_by_key(|&(i0, _, j0, _)| (j0, i0));
+    let r = grid.resolution;
+    rects
+        .into_iter()
+        .map(|(i0, i1, j0, j1)| {
+            let (w, h) = ((i1 - i0) as f64 * r, (j1 - j0) as f64 * r);
+            let center = [
+                grid.origin[0] + (i0 as f64) * r + w / 2.0,
+                grid.origin[1] + (j0 as f64) * r + h / 2.0,
+            ];
+            let t = thickness.unwrap_or(0.0);
+            Wall::Box {
+                center,
+                size: [w.max(t), h.max(t)],
+                angle: 0.0,
+            }
+        })
+        .collect()
+}
+
+/// A native map from a raster: the arena is the raster's extent, the walls its blocked
+/// cells (see [`walls_from_grid`]), start and target from `endpoints`. Fails (naming
+/// `origin`) when start or target is missing or not clear of the walls.
+pub fn map_from_grid(
+    grid: &Grid,
+    endpoints: &Endpoints,
+    thickness: Option<f64>,
+    name: &str,
+    origin: &str,
+) -> Result<Map, MapError> {
+    let missing = |what: &str| MapError {
+        origin: origin.to_string(),
+        message: format!("no {what} position: the file does not give one; pass --{what} X,Y"),
+    };
+    let (start, heading) = endpoints.start.ok_or_else(|| missing("start"))?;
+    let target = endpoints.target.ok_or_else(|| missing("target"))?;
+    let map = Map {
+        name: name.to_string(),
+        description: format!("converted from {origin}"),
+        arena: Arena {
+            min: grid.origin,
+            max: [
+                grid.origin[0] + grid.width as f64 * grid.resolution,
+                grid.origin[1] + grid.height as f64 * grid.resolution,
+            ],
+        },
+        start: Start {
+            position: start,
+            heading,
+        },
+        target: Target {
+            position: target,
+            radius: bugnav_sim::map::FOOTBOT_RADIUS,
+        },
+        walls: walls_from_grid(grid, thickness),
+    };
+    map.validate(origin)?;
+    Ok(map)
+}
+
+/// `grid` with every cell within `radius` (centre to centre) of a blocked cell blocked:
+/// the "padded walls" the paper's footnote describes for A*.
+pub fn inflate(grid: &Grid, radius: f64) -> Grid {
+    let k = (radius / grid.resolution).floor() as isize;
+    if k <= 0 {
+        return grid.clone();
+    }
+    let r2 = (radius / grid.resolution).powi(2);
+    let mut out = grid.clone();
+    for j in 0..grid.height {
+        for i in 0..grid.width {
+            if !grid.get(i, j).blocked() {
+                continue;
+            }
+            for dj in -k..=k {
+                for di in -k..=k {
+                    let (ni, nj) = (i as isize + di, j as isize + dj);
+                    if (di * di + dj * dj) as f64 <= r2
+                        && ni >= 0
+                        && nj >= 0
+                        && (ni as usize) < grid.width
+                        && (nj as usize) < grid.height
+                        && out.get(ni as usize, nj as usize) == Cell::Free
+                    {
+                        out.set(ni as usize, nj as usize, Cell::Occupied);
+                    }
+                }
+            }
+        }
+    }
+    out
+}
