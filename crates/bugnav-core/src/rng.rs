@@ -61,6 +61,15 @@ impl Pcg32 {
         let lo = (self.next_u32() >> 6) as u64; // 26 bits
         ((hi << 26) | lo) as f64 * (1.0 / (1u64 << 53) as f64)
     }
+    /// A standard normal draw (mean 0, standard deviation 1), by the Box-Muller
+    /// transform of two uniform draws (no cached second value, so every call consumes
+    /// exactly two draws).
+    pub fn next_normal(&mut self) -> f64 {
+        let u1 = 1.0 - self.next_f64(); // in (0, 1]: the logarithm stays finite
+        let u2 = self.next_f64();
+        libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(2.0 * core::f64::consts::PI * u2)
+    }
+
     /// A uniform integer in `0..n` (n > 0), without modulo bias (Lemire's method).
     pub fn below(&mut self, n: u32) -> u32 {
         debug_assert!(n > 0);
@@ -89,6 +98,22 @@ mod tests {
         assert_eq!(first, GOLDEN);
     }
     const GOLDEN: [u32; 3] = [3_253_978_517, 481_878_817, 3_518_207_337];
+
+    #[test]
+    fn normal_draws_have_mean_0_and_sd_1() {
+        let mut r = Pcg32::new(4);
+        let n = 200_000;
+        let (mut s1, mut s2) = (0.0, 0.0);
+        for _ in 0..n {
+            let x = r.next_normal();
+            s1 += x;
+            s2 += x * x;
+        }
+        let mean = s1 / n as f64;
+        let sd = libm::sqrt(s2 / n as f64 - mean * mean);
+        assert!(mean.abs() < 0.01, "mean {mean}");
+        assert!((sd - 1.0).abs() < 0.01, "sd {sd}");
+    }
 
     #[test]
     fn uniform_mean_and_below_range() {

@@ -6,16 +6,18 @@
 //!    authors' controllers stopped on ARGoS's range-and-bearing reading, which is
 //!    occlusion-checked and went stale (never reset between runs); the paper's success
 //!    metric used the true distance, and so does bugnav (reference 1.3, 10.18);
-//! 2. odometry integrates the previous command (see [`crate::odometry`]);
-//! 3. the sensors scan from the true pose;
+//! 2. odometry integrates the previous command (see [`crate::odometry`]), with its noise;
+//! 3. the sensors scan from the true pose (with range noise, if any);
 //! 4. the controller gets an [`Observation`] whose target range and bearing come from
-//!    the *estimated* position, and returns a command;
+//!    the *estimated* position (the range with distance-to-target noise, if any), and
+//!    returns a command;
 //! 5. the robot moves for one tick, blocked by walls.
 
 use bugnav_core::geometry::wrap_angle;
 use bugnav_core::{Controller, Events, Observation, TargetReading, Twist};
 
 use crate::geometry::Vec2;
+use crate::noise::{NoiseModel, NoiseStreams};
 use crate::odometry::DeadReckoning;
 use crate::robot::{Pose, RobotParams};
 use crate::sensors::RangeSensors;
@@ -36,6 +38,10 @@ pub struct EpisodeConfig {
     pub odometry_step_per_unit: f64,
     /// Keep the per-tick trajectory (off for benchmarks and large sweeps).
     pub record_trajectory: bool,
+    /// Odometry, distance-to-target and range-sensor noise.
+    pub noise: NoiseModel,
+    /// Seed of the noise streams.
+    pub noise_seed: u64,
 }
 
 impl Default for EpisodeConfig {
@@ -47,6 +53,8 @@ impl Default for EpisodeConfig {
             robot: RobotParams::default(),
             odometry_step_per_unit: crate::odometry::AS_RUN_STEP_PER_UNIT,
             record_trajectory: true,
+            noise: NoiseModel::default(),
+            noise_seed: 0,
         }
     }
 }
@@ -147,6 +155,7 @@ pub fn run_episode<C: Controller + ?Sized>(
     let sensors = RangeSensors::footbot(cfg.robot.radius);
     let target = world.map.target_position();
     let mut scratch = QueryScratch::default();
+    let mut noise = NoiseStreams::new(cfg.noise, cfg.noise_seed);
     let mut pose = Pose {
         position: world.map.start_position(),
         heading: wrap_angle(world.map.start.heading),
@@ -175,12 +184,12 @@ pub fn run_episode<C: Controller + ?Sized>(
         if tick >= max_ticks {
             break Outcome::TimeLimit;
         }
-        odo.update(prev_cmd, pose.heading);
+        odo.update(prev_cmd, pose.heading, &mut noise, dt);
         let rel = target - odo.position;
         let local = rel.rotated(-pose.heading);
         let obs = Observation {
             tick,
-            scan: sensors.scan(world, &pose, &mut scratch),
+            scan: noise.scan(sensors.scan(world, &pose, &mut scratch), sensors.max_range),
             heading: pose.heading,
             position: odo.position,
             target: TargetReading {

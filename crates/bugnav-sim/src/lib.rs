@@ -30,6 +30,7 @@
 pub mod episode;
 pub mod geometry;
 pub mod map;
+pub mod noise;
 pub mod odometry;
 pub mod registry;
 pub mod robot;

@@ -10,11 +10,12 @@
 //!
 //! One plain bug is fixed: the authors did not reset the last command between runs, so
 //! a run's first step used the previous run's last command. Here a run starts at rest.
-//! Noise models arrive with the studies.
+//! The displacement, with its noise, comes from [`crate::noise::NoiseStreams`].
 
 use bugnav_core::Twist;
 
 use crate::geometry::Vec2;
+use crate::noise::NoiseStreams;
 
 /// The as-run odometry step per tick per twist unit of forward speed, m.
 pub const AS_RUN_STEP_PER_UNIT: f64 = 0.035;
@@ -22,10 +23,11 @@ pub const AS_RUN_STEP_PER_UNIT: f64 = 0.035;
 /// A dead-reckoning position estimate.
 ///
 /// ```
-/// use bugnav_sim::odometry::DeadReckoning;
+/// use bugnav_sim::{odometry::DeadReckoning, noise::{NoiseModel, NoiseStreams}};
 /// use bugnav_core::{Twist, Vec2};
 /// let mut odo = DeadReckoning::new(Vec2::ZERO);
-/// odo.update(Twist::new(1.0, 0.0), 0.0);
+/// let mut noise = NoiseStreams::new(NoiseModel::default(), 0);
+/// odo.update(Twist::new(1.0, 0.0), 0.0, &mut noise, 0.1);
 /// assert_eq!(odo.position, Vec2::new(0.035, 0.0));
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,9 +47,10 @@ impl DeadReckoning {
         }
     }
 
-    /// Integrates the previous tick's command along the current heading.
-    pub fn update(&mut self, previous: Twist, heading: f64) {
-        let step = self.step_per_unit * previous.v;
-        self.position = self.position + Vec2::from_angle(heading) * step;
+    /// Integrates the previous tick's command along the current heading, with the
+    /// run's odometry noise; `dt` is the tick, s.
+    pub fn update(&mut self, previous: Twist, heading: f64, noise: &mut NoiseStreams, dt: f64) {
+        self.position =
+            self.position + noise.odometry_step(previous, heading, self.step_per_unit, dt);
     }
 }

@@ -12,6 +12,8 @@ pub enum Purpose {
     Controller = 1,
     /// The environment generator's streams.
     Environment = 2,
+    /// The noise sources of a run.
+    Noise = 3,
 }
 
 /// Derives a 64-bit seed from a base seed, a purpose and any number of keys
