@@ -229,8 +229,9 @@ mod tests {
             .collect();
         let (m, sd) = mean_sd(&errors);
         let expected = 0.5 * 0.1 * 10.0; // sigma * dt * sqrt(100)
+        // Standard errors over 4 000 runs: 0.008 for the mean, 0.006 for the sd.
         assert!(
-            m.abs() < 0.01 && (sd - expected).abs() < 0.02,
+            m.abs() < 0.03 && (sd - expected).abs() < 0.025,
             "mean {m} sd {sd} expected {expected}"
         );
     }
