@@ -4,6 +4,7 @@
 mod env;
 mod maps;
 mod run;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -23,6 +24,10 @@ enum Command {
     Run(run::RunArgs),
     /// List the behaviours, one line each.
     Algos,
+    /// Run a study file: every episode of its experiments, in parallel, to runs.csv and runs.parquet.
+    Sweep(sweep::SweepArgs),
+    /// Run a built-in study: `paper` (the paper's five experiments) or `smoke`.
+    Study(sweep::StudyArgs),
     /// Environments: generate (the paper's Fig. 9 generator), convert between formats, A* optimum.
     #[command(subcommand)]
     Env(env::EnvCommand),
@@ -33,6 +38,8 @@ fn main() {
     let result = match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Env(cmd) => env::run(&cmd),
+        Command::Sweep(args) => sweep::sweep(&args),
+        Command::Study(args) => sweep::study(&args),
         Command::Algos => {
             for a in bugnav_sim::registry::ALGORITHMS {
                 println!("{:<6} {}", a.name, a.summary);

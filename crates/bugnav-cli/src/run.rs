@@ -1,6 +1,5 @@
 //! `bugnav run`: one episode, written out.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
@@ -12,6 +11,7 @@ use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, run_episode};
 use bugnav_sim::registry::{self, AlgorithmInfo, ControllerParams};
 use bugnav_sim::seeds::{Purpose, derive};
 use bugnav_sim::{Map, World};
+use bugnav_study::output::trajectory_csv;
 use bugnav_viz::{Marker, Picture, Track};
 
 use bugnav_mapio::write_atomic;
@@ -109,39 +109,6 @@ struct Summary<'a> {
     false_negative: f64,
     final_distance_m: f64,
     min_distance_m: f64,
-}
-
-/// The trajectory as CSV: one row per control tick, then a final row with the outcome.
-pub fn trajectory_csv(res: &EpisodeResult) -> String {
-    let mut s = String::from(
-        "tick,time_s,x,y,heading,est_x,est_y,range,state,events,v_cmd,w_cmd,blocked\n",
-    );
-    for p in &res.trajectory {
-        let e = p.events;
-        let events: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
-            .iter()
-            .filter(|(on, _)| *on)
-            .map(|(_, name)| *name)
-            .collect();
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            p.tick,
-            p.time,
-            p.pose.position.x,
-            p.pose.position.y,
-            p.pose.heading,
-            p.estimate.x,
-            p.estimate.y,
-            p.range,
-            p.state,
-            events.join("+"),
-            p.cmd.v,
-            p.cmd.w,
-            u8::from(p.blocked)
-        );
-    }
-    s
 }
 
 fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {

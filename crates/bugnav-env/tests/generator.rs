@@ -3,14 +3,7 @@
 use bugnav_env::astar::{AStarOptions, shortest_path};
 use bugnav_env::generator::{GeneratorError, GeneratorParams, generate, layout};
 use bugnav_sim::World;
-
-/// FNV-1a, 64 bit: a stable hash of a map's text (std's hasher is not stable across
-/// releases).
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-        (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
-}
+use bugnav_sim::seeds::fnv1a;
 
 #[test]
 fn a_thousand_consecutive_seeds_give_connected_maps_with_clear_endpoints() {

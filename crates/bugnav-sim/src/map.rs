@@ -201,8 +201,9 @@ impl Wall {
     }
 }
 
-/// Converts a TOML error to one line: "line L, column C: message".
-fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
+/// Converts a TOML error to one line: "line L, column C: message" (shared by every
+/// TOML file bugnav reads).
+pub fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
     let msg = e.message().replace('\n', " ");
     match e.span() {
         Some(span) => {

@@ -31,3 +31,15 @@ pub fn derive(seed: u64, purpose: Purpose, keys: &[u64]) -> u64 {
     }
     h
 }
+
+/// FNV-1a, 64 bit: a stable hash of bytes, for keys derived from names and values
+/// (std's `DefaultHasher` is not stable across releases).
+///
+/// ```
+/// assert_eq!(bugnav_sim::seeds::fnv1a(b""), 0xcbf2_9ce4_8422_2325);
+/// ```
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}

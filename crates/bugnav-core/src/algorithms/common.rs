@@ -461,3 +461,70 @@ impl Reversal {
         self.side = Side::Left;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn false_positives_per_3000_ticks_match_the_per_tick_probability() {
+        // The paper: at p = 0.0005 per tick, "1-2 times" in a 300 s run (1.5 expected).
+        for p in [0.0005, 0.0025] {
+            let f = RecognitionFailures {
+                false_positive: p,
+                ..RecognitionFailures::NONE
+            };
+            let mut r = Recognition::new(f, 9);
+            let runs = 2000;
+            let events: u32 = (0..runs * 3000)
+                .map(|_| u32::from(r.while_following(false)))
+                .sum();
+            let per_run = events as f64 / runs as f64;
+            let expected = 3000.0 * p;
+            // Poisson: sd of the mean over 2000 runs is sqrt(expected / 2000).
+            assert!(
+                (per_run - expected).abs() < 4.0 * (expected / runs as f64).sqrt(),
+                "p {p}: {per_run} per 3000 ticks"
+            );
+        }
+    }
+
+    #[test]
+    fn false_negatives_are_drawn_once_per_segment() {
+        let p_fn = 0.4;
+        let f = RecognitionFailures {
+            false_negative: p_fn,
+            ..RecognitionFailures::NONE
+        };
+        let mut r = Recognition::new(f, 3);
+        let segments = 20_000;
+        let mut missed = 0;
+        for _ in 0..segments {
+            r.at_hit(false); // a new segment starts at every hit
+            // Within a segment every tick agrees: all recognise a true match, or none.
+            let first = r.while_following(true);
+            assert!(
+                (0..49).all(|_| r.while_following(true) == first),
+                "a segment changed its mind"
+            );
+            missed += usize::from(!first);
+        }
+        let share = missed as f64 / segments as f64;
+        assert!((share - p_fn).abs() < 0.015, "missed {share} of segments");
+    }
+
+    #[test]
+    fn per_tick_false_negatives_are_fresh_each_tick() {
+        let f = RecognitionFailures {
+            false_negative: 0.4,
+            model: FalseNegativeModel::PerTick,
+            ..RecognitionFailures::NONE
+        };
+        let mut r = Recognition::new(f, 5);
+        let n = 100_000;
+        let missed = (0..n).filter(|_| !r.while_following(true)).count();
+        assert!((missed as f64 / n as f64 - 0.4).abs() < 0.01);
+        // And at a hit a true match is always recognised (no test there in this model).
+        assert!((0..1000).all(|_| r.at_hit(true)));
+    }
+}

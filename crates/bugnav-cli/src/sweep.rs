@@ -1,0 +1,132 @@
+//! `bugnav sweep` and `bugnav study`: run a study, with a progress bar, stoppable with
+//! Ctrl-C (finished episodes stay on disk, the files stay valid).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use bugnav_study::presets;
+use bugnav_study::runner::{RunOptions, run_study};
+use bugnav_study::study::Study;
+use bugnav_study::summary::success_table;
+
+fn jobs(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!(
+            "must be a whole number of threads >= 1, found '{s}'"
+        )),
+    }
+}
+
+/// Flags shared by `sweep` and `study`.
+#[derive(Debug, Args)]
+pub struct SweepFlags {
+    /// Results folder: runs.csv, runs.parquet, study.toml, provenance.json.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Worker threads [default: all cores]. Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = jobs)]
+    jobs: Option<usize>,
+    /// Also write every episode's trajectory to DIR/trajectories/episode_ID.csv.
+    #[arg(long)]
+    trajectories: bool,
+}
+
+/// Flags of `bugnav sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Study file (TOML; see examples/studies/).
+    study: PathBuf,
+    #[command(flatten)]
+    flags: SweepFlags,
+}
+
+/// Flags of `bugnav study`.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// Preset: "paper" (the paper's five experiments, 10 025 episodes) or "smoke" (300 short ones).
+    #[arg(value_name = "PRESET")]
+    preset: String,
+    #[command(flatten)]
+    flags: SweepFlags,
+}
+
+/// Runs `bugnav sweep`.
+pub fn sweep(args: &SweepArgs) -> Result<()> {
+    let study = Study::load(&args.study)?;
+    execute(&study, &args.flags)
+}
+
+/// Runs `bugnav study`.
+pub fn study(args: &StudyArgs) -> Result<()> {
+    let study = presets::preset(&args.preset)?;
+    execute(&study, &args.flags)
+}
+
+fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
+    let jobs = flags
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // A second Ctrl-C is not caught: it ends the process at once.
+        let _ = ctrlc::set_handler(move || {
+            if stop.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+            eprintln!(
+                "\nstopping: finishing the episodes in progress (Ctrl-C again to quit at once)"
+            );
+        });
+    }
+    let total = study.episodes();
+    let bar = if std::env::var_os("CI").is_some() {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(total)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes  {per_sec}  ETA {eta}  {msg}")
+            .expect("valid template"),
+    );
+    bar.set_message(study.file.name.clone());
+    let started = Instant::now();
+    let progress = |done: u64, _total: u64| bar.set_position(done);
+    let summary = run_study(
+        study,
+        &flags.out,
+        &RunOptions {
+            jobs,
+            trajectories: flags.trajectories,
+            stop: &stop,
+            progress: &progress,
+        },
+    )
+    .with_context(|| format!("study {}", study.file.name))?;
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    print!("{}", success_table(study, &summary.rows));
+    println!(
+        "{} of {} episodes in {wall:.1} s ({:.0} episodes/s, {:.0} simulated s per wall s, {jobs} threads); wrote {}",
+        summary.written,
+        summary.total,
+        summary.written as f64 / wall,
+        summary.ticks as f64 / 10.0 / wall,
+        flags.out.display()
+    );
+    if summary.written < summary.total {
+        eprintln!(
+            "stopped early: {} episodes not run; provenance.json says complete: false",
+            summary.total - summary.written
+        );
+        std::process::exit(130);
+    }
+    Ok(())
+}

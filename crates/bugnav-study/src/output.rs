@@ -1,0 +1,243 @@
+//! Results files: `runs.csv` and `runs.parquet`, one row per episode in the study's
+//! canonical episode order, so that the thread count never changes a byte.
+//!
+//! Both are written under a `.part` name while the sweep runs (the CSV row by row, each
+//! row on disk as soon as its episode and all before it are done; the Parquet file in
+//! row groups) and renamed into place by [`ResultsWriter::finish`]. A file named
+//! `runs.csv` or `runs.parquet` is therefore always complete and valid; whether the sweep
+//! itself completed is recorded in `provenance.json`.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_schema::{DataType, Field, Schema};
+use bugnav_sim::episode::EpisodeResult;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::properties::WriterProperties;
+use thiserror::Error;
+
+use crate::row::{Row, Value};
+
+/// Rows per Parquet row group (also how many rows wait in memory for Parquet).
+const BATCH: usize = 4096;
+
+/// A results file could not be written.
+#[derive(Debug, Error)]
+#[error("{path}: {message}")]
+pub struct OutputError {
+    /// The file.
+    pub path: String,
+    /// What went wrong.
+    pub message: String,
+}
+
+fn out_err(path: &Path, e: impl std::fmt::Display) -> OutputError {
+    OutputError {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// A CSV field, quoted when it needs to be.
+fn csv_field(v: &Value) -> String {
+    match v {
+        Value::Str(s) if s.contains([',', '"', '\n', '\r']) => {
+            format!("\"{}\"", s.replace('"', "\"\""))
+        }
+        Value::Str(s) => s.clone(),
+        Value::U64(x) => x.to_string(),
+        Value::F64(x) => x.to_string(),
+        Value::Bool(b) => b.to_string(),
+    }
+}
+
+/// The header line of `runs.csv`.
+pub fn csv_header() -> String {
+    let names: Vec<&str> = Row::default().columns().iter().map(|(n, _)| *n).collect();
+    names.join(",") + "\n"
+}
+
+/// One row of `runs.csv`.
+pub fn csv_line(row: &Row) -> String {
+    let fields: Vec<String> = row.columns().iter().map(|(_, v)| csv_field(v)).collect();
+    fields.join(",") + "\n"
+}
+
+/// The Arrow schema of the rows.
+pub fn schema() -> Arc<Schema> {
+    let fields: Vec<Field> = Row::default()
+        .columns()
+        .iter()
+        .map(|(name, v)| {
+            let t = match v {
+                Value::Str(_) => DataType::Utf8,
+                Value::U64(_) => DataType::UInt64,
+                Value::F64(_) => DataType::Float64,
+                Value::Bool(_) => DataType::Boolean,
+            };
+            Field::new(*name, t, false)
+        })
+        .collect();
+    Arc::new(Schema::new(fields))
+}
+
+/// Rows as one Arrow record batch.
+pub fn record_batch(rows: &[Row], schema: &Arc<Schema>) -> RecordBatch {
+    let table: Vec<Vec<(&'static str, Value)>> = rows.iter().map(|r| r.columns()).collect();
+    let columns: Vec<ArrayRef> = (0..schema.fields().len())
+        .map(|k| -> ArrayRef {
+            let cells = table.iter().map(|r| &r[k].1);
+            match schema.field(k).data_type() {
+                DataType::Utf8 => Arc::new(StringArray::from_iter_values(cells.map(|v| match v {
+                    Value::Str(s) => s.as_str(),
+                    _ => unreachable!("column types follow Row::columns"),
+                }))),
+                DataType::UInt64 => {
+                    Arc::new(UInt64Array::from_iter_values(cells.map(|v| match v {
+                        Value::U64(x) => *x,
+                        _ => unreachable!("column types follow Row::columns"),
+                    })))
+                }
+                DataType::Float64 => {
+                    Arc::new(Float64Array::from_iter_values(cells.map(|v| match v {
+                        Value::F64(x) => *x,
+                        _ => unreachable!("column types follow Row::columns"),
+                    })))
+                }
+                _ => Arc::new(BooleanArray::from_iter(cells.map(|v| match v {
+                    Value::Bool(b) => Some(*b),
+                    _ => unreachable!("column types follow Row::columns"),
+                }))),
+            }
+        })
+        .collect();
+    RecordBatch::try_new(schema.clone(), columns).expect("columns match the schema")
+}
+
+/// Streams rows into `runs.csv` and `runs.parquet` (see the module docs).
+pub struct ResultsWriter {
+    dir: PathBuf,
+    csv: BufWriter<File>,
+    parquet: ArrowWriter<File>,
+    schema: Arc<Schema>,
+    pending: Vec<Row>,
+    rows: u64,
+}
+
+impl ResultsWriter {
+    /// Starts the files in `dir` (which must exist).
+    pub fn create(dir: &Path) -> Result<ResultsWriter, OutputError> {
+        let csv_path = dir.join("runs.csv.part");
+        let pq_path = dir.join("runs.parquet.part");
+        let mut csv = BufWriter::new(File::create(&csv_path).map_err(|e| out_err(&csv_path, e))?);
+        csv.write_all(csv_header().as_bytes())
+            .map_err(|e| out_err(&csv_path, e))?;
+        let schema = schema();
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_created_by(format!("bugnav {}", env!("CARGO_PKG_VERSION")))
+            .build();
+        let file = File::create(&pq_path).map_err(|e| out_err(&pq_path, e))?;
+        let parquet = ArrowWriter::try_new(file, schema.clone(), Some(props))
+            .map_err(|e| out_err(&pq_path, e))?;
+        Ok(ResultsWriter {
+            dir: dir.to_path_buf(),
+            csv,
+            parquet,
+            schema,
+            pending: Vec::new(),
+            rows: 0,
+        })
+    }
+
+    /// Appends a row: to the CSV at once (flushed), to the Parquet row group.
+    pub fn write(&mut self, row: Row) -> Result<(), OutputError> {
+        let csv_path = self.dir.join("runs.csv.part");
+        self.csv
+            .write_all(csv_line(&row).as_bytes())
+            .map_err(|e| out_err(&csv_path, e))?;
+        self.csv.flush().map_err(|e| out_err(&csv_path, e))?;
+        self.pending.push(row);
+        self.rows += 1;
+        if self.pending.len() >= BATCH {
+            self.flush_parquet()?;
+        }
+        Ok(())
+    }
+
+    fn flush_parquet(&mut self) -> Result<(), OutputError> {
+        if self.pending.is_empty() {
+            return Ok(());
+        }
+        let batch = record_batch(&self.pending, &self.schema);
+        self.parquet
+            .write(&batch)
+            .map_err(|e| out_err(&self.dir.join("runs.parquet.part"), e))?;
+        self.parquet
+            .flush()
+            .map_err(|e| out_err(&self.dir.join("runs.parquet.part"), e))?;
+        self.pending.clear();
+        Ok(())
+    }
+
+    /// Rows written so far.
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+
+    /// Closes both files and renames them into place. Returns the number of rows.
+    pub fn finish(mut self) -> Result<u64, OutputError> {
+        self.flush_parquet()?;
+        let csv_part = self.dir.join("runs.csv.part");
+        let pq_part = self.dir.join("runs.parquet.part");
+        let file = self
+            .csv
+            .into_inner()
+            .map_err(|e| out_err(&csv_part, e.error()))?;
+        file.sync_all().map_err(|e| out_err(&csv_part, e))?;
+        self.parquet.close().map_err(|e| out_err(&pq_part, e))?;
+        for (part, name) in [(csv_part, "runs.csv"), (pq_part, "runs.parquet")] {
+            std::fs::rename(&part, self.dir.join(name)).map_err(|e| out_err(&part, e))?;
+        }
+        Ok(self.rows)
+    }
+}
+
+/// A trajectory as CSV: one row per control tick (true pose, estimate, perceived range,
+/// state, events, command), then a final row with the outcome.
+pub fn trajectory_csv(res: &EpisodeResult) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from(
+        "tick,time_s,x,y,heading,est_x,est_y,range,state,events,v_cmd,w_cmd,blocked\n",
+    );
+    for p in &res.trajectory {
+        let e = p.events;
+        let events: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
+            .iter()
+            .filter(|(on, _)| *on)
+            .map(|(_, name)| *name)
+            .collect();
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            p.tick,
+            p.time,
+            p.pose.position.x,
+            p.pose.position.y,
+            p.pose.heading,
+            p.estimate.x,
+            p.estimate.y,
+            p.range,
+            p.state,
+            events.join("+"),
+            p.cmd.v,
+            p.cmd.w,
+            u8::from(p.blocked)
+        );
+    }
+    s
+}

@@ -1,0 +1,689 @@
+//! Study files (TOML), their validation, and the episodes they describe.
+//!
+//! A study is a list of experiments; an experiment runs some algorithms in some
+//! environments under a sweep of noise levels (the product of the listed axes, or an
+//! explicit list of combinations), a number of trials per cell. Example:
+//!
+//! ```toml
+//! name = "smoke"
+//! seed = 1                 # the study seed: every random stream derives from it
+//! time_limit = 60.0        # s (the paper: 300)
+//! goal_radius = 1.0        # m
+//!
+//! [[experiment]]
+//! name = "drift"
+//! algorithms = ["com1", "alg2"]
+//! environments = { generated = 10 }          # generator seeds 0..10 (first_seed = 0)
+//! noise = { odometry_sigma = [0.0, 0.1] }    # m per tick, as the authors coded it
+//! trials = 1
+//! ```
+//!
+//! Noise axes (all lists, default `[0.0]`): `odometry_sigma` (m per tick, as coded),
+//! `velocity_sigma` (m/s) and `heading_rate_sigma` (rad/s) (the physically stated
+//! odometry model), `false_positive` (per wall-following tick), `false_negative`
+//! (per segment, or per tick with `fn_model = "per-tick"`), `distance_sigma` (m),
+//! `range_sigma` (m), `range_dropout` (per ray and tick). `combinations = [{ ... }, ...]`
+//! lists cells explicitly instead. Environments: `{ generated = N, first_seed = 0,
+//! generator = { p_straight = 0.7, ... } }` or `{ folder = "maps/" }` (every native
+//! .toml and map_server .yaml in it, by name; a relative folder is relative to the study
+//! file; images belong to their YAML files and are not maps of their own).
+//!
+//! Everything is checked before anything runs; an error names the file and the key.
+
+use std::path::{Path, PathBuf};
+
+use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
+use bugnav_env::generator::GeneratorParams;
+use bugnav_sim::map::toml_error_line;
+use bugnav_sim::noise::{NoiseModel, OdometryNoise};
+use bugnav_sim::registry::{self, AlgorithmInfo};
+use bugnav_sim::seeds::fnv1a;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// An error in a study file: names the file and the key.
+#[derive(Debug, Error, PartialEq)]
+#[error("{origin}: {message}")]
+pub struct StudyError {
+    /// The study file.
+    pub origin: String,
+    /// What is wrong, naming the key.
+    pub message: String,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+fn default_time_limit() -> f64 {
+    300.0
+}
+fn default_goal_radius() -> f64 {
+    1.0
+}
+fn default_trials() -> u32 {
+    1
+}
+fn zero_axis() -> Vec<f64> {
+    vec![0.0]
+}
+
+/// The top level of a study file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyFile {
+    /// Name of the study (recorded in every row).
+    pub name: String,
+    /// Free text.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// The study seed.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Time limit of every episode, s.
+    #[serde(default = "default_time_limit")]
+    pub time_limit: f64,
+    /// Goal radius, m.
+    #[serde(default = "default_goal_radius")]
+    pub goal_radius: f64,
+    /// How the A* optimum is computed.
+    #[serde(default)]
+    pub astar: AStarFile,
+    /// The experiments, run in order.
+    #[serde(rename = "experiment")]
+    pub experiments: Vec<ExperimentFile>,
+}
+
+/// `[astar]`: the optimum that lengths are normalised by.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AStarFile {
+    /// Raster resolution, m.
+    #[serde(default = "default_astar_resolution")]
+    pub resolution: f64,
+    /// The paper's padded walls (as run: false).
+    #[serde(default)]
+    pub padded: bool,
+}
+
+fn default_astar_resolution() -> f64 {
+    0.1
+}
+
+impl Default for AStarFile {
+    fn default() -> Self {
+        AStarFile {
+            resolution: 0.1,
+            padded: false,
+        }
+    }
+}
+
+/// One `[[experiment]]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentFile {
+    /// Name (recorded in every row).
+    pub name: String,
+    /// Algorithm names (`bugnav algos`).
+    pub algorithms: Vec<String>,
+    /// Where the environments come from.
+    pub environments: EnvironmentsFile,
+    /// Episodes per (environment, algorithm, noise cell).
+    #[serde(default = "default_trials")]
+    pub trials: u32,
+    /// Noise axes; the sweep is their product.
+    #[serde(default)]
+    pub noise: NoiseAxes,
+    /// Explicit noise cells instead of the product of `noise`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub combinations: Option<Vec<NoiseLevels>>,
+    /// How false negatives are drawn: "per-segment" (default) or "per-tick".
+    #[serde(default = "default_fn_model")]
+    pub fn_model: String,
+}
+
+fn default_fn_model() -> String {
+    "per-segment".into()
+}
+
+/// `environments = { ... }`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentsFile {
+    /// This many generated environments.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generated: Option<u32>,
+    /// Seed of the first generated environment.
+    #[serde(default)]
+    pub first_seed: u64,
+    /// Generator parameters (defaults: the paper's as run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generator: Option<GeneratorFile>,
+    /// A folder of map files instead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub folder: Option<PathBuf>,
+}
+
+/// `generator = { ... }`: overrides of the generator's parameters.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneratorFile {
+    /// Probability of going straight.
+    pub p_straight: Option<f64>,
+    /// Corridor density threshold.
+    pub corridor_density: Option<f64>,
+    /// Door probability per corridor-wall pixel.
+    pub door_probability: Option<f64>,
+    /// Room split fraction.
+    pub room_split: Option<f64>,
+    /// Wall thickness, m.
+    pub wall_thickness: Option<f64>,
+}
+
+/// `noise = { ... }`: one list of levels per axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseAxes {
+    /// As-coded odometry sigma, m per tick.
+    #[serde(default = "zero_axis")]
+    pub odometry_sigma: Vec<f64>,
+    /// Velocity-model speed sigma, m/s.
+    #[serde(default = "zero_axis")]
+    pub velocity_sigma: Vec<f64>,
+    /// Velocity-model heading-rate sigma, rad/s.
+    #[serde(default = "zero_axis")]
+    pub heading_rate_sigma: Vec<f64>,
+    /// False-positive probability.
+    #[serde(default = "zero_axis")]
+    pub false_positive: Vec<f64>,
+    /// False-negative probability.
+    #[serde(default = "zero_axis")]
+    pub false_negative: Vec<f64>,
+    /// Distance-to-target sigma, m.
+    #[serde(default = "zero_axis")]
+    pub distance_sigma: Vec<f64>,
+    /// Range-sensor sigma, m.
+    #[serde(default = "zero_axis")]
+    pub range_sigma: Vec<f64>,
+    /// Range-sensor dropout probability.
+    #[serde(default = "zero_axis")]
+    pub range_dropout: Vec<f64>,
+}
+
+impl Default for NoiseAxes {
+    fn default() -> Self {
+        NoiseAxes {
+            odometry_sigma: zero_axis(),
+            velocity_sigma: zero_axis(),
+            heading_rate_sigma: zero_axis(),
+            false_positive: zero_axis(),
+            false_negative: zero_axis(),
+            distance_sigma: zero_axis(),
+            range_sigma: zero_axis(),
+            range_dropout: zero_axis(),
+        }
+    }
+}
+
+/// One noise cell: a level on every axis.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseLevels {
+    /// As-coded odometry sigma, m per tick.
+    #[serde(default)]
+    pub odometry_sigma: f64,
+    /// Velocity-model speed sigma, m/s.
+    #[serde(default)]
+    pub velocity_sigma: f64,
+    /// Velocity-model heading-rate sigma, rad/s.
+    #[serde(default)]
+    pub heading_rate_sigma: f64,
+    /// False-positive probability.
+    #[serde(default)]
+    pub false_positive: f64,
+    /// False-negative probability.
+    #[serde(default)]
+    pub false_negative: f64,
+    /// Distance-to-target sigma, m.
+    #[serde(default)]
+    pub distance_sigma: f64,
+    /// Range-sensor sigma, m.
+    #[serde(default)]
+    pub range_sigma: f64,
+    /// Range-sensor dropout probability.
+    #[serde(default)]
+    pub range_dropout: f64,
+}
+
+impl NoiseLevels {
+    /// The levels as (key, value) pairs, in a fixed order (also the column order).
+    pub fn named(&self) -> [(&'static str, f64); 8] {
+        [
+            ("odometry_sigma", self.odometry_sigma),
+            ("velocity_sigma", self.velocity_sigma),
+            ("heading_rate_sigma", self.heading_rate_sigma),
+            ("false_positive", self.false_positive),
+            ("false_negative", self.false_negative),
+            ("distance_sigma", self.distance_sigma),
+            ("range_sigma", self.range_sigma),
+            ("range_dropout", self.range_dropout),
+        ]
+    }
+
+    /// A stable key of the levels, for seed derivation.
+    pub fn key(&self) -> u64 {
+        let bytes: Vec<u8> = self
+            .named()
+            .iter()
+            .flat_map(|(_, v)| v.to_bits().to_le_bytes())
+            .collect();
+        fnv1a(&bytes)
+    }
+
+    /// The simulator's noise model of these levels.
+    pub fn model(&self) -> NoiseModel {
+        let odometry = if self.velocity_sigma > 0.0 || self.heading_rate_sigma > 0.0 {
+            OdometryNoise::Velocity {
+                sigma_speed: self.velocity_sigma,
+                sigma_heading_rate: self.heading_rate_sigma,
+            }
+        } else {
+            OdometryNoise::AsCoded {
+                sigma_per_tick: self.odometry_sigma,
+            }
+        };
+        NoiseModel {
+            odometry,
+            distance_sigma: self.distance_sigma,
+            range_sigma: self.range_sigma,
+            range_dropout: self.range_dropout,
+        }
+    }
+
+    fn check(&self, key: &str) -> Result<(), String> {
+        for (name, v) in self.named() {
+            if !v.is_finite() || v < 0.0 {
+                return Err(format!(
+                    "{key}.{name}: must be a finite number >= 0, found {v}"
+                ));
+            }
+            let probability = matches!(name, "false_positive" | "false_negative" | "range_dropout");
+            if probability && v > 1.0 {
+                return Err(format!(
+                    "{key}.{name}: must be a probability in [0, 1], found {v}"
+                ));
+            }
+        }
+        if self.odometry_sigma > 0.0 && (self.velocity_sigma > 0.0 || self.heading_rate_sigma > 0.0)
+        {
+            return Err(format!(
+                "{key}: odometry_sigma (as coded) and velocity_sigma/heading_rate_sigma (physical model) exclude each other"
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Where an experiment's environments come from, resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EnvironmentSource {
+    /// The generator with these parameters, seeds `first..first + count`.
+    Generated {
+        /// Generator parameters.
+        params: GeneratorParams,
+        /// First seed.
+        first: u64,
+        /// Number of environments.
+        count: u32,
+    },
+    /// Map files, sorted by name.
+    Files(Vec<PathBuf>),
+}
+
+impl EnvironmentSource {
+    /// Number of environments.
+    pub fn len(&self) -> usize {
+        match self {
+            EnvironmentSource::Generated { count, .. } => *count as usize,
+            EnvironmentSource::Files(f) => f.len(),
+        }
+    }
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The name of environment `i` as recorded in rows: `generated:SEED` or the file name.
+    pub fn name(&self, i: usize) -> String {
+        match self {
+            EnvironmentSource::Generated { first, .. } => format!("generated:{}", first + i as u64),
+            EnvironmentSource::Files(f) => f[i]
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+        }
+    }
+}
+
+/// An experiment, validated and resolved.
+#[derive(Clone, Debug)]
+pub struct Experiment {
+    /// Name.
+    pub name: String,
+    /// The algorithms.
+    pub algorithms: Vec<&'static AlgorithmInfo>,
+    /// The environments.
+    pub environments: EnvironmentSource,
+    /// The noise cells, in sweep order.
+    pub cells: Vec<NoiseLevels>,
+    /// Trials per cell.
+    pub trials: u32,
+    /// How false negatives are drawn.
+    pub fn_model: FalseNegativeModel,
+}
+
+impl Experiment {
+    /// Episodes of this experiment.
+    pub fn episodes(&self) -> u64 {
+        self.environments.len() as u64
+            * self.cells.len() as u64
+            * self.algorithms.len() as u64
+            * self.trials as u64
+    }
+}
+
+/// A validated study.
+#[derive(Clone, Debug)]
+pub struct Study {
+    /// The file as read (copied into results folders for provenance).
+    pub file: StudyFile,
+    /// The file's text.
+    pub text: String,
+    /// The experiments.
+    pub experiments: Vec<Experiment>,
+}
+
+/// One episode of a study: indices into it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EpisodeKey {
+    /// Position in the study's canonical order (experiment, environment, noise cell,
+    /// algorithm, trial): the episode's id.
+    pub index: u64,
+    /// Experiment.
+    pub experiment: usize,
+    /// Environment within the experiment.
+    pub environment: usize,
+    /// Noise cell within the experiment.
+    pub cell: usize,
+    /// Algorithm within the experiment.
+    pub algorithm: usize,
+    /// Trial.
+    pub trial: u32,
+}
+
+impl Study {
+    /// Reads and validates a study file.
+    pub fn load(path: &Path) -> Result<Study, StudyError> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| StudyError {
+            origin: origin.clone(),
+            message: format!("cannot read: {e}"),
+        })?;
+        Study::from_toml(&text, &origin, path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// Parses and validates a study from TOML text; folders are relative to `base`.
+    pub fn from_toml(text: &str, origin: &str, base: &Path) -> Result<Study, StudyError> {
+        let err = |message: String| StudyError {
+            origin: origin.to_string(),
+            message,
+        };
+        let file: StudyFile = toml::from_str(text).map_err(|e| err(toml_error_line(text, &e)))?;
+        if !(file.time_limit.is_finite() && file.time_limit > 0.0) {
+            return Err(err(format!(
+                "time_limit: must be a positive number of seconds, found {}",
+                file.time_limit
+            )));
+        }
+        if !(file.goal_radius.is_finite() && file.goal_radius > 0.0) {
+            return Err(err(format!(
+                "goal_radius: must be a positive number of metres, found {}",
+                file.goal_radius
+            )));
+        }
+        if !(file.astar.resolution.is_finite() && file.astar.resolution > 0.0) {
+            return Err(err(format!(
+                "astar.resolution: must be positive, found {}",
+                file.astar.resolution
+            )));
+        }
+        if file.experiments.is_empty() {
+            return Err(err("experiment: the study has no [[experiment]]".into()));
+        }
+        let mut experiments = Vec::new();
+        for (k, e) in file.experiments.iter().enumerate() {
+            let key = format!("experiment[{k}] ({})", e.name);
+            experiments.push(resolve_experiment(e, &key, base).map_err(err)?);
+        }
+        Ok(Study {
+            file,
+            text: text.to_string(),
+            experiments,
+        })
+    }
+
+    /// Total number of episodes.
+    pub fn episodes(&self) -> u64 {
+        self.experiments.iter().map(|e| e.episodes()).sum()
+    }
+
+    /// The episode with id `index` (canonical order), if it exists.
+    pub fn episode(&self, mut index: u64) -> Option<EpisodeKey> {
+        let id = index;
+        for (x, e) in self.experiments.iter().enumerate() {
+            if index < e.episodes() {
+                let t = e.trials as u64;
+                let a = e.algorithms.len() as u64;
+                let c = e.cells.len() as u64;
+                let trial = (index % t) as u32;
+                let algorithm = ((index / t) % a) as usize;
+                let cell = ((index / (t * a)) % c) as usize;
+                let environment = (index / (t * a * c)) as usize;
+                return Some(EpisodeKey {
+                    index: id,
+                    experiment: x,
+                    environment,
+                    cell,
+                    algorithm,
+                    trial,
+                });
+            }
+            index -= e.episodes();
+        }
+        None
+    }
+
+    /// The seeds of an episode: (controller, noise). They derive from the study seed, the
+    /// environment, the algorithm, the noise levels and the trial, never from the order
+    /// of execution.
+    pub fn seeds(&self, key: &EpisodeKey) -> (u64, u64) {
+        use bugnav_sim::seeds::{Purpose, derive};
+        let e = &self.experiments[key.experiment];
+        let keys = [
+            fnv1a(e.environments.name(key.environment).as_bytes()),
+            fnv1a(e.algorithms[key.algorithm].name.as_bytes()),
+            e.cells[key.cell].key(),
+            key.trial as u64,
+        ];
+        (
+            derive(self.file.seed, Purpose::Controller, &keys),
+            derive(self.file.seed, Purpose::Noise, &keys),
+        )
+    }
+
+    /// The recognition failures of an episode's noise cell.
+    pub fn recognition(&self, key: &EpisodeKey) -> RecognitionFailures {
+        let e = &self.experiments[key.experiment];
+        let l = e.cells[key.cell];
+        RecognitionFailures {
+            false_positive: l.false_positive,
+            false_negative: l.false_negative,
+            model: e.fn_model,
+        }
+    }
+}
+
+fn resolve_experiment(e: &ExperimentFile, key: &str, base: &Path) -> Result<Experiment, String> {
+    if e.algorithms.is_empty() {
+        return Err(format!(
+            "{key}.algorithms: the list is empty; valid names: {}",
+            registry::valid_names().join(", ")
+        ));
+    }
+    let mut algorithms = Vec::new();
+    for name in &e.algorithms {
+        let a = registry::find(name).map_err(|err| format!("{key}.algorithms: {err}"))?;
+        if algorithms.iter().any(|b: &&AlgorithmInfo| b.name == a.name) {
+            return Err(format!("{key}.algorithms: '{name}' is listed twice"));
+        }
+        algorithms.push(a);
+    }
+    if e.trials == 0 {
+        return Err(format!("{key}.trials: must be at least 1"));
+    }
+    let fn_model = match e.fn_model.as_str() {
+        "per-segment" => FalseNegativeModel::PerSegment,
+        "per-tick" => FalseNegativeModel::PerTick,
+        other => {
+            return Err(format!(
+                "{key}.fn_model: '{other}' is neither \"per-segment\" nor \"per-tick\""
+            ));
+        }
+    };
+    let cells = match &e.combinations {
+        Some(list) => {
+            if list.is_empty() {
+                return Err(format!("{key}.combinations: the list is empty"));
+            }
+            if e.noise != NoiseAxes::default() {
+                return Err(format!(
+                    "{key}: give either noise axes or combinations, not both"
+                ));
+            }
+            list.clone()
+        }
+        None => product(&e.noise, key)?,
+    };
+    for (k, c) in cells.iter().enumerate() {
+        c.check(&format!("{key}.noise (cell {k})"))?;
+    }
+    let environments = resolve_environments(&e.environments, &format!("{key}.environments"), base)?;
+    Ok(Experiment {
+        name: e.name.clone(),
+        algorithms,
+        environments,
+        cells,
+        trials: e.trials,
+        fn_model,
+    })
+}
+
+fn product(axes: &NoiseAxes, key: &str) -> Result<Vec<NoiseLevels>, String> {
+    let lists: [(&str, &Vec<f64>); 8] = [
+        ("odometry_sigma", &axes.odometry_sigma),
+        ("velocity_sigma", &axes.velocity_sigma),
+        ("heading_rate_sigma", &axes.heading_rate_sigma),
+        ("false_positive", &axes.false_positive),
+        ("false_negative", &axes.false_negative),
+        ("distance_sigma", &axes.distance_sigma),
+        ("range_sigma", &axes.range_sigma),
+        ("range_dropout", &axes.range_dropout),
+    ];
+    for (name, l) in &lists {
+        if l.is_empty() {
+            return Err(format!("{key}.noise.{name}: the list is empty"));
+        }
+        if let Some(v) = l.iter().find(|v| !v.is_finite() || **v < 0.0) {
+            return Err(format!(
+                "{key}.noise.{name}: must be finite and >= 0, found {v}"
+            ));
+        }
+    }
+    let mut cells = vec![NoiseLevels::default()];
+    for (name, list) in lists {
+        cells = cells
+            .into_iter()
+            .flat_map(|c| {
+                list.iter().map(move |&v| {
+                    let mut c = c;
+                    match name {
+                        "odometry_sigma" => c.odometry_sigma = v,
+                        "velocity_sigma" => c.velocity_sigma = v,
+                        "heading_rate_sigma" => c.heading_rate_sigma = v,
+                        "false_positive" => c.false_positive = v,
+                        "false_negative" => c.false_negative = v,
+                        "distance_sigma" => c.distance_sigma = v,
+                        "range_sigma" => c.range_sigma = v,
+                        _ => c.range_dropout = v,
+                    }
+                    c
+                })
+            })
+            .collect();
+    }
+    Ok(cells)
+}
+
+fn resolve_environments(
+    e: &EnvironmentsFile,
+    key: &str,
+    base: &Path,
+) -> Result<EnvironmentSource, String> {
+    match (e.generated, &e.folder) {
+        (Some(_), Some(_)) => Err(format!("{key}: give either generated or folder, not both")),
+        (None, None) => Err(format!("{key}: give generated = N or folder = \"...\"")),
+        (Some(0), None) => Err(format!("{key}.generated: must be at least 1")),
+        (Some(count), None) => {
+            let mut params = GeneratorParams::default();
+            if let Some(g) = &e.generator {
+                params.p_straight = g.p_straight.unwrap_or(params.p_straight);
+                params.corridor_density = g.corridor_density.unwrap_or(params.corridor_density);
+                params.door_probability = g.door_probability.unwrap_or(params.door_probability);
+                params.room_split = g.room_split.unwrap_or(params.room_split);
+                params.wall_thickness = g.wall_thickness.unwrap_or(params.wall_thickness);
+            }
+            params
+                .validate()
+                .map_err(|err| format!("{key}.generator: {err}"))?;
+            Ok(EnvironmentSource::Generated {
+                params,
+                first: e.first_seed,
+                count,
+            })
+        }
+        (None, Some(folder)) => {
+            let dir = if folder.is_absolute() {
+                folder.clone()
+            } else {
+                base.join(folder)
+            };
+            let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+                .map_err(|err| format!("{key}.folder: cannot read {}: {err}", dir.display()))?
+                .filter_map(|entry| entry.ok().map(|en| en.path()))
+                .filter(|p| {
+                    matches!(
+                        p.extension().and_then(|x| x.to_str()),
+                        Some("toml" | "yaml" | "yml")
+                    )
+                })
+                .collect();
+            files.sort();
+            if files.is_empty() {
+                return Err(format!(
+                    "{key}.folder: no map files (.toml, .yaml) in {}",
+                    dir.display()
+                ));
+            }
+            Ok(EnvironmentSource::Files(files))
+        }
+    }
+}

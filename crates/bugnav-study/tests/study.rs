@@ -1,0 +1,264 @@
+//! Study files, the sweep runner and its files (issue 5).
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use bugnav_study::presets;
+use bugnav_study::runner::{RunOptions, run_study};
+use bugnav_study::study::Study;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bugnav-study-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn study(text: &str) -> Result<Study, String> {
+    Study::from_toml(text, "test.toml", Path::new(".")).map_err(|e| e.to_string())
+}
+
+const SMALL: &str = r#"
+name = "small"
+seed = 3
+time_limit = 30.0
+[[experiment]]
+name = "a"
+algorithms = ["bug2", "alg2"]
+environments = { generated = 3 }
+noise = { odometry_sigma = [0.0, 0.1], distance_sigma = [0.0, 1.0] }
+trials = 2
+"#;
+
+fn run(
+    s: &Study,
+    out: &Path,
+    jobs: usize,
+    stop_after: Option<u64>,
+) -> bugnav_study::runner::RunSummary {
+    let stop = AtomicBool::new(false);
+    let progress = |done: u64, _: u64| {
+        if Some(done) == stop_after {
+            stop.store(true, Ordering::SeqCst);
+        }
+    };
+    run_study(
+        s,
+        out,
+        &RunOptions {
+            jobs,
+            trajectories: false,
+            stop: &stop,
+            progress: &progress,
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn bad_study_files_are_refused_naming_the_key_and_the_file() {
+    let cases = [
+        (
+            SMALL.replace("trials = 2", "trials = 2\ntrails = 3"),
+            "unknown field `trails`",
+        ),
+        (
+            SMALL.replace(r#"["bug2", "alg2"]"#, "[]"),
+            "algorithms: the list is empty",
+        ),
+        (
+            SMALL.replace(
+                "distance_sigma = [0.0, 1.0]",
+                "distance_sigma = [0.0, -1.0]",
+            ),
+            "noise.distance_sigma",
+        ),
+        (
+            SMALL.replace("\"alg2\"", "\"alg3\""),
+            "unknown algorithm 'alg3'",
+        ),
+        (
+            SMALL.replace("generated = 3", "generated = 0"),
+            "environments.generated",
+        ),
+        (
+            SMALL.replace("time_limit = 30.0", "time_limit = -1.0"),
+            "time_limit",
+        ),
+        (
+            SMALL.replace("odometry_sigma = [0.0, 0.1]", "false_positive = [1.5]"),
+            "false_positive: must be a probability",
+        ),
+        (
+            SMALL.replace("[[experiment]]", "[[experimnt]]"),
+            "unknown field `experimnt`",
+        ),
+    ];
+    for (text, expect) in cases {
+        let e = study(&text).unwrap_err();
+        assert!(
+            e.starts_with("test.toml: ") && e.contains(expect),
+            "expected '{expect}' in: {e}"
+        );
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+}
+
+#[test]
+fn the_sweep_is_the_product_of_the_axes_in_a_stable_order() {
+    let s = study(SMALL).unwrap();
+    assert_eq!(s.episodes(), 3 * 4 * 2 * 2);
+    // Ids enumerate (environment, cell, algorithm, trial) and back.
+    let mut seen = std::collections::HashSet::new();
+    for id in 0..s.episodes() {
+        let k = s.episode(id).unwrap();
+        assert_eq!(k.index, id);
+        assert!(seen.insert((k.environment, k.cell, k.algorithm, k.trial)));
+    }
+    assert!(s.episode(s.episodes()).is_none());
+    // Seeds depend on what the episode is, not where it is in the order: reordering the
+    // algorithms keeps every episode's seeds.
+    let swapped = study(&SMALL.replace(r#"["bug2", "alg2"]"#, r#"["alg2", "bug2"]"#)).unwrap();
+    for id in 0..s.episodes() {
+        let k = s.episode(id).unwrap();
+        let mut k2 = k;
+        k2.algorithm = 1 - k.algorithm;
+        assert_eq!(s.seeds(&k), swapped.seeds(&k2));
+    }
+    // Different trials, algorithms or noise levels get different streams.
+    let k0 = s.episode(0).unwrap();
+    let k1 = s.episode(1).unwrap();
+    assert_ne!(s.seeds(&k0), s.seeds(&k1));
+}
+
+#[test]
+fn one_and_two_threads_write_identical_files_readable_as_parquet() {
+    let s = study(SMALL).unwrap();
+    let (a, b) = (tmp("jobs1"), tmp("jobs2"));
+    let ra = run(&s, &a, 1, None);
+    run(&s, &b, 2, None);
+    for f in ["runs.csv", "runs.parquet", "study.toml", "provenance.json"] {
+        assert!(
+            std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+    assert_eq!(ra.written, s.episodes());
+    let reader =
+        ParquetRecordBatchReaderBuilder::try_new(File::open(a.join("runs.parquet")).unwrap())
+            .unwrap()
+            .build()
+            .unwrap();
+    let rows: usize = reader.map(|b| b.unwrap().num_rows()).sum();
+    assert_eq!(rows as u64, s.episodes());
+    let csv = std::fs::read_to_string(a.join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count() as u64, 1 + s.episodes());
+    // Noise makes a difference; the as-run length is the path plus the closest approach.
+    for r in &ra.rows {
+        assert!((r.length_m - (r.path_length_m + r.min_distance_m)).abs() < 1e-12);
+        assert!((r.normalized_length - r.length_m / r.astar_m).abs() < 1e-12);
+    }
+    assert!(
+        std::fs::read_to_string(a.join("provenance.json"))
+            .unwrap()
+            .contains("\"complete\": true")
+    );
+}
+
+#[test]
+fn a_stopped_sweep_leaves_valid_files_holding_a_prefix() {
+    let s = study(SMALL).unwrap();
+    let full = tmp("full");
+    let all = run(&s, &full, 2, None);
+    let part = tmp("part");
+    let stopped = run(&s, &part, 2, Some(10));
+    assert!(
+        stopped.written >= 10 && stopped.written < s.episodes(),
+        "{}",
+        stopped.written
+    );
+    // The rows written are exactly the first ones of the full run.
+    assert_eq!(stopped.rows[..], all.rows[..stopped.written as usize]);
+    let csv = std::fs::read_to_string(part.join("runs.csv")).unwrap();
+    let full_csv = std::fs::read_to_string(full.join("runs.csv")).unwrap();
+    assert!(full_csv.starts_with(&csv));
+    let reader =
+        ParquetRecordBatchReaderBuilder::try_new(File::open(part.join("runs.parquet")).unwrap())
+            .unwrap()
+            .build()
+            .unwrap();
+    assert_eq!(
+        reader.map(|b| b.unwrap().num_rows()).sum::<usize>() as u64,
+        stopped.written
+    );
+    assert!(
+        std::fs::read_to_string(part.join("provenance.json"))
+            .unwrap()
+            .contains("\"complete\": false")
+    );
+    // A second sweep into a folder with results is refused.
+    let stop = AtomicBool::new(false);
+    let e = run_study(
+        &s,
+        &part,
+        &RunOptions {
+            jobs: 1,
+            trajectories: false,
+            stop: &stop,
+            progress: &|_, _| {},
+        },
+    )
+    .err()
+    .unwrap();
+    assert!(e.to_string().contains("already holds results"), "{e}");
+}
+
+#[test]
+fn trajectories_on_request() {
+    let s = study(&SMALL.replace("generated = 3", "generated = 1")).unwrap();
+    let out = tmp("traj");
+    let stop = AtomicBool::new(false);
+    run_study(
+        &s,
+        &out,
+        &RunOptions {
+            jobs: 2,
+            trajectories: true,
+            stop: &stop,
+            progress: &|_, _| {},
+        },
+    )
+    .unwrap();
+    let n = std::fs::read_dir(out.join("trajectories")).unwrap().count() as u64;
+    assert_eq!(n, s.episodes());
+    let t = std::fs::read_to_string(out.join("trajectories/episode_000000.csv")).unwrap();
+    assert!(t.starts_with("tick,time_s,x,y,"));
+}
+
+#[test]
+fn the_presets_are_the_example_files_and_the_paper_protocol() {
+    let paper = presets::preset("paper").unwrap();
+    let file = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/studies/paper.toml"
+    ))
+    .unwrap();
+    assert_eq!(paper.text, file);
+    assert_eq!(paper.file.time_limit, 300.0);
+    assert_eq!(paper.file.goal_radius, 1.0);
+    let counts: Vec<usize> = paper
+        .experiments
+        .iter()
+        .map(|e| e.environments.len())
+        .collect();
+    assert_eq!(counts, [200, 209, 100, 100, 100]);
+    let smoke = presets::preset("smoke").unwrap();
+    assert!(smoke.episodes() >= 200 && smoke.episodes() <= 1000);
+    assert!(
+        presets::preset("nope")
+            .unwrap_err()
+            .to_string()
+            .contains("paper, smoke")
+    );
+}
