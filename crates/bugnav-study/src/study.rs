@@ -255,19 +255,77 @@ pub struct NoiseLevels {
     pub range_dropout: f64,
 }
 
-impl NoiseLevels {
-    /// The levels as (key, value) pairs, in a fixed order (also the column order).
-    pub fn named(&self) -> [(&'static str, f64); 8] {
+/// The noise axes, in column order.
+pub const AXES: [&str; 8] = [
+    "odometry_sigma",
+    "velocity_sigma",
+    "heading_rate_sigma",
+    "false_positive",
+    "false_negative",
+    "distance_sigma",
+    "range_sigma",
+    "range_dropout",
+];
+
+impl NoiseAxes {
+    /// The level lists, in the order of [`AXES`].
+    pub fn lists(&self) -> [&Vec<f64>; 8] {
         [
-            ("odometry_sigma", self.odometry_sigma),
-            ("velocity_sigma", self.velocity_sigma),
-            ("heading_rate_sigma", self.heading_rate_sigma),
-            ("false_positive", self.false_positive),
-            ("false_negative", self.false_negative),
-            ("distance_sigma", self.distance_sigma),
-            ("range_sigma", self.range_sigma),
-            ("range_dropout", self.range_dropout),
+            &self.odometry_sigma,
+            &self.velocity_sigma,
+            &self.heading_rate_sigma,
+            &self.false_positive,
+            &self.false_negative,
+            &self.distance_sigma,
+            &self.range_sigma,
+            &self.range_dropout,
         ]
+    }
+}
+
+impl NoiseLevels {
+    /// The levels, in the order of [`AXES`].
+    pub fn values(&self) -> [f64; 8] {
+        [
+            self.odometry_sigma,
+            self.velocity_sigma,
+            self.heading_rate_sigma,
+            self.false_positive,
+            self.false_negative,
+            self.distance_sigma,
+            self.range_sigma,
+            self.range_dropout,
+        ]
+    }
+
+    /// Levels from values in the order of [`AXES`].
+    pub fn from_values(v: [f64; 8]) -> Self {
+        let [
+            odometry_sigma,
+            velocity_sigma,
+            heading_rate_sigma,
+            false_positive,
+            false_negative,
+            distance_sigma,
+            range_sigma,
+            range_dropout,
+        ] = v;
+        NoiseLevels {
+            odometry_sigma,
+            velocity_sigma,
+            heading_rate_sigma,
+            false_positive,
+            false_negative,
+            distance_sigma,
+            range_sigma,
+            range_dropout,
+        }
+    }
+
+    /// The levels as (key, value) pairs, in the order of [`AXES`] (also the column order).
+    pub fn named(&self) -> [(&'static str, f64); 8] {
+        let v = self.values();
+        core::array::from_fn(|k| (AXES[k], v[k]))
     }
 
     /// A stable key of the levels, for seed derivation.
@@ -588,17 +646,8 @@ fn resolve_experiment(e: &ExperimentFile, key: &str, base: &Path) -> Result<Expe
 }
 
 fn product(axes: &NoiseAxes, key: &str) -> Result<Vec<NoiseLevels>, String> {
-    let lists: [(&str, &Vec<f64>); 8] = [
-        ("odometry_sigma", &axes.odometry_sigma),
-        ("velocity_sigma", &axes.velocity_sigma),
-        ("heading_rate_sigma", &axes.heading_rate_sigma),
-        ("false_positive", &axes.false_positive),
-        ("false_negative", &axes.false_negative),
-        ("distance_sigma", &axes.distance_sigma),
-        ("range_sigma", &axes.range_sigma),
-        ("range_dropout", &axes.range_dropout),
-    ];
-    for (name, l) in &lists {
+    let lists = axes.lists();
+    for (name, l) in AXES.iter().zip(lists) {
         if l.is_empty() {
             return Err(format!("{key}.noise.{name}: the list is empty"));
         }
@@ -608,29 +657,20 @@ fn product(axes: &NoiseAxes, key: &str) -> Result<Vec<NoiseLevels>, String> {
             ));
         }
     }
-    let mut cells = vec![NoiseLevels::default()];
-    for (name, list) in lists {
+    let mut cells = vec![[0.0; 8]];
+    for (k, list) in lists.iter().enumerate() {
         cells = cells
             .into_iter()
             .flat_map(|c| {
                 list.iter().map(move |&v| {
                     let mut c = c;
-                    match name {
-                        "odometry_sigma" => c.odometry_sigma = v,
-                        "velocity_sigma" => c.velocity_sigma = v,
-                        "heading_rate_sigma" => c.heading_rate_sigma = v,
-                        "false_positive" => c.false_positive = v,
-                        "false_negative" => c.false_negative = v,
-                        "distance_sigma" => c.distance_sigma = v,
-                        "range_sigma" => c.range_sigma = v,
-                        _ => c.range_dropout = v,
-                    }
+                    c[k] = v;
                     c
                 })
             })
             .collect();
     }
-    Ok(cells)
+    Ok(cells.into_iter().map(NoiseLevels::from_values).collect())
 }
 
 fn resolve_environments(
