@@ -3,6 +3,7 @@
 
 mod env;
 mod maps;
+mod rerun;
 mod run;
 mod sweep;
 
@@ -28,6 +29,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Run a built-in study: `paper` (the paper's five experiments) or `smoke`.
     Study(sweep::StudyArgs),
+    /// Join the shard folders of a sweep (`sweep --shard K/N`) into one results folder.
+    Merge(sweep::MergeArgs),
     /// Environments: generate (the paper's Fig. 9 generator), convert between formats, A* optimum.
     #[command(subcommand)]
     Env(env::EnvCommand),
@@ -40,6 +43,7 @@ fn main() {
         Command::Env(cmd) => env::run(&cmd),
         Command::Sweep(args) => sweep::sweep(&args),
         Command::Study(args) => sweep::study(&args),
+        Command::Merge(args) => sweep::merge_shards(&args),
         Command::Algos => {
             for a in bugnav_sim::registry::ALGORITHMS {
                 println!("{:<6} {}", a.name, a.summary);

@@ -49,13 +49,21 @@ fn positive(s: &str) -> Result<f64, String> {
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Map file: bugnav TOML (see examples/maps/), map_server YAML, PNG or PGM.
-    #[arg(long, value_name = "FILE")]
-    map: PathBuf,
+    #[arg(long, value_name = "FILE", required_unless_present = "from")]
+    map: Option<PathBuf>,
     #[command(flatten)]
     map_args: crate::maps::MapArgs,
     /// Behaviour to run (`bugnav algos` lists them).
-    #[arg(long, value_name = "NAME", value_parser = parse_algo)]
-    algo: &'static AlgorithmInfo,
+    #[arg(long, value_name = "NAME", value_parser = parse_algo, required_unless_present = "from")]
+    algo: Option<&'static AlgorithmInfo>,
+    /// Re-run one episode of a results folder (from `bugnav sweep`) with its exact seeds
+    /// and parameters; needs --episode. Writes its trajectory and picture, and checks that
+    /// its summary equals the folder's row.
+    #[arg(long, value_name = "DIR", requires = "episode", conflicts_with_all = ["map", "algo"])]
+    from: Option<PathBuf>,
+    /// The episode id (the `episode` column of runs.csv), with --from.
+    #[arg(long, value_name = "ID", requires = "from")]
+    episode: Option<u64>,
     /// Seed of the run's random streams: the same seed gives the same run, byte for byte.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -111,7 +119,9 @@ struct Summary<'a> {
     min_distance_m: f64,
 }
 
-fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
+/// The picture of a run: the map, the true and estimated trajectories, and the hit,
+/// leave and reversal points.
+pub fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
     let mut pic = Picture::new(map, title);
     pic.track(Track {
         points: res.trajectory.iter().map(|p| p.estimate).collect(),
@@ -146,7 +156,13 @@ fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
 
 /// Runs `bugnav run`.
 pub fn run(args: &RunArgs) -> Result<()> {
-    let map = args.map_args.load(&args.map)?;
+    if let (Some(dir), Some(id)) = (&args.from, args.episode) {
+        return crate::rerun::rerun(dir, id, &args.out);
+    }
+    let (Some(map_path), Some(algo)) = (&args.map, args.algo) else {
+        anyhow::bail!("--map and --algo are required (or --from DIR --episode ID)");
+    };
+    let map = args.map_args.load(map_path)?;
     let world = World::new(map);
     let cfg = EpisodeConfig {
         tick_rate: args.tick_rate,
@@ -164,7 +180,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         false_negative: args.false_negative,
         model,
     };
-    let mut controller = (args.algo.build)(&ControllerParams {
+    let mut controller = (algo.build)(&ControllerParams {
         seed: controller_seed,
         recognition,
     });
@@ -176,7 +192,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     write_atomic(&out("trajectory.csv"), trajectory_csv(&res).as_bytes())?;
     let title = format!(
         "{} in {}: {} ({:.1} s)",
-        args.algo.name,
+        algo.name,
         world.map.name,
         res.outcome.as_str(),
         res.time
@@ -187,9 +203,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
     )?;
     let summary = Summary {
         bugnav_version: env!("CARGO_PKG_VERSION"),
-        map: args.map.display().to_string(),
+        map: map_path.display().to_string(),
         map_name: &world.map.name,
-        algorithm: args.algo.name,
+        algorithm: algo.name,
         seed: args.seed,
         controller_seed,
         time_limit_s: cfg.time_limit,
@@ -215,8 +231,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
     write_atomic(&out("summary.json"), json.as_bytes())?;
     println!(
         "{} in {}: {} after {:.1} s, path {:.2} m, {} hits, {} leaves, {} reversals, {} contacts ({}); wrote {}",
-        args.algo.name,
-        args.map.display(),
+        algo.name,
+        map_path.display(),
         res.outcome.as_str(),
         res.time,
         res.path_length,

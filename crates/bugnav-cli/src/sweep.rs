@@ -10,8 +10,9 @@ use anyhow::{Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use bugnav_study::merge::merge;
 use bugnav_study::presets;
-use bugnav_study::runner::{RunOptions, run_study};
+use bugnav_study::runner::{RunOptions, Shard, run_study};
 use bugnav_study::study::Study;
 use bugnav_study::summary::success_table;
 
@@ -36,6 +37,34 @@ pub struct SweepFlags {
     /// Also write every episode's trajectory to DIR/trajectories/episode_ID.csv.
     #[arg(long)]
     trajectories: bool,
+    /// Run only shard K of N: the episodes whose id is K-1 modulo N (join them with `bugnav merge`).
+    #[arg(long, value_name = "K/N", value_parser = Shard::parse)]
+    shard: Option<Shard>,
+    /// Discard the results of a different study found in DIR instead of refusing.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Flags of `bugnav merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The merged results folder.
+    out: PathBuf,
+    /// The shard folders (from `bugnav sweep --shard K/N`).
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+}
+
+/// Runs `bugnav merge`.
+pub fn merge_shards(args: &MergeArgs) -> Result<()> {
+    let m = merge(&args.out, &args.shards)?;
+    println!(
+        "merged {} shards: {} episodes into {}",
+        m.shards,
+        m.episodes,
+        args.out.display()
+    );
+    Ok(())
 }
 
 /// Flags of `bugnav sweep`.
@@ -86,7 +115,8 @@ fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
             );
         });
     }
-    let total = study.episodes();
+    let shard = flags.shard.unwrap_or(Shard::WHOLE);
+    let total = shard.len(study.episodes());
     let bar = if std::env::var_os("CI").is_some() {
         ProgressBar::hidden()
     } else {
@@ -104,6 +134,8 @@ fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
         &flags.out,
         &RunOptions {
             jobs,
+            shard,
+            force: flags.force,
             trajectories: flags.trajectories,
             stop: &stop,
             progress: &progress,
@@ -113,12 +145,23 @@ fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     print!("{}", success_table(study, &summary.rows));
+    if summary.resumed > 0 {
+        println!("resumed: {} episodes were already on disk", summary.resumed);
+    }
+    let ran = summary.written - summary.resumed;
     println!(
-        "{} of {} episodes in {wall:.1} s ({:.0} episodes/s, {:.0} simulated s per wall s, {jobs} threads); wrote {}",
+        "{} of {} episodes{} in {wall:.1} s ({:.0} episodes/s, {:.0} simulated s per wall s, {jobs} threads, bookkeeping {:.2} s = {:.1} %); wrote {}",
         summary.written,
         summary.total,
-        summary.written as f64 / wall,
+        if shard == Shard::WHOLE {
+            String::new()
+        } else {
+            format!(" of shard {shard}")
+        },
+        ran as f64 / wall,
         summary.ticks as f64 / 10.0 / wall,
+        summary.bookkeeping_s,
+        100.0 * summary.bookkeeping_s / wall,
         flags.out.display()
     );
     if summary.written < summary.total {

@@ -4,6 +4,7 @@
 //!   validated before anything runs, and the canonical order of its episodes;
 //! - [`runner`]: the parallel sweep, deterministic whatever the thread count, stoppable;
 //! - [`row`], [`output`]: one row per episode, written to `runs.csv` and `runs.parquet`;
+//! - [`merge`]: joining the shards of a sweep;
 //! - [`summary`]: success rates per experiment, algorithm and noise level, as text;
 //! - [`presets`]: the paper's five experiments and a small smoke study, built in.
 //!
@@ -11,6 +12,7 @@
 //! progress display and Ctrl-C handling are the caller's.
 #![deny(missing_docs)]
 
+pub mod merge;
 pub mod output;
 pub mod presets;
 pub mod row;

@@ -5,7 +5,9 @@
 //! row on disk as soon as its episode and all before it are done; the Parquet file in
 //! row groups) and renamed into place by [`ResultsWriter::finish`]. A file named
 //! `runs.csv` or `runs.parquet` is therefore always complete and valid; whether the sweep
-//! itself completed is recorded in `provenance.json`.
+//! itself completed is recorded in `provenance.json`. [`read_rows`] reads the rows back
+//! (exactly: floats are written in their shortest round-trip form), which is how an
+//! interrupted sweep resumes and shards are merged.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -53,6 +55,95 @@ fn csv_field(v: &Value) -> String {
         Value::F64(x) => x.to_string(),
         Value::Bool(b) => b.to_string(),
     }
+}
+
+/// Splits one CSV line (without its newline) into fields, undoing [`csv_field`]'s quoting.
+pub fn split_csv_line(line: &str) -> Option<Vec<String>> {
+    let mut fields = Vec::new();
+    let mut field = String::new();
+    let mut chars = line.chars().peekable();
+    let mut quoted = false;
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (true, '"') if chars.peek() == Some(&'"') => {
+                field.push('"');
+                chars.next();
+            }
+            (true, '"') => quoted = false,
+            (true, c) => field.push(c),
+            (false, '"') if field.is_empty() => quoted = true,
+            (false, ',') => fields.push(std::mem::take(&mut field)),
+            (false, c) => field.push(c),
+        }
+    }
+    if quoted {
+        return None;
+    }
+    fields.push(field);
+    Some(fields)
+}
+
+/// A row from the fields of a `runs.csv` line.
+pub fn row_from_fields(fields: Vec<String>) -> Result<Row, String> {
+    let types = Row::default().columns();
+    if fields.len() != types.len() {
+        return Err(format!(
+            "{} fields instead of {}",
+            fields.len(),
+            types.len()
+        ));
+    }
+    let values: Result<Vec<Value>, String> = fields
+        .into_iter()
+        .zip(types)
+        .map(|(f, (name, t))| {
+            let bad = |_| format!("column {name}: cannot read '{f}'");
+            Ok(match t {
+                Value::Str(_) => Value::Str(f.clone()),
+                Value::U64(_) => Value::U64(
+                    f.parse()
+                        .map_err(|e: std::num::ParseIntError| bad(e.to_string()))?,
+                ),
+                Value::F64(_) => Value::F64(
+                    f.parse()
+                        .map_err(|e: std::num::ParseFloatError| bad(e.to_string()))?,
+                ),
+                Value::Bool(_) => Value::Bool(
+                    f.parse()
+                        .map_err(|e: std::str::ParseBoolError| bad(e.to_string()))?,
+                ),
+            })
+        })
+        .collect();
+    Row::from_values(values?).map_err(|e| e.to_string())
+}
+
+/// Reads the complete rows of a `runs.csv` (or of a `.part` file cut short by a crash):
+/// every line that ends in a newline and parses; reading stops at the first that does
+/// not. Returns the rows and whether anything after them was dropped.
+pub fn read_rows(path: &Path) -> Result<(Vec<Row>, bool), OutputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| out_err(path, e))?;
+    let mut lines = text.split_inclusive('\n');
+    match lines.next() {
+        Some(h) if h == csv_header() => {}
+        _ => {
+            return Err(out_err(
+                path,
+                "not a bugnav runs.csv (its header differs from this version's)",
+            ));
+        }
+    }
+    let mut rows = Vec::new();
+    for line in lines {
+        let Some(body) = line.strip_suffix('\n') else {
+            return Ok((rows, true));
+        };
+        match split_csv_line(body).map(row_from_fields) {
+            Some(Ok(row)) => rows.push(row),
+            _ => return Ok((rows, true)),
+        }
+    }
+    Ok((rows, false))
 }
 
 /// The header line of `runs.csv`.
@@ -126,7 +217,13 @@ pub struct ResultsWriter {
     schema: Arc<Schema>,
     pending: Vec<Row>,
     rows: u64,
+    last_sync: std::time::Instant,
 }
+
+/// The CSV is flushed to the operating system after every row (a crash or a kill loses
+/// nothing), and synced to the disk at most this often (a power loss loses at most this
+/// much work, which a resumed sweep then runs again).
+const SYNC_INTERVAL: std::time::Duration = std::time::Duration::from_secs(1);
 
 impl ResultsWriter {
     /// Starts the files in `dir` (which must exist).
@@ -151,6 +248,7 @@ impl ResultsWriter {
             schema,
             pending: Vec::new(),
             rows: 0,
+            last_sync: std::time::Instant::now(),
         })
     }
 
@@ -161,6 +259,13 @@ impl ResultsWriter {
             .write_all(csv_line(&row).as_bytes())
             .map_err(|e| out_err(&csv_path, e))?;
         self.csv.flush().map_err(|e| out_err(&csv_path, e))?;
+        if self.last_sync.elapsed() >= SYNC_INTERVAL {
+            self.csv
+                .get_ref()
+                .sync_data()
+                .map_err(|e| out_err(&csv_path, e))?;
+            self.last_sync = std::time::Instant::now();
+        }
         self.pending.push(row);
         self.rows += 1;
         if self.pending.len() >= BATCH {

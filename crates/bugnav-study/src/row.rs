@@ -112,3 +112,120 @@ impl Row {
         c
     }
 }
+
+/// A row that could not be read back.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct RowError(pub String);
+
+impl Row {
+    /// The inverse of [`Row::columns`]: a row from its values, in column order.
+    pub fn from_values(values: Vec<Value>) -> Result<Row, RowError> {
+        let n = Row::default().columns().len();
+        if values.len() != n {
+            return Err(RowError(format!(
+                "expected {n} columns, found {}",
+                values.len()
+            )));
+        }
+        let mut it = values.into_iter();
+        let mut next = || it.next().expect("length checked");
+        let s = |v: Value| match v {
+            Value::Str(s) => Ok(s),
+            other => Err(RowError(format!("expected text, found {other:?}"))),
+        };
+        let u = |v: Value| match v {
+            Value::U64(x) => Ok(x),
+            other => Err(RowError(format!("expected an integer, found {other:?}"))),
+        };
+        let f = |v: Value| match v {
+            Value::F64(x) => Ok(x),
+            other => Err(RowError(format!("expected a number, found {other:?}"))),
+        };
+        let b = |v: Value| match v {
+            Value::Bool(x) => Ok(x),
+            other => Err(RowError(format!("expected true/false, found {other:?}"))),
+        };
+        let (study, experiment, episode, environment, env_index, algorithm, trial) = (
+            s(next())?,
+            s(next())?,
+            u(next())?,
+            s(next())?,
+            u(next())?,
+            s(next())?,
+            u(next())?,
+        );
+        let mut levels = [0.0; 8];
+        for l in levels.iter_mut() {
+            *l = f(next())?;
+        }
+        Ok(Row {
+            study,
+            experiment,
+            episode,
+            environment,
+            env_index,
+            algorithm,
+            trial,
+            noise: NoiseLevels::from_values(levels),
+            controller_seed: u(next())?,
+            noise_seed: u(next())?,
+            outcome: s(next())?,
+            success: b(next())?,
+            reason: s(next())?,
+            time_s: f(next())?,
+            ticks: u(next())?,
+            path_length_m: f(next())?,
+            length_m: f(next())?,
+            astar_m: f(next())?,
+            normalized_length: f(next())?,
+            hits: u(next())?,
+            leaves: u(next())?,
+            reversals: u(next())?,
+            contacts: u(next())?,
+            contact_ticks: u(next())?,
+            final_distance_m: f(next())?,
+            min_distance_m: f(next())?,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn from_values_inverts_columns() {
+        let row = Row {
+            study: "s".into(),
+            experiment: "e".into(),
+            episode: 7,
+            environment: "generated:3".into(),
+            env_index: 3,
+            algorithm: "alg2".into(),
+            trial: 1,
+            noise: NoiseLevels::from_values([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]),
+            controller_seed: 11,
+            noise_seed: 12,
+            outcome: "time_limit".into(),
+            success: false,
+            reason: "why, \"quoted\"".into(),
+            time_s: 300.0,
+            ticks: 3000,
+            path_length_m: 1.5,
+            length_m: 2.5,
+            astar_m: f64::NAN,
+            normalized_length: f64::NAN,
+            hits: 1,
+            leaves: 2,
+            reversals: 3,
+            contacts: 4,
+            contact_ticks: 5,
+            final_distance_m: 6.0,
+            min_distance_m: 0.5,
+        };
+        let back = Row::from_values(row.columns().into_iter().map(|(_, v)| v).collect()).unwrap();
+        assert_eq!(format!("{back:?}"), format!("{row:?}")); // NaN != NaN, so compare text
+        assert!(Row::from_values(vec![]).is_err());
+    }
+}

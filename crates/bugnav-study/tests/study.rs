@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use bugnav_study::presets;
-use bugnav_study::runner::{RunOptions, run_study};
+use bugnav_study::runner::{RunOptions, Shard, run_study};
 use bugnav_study::study::Study;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
@@ -47,6 +47,8 @@ fn run(
         s,
         out,
         &RunOptions {
+            shard: Shard::WHOLE,
+            force: false,
             jobs,
             trajectories: false,
             stop: &stop,
@@ -197,21 +199,30 @@ fn a_stopped_sweep_leaves_valid_files_holding_a_prefix() {
             .unwrap()
             .contains("\"complete\": false")
     );
-    // A second sweep into a folder with results is refused.
+    // Restarted, it resumes: the final files equal the uninterrupted run's.
+    let resumed = run(&s, &part, 1, None);
+    assert_eq!(resumed.resumed, stopped.written);
+    for f in ["runs.csv", "runs.parquet", "study.toml", "provenance.json"] {
+        assert!(
+            std::fs::read(part.join(f)).unwrap() == std::fs::read(full.join(f)).unwrap(),
+            "{f} differs after resuming"
+        );
+    }
+    // Another study into the same folder is refused (unless forced).
+    let other = study(&SMALL.replace("seed = 3", "seed = 4")).unwrap();
     let stop = AtomicBool::new(false);
-    let e = run_study(
-        &s,
-        &part,
-        &RunOptions {
-            jobs: 1,
-            trajectories: false,
-            stop: &stop,
-            progress: &|_, _| {},
-        },
-    )
-    .err()
-    .unwrap();
-    assert!(e.to_string().contains("already holds results"), "{e}");
+    let mut opts = RunOptions {
+        shard: Shard::WHOLE,
+        force: false,
+        jobs: 1,
+        trajectories: false,
+        stop: &stop,
+        progress: &|_, _| {},
+    };
+    let e = run_study(&other, &part, &opts).err().unwrap();
+    assert!(e.to_string().contains("another study"), "{e}");
+    opts.force = true;
+    assert_eq!(run_study(&other, &part, &opts).unwrap().resumed, 0);
 }
 
 #[test]
@@ -223,6 +234,8 @@ fn trajectories_on_request() {
         &s,
         &out,
         &RunOptions {
+            shard: Shard::WHOLE,
+            force: false,
             jobs: 2,
             trajectories: true,
             stop: &stop,
@@ -261,4 +274,22 @@ fn the_presets_are_the_example_files_and_the_paper_protocol() {
             .to_string()
             .contains("paper, smoke")
     );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config { cases: 24, ..Default::default() })]
+    /// Any row of a sweep is reproduced exactly by re-running its episode alone.
+    #[test]
+    fn re_running_an_episode_alone_reproduces_its_row(id in 0u64..96) {
+        static SWEEP: std::sync::OnceLock<(Study, Vec<bugnav_study::row::Row>)> = std::sync::OnceLock::new();
+        let (s, rows) = SWEEP.get_or_init(|| {
+            let s = study(SMALL).unwrap();
+            let rows = run(&s, &tmp("rerun-prop"), 2, None).rows;
+            (s, rows)
+        });
+        let key = s.episode(id).unwrap();
+        let (world, astar) = bugnav_study::runner::episode_environment(s, &key).unwrap();
+        let (row, _) = bugnav_study::runner::run_one(s, &key, &world, astar, true);
+        proptest::prop_assert_eq!(bugnav_study::output::csv_line(&row), bugnav_study::output::csv_line(&rows[id as usize]));
+    }
 }

@@ -1,0 +1,113 @@
+//! `bugnav run --from DIR --episode ID`: one episode of a results folder, alone.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+
+use bugnav_mapio::write_atomic;
+use bugnav_study::output::{csv_line, read_rows, trajectory_csv};
+use bugnav_study::row::Value;
+use bugnav_study::runner::{episode_environment, run_one};
+use bugnav_study::study::Study;
+
+/// The row as a JSON object, columns in file order.
+fn row_json(columns: &[(&'static str, Value)]) -> String {
+    let mut m = serde_json::Map::new();
+    for (k, v) in columns {
+        let j = match v {
+            Value::Str(s) => serde_json::Value::from(s.clone()),
+            Value::U64(x) => serde_json::Value::from(*x),
+            Value::F64(x) => serde_json::Number::from_f64(*x)
+                .map_or(serde_json::Value::Null, serde_json::Value::Number),
+            Value::Bool(b) => serde_json::Value::from(*b),
+        };
+        m.insert(k.to_string(), j);
+    }
+    serde_json::to_string_pretty(&serde_json::Value::Object(m)).expect("a map serialises") + "\n"
+}
+
+/// Re-runs episode `id` of the results in `dir`, writing to `out`.
+pub fn rerun(dir: &Path, id: u64, out: &Path) -> Result<()> {
+    let study_path = dir.join("study.toml");
+    let text = std::fs::read_to_string(&study_path).with_context(|| {
+        format!(
+            "--from {}: not a results folder (no study.toml)",
+            dir.display()
+        )
+    })?;
+    let study = Study::from_toml(&text, &study_path.display().to_string(), dir)?;
+    let Some(key) = study.episode(id) else {
+        bail!(
+            "--episode {id}: the study in {} has episodes 0 to {}",
+            dir.display(),
+            study.episodes().saturating_sub(1)
+        );
+    };
+    let (world, astar) = episode_environment(&study, &key)?;
+    let (row, res) = run_one(&study, &key, &world, astar, true);
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create --out {}", out.display()))?;
+    write_atomic(&out.join("trajectory.csv"), trajectory_csv(&res).as_bytes())?;
+    let title = format!(
+        "episode {id}: {} in {} ({}), {}",
+        row.algorithm, row.environment, row.experiment, row.outcome
+    );
+    write_atomic(
+        &out.join("run.svg"),
+        crate::run::picture(&world.map, &res, &title).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("summary.json"),
+        row_json(&row.columns()).as_bytes(),
+    )?;
+    // Compare with the folder's row.
+    let source = ["runs.csv", "runs.csv.part"]
+        .iter()
+        .map(|n| dir.join(n))
+        .find(|p| p.exists());
+    let recorded = match &source {
+        Some(p) => read_rows(p)?.0.into_iter().find(|r| r.episode == id),
+        None => None,
+    };
+    match recorded {
+        Some(old) if csv_line(&old) == csv_line(&row) => {
+            println!(
+                "episode {id} ({} in {}, {}): {}; its row in {} is reproduced exactly; wrote {}",
+                row.algorithm,
+                row.environment,
+                row.experiment,
+                row.outcome,
+                dir.display(),
+                out.display()
+            );
+            Ok(())
+        }
+        Some(old) => {
+            let differ: Vec<&str> = old
+                .columns()
+                .iter()
+                .zip(row.columns())
+                .filter(|((_, a), (_, b))| csv_line_value(a) != csv_line_value(b))
+                .map(|((k, _), _)| *k)
+                .collect();
+            bail!(
+                "episode {id}: the re-run differs from the row in {} in: {}",
+                dir.display(),
+                differ.join(", ")
+            )
+        }
+        None => {
+            println!(
+                "episode {id}: {} (no row for it in {} yet); wrote {}",
+                row.outcome,
+                dir.display(),
+                out.display()
+            );
+            Ok(())
+        }
+    }
+}
+
+fn csv_line_value(v: &Value) -> String {
+    format!("{v:?}")
+}
