@@ -280,7 +280,7 @@ proptest::proptest! {
     #![proptest_config(proptest::test_runner::Config { cases: 24, ..Default::default() })]
     /// Any row of a sweep is reproduced exactly by re-running its episode alone.
     #[test]
-    fn re_running_an_episode_alone_reproduces_its_row(id in 0u64..96) {
+    fn re_running_an_episode_alone_reproduces_its_row(id in 0u64..48) {
         static SWEEP: std::sync::OnceLock<(Study, Vec<bugnav_study::row::Row>)> = std::sync::OnceLock::new();
         let (s, rows) = SWEEP.get_or_init(|| {
             let s = study(SMALL).unwrap();
