@@ -31,6 +31,8 @@ enum Command {
     Study(sweep::StudyArgs),
     /// Join the shard folders of a sweep (`sweep --shard K/N`) into one results folder.
     Merge(sweep::MergeArgs),
+    /// Write DIR/report/index.html: the statistics and figures of a results folder, beside the paper's.
+    Report(sweep::ReportArgs),
     /// Environments: generate (the paper's Fig. 9 generator), convert between formats, A* optimum.
     #[command(subcommand)]
     Env(env::EnvCommand),
@@ -44,6 +46,7 @@ fn main() {
         Command::Sweep(args) => sweep::sweep(&args),
         Command::Study(args) => sweep::study(&args),
         Command::Merge(args) => sweep::merge_shards(&args),
+        Command::Report(args) => sweep::report(&args),
         Command::Algos => {
             for a in bugnav_sim::registry::ALGORITHMS {
                 println!("{:<6} {}", a.name, a.summary);

@@ -10,6 +10,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use bugnav_report::report::{ReportOptions, write_report};
 use bugnav_study::merge::merge;
 use bugnav_study::presets;
 use bugnav_study::runner::{RunOptions, Shard, run_study};
@@ -55,6 +56,35 @@ pub struct MergeArgs {
     shards: Vec<PathBuf>,
 }
 
+/// Flags of `bugnav report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// A results folder (from `bugnav sweep`, `bugnav study` or `bugnav merge`).
+    dir: PathBuf,
+    /// Bootstrap resamples per test.
+    #[arg(long, default_value_t = bugnav_report::stats::BOOTSTRAP_RESAMPLES)]
+    resamples: u32,
+    /// Skip the trajectory figures (they re-run a few episodes).
+    #[arg(long)]
+    no_trajectories: bool,
+}
+
+/// Runs `bugnav report`.
+pub fn report(args: &ReportArgs) -> Result<()> {
+    let opts = ReportOptions {
+        resamples: args.resamples.max(1),
+        trajectories: !args.no_trajectories,
+    };
+    let r = write_report(&args.dir, &opts)?;
+    println!(
+        "report: {} ({} figures, {} tables)",
+        r.index.display(),
+        r.figures,
+        r.tables
+    );
+    Ok(())
+}
+
 /// Runs `bugnav merge`.
 pub fn merge_shards(args: &MergeArgs) -> Result<()> {
     let m = merge(&args.out, &args.shards)?;
@@ -92,10 +122,18 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     execute(&study, &args.flags)
 }
 
-/// Runs `bugnav study`.
+/// Runs `bugnav study`: the preset, then its report.
 pub fn study(args: &StudyArgs) -> Result<()> {
     let study = presets::preset(&args.preset)?;
-    execute(&study, &args.flags)
+    execute(&study, &args.flags)?;
+    let r = write_report(&args.flags.out, &ReportOptions::default())?;
+    println!(
+        "report: {} ({} figures, {} tables)",
+        r.index.display(),
+        r.figures,
+        r.tables
+    );
+    Ok(())
 }
 
 fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {

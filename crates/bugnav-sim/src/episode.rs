@@ -194,7 +194,7 @@ pub fn run_episode<C: Controller + ?Sized>(
             position: odo.position,
             target: TargetReading {
                 rel,
-                range: rel.norm(),
+                range: noise.distance(rel.norm()),
                 bearing: local.y.atan2(local.x),
             },
         };

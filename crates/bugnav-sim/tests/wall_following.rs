@@ -110,3 +110,61 @@ fn same_inputs_same_trajectory() {
     let world = World::new(g_map());
     assert_eq!(run(&world, Side::Left, 60.0), run(&world, Side::Left, 60.0));
 }
+
+#[test]
+fn each_noise_source_reaches_the_controller() {
+    use bugnav_sim::noise::{NoiseModel, OdometryNoise};
+    let world = World::new(g_map());
+    let run_with = |noise: NoiseModel| {
+        let mut wf = WallFollowOnly::new(
+            Side::Left,
+            StartState::RotateToGoal,
+            WallFollowerParams::WF_ONLY,
+        );
+        let cfg = EpisodeConfig {
+            time_limit: 60.0,
+            noise,
+            noise_seed: 9,
+            ..EpisodeConfig::default()
+        };
+        run_episode(&world, &mut wf, &cfg)
+    };
+    let clean = run_with(NoiseModel::default());
+    // Distance-to-target noise: the perceived range departs from the estimate's distance
+    // by about sigma; the robot's motion is untouched (WF ignores the range).
+    let noisy = run_with(NoiseModel {
+        distance_sigma: 2.0,
+        ..NoiseModel::default()
+    });
+    let target = world.map.target_position();
+    let dev: Vec<f64> = noisy.trajectory[..600]
+        .iter()
+        .map(|s| s.range - (target - s.estimate).norm())
+        .collect();
+    let sd = (dev.iter().map(|d| d * d).sum::<f64>() / dev.len() as f64).sqrt();
+    assert!((sd - 2.0).abs() < 0.2, "range noise sd {sd}");
+    assert!(
+        clean
+            .trajectory
+            .iter()
+            .all(|s| (s.range - (target - s.estimate).norm()).abs() < 1e-12)
+    );
+    // Odometry noise moves the estimate away from the noise-free one.
+    let drift = run_with(NoiseModel {
+        odometry: OdometryNoise::AsCoded {
+            sigma_per_tick: 0.1,
+        },
+        ..NoiseModel::default()
+    });
+    let gap = (drift.trajectory[500].estimate - clean.trajectory[500].estimate).norm();
+    assert!(
+        gap > 0.5,
+        "odometry noise did not reach the estimate ({gap} m)"
+    );
+    // Range noise changes what the robot does.
+    let ranged = run_with(NoiseModel {
+        range_sigma: 0.1,
+        ..NoiseModel::default()
+    });
+    assert_ne!(ranged.trajectory, clean.trajectory);
+}

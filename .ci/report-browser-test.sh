@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The report of a small sweep renders in headless Chromium (Debian's `chromium`): the page
+# loads with no console errors, every figure is a non-empty SVG, and a screenshot is made.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v chromium >/dev/null; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+fi
+bugnav="$PWD/target/debug/bugnav"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$bugnav" sweep examples/studies/smoke.toml --out "$work/smoke" --jobs 2 > /dev/null
+"$bugnav" report "$work/smoke"
+page="file://$work/smoke/report/index.html"
+flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
+       --disable-component-update --disable-sync --user-data-dir="$work/profile" --enable-logging=stderr --v=0)
+timeout 120 chromium "${flags[@]}" --window-size=1200,2400 --screenshot="$work/shot.png" "$page" 2> "$work/console.log" || true
+timeout 120 chromium "${flags[@]}" --virtual-time-budget=2000 --dump-dom "$page" > "$work/dom.html" 2>> "$work/console.log"
+python3 - "$work" <<'PY'
+import re, sys, os
+work = sys.argv[1]
+log = open(f"{work}/console.log", errors="replace").read()
+errors = [l for l in log.splitlines() if "CONSOLE" in l and ("ERROR" in l or "Uncaught" in l)]
+assert not errors, "console errors:\n" + "\n".join(errors)
+dom = open(f"{work}/dom.html", errors="replace").read()
+figures = re.findall(r"<figure\b.*?</figure>", dom, re.S)
+assert len(figures) >= 4, f"only {len(figures)} figures in the rendered page"
+for k, f in enumerate(figures):
+    svg = re.search(r"<svg\b.*?</svg>", f, re.S)
+    assert svg, f"figure {k} has no svg"
+    shapes = len(re.findall(r"<(rect|path|circle|polyline|polygon|line)\b", svg.group(0)))
+    assert shapes > 5, f"figure {k} is an empty svg ({shapes} shapes)"
+shot = f"{work}/shot.png"
+assert os.path.exists(shot) and os.path.getsize(shot) > 10_000, "no screenshot"
+tables = len(re.findall(r"<table\b", dom))
+print(f"chromium: the report loads with no console errors; {len(figures)} figures, each a non-empty SVG; {tables} tables; screenshot {os.path.getsize(shot)} bytes")
+PY

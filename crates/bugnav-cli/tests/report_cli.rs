@@ -1,0 +1,91 @@
+//! `bugnav report`: a report of a small sweep, and clear errors for unusable folders.
+
+mod common;
+
+use common::*;
+
+#[test]
+fn report_of_a_small_sweep_has_every_figure_and_table() {
+    let out = tmp("report-ok");
+    ok(&bugnav(&[
+        "sweep",
+        &repo("examples/studies/smoke.toml"),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let text = ok(&bugnav(&[
+        "report",
+        out.to_str().unwrap(),
+        "--resamples",
+        "500",
+    ]));
+    assert!(text.contains("4 figures, 5 tables"), "{text}");
+    let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
+    assert!(html.contains("<svg") && html.contains("Wilson"));
+    for t in [
+        "success",
+        "lengths",
+        "bootstrap",
+        "regressions",
+        "paper_vs_bugnav",
+    ] {
+        for ext in ["csv", "md"] {
+            assert!(
+                out.join(format!("report/tables/{t}.{ext}")).exists(),
+                "{t}.{ext}"
+            );
+        }
+    }
+    // The page is self-contained: nothing is fetched from elsewhere.
+    assert!(!html.contains("<script src") && !html.contains("<link") && !html.contains("@import"));
+    // The regression table has the three models for each algorithm of the swept axis.
+    let reg = std::fs::read_to_string(out.join("report/tables/regressions.csv")).unwrap();
+    assert_eq!(reg.lines().count(), 1 + 5 * 3, "{reg}");
+}
+
+#[test]
+fn missing_empty_and_incompatible_folders_give_clear_errors() {
+    let missing = tmp("report-missing");
+    let o = bugnav(&["report", missing.to_str().unwrap()]);
+    assert!(
+        !o.status.success()
+            && String::from_utf8_lossy(&o.stderr).contains("no such results folder")
+    );
+    let empty = tmp("report-empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = bugnav(&["report", empty.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not a bugnav results folder"));
+    // A folder written by another version.
+    let old = tmp("report-old");
+    ok(&bugnav(&[
+        "sweep",
+        &repo("examples/studies/smoke.toml"),
+        "--out",
+        old.to_str().unwrap(),
+    ]));
+    let p = old.join("provenance.json");
+    let text = std::fs::read_to_string(&p)
+        .unwrap()
+        .replace(env!("CARGO_PKG_VERSION"), "0.0.9");
+    std::fs::write(&p, text).unwrap();
+    let o = bugnav(&["report", old.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success()
+            && err.contains("written by bugnav 0.0.9")
+            && err.contains("incompatible"),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1);
+    // An unfinished sweep.
+    std::fs::write(
+        &p,
+        std::fs::read_to_string(&p)
+            .unwrap()
+            .replace("0.0.9", env!("CARGO_PKG_VERSION")),
+    )
+    .unwrap();
+    std::fs::rename(old.join("runs.csv"), old.join("runs.csv.part")).unwrap();
+    let o = bugnav(&["report", old.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("has not finished"));
+}

@@ -1,0 +1,16 @@
+//! # bugnav-report: the statistics of a sweep, and the page that shows them
+//!
+//! - [`stats`]: Wilson intervals, box plots with the authors' Tukey hinges, OLS,
+//!   logistic regression by maximum likelihood with McFadden's pseudo-R^2, and the
+//!   two-sample bootstrap test; each checked against numpy/scipy/statsmodels values;
+//! - [`charts`]: grouped bar charts and box plots as SVG;
+//! - [`report`]: `DIR/report/index.html` from a results folder, with the figures as SVG
+//!   files, the tables as CSV and Markdown, and the paper's published numbers beside
+//!   this run's.
+//!
+//! It reads results folders; it never changes them.
+#![deny(missing_docs)]
+
+pub mod charts;
+pub mod report;
+pub mod stats;

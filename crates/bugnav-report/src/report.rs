@@ -1,0 +1,745 @@
+//! `bugnav report DIR`: the statistics of a results folder as a self-contained HTML page
+//! (`DIR/report/index.html`: inline SVG and CSS, no network) with every figure also as
+//! an SVG file and every table also as CSV and Markdown.
+
+#![allow(clippy::needless_range_loop)] // cells are indexed in step across several parallel lists
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use bugnav_core::rng::{Pcg32, mix64};
+use bugnav_study::output::read_rows;
+use bugnav_study::row::Row;
+use bugnav_study::runner::{episode_environment, provenance_value, run_one};
+use bugnav_study::study::{AXES, Experiment, Study};
+use bugnav_viz::{Marker, Picture, Track};
+use serde::Deserialize;
+use thiserror::Error;
+
+use crate::charts::{Bar, bar_chart, box_chart, colour};
+use crate::stats::{ALPHA, BoxStats, bootstrap_mean_test, box_stats, logistic, ols, wilson};
+
+/// Why there is no report.
+#[derive(Debug, Error)]
+#[error("{0}")]
+pub struct ReportError(pub String);
+
+/// How to make the report.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReportOptions {
+    /// Bootstrap resamples per test.
+    pub resamples: u32,
+    /// Re-run a few episodes to draw trajectory figures.
+    pub trajectories: bool,
+}
+
+impl Default for ReportOptions {
+    fn default() -> Self {
+        ReportOptions {
+            resamples: crate::stats::BOOTSTRAP_RESAMPLES,
+            trajectories: true,
+        }
+    }
+}
+
+/// What was written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportSummary {
+    /// The page.
+    pub index: PathBuf,
+    /// Figures drawn.
+    pub figures: usize,
+    /// Tables written.
+    pub tables: usize,
+    /// The "paper vs bugnav" table as Markdown (empty if no row matched the paper).
+    pub paper_table: String,
+}
+
+/// A table, written as CSV, Markdown and HTML.
+struct Table {
+    name: &'static str,
+    title: String,
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn new(name: &'static str, title: &str, header: &[&str]) -> Table {
+        Table {
+            name,
+            title: title.into(),
+            header: header.iter().map(|h| h.to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+    fn csv(&self) -> String {
+        let q = |f: &String| {
+            if f.contains([',', '"']) {
+                format!("\"{}\"", f.replace('"', "\"\""))
+            } else {
+                f.clone()
+            }
+        };
+        let mut s = self.header.iter().map(q).collect::<Vec<_>>().join(",") + "\n";
+        for r in &self.rows {
+            s += &(r.iter().map(q).collect::<Vec<_>>().join(",") + "\n");
+        }
+        s
+    }
+    fn markdown(&self) -> String {
+        let mut s = format!(
+            "| {} |\n|{}|\n",
+            self.header.join(" | "),
+            vec!["---"; self.header.len()].join("|")
+        );
+        for r in &self.rows {
+            s += &format!("| {} |\n", r.join(" | "));
+        }
+        s
+    }
+    fn html(&self) -> String {
+        let e = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;");
+        let mut s = String::from("<table><thead><tr>");
+        for h in &self.header {
+            let _ = write!(s, "<th>{}</th>", e(h));
+        }
+        s.push_str("</tr></thead><tbody>");
+        for r in &self.rows {
+            s.push_str("<tr>");
+            for c in r {
+                let _ = write!(s, "<td>{}</td>", e(c));
+            }
+            s.push_str("</tr>");
+        }
+        s + "</tbody></table>"
+    }
+}
+
+/// The published numbers, extracted from the paper's figure data
+/// (`data/paper_figures.toml`, made by `data/extract_paper_figures.py`).
+#[derive(Debug, Deserialize)]
+struct PaperData {
+    #[serde(default)]
+    success: Vec<PaperSuccess>,
+    #[serde(default)]
+    length: Vec<PaperLength>,
+}
+
+#[derive(Debug, Deserialize)]
+struct PaperSuccess {
+    figure: String,
+    experiment: String,
+    algorithm: String,
+    level: f64,
+    success_percent: f64,
+}
+
+#[derive(Debug, Deserialize)]
+struct PaperLength {
+    figure: String,
+    experiment: String,
+    algorithm: String,
+    level: f64,
+    median: Option<f64>,
+}
+
+const PAPER_DATA: &str = include_str!("../data/paper_figures.toml");
+
+/// The axis an experiment sweeps (the first whose level changes), if any.
+fn sweep_axis(e: &Experiment) -> Option<usize> {
+    (0..AXES.len()).find(|&k| {
+        e.cells
+            .iter()
+            .any(|c| c.values()[k] != e.cells[0].values()[k])
+    })
+}
+
+fn level_label(e: &Experiment, cell: usize) -> String {
+    match sweep_axis(e) {
+        Some(k) => format!("{}", e.cells[cell].values()[k]),
+        None => "none".into(),
+    }
+}
+
+fn fmt(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "-".into()
+    }
+}
+
+/// The rows of one (experiment, cell, algorithm).
+fn select<'a>(rows: &'a [Row], e: &Experiment, cell: usize, algorithm: &str) -> Vec<&'a Row> {
+    rows.iter()
+        .filter(|r| r.experiment == e.name && r.algorithm == algorithm && r.noise == e.cells[cell])
+        .collect()
+}
+
+fn load(dir: &Path) -> Result<(Study, Vec<Row>), ReportError> {
+    let err = |m: String| ReportError(format!("{}: {m}", dir.display()));
+    if !dir.is_dir() {
+        return Err(err("no such results folder".into()));
+    }
+    let text = std::fs::read_to_string(dir.join("study.toml"))
+        .map_err(|_| err("not a bugnav results folder (no study.toml); make one with bugnav sweep or bugnav study".into()))?;
+    let provenance = std::fs::read_to_string(dir.join("provenance.json")).unwrap_or_default();
+    let version = provenance_value(&provenance, "bugnav_version").unwrap_or_default();
+    let ours = env!("CARGO_PKG_VERSION");
+    let minor = |v: &str| v.split('.').take(2).collect::<Vec<_>>().join(".");
+    if version.is_empty() || minor(&version) != minor(ours) {
+        return Err(err(format!(
+            "written by bugnav {}, this is bugnav {ours}: incompatible results; run the sweep again with this version",
+            if version.is_empty() {
+                "of an unknown version".to_string()
+            } else {
+                version
+            }
+        )));
+    }
+    let csv = dir.join("runs.csv");
+    if !csv.exists() {
+        let why = if dir.join("runs.csv.part").exists() {
+            "the sweep has not finished (runs.csv.part); run the same command again to resume it"
+        } else {
+            "no runs.csv"
+        };
+        return Err(err(why.into()));
+    }
+    let (rows, dropped) = read_rows(&csv).map_err(|e| ReportError(e.to_string()))?;
+    if dropped {
+        return Err(err("runs.csv has unreadable rows".into()));
+    }
+    if rows.is_empty() {
+        return Err(err("runs.csv holds no episodes".into()));
+    }
+    let study = Study::from_toml(&text, &dir.join("study.toml").display().to_string(), dir)
+        .map_err(|e| ReportError(e.to_string()))?;
+    Ok((study, rows))
+}
+
+/// Writes `DIR/report/`.
+pub fn write_report(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary, ReportError> {
+    let (study, rows) = load(dir)?;
+    let out = dir.join("report");
+    let io = |p: &Path, e: std::io::Error| ReportError(format!("{}: {e}", p.display()));
+    for d in [out.clone(), out.join("figures"), out.join("tables")] {
+        std::fs::create_dir_all(&d).map_err(|e| io(&d, e))?;
+    }
+    let mut figures: Vec<(String, String, String)> = Vec::new(); // (file, caption, svg)
+    let mut sections = String::new();
+    let mut tables: Vec<Table> = Vec::new();
+
+    let mut success = Table::new(
+        "success",
+        "Success rate per experiment, noise level and algorithm, with 95 % Wilson intervals",
+        &[
+            "experiment",
+            "axis",
+            "level",
+            "algorithm",
+            "episodes",
+            "successes",
+            "success %",
+            "Wilson low %",
+            "Wilson high %",
+        ],
+    );
+    let mut lengths = Table::new(
+        "lengths",
+        "Trajectory length / A* (box-plot statistics, Tukey hinges; all runs, failures included, as in the paper; and successes only)",
+        &[
+            "experiment",
+            "level",
+            "algorithm",
+            "runs",
+            "n",
+            "median",
+            "q1",
+            "q3",
+            "lower whisker",
+            "upper whisker",
+            "mean",
+            "outliers",
+        ],
+    );
+    let mut boot = Table::new(
+        "bootstrap",
+        "Pairwise two-sample bootstrap tests (difference of means, pooled resampling, two-sided)",
+        &[
+            "experiment",
+            "level",
+            "metric",
+            "a",
+            "b",
+            "mean a - mean b",
+            "p",
+            "different (p < alpha)",
+        ],
+    );
+    let mut reg = Table::new(
+        "regressions",
+        "Regressions against the noise axis",
+        &[
+            "experiment",
+            "axis",
+            "algorithm",
+            "model",
+            "slope",
+            "intercept",
+            "R^2 (logistic: McFadden)",
+        ],
+    );
+    for (x, e) in study.experiments.iter().enumerate() {
+        let axis = sweep_axis(e);
+        let axis_name = axis.map_or("none", |k| AXES[k]);
+        let groups: Vec<String> = (0..e.cells.len()).map(|c| level_label(e, c)).collect();
+        let names: Vec<&str> = e.algorithms.iter().map(|a| a.name).collect();
+        let mut bar_series = Vec::new();
+        let (mut box_all, mut box_ok) = (Vec::new(), Vec::new());
+        for a in &names {
+            let mut bars = Vec::new();
+            let (mut all, mut ok) = (Vec::new(), Vec::new());
+            for c in 0..e.cells.len() {
+                let sel = select(&rows, e, c, a);
+                if sel.is_empty() {
+                    bars.push(None);
+                    all.push(None);
+                    ok.push(None);
+                    continue;
+                }
+                let k = sel.iter().filter(|r| r.success).count() as u64;
+                let n = sel.len() as u64;
+                let (lo, hi) = wilson(k, n);
+                let rate = 100.0 * k as f64 / n as f64;
+                success.rows.push(vec![
+                    e.name.clone(),
+                    axis_name.into(),
+                    groups[c].clone(),
+                    a.to_string(),
+                    n.to_string(),
+                    k.to_string(),
+                    fmt(rate, 1),
+                    fmt(100.0 * lo, 1),
+                    fmt(100.0 * hi, 1),
+                ]);
+                bars.push(Some(Bar {
+                    value: rate,
+                    lo: 100.0 * lo,
+                    hi: 100.0 * hi,
+                }));
+                let v_all: Vec<f64> = sel.iter().map(|r| r.normalized_length).collect();
+                let v_ok: Vec<f64> = sel
+                    .iter()
+                    .filter(|r| r.success)
+                    .map(|r| r.normalized_length)
+                    .collect();
+                for (subset, v, dst) in [("all", &v_all, &mut all), ("successes", &v_ok, &mut ok)] {
+                    let b = box_stats(v);
+                    if let Some(b) = &b {
+                        lengths.rows.push(vec![
+                            e.name.clone(),
+                            groups[c].clone(),
+                            a.to_string(),
+                            subset.into(),
+                            b.n.to_string(),
+                            fmt(b.median, 3),
+                            fmt(b.q1, 3),
+                            fmt(b.q3, 3),
+                            fmt(b.lower_whisker, 3),
+                            fmt(b.upper_whisker, 3),
+                            fmt(b.mean, 3),
+                            b.outliers.len().to_string(),
+                        ]);
+                    }
+                    dst.push(b);
+                }
+            }
+            bar_series.push((*a, bars));
+            box_all.push((*a, all));
+            box_ok.push((*a, ok));
+            // Regressions against the axis.
+            if let Some(k) = axis {
+                let sel: Vec<&Row> = rows
+                    .iter()
+                    .filter(|r| r.experiment == e.name && r.algorithm == *a)
+                    .collect();
+                let xs: Vec<f64> = sel.iter().map(|r| r.noise.values()[k]).collect();
+                let finite: Vec<(f64, f64)> = sel
+                    .iter()
+                    .zip(&xs)
+                    .filter(|(r, _)| r.normalized_length.is_finite())
+                    .map(|(r, x)| (*x, r.normalized_length))
+                    .collect();
+                let (fx, fy): (Vec<f64>, Vec<f64>) = finite.into_iter().unzip();
+                let push = |reg: &mut Table, model: &str, l: Option<crate::stats::Line>| {
+                    reg.rows.push(match l {
+                        Some(l) => vec![
+                            e.name.clone(),
+                            AXES[k].into(),
+                            a.to_string(),
+                            model.into(),
+                            fmt(l.slope, 4),
+                            fmt(l.intercept, 4),
+                            fmt(l.r2, 4),
+                        ],
+                        None => vec![
+                            e.name.clone(),
+                            AXES[k].into(),
+                            a.to_string(),
+                            model.into(),
+                            "-".into(),
+                            "-".into(),
+                            "-".into(),
+                        ],
+                    });
+                };
+                push(&mut reg, "OLS of length / A*", ols(&fx, &fy));
+                let ys: Vec<bool> = sel.iter().map(|r| r.success).collect();
+                push(
+                    &mut reg,
+                    "logistic (MLE) of success",
+                    logistic(&xs, &ys).map(|l| l.line),
+                );
+                let (lx, ly): (Vec<f64>, Vec<f64>) = (0..e.cells.len())
+                    .filter_map(|c| {
+                        let s = select(&rows, e, c, a);
+                        (!s.is_empty()).then(|| {
+                            (
+                                e.cells[c].values()[k],
+                                s.iter().filter(|r| r.success).count() as f64 / s.len() as f64,
+                            )
+                        })
+                    })
+                    .unzip();
+                push(
+                    &mut reg,
+                    "OLS line through success rates (the paper's appendix C)",
+                    ols(&lx, &ly),
+                );
+            }
+        }
+        // Pairwise bootstrap tests within each cell.
+        for c in 0..e.cells.len() {
+            for i in 0..names.len() {
+                for j in i + 1..names.len() {
+                    let (sa, sb) = (select(&rows, e, c, names[i]), select(&rows, e, c, names[j]));
+                    if sa.is_empty() || sb.is_empty() {
+                        continue;
+                    }
+                    let seed = mix64(mix64(mix64(x as u64) ^ c as u64) ^ ((i * 16 + j) as u64));
+                    let metrics: [(&str, Vec<f64>, Vec<f64>); 2] = [
+                        (
+                            "length / A*",
+                            sa.iter()
+                                .map(|r| r.normalized_length)
+                                .filter(|v| v.is_finite())
+                                .collect(),
+                            sb.iter()
+                                .map(|r| r.normalized_length)
+                                .filter(|v| v.is_finite())
+                                .collect(),
+                        ),
+                        (
+                            "success",
+                            sa.iter().map(|r| f64::from(u8::from(r.success))).collect(),
+                            sb.iter().map(|r| f64::from(u8::from(r.success))).collect(),
+                        ),
+                    ];
+                    for (m, (metric, va, vb)) in metrics.into_iter().enumerate() {
+                        let mut rng = Pcg32::new(mix64(seed ^ m as u64));
+                        let (d, p) = bootstrap_mean_test(&va, &vb, opts.resamples, &mut rng);
+                        boot.rows.push(vec![
+                            e.name.clone(),
+                            groups[c].clone(),
+                            metric.into(),
+                            names[i].into(),
+                            names[j].into(),
+                            fmt(d, 4),
+                            fmt(p, 4),
+                            if p < ALPHA { "1" } else { "0" }.into(),
+                        ]);
+                    }
+                }
+            }
+        }
+        let x_label = if axis.is_some() {
+            axis_name.replace('_', " ")
+        } else {
+            String::new()
+        };
+        let slug = e.name.replace(|c: char| !c.is_ascii_alphanumeric(), "_");
+        figures.push((
+            format!("{slug}_success.svg"),
+            format!(
+                "{}: success rate per algorithm (cf. the paper's Figs. 12a, 14a, 16b/d, 18b)",
+                e.name
+            ),
+            bar_chart(
+                &format!("{}: reached the goal", e.name),
+                &x_label,
+                &groups,
+                &bar_series,
+            ),
+        ));
+        figures.push((
+            format!("{slug}_length_all.svg"),
+            format!(
+                "{}: trajectory length / A*, all runs (failures included, as in the paper)",
+                e.name
+            ),
+            box_chart(
+                &format!("{}: length / A*, all runs", e.name),
+                &x_label,
+                &groups,
+                &box_all,
+                10.0,
+            ),
+        ));
+        figures.push((
+            format!("{slug}_length_successes.svg"),
+            format!("{}: trajectory length / A*, successful runs only", e.name),
+            box_chart(
+                &format!("{}: length / A*, successes only", e.name),
+                &x_label,
+                &groups,
+                &box_ok,
+                10.0,
+            ),
+        ));
+    }
+
+    // Trajectory figures: re-run episodes of environment 0 with their trajectories.
+    if opts.trajectories {
+        for (x, e) in study.experiments.iter().enumerate() {
+            let runs: Vec<(String, &'static str, u64)> = if sweep_axis(e).is_none() {
+                e.algorithms
+                    .iter()
+                    .enumerate()
+                    .map(|(k, a)| (a.name.to_string(), colour(a.name), k as u64))
+                    .collect()
+            } else {
+                let a = e.algorithms.len() - 1;
+                let palette = [
+                    "#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d",
+                    "#666666",
+                ];
+                (0..e.cells.len())
+                    .map(|c| {
+                        (
+                            format!("{} at {}", e.algorithms[a].name, level_label(e, c)),
+                            palette[c % 8],
+                            (c * e.algorithms.len() + a) as u64,
+                        )
+                    })
+                    .collect()
+            };
+            let offset: u64 = study.experiments[..x].iter().map(|p| p.episodes()).sum();
+            let mut picture_map = None;
+            let mut tracks = Vec::new();
+            let mut markers = Vec::new();
+            for (label, col, local) in runs {
+                let id = offset + local * e.trials as u64;
+                let Some(key) = study.episode(id) else {
+                    continue;
+                };
+                let Ok((world, astar)) = episode_environment(&study, &key) else {
+                    continue;
+                };
+                let (row, res) = run_one(&study, &key, &world, astar, true);
+                tracks.push(Track {
+                    points: res.trajectory.iter().map(|s| s.pose.position).collect(),
+                    label: format!("{label}: {}", row.outcome),
+                    color: col,
+                    dashed: false,
+                });
+                for smp in res
+                    .trajectory
+                    .iter()
+                    .filter(|s| s.events.hit || s.events.leave)
+                {
+                    let kind = if smp.events.hit { "hit" } else { "leave" };
+                    markers.push(Marker {
+                        position: smp.pose.position,
+                        label: format!("{kind} point ({label})"),
+                        color: if smp.events.hit { "#d62728" } else { "#2ca02c" },
+                    });
+                }
+                picture_map.get_or_insert(world.map.clone());
+            }
+            if let Some(map) = picture_map {
+                let title = format!("{}: trajectories in {}", e.name, e.environments.name(0));
+                let mut pic = Picture::new(&map, &title);
+                for t in tracks {
+                    pic.track(t);
+                }
+                for m in markers {
+                    pic.marker(m);
+                }
+                let slug = e.name.replace(|c: char| !c.is_ascii_alphanumeric(), "_");
+                let caption = if sweep_axis(e).is_none() {
+                    format!(
+                        "{}: every algorithm in {} (cf. the paper's Fig. 13)",
+                        e.name,
+                        e.environments.name(0)
+                    )
+                } else {
+                    format!(
+                        "{}: one algorithm at increasing noise in {} (cf. the paper's Figs. 15, 17, 19)",
+                        e.name,
+                        e.environments.name(0)
+                    )
+                };
+                figures.push((format!("{slug}_trajectories.svg"), caption, pic.render()));
+            }
+        }
+    }
+
+    // Paper vs bugnav.
+    let paper: PaperData = toml::from_str(PAPER_DATA)
+        .map_err(|e| ReportError(format!("data/paper_figures.toml: {e}")))?;
+    let mut versus = Table::new(
+        "paper_vs_bugnav",
+        "The paper's published numbers beside this run's",
+        &[
+            "figure",
+            "experiment",
+            "level",
+            "algorithm",
+            "paper success %",
+            "bugnav success %",
+            "difference (pp)",
+            "bugnav 95 % interval",
+            "paper inside",
+            "paper median",
+            "bugnav median",
+        ],
+    );
+    let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs());
+    for p in &paper.success {
+        let Some(e) = study.experiments.iter().find(|e| e.name == p.experiment) else {
+            continue;
+        };
+        let axis = sweep_axis(e);
+        let Some(c) = (0..e.cells.len()).find(|&c| {
+            axis.map_or(near(p.level, 0.0), |k| {
+                near(e.cells[c].values()[k], p.level)
+            })
+        }) else {
+            continue;
+        };
+        let sel = select(&rows, e, c, &p.algorithm);
+        if sel.is_empty() {
+            continue;
+        }
+        let k = sel.iter().filter(|r| r.success).count() as u64;
+        let (lo, hi) = wilson(k, sel.len() as u64);
+        let rate = 100.0 * k as f64 / sel.len() as f64;
+        let inside = (100.0 * lo..=100.0 * hi).contains(&p.success_percent);
+        let paper_median = paper
+            .length
+            .iter()
+            .find(|l| {
+                l.experiment == p.experiment && l.algorithm == p.algorithm && near(l.level, p.level)
+            })
+            .and_then(|l| l.median.map(|m| (m, l.figure.clone())));
+        let ours_median = box_stats(&sel.iter().map(|r| r.normalized_length).collect::<Vec<_>>())
+            .map(|b: BoxStats| b.median);
+        versus.rows.push(vec![
+            match &paper_median {
+                Some((_, f)) if *f != p.figure => format!("{} / {f}", p.figure),
+                _ => p.figure.clone(),
+            },
+            p.experiment.clone(),
+            level_label(e, c),
+            p.algorithm.clone(),
+            fmt(p.success_percent, 1),
+            fmt(rate, 1),
+            fmt(rate - p.success_percent, 1),
+            format!("{:.1}-{:.1}", 100.0 * lo, 100.0 * hi),
+            if inside { "yes" } else { "no" }.into(),
+            paper_median.map_or("-".into(), |(m, _)| fmt(m, 2)),
+            ours_median.map_or("-".into(), |m| fmt(m, 2)),
+        ]);
+    }
+    let paper_table = if versus.rows.is_empty() {
+        String::new()
+    } else {
+        versus.markdown()
+    };
+    tables.extend([success, lengths, boot, reg, versus]);
+
+    // Files.
+    for (file, _, svg) in &figures {
+        let p = out.join("figures").join(file);
+        bugnav_mapio::write_atomic(&p, svg.as_bytes()).map_err(|e| ReportError(e.to_string()))?;
+    }
+    for t in &tables {
+        for (ext, text) in [
+            ("csv", t.csv()),
+            ("md", format!("## {}\n\n{}", t.title, t.markdown())),
+        ] {
+            let p = out.join("tables").join(format!("{}.{ext}", t.name));
+            bugnav_mapio::write_atomic(&p, text.as_bytes())
+                .map_err(|e| ReportError(e.to_string()))?;
+        }
+    }
+    for (file, caption, svg) in &figures {
+        let _ = writeln!(
+            sections,
+            "<figure id=\"{file}\">{svg}<figcaption>{caption} (<a href=\"figures/{file}\">{file}</a>)</figcaption></figure>"
+        );
+    }
+    let mut html = String::new();
+    let _ = write!(
+        html,
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>bugnav report: {name}</title>
+<style>
+body {{ font-family: sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }}
+table {{ border-collapse: collapse; margin: 1em 0; font-size: 12px; }}
+th, td {{ border: 1px solid #ccc; padding: 2px 6px; text-align: right; }}
+th {{ background: #f3f3f3; }}
+figure {{ margin: 1.5em 0; }} figcaption {{ font-size: 13px; color: #444; }}
+svg {{ max-width: 100%; height: auto; border: 1px solid #eee; }}
+.note {{ background: #f8f8f0; border-left: 4px solid #cc9; padding: .5em 1em; }}
+</style></head><body>
+<h1>bugnav report: {name}</h1>
+<p>{episodes} episodes from <code>{dir}</code> (study <code>{name}</code>, seed {seed}), made by bugnav {version}.</p>
+<p class="note">Success rates carry 95 % Wilson score intervals. Box plots follow the authors' convention
+(Tukey hinges, whiskers to the most extreme value within 1.5 IQR, outliers as grey dots, the mean as a circle,
+y clipped at 10), failures included unless marked "successes only". Bootstrap tests: two-sample, pooled
+resampling, statistic = difference of means, {resamples} resamples, two-sided, alpha = {alpha} (the paper states
+neither the statistic nor alpha: these are assumptions). Regressions: OLS of length / A* on the noise level;
+logistic regression of success by maximum likelihood, with McFadden's pseudo-R^2; and the OLS line through the
+success rates, which is what the paper's appendix C tables actually report.</p>
+"#,
+        name = study.file.name,
+        episodes = rows.len(),
+        dir = dir.display(),
+        seed = study.file.seed,
+        version = env!("CARGO_PKG_VERSION"),
+        resamples = opts.resamples,
+        alpha = ALPHA,
+    );
+    html.push_str("<h2>Figures</h2>\n");
+    html.push_str(&sections);
+    for t in &tables {
+        let _ = write!(
+            html,
+            "<h2>{}</h2>\n<p><a href=\"tables/{n}.csv\">{n}.csv</a> · <a href=\"tables/{n}.md\">{n}.md</a></p>\n{}\n",
+            t.title,
+            t.html(),
+            n = t.name
+        );
+    }
+    html.push_str("</body></html>\n");
+    let index = out.join("index.html");
+    bugnav_mapio::write_atomic(&index, html.as_bytes()).map_err(|e| ReportError(e.to_string()))?;
+    Ok(ReportSummary {
+        index,
+        figures: figures.len(),
+        tables: tables.len(),
+        paper_table,
+    })
+}

@@ -1,0 +1,264 @@
+//! The statistics of the report, written out (no statistics crate: each is a few lines,
+//! and a test compares every one with numpy/scipy/statsmodels reference values in
+//! `tests/reference/`).
+
+use bugnav_core::rng::Pcg32;
+
+/// z for a two-sided 95 % interval: the 0.975 quantile of the standard normal.
+pub const Z95: f64 = 1.959_963_984_540_054;
+
+/// The 95 % Wilson score interval of a proportion `successes / n` (Wilson 1927), which
+/// stays inside [0, 1] and behaves at 0 and n, unlike the normal approximation.
+///
+/// ```
+/// let (lo, hi) = bugnav_report::stats::wilson(106, 209);
+/// assert!(lo < 106.0 / 209.0 && 106.0 / 209.0 < hi);
+/// ```
+pub fn wilson(successes: u64, n: u64) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let (k, n) = (successes as f64, n as f64);
+    let p = k / n;
+    let z2 = Z95 * Z95;
+    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+    let half = Z95 / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+fn median_sorted(v: &[f64]) -> f64 {
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// A box plot as the authors drew theirs (reference section 9: MATLAB `aboxplot` and
+/// `quartile`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxStats {
+    /// Median.
+    pub median: f64,
+    /// Lower hinge: the median of the values at or below the median.
+    pub q1: f64,
+    /// Upper hinge: the median of the values at or above the median.
+    pub q3: f64,
+    /// The smallest value at or above q1 - 1.5 IQR.
+    pub lower_whisker: f64,
+    /// The largest value at or below q3 + 1.5 IQR.
+    pub upper_whisker: f64,
+    /// Values beyond the whiskers, ascending.
+    pub outliers: Vec<f64>,
+    /// Mean (drawn as a circle).
+    pub mean: f64,
+    /// Number of values.
+    pub n: usize,
+}
+
+/// Box-plot statistics with Tukey hinges, or `None` for no (finite) values.
+///
+/// ```
+/// let b = bugnav_report::stats::box_stats(&[1.0, 2.0, 3.0, 4.0, 100.0]).unwrap();
+/// assert_eq!((b.q1, b.median, b.q3), (2.0, 3.0, 4.0));
+/// assert_eq!(b.outliers, vec![100.0]);
+/// ```
+pub fn box_stats(values: &[f64]) -> Option<BoxStats> {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let median = median_sorted(&v);
+    let lower: Vec<f64> = v.iter().copied().filter(|x| *x <= median).collect();
+    let upper: Vec<f64> = v.iter().copied().filter(|x| *x >= median).collect();
+    let (q1, q3) = (median_sorted(&lower), median_sorted(&upper));
+    let iqr = q3 - q1;
+    let (lo_fence, hi_fence) = (q1 - 1.5 * iqr, q3 + 1.5 * iqr);
+    let lower_whisker = v.iter().copied().find(|x| *x >= lo_fence).unwrap_or(v[0]);
+    let upper_whisker = v
+        .iter()
+        .rev()
+        .copied()
+        .find(|x| *x <= hi_fence)
+        .unwrap_or(v[v.len() - 1]);
+    let outliers = v
+        .iter()
+        .copied()
+        .filter(|x| *x < lower_whisker || *x > upper_whisker)
+        .collect();
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    Some(BoxStats {
+        median,
+        q1,
+        q3,
+        lower_whisker,
+        upper_whisker,
+        outliers,
+        mean,
+        n: v.len(),
+    })
+}
+
+/// A fitted line `y = intercept + slope x`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Line {
+    /// Slope.
+    pub slope: f64,
+    /// Intercept.
+    pub intercept: f64,
+    /// R^2 (OLS) or McFadden's pseudo-R^2 (logistic).
+    pub r2: f64,
+}
+
+/// Ordinary least squares of `y` on `x` with an intercept.
+///
+/// ```
+/// let l = bugnav_report::stats::ols(&[0.0, 1.0, 2.0], &[1.0, 3.0, 5.0]).unwrap();
+/// assert!((l.slope - 2.0).abs() < 1e-12 && (l.intercept - 1.0).abs() < 1e-12 && (l.r2 - 1.0).abs() < 1e-12);
+/// ```
+pub fn ols(x: &[f64], y: &[f64]) -> Option<Line> {
+    let n = x.len() as f64;
+    if x.len() != y.len() || x.len() < 2 {
+        return None;
+    }
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let syy: f64 = y.iter().map(|b| (b - my) * (b - my)).sum();
+    if sxx == 0.0 {
+        return None;
+    }
+    let slope = sxy / sxx;
+    let intercept = my - slope * mx;
+    let ss_res: f64 = x
+        .iter()
+        .zip(y)
+        .map(|(a, b)| (b - intercept - slope * a).powi(2))
+        .sum();
+    let r2 = if syy == 0.0 { 1.0 } else { 1.0 - ss_res / syy };
+    Some(Line {
+        slope,
+        intercept,
+        r2,
+    })
+}
+
+/// A logistic regression fit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Logistic {
+    /// Slope and intercept of the log-odds; `r2` is McFadden's 1 - LL / LL0.
+    pub line: Line,
+    /// Log-likelihood of the fit.
+    pub loglik: f64,
+    /// Log-likelihood of the intercept-only model.
+    pub loglik_null: f64,
+}
+
+/// Logistic regression of the 0/1 outcomes `y` on `x`, by maximum likelihood (Newton's
+/// method on the two parameters). `None` when the MLE does not exist (all outcomes
+/// equal, or the data are separable) or does not converge.
+pub fn logistic(x: &[f64], y: &[bool]) -> Option<Logistic> {
+    let n = x.len();
+    let k = y.iter().filter(|b| **b).count();
+    if n != y.len() || n < 2 || k == 0 || k == n {
+        return None;
+    }
+    let ll = |b0: f64, b1: f64| -> f64 {
+        x.iter()
+            .zip(y)
+            .map(|(xi, yi)| {
+                let eta = b0 + b1 * xi;
+                // log(1 + e^eta), stable for large |eta|
+                let log1pexp = if eta > 0.0 {
+                    eta + (-eta).exp().ln_1p()
+                } else {
+                    eta.exp().ln_1p()
+                };
+                if *yi { eta - log1pexp } else { -log1pexp }
+            })
+            .sum()
+    };
+    let p0 = k as f64 / n as f64;
+    let (mut b0, mut b1) = ((p0 / (1.0 - p0)).ln(), 0.0);
+    let mut converged = false;
+    for _ in 0..100 {
+        let (mut g0, mut g1, mut h00, mut h01, mut h11) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (xi, yi) in x.iter().zip(y) {
+            let p = 1.0 / (1.0 + (-(b0 + b1 * xi)).exp());
+            let r = f64::from(u8::from(*yi)) - p;
+            let w = p * (1.0 - p);
+            g0 += r;
+            g1 += r * xi;
+            h00 += w;
+            h01 += w * xi;
+            h11 += w * xi * xi;
+        }
+        let det = h00 * h11 - h01 * h01;
+        if det.abs() < 1e-300 {
+            return None;
+        }
+        let (d0, d1) = ((h11 * g0 - h01 * g1) / det, (h00 * g1 - h01 * g0) / det);
+        b0 += d0;
+        b1 += d1;
+        if !(b0.is_finite() && b1.is_finite()) || b1.abs() > 1e6 {
+            return None;
+        }
+        if d0.abs() < 1e-12 * (1.0 + b0.abs()) && d1.abs() < 1e-12 * (1.0 + b1.abs()) {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return None;
+    }
+    let loglik = ll(b0, b1);
+    let loglik_null = k as f64 * p0.ln() + (n - k) as f64 * (1.0 - p0).ln();
+    Some(Logistic {
+        line: Line {
+            slope: b1,
+            intercept: b0,
+            r2: 1.0 - loglik / loglik_null,
+        },
+        loglik,
+        loglik_null,
+    })
+}
+
+/// Resamples of the report's bootstrap tests (the paper's "sample size 10000").
+pub const BOOTSTRAP_RESAMPLES: u32 = 10_000;
+/// Significance level of the report's tests (an assumption: the paper states none).
+pub const ALPHA: f64 = 0.05;
+
+/// Two-sample bootstrap test that `a` and `b` come from one distribution, on the
+/// difference of means: both samples are pooled, each of `resamples` resamples draws
+/// |a| and |b| values with replacement from the pool, and the two-sided p-value is
+/// (1 + #{|d*| >= |d|}) / (1 + resamples). Returns (d = mean a - mean b, p).
+///
+/// ```
+/// use bugnav_core::rng::Pcg32;
+/// let a = [1.0, 2.0, 3.0, 4.0, 5.0];
+/// let (d, p) = bugnav_report::stats::bootstrap_mean_test(&a, &a, 2000, &mut Pcg32::new(1));
+/// assert_eq!(d, 0.0);
+/// assert!(p > 0.9);
+/// ```
+pub fn bootstrap_mean_test(a: &[f64], b: &[f64], resamples: u32, rng: &mut Pcg32) -> (f64, f64) {
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    if a.is_empty() || b.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let d = mean(a) - mean(b);
+    let pool: Vec<f64> = a.iter().chain(b).copied().collect();
+    let m = pool.len() as u32;
+    let mut extreme = 0u32;
+    for _ in 0..resamples {
+        let sa: f64 = (0..a.len()).map(|_| pool[rng.below(m) as usize]).sum();
+        let sb: f64 = (0..b.len()).map(|_| pool[rng.below(m) as usize]).sum();
+        let ds = sa / a.len() as f64 - sb / b.len() as f64;
+        if ds.abs() >= d.abs() - 1e-12 {
+            extreme += 1;
+        }
+    }
+    (d, (1.0 + extreme as f64) / (1.0 + resamples as f64))
+}
