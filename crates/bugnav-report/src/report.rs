@@ -685,9 +685,17 @@ pub fn write_report(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary, R
         }
     }
     for (file, caption, svg) in &figures {
+        // Box plots of successes only start hidden; the page's switch shows them instead.
+        let class = if file.ends_with("_length_all.svg") {
+            "length-all"
+        } else if file.ends_with("_length_successes.svg") {
+            "length-successes"
+        } else {
+            "other"
+        };
         let _ = writeln!(
             sections,
-            "<figure id=\"{file}\">{svg}<figcaption>{caption} (<a href=\"figures/{file}\">{file}</a>)</figcaption></figure>"
+            "<figure id=\"{file}\" class=\"{class}\">{svg}<figcaption>{caption} (<a href=\"figures/{file}\">{file}</a>)</figcaption></figure>"
         );
     }
     let mut html = String::new();
@@ -703,6 +711,10 @@ th {{ background: #f3f3f3; }}
 figure {{ margin: 1.5em 0; }} figcaption {{ font-size: 13px; color: #444; }}
 svg {{ max-width: 100%; height: auto; border: 1px solid #eee; }}
 .note {{ background: #f8f8f0; border-left: 4px solid #cc9; padding: .5em 1em; }}
+figure.length-successes {{ display: none; }}
+body.successes-only figure.length-successes {{ display: block; }}
+body.successes-only figure.length-all {{ display: none; }}
+.switch {{ position: sticky; top: 0; background: white; padding: .4em 0; border-bottom: 1px solid #eee; }}
 </style></head><body>
 <h1>bugnav report: {name}</h1>
 <p>{episodes} episodes from <code>{dir}</code> (study <code>{name}</code>, seed {seed}), made by bugnav {version}.</p>
@@ -722,6 +734,12 @@ success rates, which is what the paper's appendix C tables actually report.</p>
         resamples = opts.resamples,
         alpha = ALPHA,
     );
+    html.push_str(concat!(
+        "<div class=\"switch\"><label><input type=\"checkbox\" id=\"successes-only\"> ",
+        "box plots of successful runs only (the paper includes failures)</label></div>\n",
+        "<script>\ndocument.getElementById('successes-only').addEventListener('change', function (e) {\n",
+        "  document.body.classList.toggle('successes-only', e.target.checked);\n});\n</script>\n"
+    ));
     html.push_str("<h2>Figures</h2>\n");
     html.push_str(&sections);
     for t in &tables {
