@@ -13,7 +13,7 @@ use clap::{Parser, Subcommand};
 /// (McGuire, de Croon and Tuyls, "A Comparative Study of Bug Algorithms for Robot
 /// Navigation").
 #[derive(Debug, Parser)]
-#[command(name = "bugnav", version, about, long_about = None, propagate_version = true)]
+#[command(name = "bugnav", version, propagate_version = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

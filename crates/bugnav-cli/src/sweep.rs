@@ -75,7 +75,12 @@ pub fn report(args: &ReportArgs) -> Result<()> {
         resamples: args.resamples.max(1),
         trajectories: !args.no_trajectories,
     };
-    let r = write_report(&args.dir, &opts)?;
+    make_report(&args.dir, &opts)
+}
+
+/// Writes the report of a results folder and says where it is.
+fn make_report(dir: &std::path::Path, opts: &ReportOptions) -> Result<()> {
+    let r = write_report(dir, opts)?;
     println!(
         "report: {} ({} figures, {} tables)",
         r.index.display(),
@@ -126,14 +131,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
 pub fn study(args: &StudyArgs) -> Result<()> {
     let study = presets::preset(&args.preset)?;
     execute(&study, &args.flags)?;
-    let r = write_report(&args.flags.out, &ReportOptions::default())?;
-    println!(
-        "report: {} ({} figures, {} tables)",
-        r.index.display(),
-        r.figures,
-        r.tables
-    );
-    Ok(())
+    make_report(&args.flags.out, &ReportOptions::default())
 }
 
 fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
