@@ -19,7 +19,7 @@ fn report_of_a_small_sweep_has_every_figure_and_table() {
         "--resamples",
         "500",
     ]));
-    assert!(text.contains("4 figures, 5 tables"), "{text}");
+    assert!(text.contains("4 figures, 6 tables"), "{text}");
     let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
     assert!(html.contains("<svg") && html.contains("Wilson"));
     for t in [

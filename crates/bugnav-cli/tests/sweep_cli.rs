@@ -89,9 +89,10 @@ fn ctrl_c_stops_cleanly_with_every_finished_episode_on_disk() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until episodes are being written, then interrupt.
+    // Wait (up to a minute, for a loaded machine) until episodes are being written, then
+    // interrupt.
     let part = out.join("runs.csv.part");
-    for _ in 0..200 {
+    for _ in 0..2400 {
         if std::fs::read_to_string(&part).is_ok_and(|t| t.lines().count() > 50) {
             break;
         }

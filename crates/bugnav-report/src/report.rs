@@ -123,6 +123,30 @@ struct PaperData {
     success: Vec<PaperSuccess>,
     #[serde(default)]
     length: Vec<PaperLength>,
+    #[serde(default)]
+    regression: Vec<PaperRegression>,
+}
+
+#[derive(Debug, Deserialize)]
+struct PaperRegression {
+    table: String,
+    experiment: String,
+    algorithm: String,
+    kind: String,
+    slope: f64,
+    intercept: f64,
+    r2: f64,
+}
+
+/// The x the paper's appendix C regressed on, per unit of bugnav's level (found by the
+/// extraction: false positives on 0, 0.2, ..., 1.0 for 0 ... 0.0025 per tick, false
+/// negatives on p / 10; the others in bugnav's units).
+fn paper_x_per_level(experiment: &str) -> f64 {
+    match experiment {
+        "false_positive" => 400.0,
+        "false_negative" => 0.1,
+        _ => 1.0,
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -667,7 +691,78 @@ pub fn write_report(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary, R
     } else {
         versus.markdown()
     };
-    tables.extend([success, lengths, boot, reg, versus]);
+    // The paper's appendix C regressions beside the same regressions of this run, on the
+    // paper's x scale: "linear" is OLS of length / A* on the level; the paper's
+    // "logistic" rows are reproduced by an OLS line through the success rates
+    // (reference section 9), so that is what they are compared with.
+    let mut versus_reg = Table::new(
+        "paper_vs_bugnav_regressions",
+        "The paper's appendix C regressions beside this run's (on the paper's x scale)",
+        &[
+            "table",
+            "experiment",
+            "algorithm",
+            "paper model",
+            "compared with",
+            "paper slope",
+            "bugnav slope",
+            "paper intercept",
+            "bugnav intercept",
+            "paper R^2",
+            "bugnav R^2",
+        ],
+    );
+    for p in &paper.regression {
+        let Some(e) = study.experiments.iter().find(|e| e.name == p.experiment) else {
+            continue;
+        };
+        let Some(k) = sweep_axis(e) else { continue };
+        let sel: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.experiment == e.name && r.algorithm == p.algorithm)
+            .collect();
+        if sel.is_empty() {
+            continue;
+        }
+        let scale = paper_x_per_level(&p.experiment);
+        let (ours, compared) = if p.kind == "linear" {
+            let (x, y): (Vec<f64>, Vec<f64>) = sel
+                .iter()
+                .filter(|r| r.normalized_length.is_finite())
+                .map(|r| (r.noise.values()[k] * scale, r.normalized_length))
+                .unzip();
+            (ols(&x, &y), "OLS of length / A*")
+        } else {
+            let (x, y): (Vec<f64>, Vec<f64>) = (0..e.cells.len())
+                .filter_map(|c| {
+                    let s = select(&rows, e, c, &p.algorithm);
+                    (!s.is_empty()).then(|| {
+                        (
+                            e.cells[c].values()[k] * scale,
+                            s.iter().filter(|r| r.success).count() as f64 / s.len() as f64,
+                        )
+                    })
+                })
+                .unzip();
+            (ols(&x, &y), "OLS line through the success rates")
+        };
+        let o =
+            |f: fn(&crate::stats::Line) -> f64| ours.as_ref().map_or("-".into(), |l| fmt(f(l), 3));
+        versus_reg.rows.push(vec![
+            p.table.clone(),
+            p.experiment.clone(),
+            p.algorithm.clone(),
+            p.kind.clone(),
+            compared.into(),
+            fmt(p.slope, 3),
+            o(|l| l.slope),
+            fmt(p.intercept, 3),
+            o(|l| l.intercept),
+            fmt(p.r2, 3),
+            o(|l| l.r2),
+        ]);
+    }
+    tables.extend([success, lengths, boot, reg, versus, versus_reg]);
 
     // Files.
     for (file, _, svg) in &figures {
