@@ -130,12 +130,13 @@ pub const HIT_POINT_CAPACITY: usize = 16;
 ///
 /// When full, a new hit point overwrites the oldest one (a ring buffer): loops are
 /// detected against the most recent obstacles, and memory stays bounded on a
-/// microcontroller. 16 points cover every run of the paper's study many times over.
+/// microcontroller. Repeated points are stored once. 16 distinct points cover every run
+/// of the paper's study many times over.
 ///
 /// ```
 /// use bugnav_core::{Vec2, algorithms::common::HitPointList};
 /// let mut list = HitPointList::<2>::new();
-/// for x in [0.0, 5.0, 10.0] { list.push(Vec2::new(x, 0.0)); }
+/// for x in [0.0, 5.0, 5.0, 10.0] { list.push(Vec2::new(x, 0.0)); } // 5 is stored once
 /// assert_eq!(list.len(), 2);
 /// assert!(!list.any_matches(Vec2::new(0.1, 0.0))); // the oldest was overwritten
 /// assert!(list.any_matches(Vec2::new(10.2, 0.3)));
@@ -156,8 +157,14 @@ impl<const N: usize> HitPointList<N> {
             next: 0,
         }
     }
-    /// Remembers `p`, overwriting the oldest point when full.
+    /// Remembers `p`, overwriting the oldest point when full. A point already stored is
+    /// not stored again: matching asks only whether a point is in the list, so this is the
+    /// authors' unbounded list exactly as long as it holds at most `N` distinct points
+    /// (Alg2 can store the same hit point at every re-leave of one corner).
     pub fn push(&mut self, p: Vec2) {
+        if self.points[..self.len].contains(&p) {
+            return;
+        }
         self.points[self.next] = p;
         self.next = (self.next + 1) % N;
         self.len = (self.len + 1).min(N);
