@@ -74,7 +74,7 @@ pub struct MapArgs {
     /// start -5.5,-5.5 facing +x, target 4,4. Other flags still override.
     #[arg(long, help_heading = "Reading maps")]
     pub authors: bool,
-    /// Start position (and heading, rad), overriding the file's: X,Y[,HEADING].
+    /// Start position (and heading, rad), overriding the file's: `X,Y[,HEADING]`.
     #[arg(long, value_name = "X,Y[,H]", value_parser = parse_pose, allow_hyphen_values = true, help_heading = "Reading maps")]
     pub start: Option<([f64; 2], f64)>,
     /// Target position, overriding the file's: X,Y.

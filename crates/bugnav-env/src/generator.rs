@@ -24,7 +24,7 @@
 //! boxes from maximal wall runs, thickened to `wall_thickness`.
 //!
 //! Deliberate differences from the code, each a plain bug fixed: the code indexed the
-//! grid as [y][x] in one place and [x][y] elsewhere (it only mattered off the diagonal);
+//! grid as `[y][x]` in one place and `[x][y]` elsewhere (it only mattered off the diagonal);
 //! its door loop meant to skip the image border but tested x twice and so only skipped
 //! column 0 (here the border is skipped); its seeds came from the clock. Two
 //! simplifications: agents move in the order they were created rather than in the

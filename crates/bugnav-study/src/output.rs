@@ -57,7 +57,7 @@ fn csv_field(v: &Value) -> String {
     }
 }
 
-/// Splits one CSV line (without its newline) into fields, undoing [`csv_field`]'s quoting.
+/// Splits one CSV line (without its newline) into fields, undoing the writer's quoting.
 pub fn split_csv_line(line: &str) -> Option<Vec<String>> {
     let mut fields = Vec::new();
     let mut field = String::new();
