@@ -25,20 +25,6 @@ pub enum EnvCommand {
     Astar(AstarArgs),
 }
 
-fn probability(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
-        _ => Err(format!("must be a probability in [0, 1], found '{s}'")),
-    }
-}
-
-fn non_negative(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
-        _ => Err(format!("must be a number >= 0, found '{s}'")),
-    }
-}
-
 /// Flags of `bugnav env generate`. Defaults are the values that produced the paper's maps.
 #[derive(Debug, Args)]
 pub struct GenerateArgs {
@@ -55,19 +41,19 @@ pub struct GenerateArgs {
     #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
     /// Probability that a corridor agent goes straight (p_str).
-    #[arg(long, default_value_t = 0.7, value_parser = probability)]
+    #[arg(long, default_value_t = 0.7, value_parser = crate::parse::probability)]
     p_straight: f64,
     /// Corridor density threshold t_cor: corridor cells / all cells.
-    #[arg(long, default_value_t = 0.4, value_parser = probability)]
+    #[arg(long, default_value_t = 0.4, value_parser = crate::parse::probability)]
     corridor_density: f64,
     /// Probability that a corridor-wall pixel opens a door.
-    #[arg(long, default_value_t = 10.0 / 999.0, value_parser = probability)]
+    #[arg(long, default_value_t = 10.0 / 999.0, value_parser = crate::parse::probability)]
     door_probability: f64,
     /// Rooms whose bounding box is at least this fraction of the arena get dividers.
-    #[arg(long, default_value_t = 0.4, value_parser = probability)]
+    #[arg(long, default_value_t = 0.4, value_parser = crate::parse::probability)]
     room_split: f64,
     /// Wall thickness of the map, m (0.2; 0.4 as in the odometry-drift runs).
-    #[arg(long, default_value_t = 0.2, value_parser = non_negative)]
+    #[arg(long, default_value_t = 0.2, value_parser = crate::parse::non_negative)]
     wall_thickness: f64,
 }
 
@@ -79,7 +65,7 @@ pub struct ConvertArgs {
     /// Output map (.toml, .yaml + .pgm, .png, .pgm, .svg, .argos).
     output: PathBuf,
     /// Raster resolution of image and map_server output, m per pixel.
-    #[arg(long = "out-resolution", value_name = "M", default_value_t = 0.1, value_parser = non_negative)]
+    #[arg(long = "out-resolution", value_name = "M", default_value_t = 0.1, value_parser = crate::parse::positive)]
     out_resolution: f64,
     #[command(flatten)]
     map: MapArgs,
@@ -91,10 +77,10 @@ pub struct AstarArgs {
     /// Map file.
     file: PathBuf,
     /// Raster resolution for planning, m per cell.
-    #[arg(long = "grid", value_name = "M", default_value_t = 0.1, value_parser = non_negative)]
+    #[arg(long = "grid", value_name = "M", default_value_t = 0.1, value_parser = crate::parse::positive)]
     grid: f64,
     /// Grow the walls by this much before planning, m (as run: 0).
-    #[arg(long, value_name = "M", default_value_t = 0.0, value_parser = non_negative)]
+    #[arg(long, value_name = "M", default_value_t = 0.0, value_parser = crate::parse::non_negative)]
     inflate: f64,
     /// The paper's variant: padded walls (inflation 0.3 m, the authors' commented-out 3-pixel ball).
     #[arg(long, conflicts_with = "inflate")]
@@ -174,9 +160,6 @@ pub fn run(cmd: &EnvCommand) -> Result<()> {
             Ok(())
         }
         EnvCommand::Astar(a) => {
-            if a.grid <= 0.0 {
-                bail!("--grid must be positive, found {}", a.grid);
-            }
             let map = a.map.load(&a.file)?;
             let opts = AStarOptions {
                 resolution: a.grid,

@@ -3,6 +3,7 @@
 
 mod env;
 mod maps;
+mod parse;
 mod rerun;
 mod run;
 mod sweep;

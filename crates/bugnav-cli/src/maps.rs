@@ -9,34 +9,6 @@ use bugnav_env::load::{ImportOptions, load_map};
 use bugnav_mapio::{Axes, Endpoints, ImageOptions, WallColor};
 use bugnav_sim::Map;
 
-/// Parses "X,Y" or "X,Y,HEADING" into a position and a heading (0 if not given).
-fn parse_pose(s: &str) -> Result<([f64; 2], f64), String> {
-    let v: Result<Vec<f64>, _> = s.split(',').map(|t| t.trim().parse::<f64>()).collect();
-    match v.as_deref() {
-        Ok([x, y]) if x.is_finite() && y.is_finite() => Ok(([*x, *y], 0.0)),
-        Ok([x, y, h]) if x.is_finite() && y.is_finite() && h.is_finite() => Ok(([*x, *y], *h)),
-        _ => Err(format!(
-            "expected X,Y or X,Y,HEADING (finite numbers), found '{s}'"
-        )),
-    }
-}
-
-fn parse_pair(s: &str) -> Result<[f64; 2], String> {
-    match parse_pose(s) {
-        Ok((p, _)) if s.split(',').count() == 2 => Ok(p),
-        _ => Err(format!("expected X,Y (finite numbers), found '{s}'")),
-    }
-}
-
-fn parse_resolution(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
-        _ => Err(format!(
-            "must be a positive number of metres per pixel, found '{s}'"
-        )),
-    }
-}
-
 /// Image row/column conventions.
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum AxesArg {
@@ -59,10 +31,10 @@ pub enum WallsArg {
 #[derive(Debug, Args)]
 pub struct MapArgs {
     /// Images: metres per pixel [default: from bugnav's PNG metadata, else 0.1].
-    #[arg(long, value_name = "M", value_parser = parse_resolution, help_heading = "Reading maps")]
+    #[arg(long, value_name = "M", value_parser = crate::parse::positive, help_heading = "Reading maps")]
     pub resolution: Option<f64>,
     /// Images: world position of the lower-left corner, X,Y [default: metadata, else centred on 0,0].
-    #[arg(long, value_name = "X,Y", value_parser = parse_pair, allow_hyphen_values = true, help_heading = "Reading maps")]
+    #[arg(long, value_name = "X,Y", value_parser = crate::parse::pair, allow_hyphen_values = true, help_heading = "Reading maps")]
     pub origin: Option<[f64; 2]>,
     /// Images: row/column convention [default: ros].
     #[arg(long, value_enum, help_heading = "Reading maps")]
@@ -75,13 +47,13 @@ pub struct MapArgs {
     #[arg(long, help_heading = "Reading maps")]
     pub authors: bool,
     /// Start position (and heading, rad), overriding the file's: `X,Y[,HEADING]`.
-    #[arg(long, value_name = "X,Y[,H]", value_parser = parse_pose, allow_hyphen_values = true, help_heading = "Reading maps")]
+    #[arg(long, value_name = "X,Y[,H]", value_parser = crate::parse::pose, allow_hyphen_values = true, help_heading = "Reading maps")]
     pub start: Option<([f64; 2], f64)>,
     /// Target position, overriding the file's: X,Y.
-    #[arg(long, value_name = "X,Y", value_parser = parse_pair, allow_hyphen_values = true, help_heading = "Reading maps")]
+    #[arg(long, value_name = "X,Y", value_parser = crate::parse::pair, allow_hyphen_values = true, help_heading = "Reading maps")]
     pub target: Option<[f64; 2]>,
     /// Rasters: walls become boxes at least this thick, m [default: exactly the pixels].
-    #[arg(long, value_name = "M", value_parser = parse_resolution, help_heading = "Reading maps")]
+    #[arg(long, value_name = "M", value_parser = crate::parse::positive, help_heading = "Reading maps")]
     pub wall_thickness: Option<f64>,
 }
 

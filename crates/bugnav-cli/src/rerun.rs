@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 
 use bugnav_mapio::write_atomic;
-use bugnav_study::output::{csv_line, read_rows, trajectory_csv};
+use bugnav_study::output::{csv_field, csv_line, read_rows, trajectory_csv};
 use bugnav_study::row::Value;
 use bugnav_study::runner::{episode_environment, run_one};
 use bugnav_study::study::Study;
@@ -87,7 +87,7 @@ pub fn rerun(dir: &Path, id: u64, out: &Path) -> Result<()> {
                 .columns()
                 .iter()
                 .zip(row.columns())
-                .filter(|((_, a), (_, b))| csv_line_value(a) != csv_line_value(b))
+                .filter(|((_, a), (_, b))| csv_field(a) != csv_field(b))
                 .map(|((k, _), _)| *k)
                 .collect();
             bail!(
@@ -106,8 +106,4 @@ pub fn rerun(dir: &Path, id: u64, out: &Path) -> Result<()> {
             Ok(())
         }
     }
-}
-
-fn csv_line_value(v: &Value) -> String {
-    format!("{v:?}")
 }

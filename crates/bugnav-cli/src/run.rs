@@ -20,14 +20,6 @@ fn parse_algo(name: &str) -> Result<&'static AlgorithmInfo, String> {
     registry::find(name).map_err(|e| e.to_string())
 }
 
-fn probability(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
-        Ok(x) => Err(format!("must be a probability in [0, 1], found {x}")),
-        Err(e) => Err(format!("not a number: {e}")),
-    }
-}
-
 /// How false negatives are drawn (see the Alg1/Alg2 docs).
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 enum FnModel {
@@ -35,14 +27,6 @@ enum FnModel {
     PerSegment,
     /// A fresh draw every wall-following tick, as in the authors' code of 12 Mar 2018.
     PerTick,
-}
-
-fn positive(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
-        Ok(x) => Err(format!("must be a positive number, found {x}")),
-        Err(e) => Err(format!("not a number: {e}")),
-    }
 }
 
 /// Flags of `bugnav run`.
@@ -71,20 +55,20 @@ pub struct RunArgs {
     #[arg(long, value_name = "DIR", default_value = "out/run")]
     out: PathBuf,
     /// Time limit, simulated seconds (the paper's protocol: 300).
-    #[arg(long, value_name = "S", default_value_t = 300.0, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", default_value_t = 300.0, value_parser = crate::parse::positive, allow_negative_numbers = true)]
     time_limit: f64,
     /// The run succeeds when the true distance to the target is below this, m.
-    #[arg(long, value_name = "M", default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", default_value_t = 1.0, value_parser = crate::parse::positive, allow_negative_numbers = true)]
     goal_radius: f64,
     /// Control ticks per second (the authors ran 10).
-    #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = crate::parse::positive, allow_negative_numbers = true)]
     tick_rate: f64,
     /// Alg1/Alg2: probability of a false hit-point recognition, per wall-following tick
     /// and at each hit (the paper's levels, as run: 0 to 0.0025).
-    #[arg(long, value_name = "P", default_value_t = 0.0, value_parser = probability, allow_negative_numbers = true)]
+    #[arg(long, value_name = "P", default_value_t = 0.0, value_parser = crate::parse::probability, allow_negative_numbers = true)]
     false_positive: f64,
     /// Alg1/Alg2: probability that a true hit-point match is missed (paper: 0 to 1).
-    #[arg(long, value_name = "P", default_value_t = 0.0, value_parser = probability, allow_negative_numbers = true)]
+    #[arg(long, value_name = "P", default_value_t = 0.0, value_parser = crate::parse::probability, allow_negative_numbers = true)]
     false_negative: f64,
     /// Alg1/Alg2: how false negatives are drawn.
     #[arg(long, value_enum, default_value_t = FnModel::PerSegment)]

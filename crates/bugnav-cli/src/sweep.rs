@@ -17,15 +17,6 @@ use bugnav_study::runner::{RunOptions, Shard, run_study};
 use bugnav_study::study::Study;
 use bugnav_study::summary::success_table;
 
-fn jobs(s: &str) -> Result<usize, String> {
-    match s.parse::<usize>() {
-        Ok(n) if n >= 1 => Ok(n),
-        _ => Err(format!(
-            "must be a whole number of threads >= 1, found '{s}'"
-        )),
-    }
-}
-
 /// Flags shared by `sweep` and `study`.
 #[derive(Debug, Args)]
 pub struct SweepFlags {
@@ -33,7 +24,7 @@ pub struct SweepFlags {
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Worker threads [default: all cores]. Results do not depend on it.
-    #[arg(long, value_name = "N", value_parser = jobs)]
+    #[arg(long, value_name = "N", value_parser = crate::parse::count)]
     jobs: Option<usize>,
     /// Also write every episode's trajectory to DIR/trajectories/episode_ID.csv.
     #[arg(long)]

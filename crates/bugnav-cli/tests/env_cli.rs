@@ -67,8 +67,11 @@ fn convert_and_astar_across_formats() {
         let out = d.join(format!("m.{ext}"));
         ok(&bugnav(&["env", "convert", &src, out.to_str().unwrap()]));
         assert!(out.exists(), ".{ext} not written");
+        if ext == "yaml" {
+            // Checked before the .pgm conversion below writes a file of the same name.
+            assert!(d.join("m.pgm").exists(), "map_server image beside the YAML");
+        }
     }
-    assert!(d.join("m.pgm").exists(), "map_server image beside the YAML");
     let xml = std::fs::read_to_string(d.join("m.argos")).unwrap();
     assert!(xml.contains("<argos-configuration>") && xml.contains("foot-bot"));
     // The map_server copy has the same optimum; the PGM has no start or target.

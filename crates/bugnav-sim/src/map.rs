@@ -250,7 +250,7 @@ impl Map {
     /// inside the arena and clear of the walls.
     pub fn validate(&self, origin: &str) -> Result<(), MapError> {
         let err = |m: String| Err(MapError::new(origin, m));
-        let mut nums = vec![
+        let nums = [
             ("arena.min", self.arena.min[0]),
             ("arena.min", self.arena.min[1]),
             ("arena.max", self.arena.max[0]),
@@ -264,7 +264,6 @@ impl Map {
         ];
         for (i, w) in self.walls.iter().enumerate() {
             for x in w.numbers() {
-                nums.push(("walls", x));
                 if !x.is_finite() {
                     return err(format!(
                         "walls[{i}]: every number must be finite, found {x}"

@@ -44,8 +44,8 @@ fn out_err(path: &Path, e: impl std::fmt::Display) -> OutputError {
     }
 }
 
-/// A CSV field, quoted when it needs to be.
-fn csv_field(v: &Value) -> String {
+/// A CSV field, quoted when it needs to be (the text `runs.csv` holds for a value).
+pub fn csv_field(v: &Value) -> String {
     match v {
         Value::Str(s) if s.contains([',', '"', '\n', '\r']) => {
             format!("\"{}\"", s.replace('"', "\"\""))
@@ -57,7 +57,7 @@ fn csv_field(v: &Value) -> String {
     }
 }
 
-/// Splits one CSV line (without its newline) into fields, undoing the writer's quoting.
+/// Splits one CSV line (without its newline) into fields, undoing [`csv_field`]'s quoting.
 pub fn split_csv_line(line: &str) -> Option<Vec<String>> {
     let mut fields = Vec::new();
     let mut field = String::new();
