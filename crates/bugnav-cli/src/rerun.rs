@@ -8,7 +8,6 @@ use bugnav_mapio::write_atomic;
 use bugnav_study::output::{csv_field, csv_line, read_rows, trajectory_csv};
 use bugnav_study::row::Value;
 use bugnav_study::runner::{episode_environment, run_one};
-use bugnav_study::study::Study;
 
 /// The row as a JSON object, columns in file order.
 fn row_json(columns: &[(&'static str, Value)]) -> String {
@@ -28,14 +27,8 @@ fn row_json(columns: &[(&'static str, Value)]) -> String {
 
 /// Re-runs episode `id` of the results in `dir`, writing to `out`.
 pub fn rerun(dir: &Path, id: u64, out: &Path) -> Result<()> {
-    let study_path = dir.join("study.toml");
-    let text = std::fs::read_to_string(&study_path).with_context(|| {
-        format!(
-            "--from {}: not a results folder (no study.toml)",
-            dir.display()
-        )
-    })?;
-    let study = Study::from_toml(&text, &study_path.display().to_string(), dir)?;
+    let (study, _) = bugnav_study::runner::results_study(dir)
+        .map_err(|e| anyhow::anyhow!("--from {e}"))?;
     let Some(key) = study.episode(id) else {
         bail!(
             "--episode {id}: the study in {} has episodes 0 to {}",

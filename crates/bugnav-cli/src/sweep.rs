@@ -176,6 +176,21 @@ fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
         println!("resumed: {} episodes were already on disk", summary.resumed);
     }
     let ran = summary.written - summary.resumed;
+    let no_path: Vec<&bugnav_study::row::Row> =
+        summary.rows.iter().filter(|r| r.astar_m.is_nan()).collect();
+    if !no_path.is_empty() {
+        let mut envs: Vec<(&str, &str)> = no_path
+            .iter()
+            .map(|r| (r.experiment.as_str(), r.environment.as_str()))
+            .collect();
+        envs.sort_unstable();
+        envs.dedup();
+        println!(
+            "no A* path: {} episodes in {} environments (their length / A* is NaN: left out of the medians, counted in the success rates)",
+            no_path.len(),
+            envs.len()
+        );
+    }
     println!(
         "{} of {} episodes{} in {wall:.1} s ({:.0} episodes/s, {:.0} simulated s per wall s, {jobs} threads, bookkeeping {:.2} s = {:.1} %); wrote {}",
         summary.written,

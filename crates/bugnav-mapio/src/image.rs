@@ -788,8 +788,10 @@ pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, EnvError> {
     std::fs::read(path).map_err(|e| EnvError::new(path.display(), format!("cannot read: {e}")))
 }
 
-/// Writes `bytes` to `path` atomically: to a temporary file in the same directory, then
-/// renamed into place.
+/// Writes `bytes` to `path` atomically and durably: to a temporary file in the same
+/// directory (`.NAME.PID.N.tmp`), synced, renamed into place, and the directory synced.
+/// A crash at any moment leaves the old file or the new one (and perhaps a stale
+/// temporary file, which results folders clean up when they are next opened).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), EnvError> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let fail = |what: &str, e: std::io::Error| {
@@ -818,7 +820,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), EnvError> {
         f.write_all(bytes).map_err(|e| fail("temporary file", e))?;
         f.sync_all().map_err(|e| fail("temporary file", e))?;
         drop(f);
-        std::fs::rename(&tmp, path).map_err(|e| fail("renaming the temporary file", e))
+        std::fs::rename(&tmp, path).map_err(|e| fail("renaming the temporary file", e))?;
+        // The rename is durable only once the folder's entry is on disk.
+        std::fs::File::open(&dir)
+            .and_then(|d| d.sync_all())
+            .map_err(|e| fail("syncing the folder", e))
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);

@@ -26,7 +26,8 @@ const RIGHT: f64 = 20.0;
 const TOP: f64 = 36.0;
 const BOTTOM: f64 = 70.0;
 
-fn esc(t: &str) -> String {
+/// Text escaped for HTML and SVG.
+pub(crate) fn esc(t: &str) -> String {
     t.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

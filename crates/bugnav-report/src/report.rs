@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 use bugnav_core::rng::{Pcg32, mix64};
 use bugnav_study::output::read_rows;
 use bugnav_study::row::Row;
-use bugnav_study::runner::{episode_environment, provenance_value, run_one};
+use bugnav_study::folder::FolderLock;
+use bugnav_study::runner::{episode_environment, results_study, run_one};
 use bugnav_study::study::{AXES, Experiment, Study};
 use bugnav_viz::{Marker, Picture, Track};
 use serde::Deserialize;
@@ -98,7 +99,7 @@ impl Table {
         s
     }
     fn html(&self) -> String {
-        let e = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;");
+        let e = crate::charts::esc;
         let mut s = String::from("<table><thead><tr>");
         for h in &self.header {
             let _ = write!(s, "<th>{}</th>", e(h));
@@ -205,10 +206,8 @@ fn load(dir: &Path) -> Result<(Study, Vec<Row>), ReportError> {
     if !dir.is_dir() {
         return Err(err("no such results folder".into()));
     }
-    let text = std::fs::read_to_string(dir.join("study.toml"))
-        .map_err(|_| err("not a bugnav results folder (no study.toml); make one with bugnav sweep or bugnav study".into()))?;
-    let provenance = std::fs::read_to_string(dir.join("provenance.json")).unwrap_or_default();
-    let version = provenance_value(&provenance, "bugnav_version").unwrap_or_default();
+    let (study, provenance) = results_study(dir).map_err(ReportError)?;
+    let version = provenance.as_ref().map(|p| p.bugnav_version.clone()).unwrap_or_default();
     let ours = env!("CARGO_PKG_VERSION");
     let minor = |v: &str| v.split('.').take(2).collect::<Vec<_>>().join(".");
     if version.is_empty() || minor(&version) != minor(ours) {
@@ -237,13 +236,29 @@ fn load(dir: &Path) -> Result<(Study, Vec<Row>), ReportError> {
     if rows.is_empty() {
         return Err(err("runs.csv holds no episodes".into()));
     }
-    let study = Study::from_toml(&text, &dir.join("study.toml").display().to_string(), dir)
-        .map_err(|e| ReportError(e.to_string()))?;
+    if let Some(p) = &provenance
+        && p.written != rows.len() as u64
+    {
+        return Err(err(format!(
+            "runs.csv holds {} rows, provenance.json says {}: the sweep was interrupted while finishing; run the same command again",
+            rows.len(),
+            p.written
+        )));
+    }
     Ok((study, rows))
 }
 
 /// Writes `DIR/report/`.
 pub fn write_report(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary, ReportError> {
+    if dir.is_dir() {
+        // One writer per results folder: not while a sweep or another report writes it.
+        let _lock = FolderLock::acquire(dir, "DIR").map_err(ReportError)?;
+        return write_report_locked(dir, opts);
+    }
+    write_report_locked(dir, opts)
+}
+
+fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary, ReportError> {
     let (study, rows) = load(dir)?;
     let out = dir.join("report");
     let io = |p: &Path, e: std::io::Error| ReportError(format!("{}: {e}", p.display()));
@@ -820,10 +835,11 @@ resampling, statistic = difference of means, {resamples} resamples, two-sided, a
 neither the statistic nor alpha: these are assumptions). Regressions: OLS of length / A* on the noise level;
 logistic regression of success by maximum likelihood, with McFadden's pseudo-R^2; and the OLS line through the
 success rates, which is what the paper's appendix C tables actually report.</p>
-"#,
-        name = study.file.name,
+{no_path}"#,
+        name = crate::charts::esc(&study.file.name),
         episodes = rows.len(),
-        dir = dir.display(),
+        dir = crate::charts::esc(&dir.display().to_string()),
+        no_path = no_path_note(&rows),
         seed = study.file.seed,
         version = env!("CARGO_PKG_VERSION"),
         resamples = opts.resamples,
@@ -855,4 +871,25 @@ success rates, which is what the paper's appendix C tables actually report.</p>
         tables: tables.len(),
         paper_table,
     })
+}
+
+/// The page's note on episodes whose environment has no A* path (empty if there are
+/// none): their length / A* is undefined, so the length statistics leave them out, while
+/// the success rates count them.
+fn no_path_note(rows: &[Row]) -> String {
+    let none: Vec<&Row> = rows.iter().filter(|r| r.astar_m.is_nan()).collect();
+    if none.is_empty() {
+        return String::new();
+    }
+    let mut envs: Vec<(&str, &str)> = none
+        .iter()
+        .map(|r| (r.experiment.as_str(), r.environment.as_str()))
+        .collect();
+    envs.sort_unstable();
+    envs.dedup();
+    format!(
+        "<p class=\"note\" id=\"no-astar-path\">{} episodes in {} environments have no A* path from start to target: their length / A* is undefined, so the length statistics leave them out; the success rates count them.</p>\n",
+        none.len(),
+        envs.len()
+    )
 }

@@ -121,11 +121,25 @@ pub fn row_from_fields(fields: Vec<String>) -> Result<Row, String> {
 /// Reads the complete rows of a `runs.csv` (or of a `.part` file cut short by a crash):
 /// every line that ends in a newline and parses; reading stops at the first that does
 /// not. Returns the rows and whether anything after them was dropped.
+///
+/// A file that is empty or ends inside its header line (a crash just after it was
+/// created) holds zero rows; a file whose complete first line is another header is not
+/// ours and is refused.
 pub fn read_rows(path: &Path) -> Result<(Vec<Row>, bool), OutputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| out_err(path, e))?;
+    let bytes = std::fs::read(path).map_err(|e| out_err(path, e))?;
+    let header = csv_header();
+    if bytes.len() < header.len() && header.as_bytes().starts_with(&bytes) {
+        return Ok((Vec::new(), !bytes.is_empty()));
+    }
+    // A crash can cut a row in the middle of a UTF-8 sequence: read the valid prefix.
+    let text = match std::str::from_utf8(&bytes) {
+        Ok(t) => t,
+        Err(e) => std::str::from_utf8(&bytes[..e.valid_up_to()]).expect("valid prefix"),
+    };
+    let dropped_bytes = text.len() < bytes.len();
     let mut lines = text.split_inclusive('\n');
     match lines.next() {
-        Some(h) if h == csv_header() => {}
+        Some(h) if h == header => {}
         _ => {
             return Err(out_err(
                 path,
@@ -143,7 +157,7 @@ pub fn read_rows(path: &Path) -> Result<(Vec<Row>, bool), OutputError> {
             _ => return Ok((rows, true)),
         }
     }
-    Ok((rows, false))
+    Ok((rows, dropped_bytes))
 }
 
 /// The header line of `runs.csv`.
@@ -210,6 +224,12 @@ pub fn record_batch(rows: &[Row], schema: &Arc<Schema>) -> RecordBatch {
 }
 
 /// Streams rows into `runs.csv` and `runs.parquet` (see the module docs).
+///
+/// Crash safety by construction: the CSV `.part` file starts as a complete file (the
+/// header and any rows recovered from an interrupted run) written beside it as
+/// `runs.csv.part.new`, synced and renamed over it, so that rows already on disk are
+/// never destroyed before their copy is durable; from then on it only grows. The Parquet
+/// `.part` file is scratch, rebuilt from the rows on every start.
 pub struct ResultsWriter {
     dir: PathBuf,
     csv: BufWriter<File>,
@@ -226,13 +246,30 @@ pub struct ResultsWriter {
 const SYNC_INTERVAL: std::time::Duration = std::time::Duration::from_secs(1);
 
 impl ResultsWriter {
-    /// Starts the files in `dir` (which must exist).
-    pub fn create(dir: &Path) -> Result<ResultsWriter, OutputError> {
+    /// Starts the files in `dir` (which must exist) with the rows `recovered` from an
+    /// interrupted run (none for a fresh start).
+    pub fn create(dir: &Path, recovered: &[Row]) -> Result<ResultsWriter, OutputError> {
         let csv_path = dir.join("runs.csv.part");
+        let new_path = dir.join("runs.csv.part.new");
         let pq_path = dir.join("runs.parquet.part");
-        let mut csv = BufWriter::new(File::create(&csv_path).map_err(|e| out_err(&csv_path, e))?);
-        csv.write_all(csv_header().as_bytes())
-            .map_err(|e| out_err(&csv_path, e))?;
+        {
+            let fail = |e| out_err(&new_path, e);
+            let mut w = BufWriter::new(File::create(&new_path).map_err(fail)?);
+            w.write_all(csv_header().as_bytes()).map_err(fail)?;
+            for row in recovered {
+                w.write_all(csv_line(row).as_bytes()).map_err(fail)?;
+            }
+            let f = w.into_inner().map_err(|e| out_err(&new_path, e.error()))?;
+            f.sync_all().map_err(fail)?;
+        }
+        std::fs::rename(&new_path, &csv_path).map_err(|e| out_err(&new_path, e))?;
+        crate::folder::sync_dir(dir).map_err(|e| out_err(dir, e))?;
+        let csv = BufWriter::new(
+            std::fs::OpenOptions::new()
+                .append(true)
+                .open(&csv_path)
+                .map_err(|e| out_err(&csv_path, e))?,
+        );
         let schema = schema();
         let props = WriterProperties::builder()
             .set_compression(Compression::SNAPPY)
@@ -241,15 +278,22 @@ impl ResultsWriter {
         let file = File::create(&pq_path).map_err(|e| out_err(&pq_path, e))?;
         let parquet = ArrowWriter::try_new(file, schema.clone(), Some(props))
             .map_err(|e| out_err(&pq_path, e))?;
-        Ok(ResultsWriter {
+        let mut w = ResultsWriter {
             dir: dir.to_path_buf(),
             csv,
             parquet,
             schema,
             pending: Vec::new(),
-            rows: 0,
+            rows: recovered.len() as u64,
             last_sync: std::time::Instant::now(),
-        })
+        };
+        for chunk in recovered.chunks(BATCH) {
+            w.pending.extend_from_slice(chunk);
+            if w.pending.len() >= BATCH {
+                w.flush_parquet()?;
+            }
+        }
+        Ok(w)
     }
 
     /// Appends a row: to the CSV at once (flushed), to the Parquet row group.
@@ -294,7 +338,8 @@ impl ResultsWriter {
         self.rows
     }
 
-    /// Closes both files and renames them into place. Returns the number of rows.
+    /// Closes both files, syncs them, renames them into place and syncs the folder.
+    /// Returns the number of rows.
     pub fn finish(mut self) -> Result<u64, OutputError> {
         self.flush_parquet()?;
         let csv_part = self.dir.join("runs.csv.part");
@@ -304,10 +349,15 @@ impl ResultsWriter {
             .into_inner()
             .map_err(|e| out_err(&csv_part, e.error()))?;
         file.sync_all().map_err(|e| out_err(&csv_part, e))?;
-        self.parquet.close().map_err(|e| out_err(&pq_part, e))?;
+        let pq_file = self
+            .parquet
+            .into_inner()
+            .map_err(|e| out_err(&pq_part, e))?;
+        pq_file.sync_all().map_err(|e| out_err(&pq_part, e))?;
         for (part, name) in [(csv_part, "runs.csv"), (pq_part, "runs.parquet")] {
             std::fs::rename(&part, self.dir.join(name)).map_err(|e| out_err(&part, e))?;
         }
+        crate::folder::sync_dir(&self.dir).map_err(|e| out_err(&self.dir, e))?;
         Ok(self.rows)
     }
 }

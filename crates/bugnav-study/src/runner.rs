@@ -18,7 +18,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
 
-use bugnav_env::astar::{AStarOptions, PADDED_INFLATION, shortest_path};
+use bugnav_env::astar::{AStarError, AStarOptions, PADDED_INFLATION, shortest_path};
 use bugnav_env::generator::generate;
 use bugnav_env::load::{ImportOptions, load_map};
 use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, Outcome, run_episode};
@@ -26,6 +26,7 @@ use bugnav_sim::registry::ControllerParams;
 use bugnav_sim::{Map, World};
 use thiserror::Error;
 
+use crate::folder::{FolderLock, InputFile, Provenance, input_hash, remove_stale_temporaries};
 use crate::output::{OutputError, ResultsWriter, trajectory_csv};
 use crate::row::Row;
 use crate::study::{EnvironmentSource, EpisodeKey, Study};
@@ -147,44 +148,86 @@ pub struct RunSummary {
 }
 
 /// The files a results folder may hold.
-const RESULT_FILES: [&str; 5] = [
+const RESULT_FILES: [&str; 6] = [
     "runs.csv",
     "runs.parquet",
     "runs.csv.part",
     "runs.parquet.part",
+    "runs.csv.part.new",
     "provenance.json",
 ];
 
-/// `provenance.json` of a results folder: the bugnav version, the study's name and the
-/// hash of its file, the shard (if any), and how many of its episodes are written.
-pub fn provenance(
-    name: &str,
-    text: &str,
-    shard: Shard,
-    study_episodes: u64,
-    written: u64,
-) -> String {
-    let total = shard.len(study_episodes);
-    let shard_line = if shard == Shard::WHOLE {
-        String::new()
-    } else {
-        format!("  \"shard\": \"{shard}\",\n")
-    };
-    format!(
-        "{{\n  \"bugnav_version\": \"{}\",\n  \"study\": \"{}\",\n  \"study_file_fnv1a\": \"{:016x}\",\n  \"study_episodes\": {study_episodes},\n{shard_line}  \"episodes\": {total},\n  \"written\": {written},\n  \"complete\": {}\n}}\n",
-        env!("CARGO_PKG_VERSION"),
-        name.replace('"', "'"),
-        bugnav_sim::seeds::fnv1a(text.as_bytes()),
-        written == total,
-    )
+/// The most worker threads a sweep takes: this many per core. More gain nothing (the
+/// episodes are CPU-bound) and cost a stack each.
+pub const MAX_JOBS_PER_CORE: usize = 4;
+
+/// The most worker threads allowed on this machine.
+pub fn max_jobs() -> usize {
+    MAX_JOBS_PER_CORE * std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// A value of `provenance.json` (the file is written by [`provenance`], one key a line).
-pub fn provenance_value(text: &str, key: &str) -> Option<String> {
-    let prefix = format!("\"{key}\": ");
-    text.lines()
-        .find_map(|l| l.trim().strip_prefix(&prefix))
-        .map(|v| v.trim_end_matches(',').trim_matches('"').to_string())
+/// The inputs of a study with the hashes of their content now.
+pub fn hash_inputs(study: &Study) -> Result<Vec<InputFile>, RunError> {
+    study
+        .input_files()
+        .iter()
+        .map(|p| {
+            let abs = std::path::absolute(p).unwrap_or_else(|_| p.clone());
+            input_hash(p)
+                .map(|h| InputFile {
+                    path: abs.display().to_string(),
+                    fnv1a: format!("{h:016x}"),
+                })
+                .map_err(RunError::Folder)
+        })
+        .collect()
+}
+
+/// The `provenance.json` of a results folder of `study`: the bugnav version, the study's
+/// name and the hash of its file, the folder its relative paths are relative to, its
+/// input files with their hashes, the shard (if any), and how many of its episodes are
+/// written.
+pub fn provenance(study: &Study, inputs: &[InputFile], shard: Shard, written: u64) -> Provenance {
+    let study_episodes = study.episodes();
+    let total = shard.len(study_episodes);
+    Provenance {
+        bugnav_version: env!("CARGO_PKG_VERSION").to_string(),
+        study: study.file.name.clone(),
+        study_file_fnv1a: format!("{:016x}", bugnav_sim::seeds::fnv1a(study.text.as_bytes())),
+        study_dir: study.relative_folders.then(|| {
+            std::path::absolute(&study.base)
+                .unwrap_or_else(|_| study.base.clone())
+                .display()
+                .to_string()
+        }),
+        inputs: inputs.to_vec(),
+        study_episodes,
+        shard: (shard != Shard::WHOLE).then(|| shard.to_string()),
+        episodes: total,
+        written,
+        complete: written == total,
+    }
+}
+
+/// The study of a results folder (`DIR/study.toml`), with relative `folder =` paths
+/// resolved as when the sweep ran (against the study file's folder recorded in
+/// `provenance.json`), and the folder's provenance.
+pub fn results_study(dir: &Path) -> Result<(Study, Option<Provenance>), String> {
+    let study_path = dir.join("study.toml");
+    let text = std::fs::read_to_string(&study_path).map_err(|e| {
+        format!(
+            "{}: not a bugnav results folder (no readable study.toml: {e}); make one with bugnav sweep or bugnav study",
+            dir.display()
+        )
+    })?;
+    let p = Provenance::read(dir)?;
+    let base = p
+        .as_ref()
+        .and_then(|p| p.study_dir.as_ref())
+        .map_or_else(|| dir.to_path_buf(), std::path::PathBuf::from);
+    let study = Study::from_toml(&text, &study_path.display().to_string(), &base)
+        .map_err(|e| e.to_string())?;
+    Ok((study, p))
 }
 
 /// A prepared environment.
@@ -229,7 +272,15 @@ fn prepare(study: &Study, source: &EnvironmentSource, i: usize) -> Result<Prepar
         inflation: if a.padded { PADDED_INFLATION } else { 0.0 },
         ..AStarOptions::AS_RUN
     };
-    let astar = shortest_path(&map, &opts).unwrap_or(f64::NAN);
+    // No path (an endpoint walled in, or start and target apart) is a result of the
+    // environment: the normalised length is NaN, and the summary and the report count
+    // such episodes. A raster refused as too large is an error of the study.
+    let astar = match shortest_path(&map, &opts) {
+        Ok(length) => length,
+        Err(AStarError::Blocked(..) | AStarError::NoPath(..)) => f64::NAN,
+        #[allow(unreachable_patterns)]
+        Err(e) => return Err(format!("astar: {e}")),
+    };
     Ok(Prepared {
         world: World::new(map),
         astar,
@@ -321,21 +372,26 @@ fn prepare_all(study: &Study, jobs: usize) -> Result<(Vec<Prepared>, Vec<Vec<usi
     let results: Vec<std::sync::Mutex<Option<Result<Prepared, String>>>> = (0..sources.len())
         .map(|_| std::sync::Mutex::new(None))
         .collect();
-    std::thread::scope(|s| {
-        for _ in 0..jobs.max(1) {
-            s.spawn(|| {
-                loop {
-                    let k = next.fetch_add(1, Ordering::Relaxed) as usize;
-                    if k >= sources.len() {
-                        break;
-                    }
-                    let (x, i) = sources[k];
-                    let r = prepare(study, &study.experiments[x].environments, i);
-                    *results[k].lock().expect("no poisoning") = Some(r);
-                }
-            });
+    let work = || {
+        loop {
+            let k = next.fetch_add(1, Ordering::Relaxed) as usize;
+            if k >= sources.len() {
+                break;
+            }
+            let (x, i) = sources[k];
+            let r = prepare(study, &study.experiments[x].environments, i);
+            *results[k].lock().expect("no poisoning") = Some(r);
         }
-    });
+    };
+    std::thread::scope(|s| {
+        for _ in 0..jobs.clamp(1, sources.len().max(1)) {
+            // The threads spawned so far take all the work; the failure is reported after.
+            std::thread::Builder::new()
+                .spawn_scoped(s, work)
+                .map_err(spawn_error)?;
+        }
+        Ok::<(), RunError>(())
+    })?;
     let mut worlds = Vec::with_capacity(sources.len());
     for (k, m) in results.into_iter().enumerate() {
         let (x, i) = sources[k];
@@ -352,81 +408,169 @@ fn prepare_all(study: &Study, jobs: usize) -> Result<(Vec<Prepared>, Vec<Vec<usi
     Ok((worlds, slots))
 }
 
-/// Checks the folder and recovers the rows of an interrupted run of the same sweep.
-fn recover(study: &Study, out: &Path, opts: &RunOptions) -> Result<Vec<Row>, RunError> {
-    let folder = |m: String| RunError::Folder(format!("--out {}: {m}", out.display()));
-    let study_path = out.join("study.toml");
-    if let Ok(old) = std::fs::read_to_string(&study_path) {
-        if old != study.text {
-            if !opts.force {
-                return Err(folder(
-                    "holds the results of another study (its study.toml differs); use another folder, or --force to discard them".into(),
-                ));
-            }
-            for name in RESULT_FILES {
-                let _ = std::fs::remove_file(out.join(name));
-            }
-            let _ = std::fs::remove_dir_all(out.join("trajectories"));
-        } else if let Ok(p) = std::fs::read_to_string(out.join("provenance.json")) {
-            let shard = provenance_value(&p, "shard").unwrap_or_else(|| "1/1".into());
-            if shard != opts.shard.to_string() {
-                return Err(folder(format!(
-                    "holds shard {shard} of this study, not {}; use another folder",
-                    opts.shard
-                )));
-            }
-        }
+/// A worker thread that could not be started (a process or memory limit).
+fn spawn_error(e: std::io::Error) -> RunError {
+    RunError::Folder(format!(
+        "--jobs: cannot start a worker thread ({e}); use fewer jobs"
+    ))
+}
+
+/// The results files of the folder, removed by `--force`.
+fn discard(out: &Path) {
+    for name in RESULT_FILES {
+        let _ = std::fs::remove_file(out.join(name));
     }
-    write_file(out, "study.toml", &study.text)?;
-    let source = ["runs.csv.part", "runs.csv"]
-        .into_iter()
-        .map(|n| out.join(n))
-        .find(|p| p.exists());
-    let Some(source) = source else {
+    let _ = std::fs::remove_dir_all(out.join("trajectories"));
+}
+
+/// Reads the valid rows of `path` (none if it does not exist), checking that they are the
+/// first episodes of the shard in order.
+fn recover_from(path: &Path, shard: Shard, folder: &dyn Fn(String) -> RunError) -> Result<Vec<Row>, RunError> {
+    if !path.exists() {
         return Ok(Vec::new());
-    };
-    let (rows, _) = crate::output::read_rows(&source)?;
+    }
+    let (rows, _) = crate::output::read_rows(path).map_err(|e| {
+        folder(format!("{e}; use --force to discard it"))
+    })?;
     for (j, r) in rows.iter().enumerate() {
-        if r.episode != opts.shard.id(j as u64) {
+        if r.episode != shard.id(j as u64) {
             return Err(folder(format!(
-                "{}: row {} is episode {}, expected {} of shard {}; use --force to start over",
-                source.display(),
+                "{}: row {} is episode {}, expected {} of shard {shard}; use --force to start over",
+                path.display(),
                 j + 1,
                 r.episode,
-                opts.shard.id(j as u64),
-                opts.shard
+                shard.id(j as u64),
             )));
         }
     }
     Ok(rows)
 }
 
+/// Checks the (locked) folder and recovers the rows of an interrupted run of the same
+/// sweep: the longer of the valid prefixes of `runs.csv.part` and `runs.csv` (both are
+/// prefixes of the same canonical order, so the longer holds the other).
+fn recover(
+    study: &Study,
+    inputs: &[InputFile],
+    out: &Path,
+    opts: &RunOptions,
+) -> Result<Vec<Row>, RunError> {
+    let folder = |m: String| RunError::Folder(format!("--out {}: {m}", out.display()));
+    let old_study = std::fs::read_to_string(out.join("study.toml")).ok();
+    let stale = match &old_study {
+        Some(old) if *old != study.text => Some(
+            "holds the results of another study (its study.toml differs)".to_string(),
+        ),
+        Some(_) => match Provenance::read(out) {
+            Err(e) => Some(e),
+            Ok(None) => None,
+            Ok(Some(p)) => {
+                let shard = p.shard.clone().unwrap_or_else(|| "1/1".into());
+                if shard != opts.shard.to_string() {
+                    return Err(folder(format!(
+                        "holds shard {shard} of this study, not {}; use another folder",
+                        opts.shard
+                    )));
+                }
+                let changed = p.inputs.iter().find(|old| {
+                    !inputs
+                        .iter()
+                        .any(|new| new.path == old.path && new.fnv1a == old.fnv1a)
+                });
+                if let Some(f) = changed {
+                    Some(format!(
+                        "{} changed since this sweep started (or is no longer read by the study)",
+                        f.path
+                    ))
+                } else if p.complete
+                    && out.join("runs.csv").exists()
+                    && !out.join("runs.csv.part").exists()
+                {
+                    Some("already holds the complete results of this study".to_string())
+                } else {
+                    None
+                }
+            }
+        },
+        None => None,
+    };
+    if let Some(why) = stale {
+        if !opts.force {
+            return Err(folder(format!(
+                "{why}; use another folder, or --force to discard them"
+            )));
+        }
+        discard(out);
+    } else if old_study.is_none() {
+        // No study.toml: a folder we did not write, or a start killed before it. Rows
+        // cannot exist without it (it is written first).
+        for name in RESULT_FILES {
+            if out.join(name).exists() && !opts.force {
+                return Err(folder(format!(
+                    "holds {name} but no study.toml; use another folder, or --force to discard it"
+                )));
+            }
+        }
+        discard(out);
+    }
+    let part = recover_from(&out.join("runs.csv.part"), opts.shard, &folder)?;
+    let done = recover_from(&out.join("runs.csv"), opts.shard, &folder)?;
+    Ok(if done.len() > part.len() { done } else { part })
+}
+
 /// Runs the study (or one shard of it) into `out`, created if missing.
 ///
-/// Restarted with the same study into the same folder after any interruption (Ctrl-C,
-/// a kill, a crash), it resumes: the rows already written are kept (read back exactly),
-/// the remaining episodes run, and the final files are the same as those of an
-/// uninterrupted run. A folder holding another study's results is refused unless
-/// `force`.
+/// Everything is checked before the first byte goes to `out`: the study, every
+/// environment (generated or loaded) and its A* raster. The folder is then locked
+/// against a second writer. Restarted with the same study into the same folder after any
+/// interruption (Ctrl-C, a kill, a crash, a power loss), it resumes: the rows already
+/// written are kept (read back exactly), the remaining episodes run, and the final files
+/// are the same as those of an uninterrupted run. A folder holding another study's
+/// results, results made from map files that changed since, or the complete results of
+/// this study is refused unless `force`.
+///
+/// ```no_run
+/// use std::sync::atomic::AtomicBool;
+/// use bugnav_study::runner::{RunOptions, Shard, run_study};
+/// let study = bugnav_study::presets::preset("smoke").unwrap();
+/// let stop = AtomicBool::new(false);
+/// let opts = RunOptions {
+///     jobs: 2, shard: Shard::WHOLE, force: false, trajectories: false,
+///     stop: &stop, progress: &|_, _| {},
+/// };
+/// let summary = run_study(&study, std::path::Path::new("out/smoke"), &opts).unwrap();
+/// assert_eq!(summary.written, 300);
+/// ```
 pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
+    if opts.jobs > max_jobs() {
+        return Err(RunError::Folder(format!(
+            "--jobs {}: at most {} ({MAX_JOBS_PER_CORE} per core on this machine)",
+            opts.jobs,
+            max_jobs()
+        )));
+    }
+    let (worlds, slots) = prepare_all(study, opts.jobs)?;
+    let inputs = hash_inputs(study)?;
+    let mut bookkeeping = 0.0;
+    let t = std::time::Instant::now();
     std::fs::create_dir_all(out)
         .map_err(|e| RunError::Folder(format!("--out {}: {e}", out.display())))?;
-    let started = std::time::Instant::now();
-    let recovered = recover(study, out, opts)?;
-    let mut bookkeeping = started.elapsed().as_secs_f64();
+    let _lock = FolderLock::acquire(out, "--out").map_err(RunError::Folder)?;
+    remove_stale_temporaries(out);
+    let recovered = recover(study, &inputs, out, opts)?;
+    if std::fs::read_to_string(out.join("study.toml")).ok().as_deref() != Some(&study.text) {
+        write_file(out, "study.toml", &study.text)?;
+    }
+    let resumed = recovered.len() as u64;
+    provenance(study, &inputs, opts.shard, resumed)
+        .write(out)
+        .map_err(RunError::Folder)?;
     if opts.trajectories {
         std::fs::create_dir_all(out.join("trajectories"))
             .map_err(|e| RunError::Folder(format!("--out {}: {e}", out.display())))?;
     }
-    let (worlds, slots) = prepare_all(study, opts.jobs)?;
-
     let total = opts.shard.len(study.episodes());
-    let resumed = recovered.len() as u64;
-    let t = std::time::Instant::now();
-    let mut writer = ResultsWriter::create(out)?;
-    for row in &recovered {
-        writer.write(row.clone())?;
-    }
+    let mut writer = ResultsWriter::create(out, &recovered)?;
     bookkeeping += t.elapsed().as_secs_f64();
     (opts.progress)(resumed, total);
     let mut rows = recovered;
@@ -438,7 +582,7 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
         for _ in 0..opts.jobs.max(1) {
             let tx = tx.clone();
             let (next, worlds, slots) = (&next, &worlds, &slots);
-            s.spawn(move || {
+            let worker = move || {
                 while !opts.stop.load(Ordering::Relaxed) {
                     let j = next.fetch_add(1, Ordering::Relaxed);
                     if j >= total {
@@ -454,7 +598,12 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
                         break;
                     }
                 }
-            });
+            };
+            if let Err(e) = std::thread::Builder::new().spawn_scoped(s, worker) {
+                failure = Some(spawn_error(e));
+                opts.stop.store(true, Ordering::Relaxed);
+                break;
+            }
         }
         drop(tx);
         // The writer: put rows back in order.
@@ -493,14 +642,9 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
     }
     let t = std::time::Instant::now();
     let written = writer.finish()?;
-    let p = provenance(
-        &study.file.name,
-        &study.text,
-        opts.shard,
-        study.episodes(),
-        written,
-    );
-    write_file(out, "provenance.json", &p)?;
+    provenance(study, &inputs, opts.shard, written)
+        .write(out)
+        .map_err(RunError::Folder)?;
     bookkeeping += t.elapsed().as_secs_f64();
     Ok(RunSummary {
         total,

@@ -442,10 +442,10 @@ pub struct Experiment {
 impl Experiment {
     /// Episodes of this experiment.
     pub fn episodes(&self) -> u64 {
-        self.environments.len() as u64
-            * self.cells.len() as u64
-            * self.algorithms.len() as u64
-            * self.trials as u64
+        (self.environments.len() as u64)
+            .saturating_mul(self.cells.len() as u64)
+            .saturating_mul(self.algorithms.len() as u64)
+            .saturating_mul(self.trials as u64)
     }
 }
 
@@ -458,6 +458,34 @@ pub struct Study {
     pub text: String,
     /// The experiments.
     pub experiments: Vec<Experiment>,
+    /// The folder that relative `folder =` paths were resolved against.
+    pub base: PathBuf,
+    /// Whether some experiment names its folder by a relative path (the results folder
+    /// then records [`Study::base`], so that `report` and `run --from` find the maps).
+    pub relative_folders: bool,
+}
+
+/// At most this many noise cells per experiment (the product of its axes).
+pub const MAX_CELLS: u64 = 100_000;
+const MAX_TICKS_PER_EPISODE_TMP: u64 = 10_000_000;
+/// At most this many episodes per study: every row is kept in memory for the summary and
+/// the report (a row is about half a kilobyte).
+pub const MAX_EPISODES: u64 = 10_000_000;
+
+/// A name that is written into CSV, Parquet and JSON: any Unicode text without control
+/// characters (a newline or tab would split a CSV row or a summary line).
+pub fn check_name(key: &str, name: &str) -> Result<(), String> {
+    if name.trim().is_empty() {
+        return Err(format!("{key}: must not be empty"));
+    }
+    match name.chars().find(|c| c.is_control()) {
+        Some(c) => Err(format!(
+            "{key}: {:?} contains the control character U+{:04X}; names are data in runs.csv and provenance.json, use printable characters",
+            name,
+            c as u32
+        )),
+        None => Ok(()),
+    }
 }
 
 /// One episode of a study: indices into it.
@@ -514,19 +542,63 @@ impl Study {
                 file.astar.resolution
             )));
         }
+        let ticks = file.time_limit * bugnav_sim::episode::EpisodeConfig::default().tick_rate;
+        if ticks > MAX_TICKS_PER_EPISODE_TMP as f64 {
+            return Err(err(format!(
+                "time_limit: {} s is {ticks:.0} control ticks, above the limit of {} per episode",
+                file.time_limit,
+                MAX_TICKS_PER_EPISODE_TMP
+            )));
+        }
+        check_name("name", &file.name).map_err(err)?;
         if file.experiments.is_empty() {
             return Err(err("experiment: the study has no [[experiment]]".into()));
         }
-        let mut experiments = Vec::new();
+        let mut experiments: Vec<Experiment> = Vec::new();
+        let mut episodes = 0u64;
         for (k, e) in file.experiments.iter().enumerate() {
+            check_name(&format!("experiment[{k}].name"), &e.name).map_err(err)?;
             let key = format!("experiment[{k}] ({})", e.name);
-            experiments.push(resolve_experiment(e, &key, base).map_err(err)?);
+            if experiments.iter().any(|x| x.name == e.name) {
+                return Err(err(format!("{key}.name: two experiments are named '{}'", e.name)));
+            }
+            let x = resolve_experiment(e, &key, base).map_err(err)?;
+            episodes = episodes.saturating_add(x.episodes());
+            if episodes > MAX_EPISODES {
+                return Err(err(format!(
+                    "{key}: the study would have more than {MAX_EPISODES} episodes (the limit per study); split it into several studies"
+                )));
+            }
+            experiments.push(x);
         }
+        let relative_folders = file.experiments.iter().any(|e| {
+            e.environments
+                .folder
+                .as_ref()
+                .is_some_and(|f| !f.is_absolute())
+        });
         Ok(Study {
             file,
             text: text.to_string(),
             experiments,
+            base: base.to_path_buf(),
+            relative_folders,
         })
+    }
+
+    /// The environment files the study reads, each once, in the order they are used.
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        let mut files: Vec<PathBuf> = Vec::new();
+        for e in &self.experiments {
+            if let EnvironmentSource::Files(f) = &e.environments {
+                for p in f {
+                    if !files.contains(p) {
+                        files.push(p.clone());
+                    }
+                }
+            }
+        }
+        files
     }
 
     /// Total number of episodes.
@@ -622,6 +694,12 @@ fn resolve_experiment(e: &ExperimentFile, key: &str, base: &Path) -> Result<Expe
             if list.is_empty() {
                 return Err(format!("{key}.combinations: the list is empty"));
             }
+            if list.len() as u64 > MAX_CELLS {
+                return Err(format!(
+                    "{key}.combinations: {} cells, above the limit of {MAX_CELLS} per experiment",
+                    list.len()
+                ));
+            }
             if e.noise != NoiseAxes::default() {
                 return Err(format!(
                     "{key}: give either noise axes or combinations, not both"
@@ -656,6 +734,14 @@ fn product(axes: &NoiseAxes, key: &str) -> Result<Vec<NoiseLevels>, String> {
                 "{key}.noise.{name}: must be finite and >= 0, found {v}"
             ));
         }
+    }
+    let count = lists
+        .iter()
+        .fold(1u64, |n, l| n.saturating_mul(l.len() as u64));
+    if count > MAX_CELLS {
+        return Err(format!(
+            "{key}.noise: the product of the axes has {count} cells, above the limit of {MAX_CELLS} per experiment"
+        ));
     }
     let mut cells = vec![[0.0; 8]];
     for (k, list) in lists.iter().enumerate() {
@@ -717,6 +803,22 @@ fn resolve_environments(
                 })
                 .collect();
             files.sort();
+            for f in &files {
+                let name = f.file_name().map(|n| n.to_string_lossy()).unwrap_or_default();
+                check_name(&format!("{key}.folder: the map file name"), &name)?;
+                if f.file_name().and_then(|n| n.to_str()).is_none() {
+                    return Err(format!(
+                        "{key}.folder: the map file name {:?} is not UTF-8",
+                        f.display()
+                    ));
+                }
+                if !f.is_file() {
+                    return Err(format!(
+                        "{key}.folder: {} is not a regular file",
+                        f.display()
+                    ));
+                }
+            }
             if files.is_empty() {
                 return Err(format!(
                     "{key}.folder: no map files (.toml, .yaml) in {}",
