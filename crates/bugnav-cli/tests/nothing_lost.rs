@@ -202,7 +202,16 @@ fn any_unicode_name_round_trips_and_control_characters_are_refused() {
     ok(&bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]));
     let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
     assert!(html.contains("ünïcode ✓ &lt;b&gt;"), "the name is not escaped in the page");
-    let text = ok(&bugnav(&["run", "--from", out.to_str().unwrap(), "--episode", "3"]));
+    let one = root.join("one");
+    let text = ok(&bugnav(&[
+        "run",
+        "--from",
+        out.to_str().unwrap(),
+        "--episode",
+        "3",
+        "--out",
+        one.to_str().unwrap(),
+    ]));
     assert!(text.contains("reproduced exactly"), "{text}");
     // Control characters: refused at parse time, nothing written.
     for bad in [r"tab\there", r"new\nline", r"bell\u0007"] {
