@@ -23,7 +23,7 @@ pub struct SweepFlags {
     /// Results folder: runs.csv, runs.parquet, study.toml, provenance.json.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Worker threads [default: all cores]. Results do not depend on it.
+    /// Worker threads [default: all cores; at most 4 per core]. Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = crate::parse::count)]
     jobs: Option<usize>,
     /// Also write every episode's trajectory to DIR/trajectories/episode_ID.csv.
@@ -32,7 +32,7 @@ pub struct SweepFlags {
     /// Run only shard K of N: the episodes whose id is K-1 modulo N (join them with `bugnav merge`).
     #[arg(long, value_name = "K/N", value_parser = Shard::parse)]
     shard: Option<Shard>,
-    /// Discard the results of a different study found in DIR instead of refusing.
+    /// Discard the results found in DIR and run anew, instead of refusing: another study's, results made from map files that changed since, or this study's complete results.
     #[arg(long)]
     force: bool,
 }
