@@ -176,19 +176,10 @@ fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
         println!("resumed: {} episodes were already on disk", summary.resumed);
     }
     let ran = summary.written - summary.resumed;
-    let no_path: Vec<&bugnav_study::row::Row> =
-        summary.rows.iter().filter(|r| r.astar_m.is_nan()).collect();
-    if !no_path.is_empty() {
-        let mut envs: Vec<(&str, &str)> = no_path
-            .iter()
-            .map(|r| (r.experiment.as_str(), r.environment.as_str()))
-            .collect();
-        envs.sort_unstable();
-        envs.dedup();
+    let (no_path, envs) = bugnav_study::summary::no_astar_path(&summary.rows);
+    if no_path > 0 {
         println!(
-            "no A* path: {} episodes in {} environments (their length / A* is NaN: left out of the medians, counted in the success rates)",
-            no_path.len(),
-            envs.len()
+            "no A* path: {no_path} episodes in {envs} environments (their length / A* is NaN: left out of the medians, counted in the success rates)"
         );
     }
     println!(

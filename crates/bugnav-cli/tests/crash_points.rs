@@ -180,17 +180,22 @@ fn strs(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
 }
 
-/// Every crash point of `args` (run in `dir`, prepared each time by `prepare`): killed
-/// there, then finished by `finish`, the folder must equal `reference`. Returns the
-/// number of kill points that killed.
+/// Every crash point of `args` (writing `dir`, prepared each time by `prepare`; `None`:
+/// removed): killed there, then run again, the folder must equal `reference`. Returns
+/// the number of kill points that killed.
 fn every_crash_point(
     what: &str,
     dir: &Path,
-    prepare: &dyn Fn(),
+    prepare: Option<&dyn Fn()>,
     args: &[String],
-    finish: &dyn Fn() -> bool,
     reference: &Path,
 ) -> usize {
+    let prepare = || match prepare {
+        Some(p) => p(),
+        None => {
+            let _ = std::fs::remove_dir_all(dir);
+        }
+    };
     prepare();
     let counts = count_calls(&strs(args), dir);
     let mut killed = 0;
@@ -214,7 +219,7 @@ fn every_crash_point(
             );
             killed += usize::from(k);
             assert!(
-                finish(),
+                finish(&strs(args)),
                 "{what}: the restart after a kill at {syscall} #{when} failed"
             );
             assert_same(dir, reference, &format!("{what}, killed at {syscall} #{when}"));
@@ -242,16 +247,7 @@ fn a_fresh_sweep_killed_at_every_crash_point_finishes_identically() {
     let f = fixture("crash-fresh");
     let dir = f.root.join("run");
     let args = sweep_args(&dir);
-    let killed = every_crash_point(
-        "fresh sweep",
-        &dir,
-        &|| {
-            let _ = std::fs::remove_dir_all(&dir);
-        },
-        &args,
-        &|| finish(&strs(&args)),
-        &f.reference,
-    );
+    let killed = every_crash_point("fresh sweep", &dir, None, &args, &f.reference);
     eprintln!("fresh sweep: {killed} kill points");
     assert!(killed >= 30, "only {killed} kill points");
 }
@@ -270,9 +266,8 @@ fn a_resumed_sweep_and_two_kills_in_a_row_finish_identically() {
         let killed = every_crash_point(
             &format!("restart after a kill at {} #{}", first_kill.0, first_kill.1),
             &dir,
-            &|| copy_dir(&state, &dir),
+            Some(&|| copy_dir(&state, &dir)),
             &args,
-            &|| finish(&strs(&args)),
             &f.reference,
         );
         total += killed;
@@ -293,16 +288,7 @@ fn a_merge_killed_at_every_crash_point_finishes_identically() {
     let dir = f.root.join("merged");
     let mut args = vec!["merge".to_string(), dir.display().to_string()];
     args.extend(shards.iter().map(|s| s.display().to_string()));
-    let killed = every_crash_point(
-        "merge",
-        &dir,
-        &|| {
-            let _ = std::fs::remove_dir_all(&dir);
-        },
-        &args,
-        &|| finish(&strs(&args)),
-        &f.reference,
-    );
+    let killed = every_crash_point("merge", &dir, None, &args, &f.reference);
     eprintln!("merge: {killed} kill points");
     assert!(killed >= 20, "only {killed} kill points");
 }

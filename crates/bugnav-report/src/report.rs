@@ -877,19 +877,10 @@ success rates, which is what the paper's appendix C tables actually report.</p>
 /// none): their length / A* is undefined, so the length statistics leave them out, while
 /// the success rates count them.
 fn no_path_note(rows: &[Row]) -> String {
-    let none: Vec<&Row> = rows.iter().filter(|r| r.astar_m.is_nan()).collect();
-    if none.is_empty() {
-        return String::new();
+    match bugnav_study::summary::no_astar_path(rows) {
+        (0, _) => String::new(),
+        (episodes, envs) => format!(
+            "<p class=\"note\" id=\"no-astar-path\">{episodes} episodes in {envs} environments have no A* path from start to target: their length / A* is undefined, so the length statistics leave them out; the success rates count them.</p>\n"
+        ),
     }
-    let mut envs: Vec<(&str, &str)> = none
-        .iter()
-        .map(|r| (r.experiment.as_str(), r.environment.as_str()))
-        .collect();
-    envs.sort_unstable();
-    envs.dedup();
-    format!(
-        "<p class=\"note\" id=\"no-astar-path\">{} episodes in {} environments have no A* path from start to target: their length / A* is undefined, so the length statistics leave them out; the success rates count them.</p>\n",
-        none.len(),
-        envs.len()
-    )
 }

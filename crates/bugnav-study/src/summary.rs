@@ -20,6 +20,26 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// Episodes whose environment has no A* path (their normalised length is NaN): how many,
+/// and in how many (experiment, environment) pairs. The summary line and the report say
+/// so, since the length statistics leave them out.
+///
+/// ```
+/// let rows = vec![bugnav_study::row::Row { astar_m: f64::NAN, ..Default::default() }];
+/// assert_eq!(bugnav_study::summary::no_astar_path(&rows), (1, 1));
+/// ```
+pub fn no_astar_path(rows: &[Row]) -> (usize, usize) {
+    let mut envs: Vec<(&str, &str)> = rows
+        .iter()
+        .filter(|r| r.astar_m.is_nan())
+        .map(|r| (r.experiment.as_str(), r.environment.as_str()))
+        .collect();
+    let episodes = envs.len();
+    envs.sort_unstable();
+    envs.dedup();
+    (episodes, envs.len())
+}
+
 /// The table for `rows` of `study`: one block per experiment, one line per noise cell,
 /// one column per algorithm with "success % (median length / A*)".
 pub fn success_table(study: &Study, rows: &[Row]) -> String {
