@@ -35,6 +35,9 @@ pub struct SweepFlags {
     /// Discard the results found in DIR and run anew, instead of refusing: another study's, results made from map files that changed since, or this study's complete results.
     #[arg(long)]
     force: bool,
+    /// If DIR already holds the complete results of this same study (and shard), print them and exit 0 instead of refusing; for job arrays whose tasks may run again.
+    #[arg(long, conflicts_with = "force")]
+    if_incomplete: bool,
 }
 
 /// Flags of `bugnav merge`.
@@ -163,6 +166,7 @@ fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
             jobs,
             shard,
             force: flags.force,
+            if_incomplete: flags.if_incomplete,
             trajectories: flags.trajectories,
             stop: &stop,
             progress: &progress,

@@ -13,7 +13,11 @@ use common::*;
 /// The one-line error of a failed command.
 fn fails(o: &Output) -> String {
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert!(!o.status.success(), "expected a failure; stdout: {}", String::from_utf8_lossy(&o.stdout));
+    assert!(
+        !o.status.success(),
+        "expected a failure; stdout: {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "not one line: {err}");
     err
@@ -99,11 +103,22 @@ fn a_locked_folder_is_refused_by_sweep_merge_and_report_and_left_untouched() {
         bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]),
     ] {
         let err = fails(&o);
-        assert!(err.contains(&pid) && err.contains(out.to_str().unwrap()), "{err}");
+        assert!(
+            err.contains(&pid) && err.contains(out.to_str().unwrap()),
+            "{err}"
+        );
     }
-    assert_eq!(snapshot(&out), before, "a refused command touched the folder");
+    assert_eq!(
+        snapshot(&out),
+        before,
+        "a refused command touched the folder"
+    );
     drop(held);
-    ok(&bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]));
+    ok(&bugnav(&[
+        "report",
+        out.to_str().unwrap(),
+        "--no-trajectories",
+    ]));
 }
 
 #[test]
@@ -115,6 +130,18 @@ fn a_complete_folder_is_refused_and_force_runs_it_again() {
     let before = std::fs::read(out.join("runs.csv")).unwrap();
     let err = fails(&sweep(&study, &out, &[]));
     assert!(err.contains("already holds the complete results"), "{err}");
+    // A job array's task that runs again: nothing to do, nothing touched.
+    let snap = snapshot(&out);
+    let text = ok(&sweep(&study, &out, &["--if-incomplete"]));
+    assert!(text.contains("resumed: 8 episodes were already on disk"), "{text}");
+    assert_eq!(snapshot(&out), snap);
+    // ... but not when the maps changed.
+    let map = root.join("maps/one_wall.toml");
+    std::fs::write(&map, std::fs::read_to_string(&map).unwrap().replace("5.0, 0.2", "5.5, 0.2"))
+        .unwrap();
+    let err = fails(&sweep(&study, &out, &["--if-incomplete"]));
+    assert!(err.contains("one_wall.toml changed"), "{err}");
+    std::fs::copy(repo("examples/maps/one_wall.toml"), &map).unwrap();
     ok(&sweep(&study, &out, &["--force"]));
     assert_eq!(std::fs::read(out.join("runs.csv")).unwrap(), before);
 }
@@ -125,7 +152,14 @@ fn resuming_after_a_map_was_edited_is_refused_naming_the_map() {
     let study = folder_study(&root, "edited");
     let out = root.join("out");
     killed_at_write(
-        &["sweep", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "1"],
+        &[
+            "sweep",
+            study.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            "1",
+        ],
         5,
     );
     assert!(out.join("runs.csv.part").exists());
@@ -135,7 +169,11 @@ fn resuming_after_a_map_was_edited_is_refused_naming_the_map() {
     let before = snapshot(&out);
     let err = fails(&sweep(&study, &out, &[]));
     assert!(err.contains("room_box.toml changed"), "{err}");
-    assert_eq!(snapshot(&out), before, "the refused resume touched the folder");
+    assert_eq!(
+        snapshot(&out),
+        before,
+        "the refused resume touched the folder"
+    );
     // With --force the results of the old map are discarded and the sweep runs anew.
     ok(&sweep(&study, &out, &["--force"]));
     let fresh = root.join("fresh");
@@ -152,7 +190,11 @@ fn relative_folders_resolve_against_the_study_file_for_report_and_rerun() {
     let study = folder_study(&root.join("study"), "relative");
     let out = root.join("elsewhere/results");
     ok(&sweep(&study, &out, &[]));
-    ok(&bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]));
+    ok(&bugnav(&[
+        "report",
+        out.to_str().unwrap(),
+        "--no-trajectories",
+    ]));
     let text = ok(&bugnav(&[
         "run",
         "--from",
@@ -177,7 +219,12 @@ fn any_unicode_name_round_trips_and_control_characters_are_refused() {
         serde_json::from_slice(&std::fs::read(out.join("provenance.json")).unwrap()).unwrap();
     assert_eq!(p["study"], expected);
     let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
-    assert!(csv.lines().nth(1).unwrap().starts_with("\"a\\b \"\"quoted\"\", comma; ünïcode ✓ <b>\","));
+    assert!(
+        csv.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("\"a\\b \"\"quoted\"\", comma; ünïcode ✓ <b>\",")
+    );
     // Shards, merge, report and re-run read it back.
     let mut shards = Vec::new();
     for k in 1..=2 {
@@ -199,9 +246,16 @@ fn any_unicode_name_round_trips_and_control_characters_are_refused() {
             "{f}"
         );
     }
-    ok(&bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]));
+    ok(&bugnav(&[
+        "report",
+        out.to_str().unwrap(),
+        "--no-trajectories",
+    ]));
     let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
-    assert!(html.contains("ünïcode ✓ &lt;b&gt;"), "the name is not escaped in the page");
+    assert!(
+        html.contains("ünïcode ✓ &lt;b&gt;"),
+        "the name is not escaped in the page"
+    );
     let one = root.join("one");
     let text = ok(&bugnav(&[
         "run",
@@ -238,11 +292,22 @@ fn studies_are_checked_before_the_first_byte_is_written() {
     let out = root.join("a/out");
     let err = fails(&sweep(&study, &out, &[]));
     assert!(err.contains("notes.yaml"), "{err}");
-    assert!(!out.exists(), "--out was created before the study was checked");
+    assert!(
+        !out.exists(),
+        "--out was created before the study was checked"
+    );
     // Limits: every one refused at once, with one line naming the key and the limit.
     let cases = [
-        ("noise = { odometry_sigma = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], distance_sigma = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], range_sigma = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], range_dropout = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], false_positive = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], false_negative = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9] }", "noise", "100000"),
-        ("environments = { generated = 4000000000 }\nnoise = {}", "episodes", "10000000"),
+        (
+            "noise = { odometry_sigma = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], distance_sigma = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], range_sigma = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], range_dropout = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], false_positive = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], false_negative = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9] }",
+            "noise",
+            "100000",
+        ),
+        (
+            "environments = { generated = 4000000000 }\nnoise = {}",
+            "episodes",
+            "10000000",
+        ),
     ];
     for (k, (experiment_body, key, limit)) in cases.iter().enumerate() {
         let dir = root.join(format!("limit{k}"));
@@ -262,7 +327,10 @@ fn studies_are_checked_before_the_first_byte_is_written() {
         assert!(err.contains(key) && err.contains(limit), "{err}");
         assert!(!dir.join("out").exists());
     }
-    for (top, key) in [("time_limit = 1e9", "time_limit"), ("[astar]\nresolution = 5e-324", "astar")] {
+    for (top, key) in [
+        ("time_limit = 1e9", "time_limit"),
+        ("[astar]\nresolution = 5e-324", "astar"),
+    ] {
         let dir = root.join(format!("top-{key}"));
         std::fs::create_dir_all(&dir).unwrap();
         let s = dir.join("s.toml");
@@ -297,7 +365,11 @@ fn episodes_with_no_astar_path_are_counted_in_the_summary_and_the_report() {
     let root = tmp("no-path");
     let maps = root.join("maps");
     std::fs::create_dir_all(&maps).unwrap();
-    std::fs::copy(repo("examples/maps/one_wall.toml"), maps.join("one_wall.toml")).unwrap();
+    std::fs::copy(
+        repo("examples/maps/one_wall.toml"),
+        maps.join("one_wall.toml"),
+    )
+    .unwrap();
     // A wall from edge to edge: start and target apart.
     std::fs::write(
         maps.join("split.toml"),
@@ -316,7 +388,14 @@ fn episodes_with_no_astar_path_are_counted_in_the_summary_and_the_report() {
         text.contains("no A* path: 2 episodes in 1 environments"),
         "{text}"
     );
-    ok(&bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]));
+    ok(&bugnav(&[
+        "report",
+        out.to_str().unwrap(),
+        "--no-trajectories",
+    ]));
     let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
-    assert!(html.contains("id=\"no-astar-path\">2 episodes in 1 environments"), "no note in the report");
+    assert!(
+        html.contains("id=\"no-astar-path\">2 episodes in 1 environments"),
+        "no note in the report"
+    );
 }

@@ -186,7 +186,8 @@ pub fn input_hash(path: &Path) -> Result<u64, String> {
     );
     if yaml
         && let Ok(text) = std::str::from_utf8(&bytes)
-        && let Ok(y) = bugnav_mapio::mapserver::parse_map_server_yaml(text, &path.display().to_string())
+        && let Ok(y) =
+            bugnav_mapio::mapserver::parse_map_server_yaml(text, &path.display().to_string())
     {
         let image = path.parent().unwrap_or(Path::new("")).join(&y.image);
         if let Ok(img) = std::fs::read(&image) {

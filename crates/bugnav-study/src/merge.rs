@@ -127,7 +127,10 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<MergeSummary, MergeError> {
         let csv = dir.join("runs.csv");
         let (rows, dropped) = read_rows(&csv).map_err(|e| err(e.to_string()))?;
         if dropped {
-            return Err(err(format!("{}: runs.csv has an unreadable row", csv.display())));
+            return Err(err(format!(
+                "{}: runs.csv has an unreadable row",
+                csv.display()
+            )));
         }
         if rows.len() as u64 != p.written {
             return Err(err(format!(
@@ -233,7 +236,12 @@ fn same_inputs(a: &[InputFile], b: &[InputFile]) -> bool {
 /// results, another study's, or files that are not a merge's are refused.
 fn check_out(out: &Path, text: &str) -> Result<(), MergeError> {
     let err = |m: String| MergeError(format!("{}: {m}; choose another folder", out.display()));
-    let results = ["runs.csv", "runs.parquet", "runs.csv.part", "runs.parquet.part"];
+    let results = [
+        "runs.csv",
+        "runs.parquet",
+        "runs.csv.part",
+        "runs.parquet.part",
+    ];
     let held: Vec<&str> = results
         .iter()
         .copied()

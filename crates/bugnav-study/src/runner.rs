@@ -120,8 +120,13 @@ pub struct RunOptions<'a> {
     pub jobs: usize,
     /// Which part of the sweep to run.
     pub shard: Shard,
-    /// Discard results of a different study in the folder instead of refusing.
+    /// Discard the results in the folder (another study's, results of changed map files,
+    /// complete ones) instead of refusing.
     pub force: bool,
+    /// When the folder already holds the complete results of this same study, return
+    /// them without running or writing anything, instead of refusing (for job arrays
+    /// whose tasks may run again).
+    pub if_incomplete: bool,
     /// Write each episode's trajectory to `trajectories/episode_ID.csv`.
     pub trajectories: bool,
     /// Set to stop the sweep cleanly.
@@ -425,13 +430,16 @@ fn discard(out: &Path) {
 
 /// Reads the valid rows of `path` (none if it does not exist), checking that they are the
 /// first episodes of the shard in order.
-fn recover_from(path: &Path, shard: Shard, folder: &dyn Fn(String) -> RunError) -> Result<Vec<Row>, RunError> {
+fn recover_from(
+    path: &Path,
+    shard: Shard,
+    folder: &dyn Fn(String) -> RunError,
+) -> Result<Vec<Row>, RunError> {
     if !path.exists() {
         return Ok(Vec::new());
     }
-    let (rows, _) = crate::output::read_rows(path).map_err(|e| {
-        folder(format!("{e}; use --force to discard it"))
-    })?;
+    let (rows, _) = crate::output::read_rows(path)
+        .map_err(|e| folder(format!("{e}; use --force to discard it")))?;
     for (j, r) in rows.iter().enumerate() {
         if r.episode != shard.id(j as u64) {
             return Err(folder(format!(
@@ -458,9 +466,9 @@ fn recover(
     let folder = |m: String| RunError::Folder(format!("--out {}: {m}", out.display()));
     let old_study = std::fs::read_to_string(out.join("study.toml")).ok();
     let stale = match &old_study {
-        Some(old) if *old != study.text => Some(
-            "holds the results of another study (its study.toml differs)".to_string(),
-        ),
+        Some(old) if *old != study.text => {
+            Some("holds the results of another study (its study.toml differs)".to_string())
+        }
         Some(_) => match Provenance::read(out) {
             Err(e) => Some(e),
             Ok(None) => None,
@@ -518,6 +526,29 @@ fn recover(
     Ok(if done.len() > part.len() { done } else { part })
 }
 
+/// The rows of `out` when it holds the complete results of this study and shard, made
+/// from the same inputs (and nothing unfinished).
+fn complete_rows(
+    study: &Study,
+    inputs: &[InputFile],
+    out: &Path,
+    opts: &RunOptions,
+) -> Option<Vec<Row>> {
+    let text = std::fs::read_to_string(out.join("study.toml")).ok()?;
+    let p = Provenance::read(out).ok()??;
+    let same = text == study.text
+        && p.complete
+        && p.shard.clone().unwrap_or_else(|| "1/1".into()) == opts.shard.to_string()
+        && p.inputs == inputs
+        && !out.join("runs.csv.part").exists();
+    if !same {
+        return None;
+    }
+    let (rows, dropped) = crate::output::read_rows(&out.join("runs.csv")).ok()?;
+    (!dropped && rows.len() as u64 == p.written && p.written == opts.shard.len(study.episodes()))
+        .then_some(rows)
+}
+
 /// Runs the study (or one shard of it) into `out`, created if missing.
 ///
 /// Everything is checked before the first byte goes to `out`: the study, every
@@ -535,7 +566,7 @@ fn recover(
 /// let study = bugnav_study::presets::preset("smoke").unwrap();
 /// let stop = AtomicBool::new(false);
 /// let opts = RunOptions {
-///     jobs: 2, shard: Shard::WHOLE, force: false, trajectories: false,
+///     jobs: 2, shard: Shard::WHOLE, force: false, if_incomplete: false, trajectories: false,
 ///     stop: &stop, progress: &|_, _| {},
 /// };
 /// let summary = run_study(&study, std::path::Path::new("out/smoke"), &opts).unwrap();
@@ -557,8 +588,25 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
         .map_err(|e| RunError::Folder(format!("--out {}: {e}", out.display())))?;
     let _lock = FolderLock::acquire(out, "--out").map_err(RunError::Folder)?;
     remove_stale_temporaries(out);
+    if opts.if_incomplete
+        && let Some(rows) = complete_rows(study, &inputs, out, opts)
+    {
+        let total = rows.len() as u64;
+        return Ok(RunSummary {
+            total,
+            written: total,
+            resumed: total,
+            ticks: 0,
+            bookkeeping_s: t.elapsed().as_secs_f64(),
+            rows,
+        });
+    }
     let recovered = recover(study, &inputs, out, opts)?;
-    if std::fs::read_to_string(out.join("study.toml")).ok().as_deref() != Some(&study.text) {
+    if std::fs::read_to_string(out.join("study.toml"))
+        .ok()
+        .as_deref()
+        != Some(&study.text)
+    {
         write_file(out, "study.toml", &study.text)?;
     }
     let resumed = recovered.len() as u64;

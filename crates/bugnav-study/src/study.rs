@@ -481,8 +481,7 @@ pub fn check_name(key: &str, name: &str) -> Result<(), String> {
     match name.chars().find(|c| c.is_control()) {
         Some(c) => Err(format!(
             "{key}: {:?} contains the control character U+{:04X}; names are data in runs.csv and provenance.json, use printable characters",
-            name,
-            c as u32
+            name, c as u32
         )),
         None => Ok(()),
     }
@@ -546,8 +545,7 @@ impl Study {
         if ticks > MAX_TICKS_PER_EPISODE_TMP as f64 {
             return Err(err(format!(
                 "time_limit: {} s is {ticks:.0} control ticks, above the limit of {} per episode",
-                file.time_limit,
-                MAX_TICKS_PER_EPISODE_TMP
+                file.time_limit, MAX_TICKS_PER_EPISODE_TMP
             )));
         }
         check_name("name", &file.name).map_err(err)?;
@@ -560,7 +558,10 @@ impl Study {
             check_name(&format!("experiment[{k}].name"), &e.name).map_err(err)?;
             let key = format!("experiment[{k}] ({})", e.name);
             if experiments.iter().any(|x| x.name == e.name) {
-                return Err(err(format!("{key}.name: two experiments are named '{}'", e.name)));
+                return Err(err(format!(
+                    "{key}.name: two experiments are named '{}'",
+                    e.name
+                )));
             }
             let x = resolve_experiment(e, &key, base).map_err(err)?;
             episodes = episodes.saturating_add(x.episodes());
@@ -804,7 +805,10 @@ fn resolve_environments(
                 .collect();
             files.sort();
             for f in &files {
-                let name = f.file_name().map(|n| n.to_string_lossy()).unwrap_or_default();
+                let name = f
+                    .file_name()
+                    .map(|n| n.to_string_lossy())
+                    .unwrap_or_default();
                 check_name(&format!("{key}.folder: the map file name"), &name)?;
                 if f.file_name().and_then(|n| n.to_str()).is_none() {
                     return Err(format!(

@@ -49,6 +49,7 @@ fn run(
         &RunOptions {
             shard: Shard::WHOLE,
             force: false,
+            if_incomplete: false,
             jobs,
             trajectories: false,
             stop: &stop,
@@ -214,6 +215,7 @@ fn a_stopped_sweep_leaves_valid_files_holding_a_prefix() {
     let mut opts = RunOptions {
         shard: Shard::WHOLE,
         force: false,
+        if_incomplete: false,
         jobs: 1,
         trajectories: false,
         stop: &stop,
@@ -236,6 +238,7 @@ fn trajectories_on_request() {
         &RunOptions {
             shard: Shard::WHOLE,
             force: false,
+            if_incomplete: false,
             jobs: 2,
             trajectories: true,
             stop: &stop,
