@@ -27,8 +27,8 @@ fn row_json(columns: &[(&'static str, Value)]) -> String {
 
 /// Re-runs episode `id` of the results in `dir`, writing to `out`.
 pub fn rerun(dir: &Path, id: u64, out: &Path) -> Result<()> {
-    let (study, _) = bugnav_study::runner::results_study(dir)
-        .map_err(|e| anyhow::anyhow!("--from {e}"))?;
+    let (study, _) =
+        bugnav_study::runner::results_study(dir).map_err(|e| anyhow::anyhow!("--from {e}"))?;
     let Some(key) = study.episode(id) else {
         bail!(
             "--episode {id}: the study in {} has episodes 0 to {}",

@@ -17,7 +17,14 @@ use std::process::{Command, Stdio};
 use common::*;
 
 /// The system calls a crash may interrupt.
-const SYSCALLS: [&str; 6] = ["write", "rename", "fsync", "fdatasync", "unlink", "ftruncate"];
+const SYSCALLS: [&str; 6] = [
+    "write",
+    "rename",
+    "fsync",
+    "fdatasync",
+    "unlink",
+    "ftruncate",
+];
 /// The files a finished results folder holds.
 const FILES: [&str; 5] = [
     "runs.csv",
@@ -63,7 +70,10 @@ fn run(args: &[&str]) -> bool {
 /// the job was already finished (a kill after the last file was in place, while the
 /// summary was printed).
 fn finish(args: &[&str]) -> bool {
-    let o = Command::new(bin()).args(args).output().expect("bugnav runs");
+    let o = Command::new(bin())
+        .args(args)
+        .output()
+        .expect("bugnav runs");
     let err = String::from_utf8_lossy(&o.stderr);
     o.status.success()
         || err.contains("already holds the complete results")
@@ -86,7 +96,11 @@ fn count_calls(args: &[&str], scratch: &Path) -> Vec<(&'static str, usize)> {
     assert!(status.success(), "bugnav {args:?} under strace failed");
     let text = std::fs::read_to_string(&log).unwrap();
     let _ = std::fs::remove_file(&log);
-    let main_pid = text.split_whitespace().next().unwrap_or_default().to_string();
+    let main_pid = text
+        .split_whitespace()
+        .next()
+        .unwrap_or_default()
+        .to_string();
     SYSCALLS
         .iter()
         .map(|name| {
@@ -95,7 +109,8 @@ fn count_calls(args: &[&str], scratch: &Path) -> Vec<(&'static str, usize)> {
                 .lines()
                 .filter(|l| {
                     let mut w = l.split_whitespace();
-                    w.next() == Some(main_pid.as_str()) && w.next().is_some_and(|c| c.starts_with(&call))
+                    w.next() == Some(main_pid.as_str())
+                        && w.next().is_some_and(|c| c.starts_with(&call))
                 })
                 .count();
             (*name, n)
@@ -222,7 +237,11 @@ fn every_crash_point(
                 finish(&strs(args)),
                 "{what}: the restart after a kill at {syscall} #{when} failed"
             );
-            assert_same(dir, reference, &format!("{what}, killed at {syscall} #{when}"));
+            assert_same(
+                dir,
+                reference,
+                &format!("{what}, killed at {syscall} #{when}"),
+            );
         }
     }
     killed
@@ -260,9 +279,15 @@ fn a_resumed_sweep_and_two_kills_in_a_row_finish_identically() {
     let mut total = 0;
     // States left by a first kill: early (just after the header), mid-rows, at the end.
     for first_kill in [("write", 4), ("write", 9), ("rename", 3), ("fsync", 6)] {
-        let state = f.root.join(format!("state-{}-{}", first_kill.0, first_kill.1));
+        let state = f
+            .root
+            .join(format!("state-{}-{}", first_kill.0, first_kill.1));
         let _ = std::fs::remove_dir_all(&state);
-        assert!(kill_at(&strs(&sweep_args(&state)), first_kill.0, first_kill.1));
+        assert!(kill_at(
+            &strs(&sweep_args(&state)),
+            first_kill.0,
+            first_kill.1
+        ));
         let killed = every_crash_point(
             &format!("restart after a kill at {} #{}", first_kill.0, first_kill.1),
             &dir,

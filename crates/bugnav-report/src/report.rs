@@ -8,9 +8,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use bugnav_core::rng::{Pcg32, mix64};
+use bugnav_study::folder::FolderLock;
 use bugnav_study::output::read_rows;
 use bugnav_study::row::Row;
-use bugnav_study::folder::FolderLock;
 use bugnav_study::runner::{episode_environment, results_study, run_one};
 use bugnav_study::study::{AXES, Experiment, Study};
 use bugnav_viz::{Marker, Picture, Track};
@@ -207,7 +207,10 @@ fn load(dir: &Path) -> Result<(Study, Vec<Row>), ReportError> {
         return Err(err("no such results folder".into()));
     }
     let (study, provenance) = results_study(dir).map_err(ReportError)?;
-    let version = provenance.as_ref().map(|p| p.bugnav_version.clone()).unwrap_or_default();
+    let version = provenance
+        .as_ref()
+        .map(|p| p.bugnav_version.clone())
+        .unwrap_or_default();
     let ours = env!("CARGO_PKG_VERSION");
     let minor = |v: &str| v.split('.').take(2).collect::<Vec<_>>().join(".");
     if version.is_empty() || minor(&version) != minor(ours) {
