@@ -467,7 +467,6 @@ pub struct Study {
 
 /// At most this many noise cells per experiment (the product of its axes).
 pub const MAX_CELLS: u64 = 100_000;
-const MAX_TICKS_PER_EPISODE_TMP: u64 = 10_000_000;
 /// At most this many episodes per study: every row is kept in memory for the summary and
 /// the report (a row is about half a kilobyte).
 pub const MAX_EPISODES: u64 = 10_000_000;
@@ -542,10 +541,10 @@ impl Study {
             )));
         }
         let ticks = file.time_limit * bugnav_sim::episode::EpisodeConfig::default().tick_rate;
-        if ticks > MAX_TICKS_PER_EPISODE_TMP as f64 {
+        if ticks > bugnav_sim::episode::MAX_TICKS_PER_EPISODE as f64 {
             return Err(err(format!(
                 "time_limit: {} s is {ticks:.0} control ticks, above the limit of {} per episode",
-                file.time_limit, MAX_TICKS_PER_EPISODE_TMP
+                file.time_limit, bugnav_sim::episode::MAX_TICKS_PER_EPISODE
             )));
         }
         check_name("name", &file.name).map_err(err)?;

@@ -1,0 +1,104 @@
+//! Published results are a contract: the bytes of the smoke study's `runs.csv`,
+//! `runs.parquet` and trajectories, and of `bugnav run`'s trajectory and picture for every
+//! example map and behaviour, are pinned by hash. A change that is not meant to alter
+//! behaviour must leave these hashes as they are; one that is meant to must say so and
+//! update them (the failure prints the new values). The values were computed with the
+//! release build of the commit before the crash-safety work (issue 10), so they also show
+//! that it changed no result.
+
+mod common;
+
+use std::path::Path;
+
+use bugnav_sim::seeds::fnv1a;
+use common::*;
+
+/// FNV-1a of the files, in the order given (each followed by its name, so that moving
+/// bytes between files changes the hash).
+fn hash_files(files: &[std::path::PathBuf]) -> u64 {
+    let mut bytes = Vec::new();
+    for f in files {
+        bytes.extend(std::fs::read(f).unwrap_or_else(|e| panic!("{}: {e}", f.display())));
+        bytes.extend(f.file_name().unwrap().to_string_lossy().as_bytes());
+    }
+    fnv1a(&bytes)
+}
+
+fn sorted_files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn the_smoke_study_s_results_and_trajectories_are_unchanged() {
+    let out = tmp("pinned-smoke");
+    ok(&bugnav(&[
+        "sweep",
+        &repo("examples/studies/smoke.toml"),
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--trajectories",
+    ]));
+    let got = [
+        hash_files(&[out.join("runs.csv")]),
+        hash_files(&[out.join("runs.parquet")]),
+        hash_files(&sorted_files(&out.join("trajectories"))),
+    ];
+    assert_eq!(
+        got, PINNED_SMOKE,
+        "the smoke study's runs.csv, runs.parquet or trajectories changed: {got:#018x?}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn every_example_run_s_trajectory_and_picture_are_unchanged() {
+    let algos = ok(&bugnav(&["algos"]));
+    let names: Vec<&str> = algos
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert!(names.len() >= 6, "{algos}");
+    let mut files = Vec::new();
+    let root = tmp("pinned-runs");
+    for map in sorted_files(Path::new(&repo("examples/maps"))) {
+        for algo in &names {
+            let out = root.join(format!(
+                "{}-{algo}",
+                map.file_stem().unwrap().to_string_lossy()
+            ));
+            ok(&bugnav(&[
+                "run",
+                "--map",
+                map.to_str().unwrap(),
+                "--algo",
+                algo,
+                "--out",
+                out.to_str().unwrap(),
+            ]));
+            files.push(out.join("trajectory.csv"));
+            files.push(out.join("run.svg"));
+        }
+    }
+    let got = hash_files(&files);
+    assert_eq!(
+        got, PINNED_RUNS,
+        "a trajectory or picture of `bugnav run` changed: {got:#018x}"
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// runs.csv, runs.parquet, trajectories of `sweep examples/studies/smoke.toml --trajectories`.
+const PINNED_SMOKE: [u64; 3] = [
+    0xdf3d_deea_b19a_2882,
+    0x21e0_df73_4fc9_126b,
+    0xb1e1_4601_aed3_ca46,
+];
+/// trajectory.csv and run.svg of `run --map M --algo A` over examples/maps x `bugnav algos`.
+const PINNED_RUNS: u64 = 0xf33f_8c4f_4102_c590;
