@@ -133,12 +133,20 @@ fn a_complete_folder_is_refused_and_force_runs_it_again() {
     // A job array's task that runs again: nothing to do, nothing touched.
     let snap = snapshot(&out);
     let text = ok(&sweep(&study, &out, &["--if-incomplete"]));
-    assert!(text.contains("resumed: 8 episodes were already on disk"), "{text}");
+    assert!(
+        text.contains("resumed: 8 episodes were already on disk"),
+        "{text}"
+    );
     assert_eq!(snapshot(&out), snap);
     // ... but not when the maps changed.
     let map = root.join("maps/one_wall.toml");
-    std::fs::write(&map, std::fs::read_to_string(&map).unwrap().replace("5.0, 0.2", "5.5, 0.2"))
-        .unwrap();
+    std::fs::write(
+        &map,
+        std::fs::read_to_string(&map)
+            .unwrap()
+            .replace("5.0, 0.2", "5.5, 0.2"),
+    )
+    .unwrap();
     let err = fails(&sweep(&study, &out, &["--if-incomplete"]));
     assert!(err.contains("one_wall.toml changed"), "{err}");
     std::fs::copy(repo("examples/maps/one_wall.toml"), &map).unwrap();
