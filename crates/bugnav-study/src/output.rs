@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
-use bugnav_sim::episode::EpisodeResult;
+use bugnav_sim::episode::{EpisodeResult, Sample};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
@@ -362,37 +362,44 @@ impl ResultsWriter {
     }
 }
 
-/// A trajectory as CSV: one row per control tick (true pose, estimate, perceived range,
-/// state, events, command), then a final row with the outcome.
+/// The header line of a trajectory CSV (`trajectory.csv`, `trajectories/episode_ID.csv`).
+pub const TRAJECTORY_HEADER: &str =
+    "tick,time_s,x,y,heading,est_x,est_y,range,state,events,v_cmd,w_cmd,blocked\n";
+
+/// One row of a trajectory CSV: a control tick's true pose, estimate, perceived range,
+/// state, events and command (or the final row with the outcome). Written sample by
+/// sample, a long episode streams to disk in constant memory.
+pub fn trajectory_line(p: &Sample) -> String {
+    let e = p.events;
+    let events: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
+        .iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, name)| *name)
+        .collect();
+    format!(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        p.tick,
+        p.time,
+        p.pose.position.x,
+        p.pose.position.y,
+        p.pose.heading,
+        p.estimate.x,
+        p.estimate.y,
+        p.range,
+        p.state,
+        events.join("+"),
+        p.cmd.v,
+        p.cmd.w,
+        u8::from(p.blocked)
+    )
+}
+
+/// A recorded trajectory as CSV: [`TRAJECTORY_HEADER`], then one [`trajectory_line`]
+/// per sample.
 pub fn trajectory_csv(res: &EpisodeResult) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::from(
-        "tick,time_s,x,y,heading,est_x,est_y,range,state,events,v_cmd,w_cmd,blocked\n",
-    );
+    let mut s = String::from(TRAJECTORY_HEADER);
     for p in &res.trajectory {
-        let e = p.events;
-        let events: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
-            .iter()
-            .filter(|(on, _)| *on)
-            .map(|(_, name)| *name)
-            .collect();
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            p.tick,
-            p.time,
-            p.pose.position.x,
-            p.pose.position.y,
-            p.pose.heading,
-            p.estimate.x,
-            p.estimate.y,
-            p.range,
-            p.state,
-            events.join("+"),
-            p.cmd.v,
-            p.cmd.w,
-            u8::from(p.blocked)
-        );
+        s.push_str(&trajectory_line(p));
     }
     s
 }

@@ -21,13 +21,17 @@ use std::sync::mpsc;
 use bugnav_env::astar::{AStarError, AStarOptions, PADDED_INFLATION, shortest_path};
 use bugnav_env::generator::generate;
 use bugnav_env::load::{ImportOptions, load_map};
-use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, Outcome, run_episode};
+use bugnav_sim::episode::{
+    EpisodeConfig, EpisodeResult, Outcome, Sample, run_episode, run_episode_with,
+};
 use bugnav_sim::registry::ControllerParams;
 use bugnav_sim::{Map, World};
 use thiserror::Error;
 
+use bugnav_mapio::fileio::AtomicWriter;
+
 use crate::folder::{FolderLock, InputFile, Provenance, input_hash, remove_stale_temporaries};
-use crate::output::{OutputError, ResultsWriter, trajectory_csv};
+use crate::output::{OutputError, ResultsWriter, TRAJECTORY_HEADER, trajectory_line};
 use crate::row::Row;
 use crate::study::{EnvironmentSource, EpisodeKey, Study};
 
@@ -300,6 +304,20 @@ pub fn run_one(
     astar: f64,
     record: bool,
 ) -> (Row, EpisodeResult) {
+    run_one_observed(study, key, world, astar, record, None)
+}
+
+/// [`run_one`], handing every trajectory sample to `observer` as it is produced (so that
+/// a sweep's trajectories stream to disk instead of filling memory). The row and the
+/// result are those of [`run_one`].
+pub fn run_one_observed(
+    study: &Study,
+    key: &EpisodeKey,
+    world: &World,
+    astar: f64,
+    record: bool,
+    observer: Option<&mut dyn FnMut(&Sample)>,
+) -> (Row, EpisodeResult) {
     let e = &study.experiments[key.experiment];
     let algo = e.algorithms[key.algorithm];
     let (controller_seed, noise_seed) = study.seeds(key);
@@ -315,7 +333,10 @@ pub fn run_one(
         noise_seed,
         ..EpisodeConfig::default()
     };
-    let res = run_episode(world, controller.as_mut(), &cfg);
+    let res = match observer {
+        Some(o) => run_episode_with(world, controller.as_mut(), &cfg, o),
+        None => run_episode(world, controller.as_mut(), &cfg),
+    };
     let length = res.path_length + res.min_distance;
     let row = Row {
         study: study.file.name.clone(),
@@ -346,6 +367,35 @@ pub fn run_one(
         min_distance_m: res.min_distance,
     };
     (row, res)
+}
+
+/// Runs an episode (`run`, given the sample observer) while writing its trajectory CSV to
+/// `path` sample by sample, atomically: the file appears complete, or not at all.
+fn stream_trajectory<T>(
+    path: &Path,
+    run: impl FnOnce(&mut dyn FnMut(&Sample)) -> (Row, T),
+) -> (Row, T, Result<(), RunError>) {
+    use std::io::Write as _;
+    let fail = |e: String| RunError::Folder(e);
+    let mut file = AtomicWriter::create(path).map_err(|e| fail(e.to_string()));
+    if let Ok(f) = &mut file
+        && let Err(e) = f.write_all(TRAJECTORY_HEADER.as_bytes())
+    {
+        file = Err(fail(format!("{}: {e}", path.display())));
+    }
+    let mut error: Option<RunError> = None;
+    let (row, res) = run(&mut |sample: &Sample| {
+        if let (Ok(f), None) = (&mut file, &error)
+            && let Err(e) = f.write_all(trajectory_line(sample).as_bytes())
+        {
+            error = Some(fail(format!("{}: {e}", path.display())));
+        }
+    });
+    let done = match (file, error) {
+        (Err(e), _) | (Ok(_), Some(e)) => Err(e),
+        (Ok(f), None) => f.commit().map_err(|e| fail(e.to_string())),
+    };
+    (row, res, done)
 }
 
 /// Writes `text` to `dir/name` atomically.
@@ -623,7 +673,7 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
     (opts.progress)(resumed, total);
     let mut rows = recovered;
     let next = AtomicU64::new(resumed);
-    let (tx, rx) = mpsc::sync_channel::<(u64, Row, Option<String>, u64)>(1024);
+    let (tx, rx) = mpsc::sync_channel::<(u64, Row, Result<(), RunError>, u64)>(1024);
     let mut ticks = 0u64;
     let mut failure: Option<RunError> = None;
     std::thread::scope(|s| {
@@ -640,8 +690,25 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
                         .episode(opts.shard.id(j))
                         .expect("shard ids lie in the study");
                     let env = &worlds[slots[key.experiment][key.environment]];
-                    let (row, res) = run_one(study, &key, &env.world, env.astar, opts.trajectories);
-                    let traj = opts.trajectories.then(|| trajectory_csv(&res));
+                    let (row, res, traj) = if opts.trajectories {
+                        // Streamed to its file as it runs, in place before its row.
+                        let path = out
+                            .join("trajectories")
+                            .join(format!("episode_{:06}.csv", key.index));
+                        stream_trajectory(&path, |observer| {
+                            run_one_observed(
+                                study,
+                                &key,
+                                &env.world,
+                                env.astar,
+                                false,
+                                Some(observer),
+                            )
+                        })
+                    } else {
+                        let (row, res) = run_one(study, &key, &env.world, env.astar, false);
+                        (row, res, Ok(()))
+                    };
                     if tx.send((j, row, traj, res.ticks as u64)).is_err() {
                         break;
                     }
@@ -655,23 +722,14 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
         }
         drop(tx);
         // The writer: put rows back in order.
-        let mut waiting: BTreeMap<u64, (Row, Option<String>, u64)> = BTreeMap::new();
+        let mut waiting: BTreeMap<u64, (Row, Result<(), RunError>, u64)> = BTreeMap::new();
         let mut expected = resumed;
         for (j, row, traj, t) in rx.iter() {
             let clock = std::time::Instant::now();
             waiting.insert(j, (row, traj, t));
             while let Some((row, traj, t)) = waiting.remove(&expected) {
                 if failure.is_none() {
-                    let r = traj
-                        .map(|text| {
-                            write_file(
-                                &out.join("trajectories"),
-                                &format!("episode_{:06}.csv", row.episode),
-                                &text,
-                            )
-                        })
-                        .transpose()
-                        .and_then(|_| writer.write(row.clone()).map_err(RunError::from));
+                    let r = traj.and_then(|()| writer.write(row.clone()).map_err(RunError::from));
                     if let Err(e) = r {
                         failure = Some(e);
                         opts.stop.store(true, Ordering::Relaxed);
