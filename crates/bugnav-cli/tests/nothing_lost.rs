@@ -407,3 +407,21 @@ fn episodes_with_no_astar_path_are_counted_in_the_summary_and_the_report() {
         "no note in the report"
     );
 }
+
+#[test]
+fn a_worker_thread_that_cannot_start_is_a_one_line_error() {
+    // Thread stacks of 1 GiB under a 2 GiB address-space limit: the threads cannot start.
+    let out = tmp("threads");
+    let o = Command::new("prlimit")
+        .arg(format!("--as={}", 2u64 << 30))
+        .arg(env!("CARGO_BIN_EXE_bugnav"))
+        .args(["sweep", &repo("examples/studies/smoke.toml"), "--out"])
+        .arg(&out)
+        .args(["--jobs", "2"])
+        .env("RUST_MIN_STACK", (1u64 << 30).to_string())
+        .output()
+        .expect("prlimit (util-linux) runs");
+    let err = fails(&o);
+    assert!(err.contains("--jobs: cannot start a worker thread"), "{err}");
+    assert!(!out.exists(), "{err}: the output folder was created");
+}
