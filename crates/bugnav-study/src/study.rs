@@ -544,7 +544,8 @@ impl Study {
         if ticks > bugnav_sim::episode::MAX_TICKS_PER_EPISODE as f64 {
             return Err(err(format!(
                 "time_limit: {} s is {ticks:.0} control ticks, above the limit of {} per episode",
-                file.time_limit, bugnav_sim::episode::MAX_TICKS_PER_EPISODE
+                file.time_limit,
+                bugnav_sim::episode::MAX_TICKS_PER_EPISODE
             )));
         }
         check_name("name", &file.name).map_err(err)?;
