@@ -121,12 +121,18 @@ fn count_calls(args: &[&str], scratch: &Path) -> Vec<(&'static str, usize)> {
 /// Runs `bugnav args` under strace, killed at the `when`-th call of `syscall`. Returns
 /// whether it was killed (false: it finished before reaching that call).
 fn kill_at(args: &[&str], syscall: &str, when: usize) -> bool {
+    signal_at(args, syscall, when, "SIGKILL")
+}
+
+/// Runs `bugnav args` under strace, sent `signal` at the `when`-th call of `syscall`.
+/// Returns whether it exited unsuccessfully.
+fn signal_at(args: &[&str], syscall: &str, when: usize, signal: &str) -> bool {
     let status = Command::new("strace")
         .args(["-f", "-qq", "-o", "/dev/null"])
         .args(["-e".to_string(), format!("trace={syscall}")])
         .args([
             "-e".to_string(),
-            format!("inject={syscall}:signal=SIGKILL:when={when}"),
+            format!("inject={syscall}:signal={signal}:when={when}"),
         ])
         .arg(bin())
         .args(args)
@@ -277,19 +283,21 @@ fn a_resumed_sweep_and_two_kills_in_a_row_finish_identically() {
     let dir = f.root.join("run");
     let args = sweep_args(&dir);
     let mut total = 0;
-    // States left by a first kill: early (just after the header), mid-rows, at the end.
-    for first_kill in [("write", 4), ("write", 9), ("rename", 3), ("fsync", 6)] {
-        let state = f
-            .root
-            .join(format!("state-{}-{}", first_kill.0, first_kill.1));
+    // States left by a first kill: early (just after the header), mid-rows, at the end;
+    // and by a Ctrl-C (SIGINT) mid-rows, which closes the files with fewer rows.
+    let firsts = [
+        ("write", 4, "SIGKILL"),
+        ("write", 9, "SIGKILL"),
+        ("rename", 3, "SIGKILL"),
+        ("fsync", 6, "SIGKILL"),
+        ("write", 8, "SIGINT"),
+    ];
+    for (syscall, when, signal) in firsts {
+        let state = f.root.join(format!("state-{syscall}-{when}-{signal}"));
         let _ = std::fs::remove_dir_all(&state);
-        assert!(kill_at(
-            &strs(&sweep_args(&state)),
-            first_kill.0,
-            first_kill.1
-        ));
+        assert!(signal_at(&strs(&sweep_args(&state)), syscall, when, signal));
         let killed = every_crash_point(
-            &format!("restart after a kill at {} #{}", first_kill.0, first_kill.1),
+            &format!("restart after a {signal} at {syscall} #{when}"),
             &dir,
             Some(&|| copy_dir(&state, &dir)),
             &args,

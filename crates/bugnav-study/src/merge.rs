@@ -211,7 +211,12 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<MergeSummary, MergeError> {
         ..first.clone()
     };
     write("study.toml", &text)?;
-    provenance(0).write(out).map_err(err)?;
+    Provenance {
+        complete: false,
+        ..provenance(0)
+    }
+    .write(out)
+    .map_err(err)?;
     let mut writer = ResultsWriter::create(out, &[]).map_err(|e| err(e.to_string()))?;
     for (_, mut v) in by_id {
         writer

@@ -543,6 +543,7 @@ fn recover(
                 } else if p.complete
                     && out.join("runs.csv").exists()
                     && !out.join("runs.csv.part").exists()
+                    && !out.join("runs.parquet.part").exists()
                 {
                     Some("already holds the complete results of this study".to_string())
                 } else {
@@ -590,7 +591,8 @@ fn complete_rows(
         && p.complete
         && p.shard.clone().unwrap_or_else(|| "1/1".into()) == opts.shard.to_string()
         && p.inputs == inputs
-        && !out.join("runs.csv.part").exists();
+        && !out.join("runs.csv.part").exists()
+        && !out.join("runs.parquet.part").exists();
     if !same {
         return None;
     }
@@ -660,9 +662,14 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
         write_file(out, "study.toml", &study.text)?;
     }
     let resumed = recovered.len() as u64;
-    provenance(study, &inputs, opts.shard, resumed)
-        .write(out)
-        .map_err(RunError::Folder)?;
+    // Never "complete" before the final files are in place, even when every row is
+    // recovered: a kill before then must leave a folder that resumes.
+    Provenance {
+        complete: false,
+        ..provenance(study, &inputs, opts.shard, resumed)
+    }
+    .write(out)
+    .map_err(RunError::Folder)?;
     if opts.trajectories {
         std::fs::create_dir_all(out.join("trajectories"))
             .map_err(|e| RunError::Folder(format!("--out {}: {e}", out.display())))?;
