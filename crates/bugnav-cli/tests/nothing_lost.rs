@@ -422,6 +422,9 @@ fn a_worker_thread_that_cannot_start_is_a_one_line_error() {
         .output()
         .expect("prlimit (util-linux) runs");
     let err = fails(&o);
-    assert!(err.contains("--jobs: cannot start a worker thread"), "{err}");
+    assert!(
+        err.contains("--jobs: cannot start a worker thread"),
+        "{err}"
+    );
     assert!(!out.exists(), "{err}: the output folder was created");
 }
