@@ -275,6 +275,7 @@ fn a_fresh_sweep_killed_at_every_crash_point_finishes_identically() {
     let killed = every_crash_point("fresh sweep", &dir, None, &args, &f.reference);
     eprintln!("fresh sweep: {killed} kill points");
     assert!(killed >= 30, "only {killed} kill points");
+    let _ = std::fs::remove_dir_all(&f.root);
 }
 
 #[test]
@@ -307,6 +308,7 @@ fn a_resumed_sweep_and_two_kills_in_a_row_finish_identically() {
     }
     eprintln!("resumed sweeps (second kill): {total} kill points");
     assert!(total >= 60, "only {total} kill points");
+    let _ = std::fs::remove_dir_all(&f.root);
 }
 
 #[test]
@@ -324,4 +326,5 @@ fn a_merge_killed_at_every_crash_point_finishes_identically() {
     let killed = every_crash_point("merge", &dir, None, &args, &f.reference);
     eprintln!("merge: {killed} kill points");
     assert!(killed >= 20, "only {killed} kill points");
+    let _ = std::fs::remove_dir_all(&f.root);
 }
