@@ -5,9 +5,13 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 
-use bugnav_env::astar::{AStarOptions, PADDED_INFLATION, shortest_path};
+use bugnav_env::astar::{AStarError, AStarOptions, PADDED_INFLATION, shortest_path};
 use bugnav_env::generator::{GeneratorParams, generate};
-use bugnav_env::load::{ExportOptions, Format, format_of, save_map};
+use bugnav_env::load::{ExportOptions, Format, format_of, input_files, save_map_to};
+use bugnav_env::raster::raster_size;
+use bugnav_mapio::error::compact;
+use bugnav_mapio::fileio::same_file;
+use bugnav_mapio::grid::check_size;
 use bugnav_sim::Map;
 use bugnav_viz::Picture;
 
@@ -92,22 +96,37 @@ pub struct AstarArgs {
     map: MapArgs,
 }
 
-/// Writes `map` to `path` in the format of its extension.
-pub fn write_map(path: &Path, map: &Map, resolution: f64) -> Result<()> {
+/// Writes `map` to `path` in the format of its extension, never over a file of
+/// `protected` (the inputs), and returns the files written (a map_server map is two).
+pub fn write_map(
+    path: &Path,
+    map: &Map,
+    resolution: f64,
+    protected: &[&Path],
+) -> Result<Vec<PathBuf>> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     if format_of(path)? == Format::Svg {
+        if let Some(p) = protected.iter().find(|p| same_file(path, p)) {
+            bail!(
+                "{}: cannot write the picture: it is the input {}, which is never overwritten",
+                path.display(),
+                p.display()
+            );
+        }
         let svg = Picture::new(map, &map.name).render();
-        return Ok(write_atomic(path, svg.as_bytes())?);
+        write_atomic(path, svg.as_bytes())?;
+        return Ok(vec![path.to_path_buf()]);
     }
-    Ok(save_map(
+    Ok(save_map_to(
         path,
         map,
         &ExportOptions {
             resolution,
             ..ExportOptions::default()
         },
+        protected,
     )?)
 }
 
@@ -133,7 +152,7 @@ pub fn run(cmd: &EnvCommand) -> Result<()> {
                     if kind == "SVG" && format_of(p)? != Format::Svg {
                         bail!("--svg {}: the file name must end in .svg", p.display());
                     }
-                    write_map(p, &map, params.resolution)?;
+                    write_map(p, &map, params.resolution, &[])?;
                 }
             }
             if a.out.is_none() && a.png.is_none() && a.svg.is_none() {
@@ -150,9 +169,32 @@ pub fn run(cmd: &EnvCommand) -> Result<()> {
         }
         EnvCommand::Convert(a) => {
             let map = a.map.load(&a.input)?;
-            write_map(&a.output, &map, a.out_resolution)?;
+            // Every file the map was read from is off limits to the writers.
+            let inputs = input_files(&a.input)?;
+            let protected: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+            if matches!(
+                format_of(&a.output)?,
+                Format::MapServer | Format::Png | Format::Pgm
+            ) {
+                let (w, h) = raster_size(&map, a.out_resolution);
+                if let Err(e) = check_size(w, h) {
+                    bail!(
+                        "--out-resolution {}: {}: {e}",
+                        compact(a.out_resolution),
+                        a.output.display()
+                    );
+                }
+            }
+            let written = write_map(&a.output, &map, a.out_resolution, &protected)?;
+            // A map_server image that could not take the YAML's stem says where it went.
+            let note = match written.get(1) {
+                Some(image) if *image != a.output.with_extension("pgm") => {
+                    format!(", image {}", image.display())
+                }
+                _ => String::new(),
+            };
             println!(
-                "{} -> {} ({} walls)",
+                "{} -> {} ({} walls{note})",
                 a.input.display(),
                 a.output.display(),
                 map.walls.len()
@@ -170,7 +212,12 @@ pub fn run(cmd: &EnvCommand) -> Result<()> {
                 },
                 corner_cutting: !a.no_corner_cutting,
             };
-            let len = shortest_path(&map, &opts).with_context(|| a.file.display().to_string())?;
+            let len = shortest_path(&map, &opts).map_err(|e| match e {
+                AStarError::TooLarge { .. } => {
+                    anyhow::anyhow!("{}: --grid {}: {e}", a.file.display(), compact(a.grid))
+                }
+                e => anyhow::Error::new(e).context(a.file.display().to_string()),
+            })?;
             println!("{len}");
             Ok(())
         }

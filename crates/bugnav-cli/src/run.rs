@@ -1,19 +1,24 @@
 //! `bugnav run`: one episode, written out.
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde::Serialize;
 
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
-use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, run_episode};
+use bugnav_core::{Events, Vec2};
+use bugnav_sim::episode::{
+    EpisodeConfig, EpisodeResult, MAX_TICKS_PER_EPISODE, Sample, run_episode_with,
+};
 use bugnav_sim::registry::{self, AlgorithmInfo, ControllerParams};
 use bugnav_sim::seeds::{Purpose, derive};
 use bugnav_sim::{Map, World};
-use bugnav_study::output::trajectory_csv;
 use bugnav_viz::{Marker, Picture, Track};
 
+use bugnav_mapio::error::compact;
+use bugnav_mapio::fileio::AtomicWriter;
 use bugnav_mapio::write_atomic;
 
 fn parse_algo(name: &str) -> Result<&'static AlgorithmInfo, String> {
@@ -103,39 +108,148 @@ struct Summary<'a> {
     min_distance_m: f64,
 }
 
+/// Most points a track of `run.svg` holds: longer runs are drawn from every k-th sample
+/// (and the last), so that the picture of a 10^7-tick run is a few MB, not a GB. Runs of
+/// up to this many samples (10 000 s at 10 Hz) are drawn from every sample.
+const MAX_PICTURE_POINTS: u64 = 100_000;
+
+/// Most hit, leave and reversal markers drawn (the first ones; a run has a handful).
+const MAX_PICTURE_MARKERS: usize = 10_000;
+
+/// The samples a picture of a run needs, gathered as they come: the tracks (every
+/// `stride`-th sample and the last) and the marked events.
+struct PictureData {
+    stride: u64,
+    seen: u64,
+    estimate: Vec<Vec2>,
+    truth: Vec<Vec2>,
+    /// The last sample, if it was not kept.
+    last: Option<(Vec2, Vec2)>,
+    events: Vec<(Vec2, f64, Events)>,
+}
+
+impl PictureData {
+    /// For a run of at most `samples` samples.
+    fn new(samples: u64) -> Self {
+        let stride = samples.div_ceil(MAX_PICTURE_POINTS).max(1);
+        let reserve = samples.min(MAX_PICTURE_POINTS) as usize + 1;
+        PictureData {
+            stride,
+            seen: 0,
+            estimate: Vec::with_capacity(reserve),
+            truth: Vec::with_capacity(reserve),
+            last: None,
+            events: Vec::new(),
+        }
+    }
+
+    fn add(&mut self, p: &Sample) {
+        if self.seen.is_multiple_of(self.stride) {
+            self.estimate.push(p.estimate);
+            self.truth.push(p.pose.position);
+            self.last = None;
+        } else {
+            self.last = Some((p.estimate, p.pose.position));
+        }
+        self.seen += 1;
+        if p.events.any() && self.events.len() < MAX_PICTURE_MARKERS {
+            self.events.push((p.pose.position, p.time, p.events));
+        }
+    }
+
+    fn render(mut self, map: &Map, title: &str) -> String {
+        if let Some((e, t)) = self.last.take() {
+            self.estimate.push(e);
+            self.truth.push(t);
+        }
+        let mut pic = Picture::new(map, title);
+        pic.track(Track {
+            points: self.estimate,
+            label: "estimated (odometry)".into(),
+            color: "#ff7f0e",
+            dashed: true,
+        });
+        pic.track(Track {
+            points: self.truth,
+            label: "true trajectory".into(),
+            color: "#1f77b4",
+            dashed: false,
+        });
+        for (position, time, events) in self.events {
+            let at = format!("at t = {time:.1} s");
+            for (on, kind, color) in [
+                (events.hit, "hit", "#d62728"),
+                (events.leave, "leave", "#2ca02c"),
+                (events.reversal, "reversal", "#9467bd"),
+            ] {
+                if on {
+                    pic.marker(Marker {
+                        position,
+                        label: format!("{kind} point {at}"),
+                        color,
+                    });
+                }
+            }
+        }
+        pic.render()
+    }
+}
+
 /// The picture of a run: the map, the true and estimated trajectories, and the hit,
 /// leave and reversal points.
 pub fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
-    let mut pic = Picture::new(map, title);
-    pic.track(Track {
-        points: res.trajectory.iter().map(|p| p.estimate).collect(),
-        label: "estimated (odometry)".into(),
-        color: "#ff7f0e",
-        dashed: true,
-    });
-    pic.track(Track {
-        points: res.trajectory.iter().map(|p| p.pose.position).collect(),
-        label: "true trajectory".into(),
-        color: "#1f77b4",
-        dashed: false,
-    });
-    for p in res.trajectory.iter().filter(|p| p.events.any()) {
-        let at = format!("at t = {:.1} s", p.time);
-        for (on, kind, color) in [
-            (p.events.hit, "hit", "#d62728"),
-            (p.events.leave, "leave", "#2ca02c"),
-            (p.events.reversal, "reversal", "#9467bd"),
-        ] {
-            if on {
-                pic.marker(Marker {
-                    position: p.pose.position,
-                    label: format!("{kind} point {at}"),
-                    color,
-                });
-            }
-        }
+    let mut data = PictureData::new(res.trajectory.len() as u64);
+    for p in &res.trajectory {
+        data.add(p);
     }
-    pic.render()
+    data.render(map, title)
+}
+
+/// The header of `trajectory.csv`.
+const TRAJECTORY_HEADER: &str =
+    "tick,time_s,x,y,heading,est_x,est_y,range,state,events,v_cmd,w_cmd,blocked\n";
+
+/// One row of `trajectory.csv`, as `bugnav_study::output::trajectory_csv` writes it (a
+/// test holds the two equal), for writing rows as the episode produces them.
+fn write_trajectory_row(out: &mut impl std::io::Write, p: &Sample) -> std::io::Result<()> {
+    let e = p.events;
+    let events: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
+        .iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, name)| *name)
+        .collect();
+    writeln!(
+        out,
+        "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        p.tick,
+        p.time,
+        p.pose.position.x,
+        p.pose.position.y,
+        p.pose.heading,
+        p.estimate.x,
+        p.estimate.y,
+        p.range,
+        p.state,
+        events.join("+"),
+        p.cmd.v,
+        p.cmd.w,
+        u8::from(p.blocked)
+    )
+}
+
+/// Checks the episode's length against [`MAX_TICKS_PER_EPISODE`] before anything runs.
+fn check_ticks(time_limit: f64, tick_rate: f64) -> Result<u64> {
+    let ticks = (time_limit * tick_rate).round();
+    if ticks.is_nan() || ticks > MAX_TICKS_PER_EPISODE as f64 {
+        bail!(
+            "--time-limit {} s at --tick-rate {} Hz is {} ticks, more than the limit of \
+             {MAX_TICKS_PER_EPISODE} ticks per episode",
+            compact(time_limit),
+            compact(tick_rate),
+            compact(ticks)
+        );
+    }
+    Ok(ticks as u64)
 }
 
 /// Runs `bugnav run`.
@@ -146,12 +260,15 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let (Some(map_path), Some(algo)) = (&args.map, args.algo) else {
         anyhow::bail!("--map and --algo are required (or --from DIR --episode ID)");
     };
+    let max_ticks = check_ticks(args.time_limit, args.tick_rate)?;
     let map = args.map_args.load(map_path)?;
     let world = World::new(map);
+    // The samples go to disk and to the picture as they come, not into memory.
     let cfg = EpisodeConfig {
         tick_rate: args.tick_rate,
         time_limit: args.time_limit,
         goal_radius: args.goal_radius,
+        record_trajectory: false,
         ..EpisodeConfig::default()
     };
     let controller_seed = derive(args.seed, Purpose::Controller, &[]);
@@ -168,12 +285,24 @@ pub fn run(args: &RunArgs) -> Result<()> {
         seed: controller_seed,
         recognition,
     });
-    let res = run_episode(&world, controller.as_mut(), &cfg);
 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create --out {}", args.out.display()))?;
     let out = |name: &str| -> PathBuf { Path::new(&args.out).join(name) };
-    write_atomic(&out("trajectory.csv"), trajectory_csv(&res).as_bytes())?;
+    let csv_path = out("trajectory.csv");
+    let mut csv = AtomicWriter::create(&csv_path)?;
+    let mut io_error = csv.write_all(TRAJECTORY_HEADER.as_bytes()).err();
+    let mut pic = PictureData::new(max_ticks + 1);
+    let res = run_episode_with(&world, controller.as_mut(), &cfg, &mut |p| {
+        pic.add(p);
+        if io_error.is_none() {
+            io_error = write_trajectory_row(&mut csv, p).err();
+        }
+    });
+    if let Some(e) = io_error {
+        bail!("{}: cannot write: {e}", csv_path.display());
+    }
+    csv.commit()?;
     let title = format!(
         "{} in {}: {} ({:.1} s)",
         algo.name,
@@ -181,10 +310,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         res.outcome.as_str(),
         res.time
     );
-    write_atomic(
-        &out("run.svg"),
-        picture(&world.map, &res, &title).as_bytes(),
-    )?;
+    write_atomic(&out("run.svg"), pic.render(&world.map, &title).as_bytes())?;
     let summary = Summary {
         bugnav_version: env!("CARGO_PKG_VERSION"),
         map: map_path.display().to_string(),
@@ -228,4 +354,128 @@ pub fn run(args: &RunArgs) -> Result<()> {
         args.out.display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bugnav_sim::episode::run_episode;
+    use bugnav_sim::noise::NoiseModel;
+
+    fn world(name: &str) -> World {
+        let path = format!(
+            "{}/../../examples/maps/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        World::new(Map::load(path).unwrap())
+    }
+
+    /// The streamed rows and picture equal what the recorded trajectory gives, for every
+    /// algorithm, with noise.
+    #[test]
+    fn streamed_trajectory_and_picture_equal_the_recorded_ones() {
+        for map in ["mirrored_g", "reversal", "com_trap"] {
+            let world = world(map);
+            for a in registry::ALGORITHMS {
+                let cfg = EpisodeConfig {
+                    time_limit: 120.0,
+                    noise: NoiseModel {
+                        range_sigma: 0.01,
+                        distance_sigma: 0.2,
+                        ..NoiseModel::default()
+                    },
+                    noise_seed: 9,
+                    ..EpisodeConfig::default()
+                };
+                let params = ControllerParams {
+                    seed: 4,
+                    recognition: RecognitionFailures {
+                        false_positive: 0.002,
+                        ..RecognitionFailures::default()
+                    },
+                };
+                let recorded = run_episode(&world, (a.build)(&params).as_mut(), &cfg);
+                let mut csv = TRAJECTORY_HEADER.as_bytes().to_vec();
+                let mut pic = PictureData::new(1201);
+                let streamed = run_episode_with(
+                    &world,
+                    (a.build)(&params).as_mut(),
+                    &EpisodeConfig {
+                        record_trajectory: false,
+                        ..cfg
+                    },
+                    &mut |p| {
+                        pic.add(p);
+                        write_trajectory_row(&mut csv, p).unwrap();
+                    },
+                );
+                assert_eq!(
+                    String::from_utf8(csv).unwrap(),
+                    bugnav_study::output::trajectory_csv(&recorded),
+                    "{map} {}",
+                    a.name
+                );
+                assert_eq!(
+                    pic.render(&world.map, "t"),
+                    picture(&world.map, &recorded, "t"),
+                    "{map} {}",
+                    a.name
+                );
+                assert_eq!(
+                    EpisodeResult {
+                        trajectory: recorded.trajectory.clone(),
+                        ..streamed
+                    },
+                    recorded
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn long_runs_are_drawn_from_at_most_the_point_limit() {
+        let world = world("room_box");
+        let cfg = EpisodeConfig {
+            time_limit: 1.0,
+            ..EpisodeConfig::default()
+        };
+        let wf = registry::find("wf").unwrap();
+        let res = run_episode(
+            &world,
+            (wf.build)(&ControllerParams::default()).as_mut(),
+            &cfg,
+        );
+        let n = 10 * MAX_PICTURE_POINTS + 7;
+        let mut d = PictureData::new(n);
+        for k in 0..n {
+            let mut p = res.trajectory[0];
+            p.pose.position.x = k as f64;
+            d.add(&p);
+        }
+        assert_eq!(d.stride, 11);
+        let svg = d.render(&world.map, "t");
+        // The first and the last sample are drawn; at most the limit of points per track.
+        let track = svg.lines().find(|l| l.contains("true trajectory")).unwrap();
+        let points = track.matches(' ').count();
+        assert!(points as u64 <= MAX_PICTURE_POINTS + 8, "{points}");
+        let last = (n - 1) as f64;
+        assert!(
+            track.contains(&format!("{:.2},", (last + 0.5 + 5.0) * 40.0)),
+            "last point"
+        );
+    }
+
+    #[test]
+    fn episode_length_is_checked_against_the_limit() {
+        assert_eq!(check_ticks(300.0, 10.0).unwrap(), 3000);
+        assert_eq!(check_ticks(1e6, 10.0).unwrap(), MAX_TICKS_PER_EPISODE);
+        for (t, r) in [(1e9, 10.0), (300.0, 1e300), (1e6, 10.00001)] {
+            let e = check_ticks(t, r).unwrap_err().to_string();
+            assert!(
+                e.contains("--time-limit") && e.contains("--tick-rate"),
+                "{e}"
+            );
+            assert!(e.contains(&MAX_TICKS_PER_EPISODE.to_string()), "{e}");
+        }
+    }
 }

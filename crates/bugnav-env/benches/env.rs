@@ -17,7 +17,7 @@ fn main() {
     let generation = t.elapsed().as_secs_f64() / n;
     let t = Instant::now();
     for m in &maps {
-        black_box(rasterize(m, 0.1));
+        black_box(rasterize(m, 0.1).expect("a 0.1 m raster of a generated map is small"));
     }
     let raster = t.elapsed().as_secs_f64() / n;
     let t = Instant::now();

@@ -14,10 +14,11 @@ use std::collections::BinaryHeap;
 
 use bugnav_core::Vec2;
 use bugnav_mapio::Grid;
+use bugnav_mapio::error::compact;
 use bugnav_sim::Map;
 use thiserror::Error;
 
-use crate::raster::{inflate, rasterize};
+use crate::raster::{inflate, raster_size, rasterize};
 
 /// The paper's padding: a 0.3 m (3-pixel) ball.
 pub const PADDED_INFLATION: f64 = 0.3;
@@ -53,14 +54,44 @@ impl Default for AStarOptions {
     }
 }
 
+/// Most cells of an A* raster: 2^22 (e.g. 2048 x 2048; a 14 m map at 7 mm). A* keeps
+/// about 30 bytes per cell (the raster and its inflated copy, path costs, the closed set
+/// and the open queue), so this bounds it to about 130 MB; the paper's 0.1 m rasters of
+/// 14 m maps have 19 600 cells.
+pub const MAX_ASTAR_CELLS: u64 = 1 << 22;
+
 /// Why there is no optimum.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum AStarError {
+    /// The raster would be too large to plan on: refused before anything is allocated.
+    /// Unlike [`AStarError::Blocked`] and [`AStarError::NoPath`] this says nothing about
+    /// the map, only about the resolution asked for.
+    #[error(
+        "an A* raster at {} m would have {} cells, more than the limit of {limit}",
+        compact(*.resolution),
+        compact(*.cells)
+    )]
+    TooLarge {
+        /// The resolution asked for, m.
+        resolution: f64,
+        /// Cells the raster would have (may be far beyond any integer type).
+        cells: f64,
+        /// [`MAX_ASTAR_CELLS`].
+        limit: u64,
+    },
     /// An endpoint lies in a blocked cell (or outside the raster).
-    #[error("the {0} lies in a wall cell of the {1} m raster (inflation {2} m)")]
+    #[error(
+        "the {0} lies in a wall cell of the {res} m raster (inflation {inf} m)",
+        res = compact(*.1),
+        inf = compact(*.2)
+    )]
     Blocked(&'static str, f64, f64),
     /// Start and target are not connected.
-    #[error("no path from start to target on the {0} m raster (inflation {1} m)")]
+    #[error(
+        "no path from start to target on the {res} m raster (inflation {inf} m)",
+        res = compact(*.0),
+        inf = compact(*.1)
+    )]
     NoPath(f64, f64),
 }
 
@@ -158,8 +189,33 @@ pub fn grid_path_length(
 /// let straight = (map.target_position() - map.start_position()).norm();
 /// assert!(len > straight);
 /// ```
+///
+/// A resolution that would need more than [`MAX_ASTAR_CELLS`] cells is refused with
+/// [`AStarError::TooLarge`] before anything is allocated.
+///
+/// ```
+/// use bugnav_env::astar::{shortest_path, AStarError, AStarOptions};
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/one_wall.toml");
+/// let map = bugnav_sim::Map::load(path).unwrap();
+/// let opts = AStarOptions { resolution: 5e-324, ..AStarOptions::AS_RUN };
+/// assert!(matches!(shortest_path(&map, &opts), Err(AStarError::TooLarge { .. })));
+/// ```
 pub fn shortest_path(map: &Map, opts: &AStarOptions) -> Result<f64, AStarError> {
-    let grid = inflate(&rasterize(map, opts.resolution), opts.inflation);
+    let (w, h) = raster_size(map, opts.resolution);
+    let cells = w * h;
+    if cells.is_nan() || cells > MAX_ASTAR_CELLS as f64 {
+        return Err(AStarError::TooLarge {
+            resolution: opts.resolution,
+            cells,
+            limit: MAX_ASTAR_CELLS,
+        });
+    }
+    let raster = rasterize(map, opts.resolution).map_err(|_| AStarError::TooLarge {
+        resolution: opts.resolution,
+        cells,
+        limit: MAX_ASTAR_CELLS,
+    })?;
+    let grid = inflate(&raster, opts.inflation);
     path_between(&grid, map.start_position(), map.target_position(), opts)
 }
 

@@ -12,8 +12,9 @@
 //! unknown cells are walls. Start and target come from the options if given, else from
 //! the file.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+use bugnav_mapio::fileio::{MAX_YAML_FILE_BYTES, read_regular_file, same_file};
 use bugnav_mapio::{Endpoints, EnvError, ImageOptions, image, mapserver};
 use bugnav_sim::Map;
 
@@ -129,6 +130,25 @@ pub fn load_map(path: &Path, opts: &ImportOptions) -> Result<Map, EnvError> {
     }
 }
 
+/// The files reading the map at `path` reads: the file itself, and for a map_server YAML
+/// also its image. A converter must never write over any of them (see [`save_map_to`]).
+///
+/// ```
+/// use bugnav_env::load::input_files;
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
+/// assert_eq!(input_files(path.as_ref()).unwrap(), vec![std::path::PathBuf::from(path)]);
+/// ```
+pub fn input_files(path: &Path) -> Result<Vec<PathBuf>, EnvError> {
+    let mut files = vec![path.to_path_buf()];
+    if format_of(path)? == Format::MapServer {
+        let bytes = read_regular_file(path, MAX_YAML_FILE_BYTES, "map_server YAML file")?;
+        let text = String::from_utf8_lossy(&bytes);
+        let yaml = mapserver::parse_map_server_yaml(&text, &path.display().to_string())?;
+        files.push(path.parent().unwrap_or(Path::new("")).join(yaml.image));
+    }
+    Ok(files)
+}
+
 /// How to write a map.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExportOptions {
@@ -155,8 +175,26 @@ pub fn endpoints_of(map: &Map) -> Endpoints {
     }
 }
 
-/// Writes `map` in the format of `path`'s extension (not SVG: see `bugnav-viz`).
+/// Writes `map` in the format of `path`'s extension (not SVG: see `bugnav-viz`); see
+/// [`save_map_to`].
 pub fn save_map(path: &Path, map: &Map, opts: &ExportOptions) -> Result<(), EnvError> {
+    save_map_to(path, map, opts, &[]).map(|_| ())
+}
+
+/// Writes `map` in the format of `path`'s extension (not SVG: see `bugnav-viz`) and
+/// returns the files written (for map_server, the YAML and its image).
+///
+/// Never writes over a file of `protected` (a conversion's [`input_files`]: refused with
+/// one line), compared as files, not as spellings. A map_server map never replaces an
+/// unrelated image either: see [`mapserver::write_map_server_safely`] for how the image's
+/// name is chosen. A raster above [`bugnav_mapio::grid::MAX_GRID_CELLS`] cells is refused
+/// before anything is allocated or written.
+pub fn save_map_to(
+    path: &Path,
+    map: &Map,
+    opts: &ExportOptions,
+    protected: &[&Path],
+) -> Result<Vec<PathBuf>, EnvError> {
     let origin = path.display().to_string();
     if !(opts.resolution.is_finite() && opts.resolution > 0.0) {
         return Err(EnvError::new(
@@ -164,14 +202,39 @@ pub fn save_map(path: &Path, map: &Map, opts: &ExportOptions) -> Result<(), EnvE
             format!("resolution must be positive, found {}", opts.resolution),
         ));
     }
+    if let Some(p) = protected.iter().find(|p| same_file(path, p)) {
+        return Err(EnvError::new(
+            &origin,
+            format!(
+                "cannot write the map: it is the input {}, which is never overwritten",
+                p.display()
+            ),
+        ));
+    }
+    let grid = || {
+        rasterize(map, opts.resolution).map_err(|e| {
+            EnvError::new(
+                &origin,
+                format!(
+                    "cannot write the map at resolution {} m: {e}",
+                    bugnav_mapio::error::compact(opts.resolution)
+                ),
+            )
+        })
+    };
+    let one = vec![path.to_path_buf()];
     match format_of(path)? {
-        Format::Native => bugnav_mapio::write_atomic(path, map.to_toml().as_bytes()),
+        Format::Native => bugnav_mapio::write_atomic(path, map.to_toml().as_bytes()).map(|_| one),
         Format::MapServer => {
-            mapserver::write_map_server(path, &rasterize(map, opts.resolution), &endpoints_of(map))
+            let image =
+                mapserver::write_map_server_safely(path, &grid()?, &endpoints_of(map), protected)?;
+            Ok(vec![path.to_path_buf(), image])
         }
-        Format::Png => image::write_png(path, &rasterize(map, opts.resolution), &endpoints_of(map)),
-        Format::Pgm => image::write_pgm(path, &rasterize(map, opts.resolution)),
-        Format::Argos => bugnav_mapio::write_atomic(path, to_argos(map, &opts.argos).as_bytes()),
+        Format::Png => image::write_png(path, &grid()?, &endpoints_of(map)).map(|_| one),
+        Format::Pgm => image::write_pgm(path, &grid()?).map(|_| one),
+        Format::Argos => {
+            bugnav_mapio::write_atomic(path, to_argos(map, &opts.argos).as_bytes()).map(|_| one)
+        }
         Format::Svg => Err(EnvError::new(
             &origin,
             "SVG pictures are drawn by bugnav-viz (bugnav env convert)",

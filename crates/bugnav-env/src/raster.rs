@@ -13,8 +13,10 @@
 //! on it).
 
 use bugnav_core::Vec2;
+use bugnav_mapio::error::compact;
+use bugnav_mapio::grid::{GridTooLarge, check_size};
 use bugnav_mapio::{Cell, Endpoints, Grid};
-use bugnav_sim::map::{Arena, Map, MapError, Start, Target, Wall};
+use bugnav_sim::map::{Arena, MAX_COORDINATE, MAX_WALLS, Map, MapError, Start, Target, Wall};
 
 /// Tolerance of the overlap tests, m: shapes must overlap a cell by more than this.
 const EPS: f64 = 1e-9;
@@ -61,24 +63,32 @@ fn wall_outline(w: &Wall) -> Vec<Vec2> {
     }
 }
 
+/// The size in cells (x, y) of the raster [`rasterize`] makes, as floats: it may be far
+/// beyond what can be allocated (a resolution of 1e-5 m, say), which is for the caller
+/// to check (see [`bugnav_mapio::grid::check_size`]) before anything is allocated.
+pub fn raster_size(map: &Map, resolution: f64) -> (f64, f64) {
+    let (min, max) = (map.arena.min, map.arena.max);
+    let cells = |extent: f64| ((extent / resolution) - 1e-9).ceil().max(1.0);
+    (cells(max[0] - min[0]), cells(max[1] - min[1]))
+}
+
 /// The occupancy raster of `map` at `resolution`, covering its arena from `arena.min`.
+/// Refused, before anything is allocated, when it would have more than
+/// [`bugnav_mapio::grid::MAX_GRID_CELLS`] cells.
 ///
 /// ```
 /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
 /// let map = bugnav_sim::Map::load(path).unwrap();
-/// let grid = bugnav_env::raster::rasterize(&map, 0.1);
+/// let grid = bugnav_env::raster::rasterize(&map, 0.1).unwrap();
 /// assert_eq!((grid.width, grid.height), (100, 100));
 /// assert!(grid.blocked_count() > 500); // the 3 x 2 m box
+/// assert!(bugnav_env::raster::rasterize(&map, 1e-5).is_err()); // 10^12 cells
 /// ```
-pub fn rasterize(map: &Map, resolution: f64) -> Grid {
+pub fn rasterize(map: &Map, resolution: f64) -> Result<Grid, GridTooLarge> {
     let (min, max) = (map.arena.min, map.arena.max);
-    let cells = |extent: f64| ((extent / resolution) - 1e-9).ceil().max(1.0) as usize;
-    let mut grid = Grid::new(
-        cells(max[0] - min[0]),
-        cells(max[1] - min[1]),
-        resolution,
-        min,
-    );
+    let (w, h) = raster_size(map, resolution);
+    let (w, h) = check_size(w, h)?;
+    let mut grid = Grid::new(w, h, resolution, min);
     // Cells reaching past the arena's edge.
     for j in 0..grid.height {
         for i in 0..grid.width {
@@ -114,7 +124,7 @@ pub fn rasterize(map: &Map, resolution: f64) -> Grid {
             }
         }
     }
-    grid
+    Ok(grid)
 }
 
 /// The blocked cells of `grid` as boxes: maximal runs along x, merged along y.
@@ -128,7 +138,15 @@ pub fn rasterize(map: &Map, resolution: f64) -> Grid {
 /// assert_eq!(walls.len(), 1);
 /// ```
 pub fn walls_from_grid(grid: &Grid, thickness: Option<f64>) -> Vec<Wall> {
-    // Runs of blocked cells per row: (i0, i1 exclusive).
+    let rects = rectangles(grid, usize::MAX).unwrap_or_default();
+    boxes_of(grid, rects, thickness)
+}
+
+/// The rectangles (i0, i1, j0, j1), ends exclusive, of [`walls_from_grid`], sorted by
+/// (j0, i0); `None` as soon as there are more than `max`. Linear in the cells: the runs of
+/// a row and the open rectangles are both sorted by column, so matching them is a merge.
+fn rectangles(grid: &Grid, max: usize) -> Option<Vec<(usize, usize, usize, usize)>> {
+    // Runs of blocked cells per row: (i0, i1 exclusive), by column.
     let runs_of = |j: usize| {
         let mut runs = Vec::new();
         let mut i = 0;
@@ -145,7 +163,8 @@ pub fn walls_from_grid(grid: &Grid, thickness: Option<f64>) -> Vec<Wall> {
         }
         runs
     };
-    // Open rectangles: (i0, i1, j0); closed when their run does not continue.
+    // Open rectangles (i0, i1, j0), by column: continued while a row has exactly their
+    // run, closed when it does not.
     let mut open: Vec<(usize, usize, usize)> = Vec::new();
     let mut rects = Vec::new();
     for j in 0..=grid.height {
@@ -154,22 +173,38 @@ pub fn walls_from_grid(grid: &Grid, thickness: Option<f64>) -> Vec<Wall> {
         } else {
             Vec::new()
         };
-        let mut next = Vec::new();
-        for &(i0, i1, j0) in &open {
-            if runs.contains(&(i0, i1)) {
-                next.push((i0, i1, j0));
-            } else {
-                rects.push((i0, i1, j0, j));
-            }
-        }
+        let mut next = Vec::with_capacity(runs.len());
+        let mut k = 0;
         for &(i0, i1) in &runs {
-            if !next.iter().any(|&(a, b, _)| (a, b) == (i0, i1)) {
+            while k < open.len() && open[k].0 < i0 {
+                let (a, b, j0) = open[k];
+                rects.push((a, b, j0, j));
+                k += 1;
+            }
+            if k < open.len() && (open[k].0, open[k].1) == (i0, i1) {
+                next.push(open[k]);
+                k += 1;
+            } else {
                 next.push((i0, i1, j));
             }
+        }
+        for &(a, b, j0) in &open[k..] {
+            rects.push((a, b, j0, j));
+        }
+        if rects.len() > max {
+            return None;
         }
         open = next;
     }
     rects.sort_by_key(|&(i0, _, j0, _)| (j0, i0));
+    Some(rects)
+}
+
+fn boxes_of(
+    grid: &Grid,
+    rects: Vec<(usize, usize, usize, usize)>,
+    thickness: Option<f64>,
+) -> Vec<Wall> {
     let r = grid.resolution;
     rects
         .into_iter()
@@ -205,15 +240,42 @@ pub fn map_from_grid(
     };
     let (start, heading) = endpoints.start.ok_or_else(|| missing("start"))?;
     let target = endpoints.target.ok_or_else(|| missing("target"))?;
+    let fail = |message: String| MapError {
+        origin: origin.to_string(),
+        message,
+    };
+    // The map's limits, checked on the raster before its walls are made.
+    let max = [
+        grid.origin[0] + grid.width as f64 * grid.resolution,
+        grid.origin[1] + grid.height as f64 * grid.resolution,
+    ];
+    if grid
+        .origin
+        .iter()
+        .chain(&max)
+        .any(|x| x.is_nan() || x.abs() > MAX_COORDINATE)
+    {
+        return Err(fail(format!(
+            "the raster (origin [{}, {}], resolution {} m, {} x {} cells) reaches beyond the \
+             limit of +-{MAX_COORDINATE} m for map coordinates",
+            compact(grid.origin[0]),
+            compact(grid.origin[1]),
+            compact(grid.resolution),
+            grid.width,
+            grid.height
+        )));
+    }
+    let Some(rects) = rectangles(grid, MAX_WALLS) else {
+        return Err(fail(format!(
+            "walls: the raster's wall cells make more than the limit of {MAX_WALLS} boxes"
+        )));
+    };
     let map = Map {
         name: name.to_string(),
         description: format!("converted from {origin}"),
         arena: Arena {
             min: grid.origin,
-            max: [
-                grid.origin[0] + grid.width as f64 * grid.resolution,
-                grid.origin[1] + grid.height as f64 * grid.resolution,
-            ],
+            max,
         },
         start: Start {
             position: start,
@@ -223,15 +285,117 @@ pub fn map_from_grid(
             position: target,
             radius: bugnav_sim::map::FOOTBOT_RADIUS,
         },
-        walls: walls_from_grid(grid, thickness),
+        walls: boxes_of(grid, rects, thickness),
     };
     map.validate(origin)?;
     Ok(map)
 }
 
 /// `grid` with every cell within `radius` (centre to centre) of a blocked cell blocked:
-/// the "padded walls" the paper's footnote describes for A*.
+/// the "padded walls" the paper's footnote describes for A*. Free cells become occupied;
+/// unknown cells stay unknown.
+///
+/// Linear in the cells whatever the radius (an exact Euclidean distance transform in
+/// integers, Meijster et al. 2000), so that `--inflate 1e300` costs what `--inflate 0.3` does: it
+/// blocks everything, as any radius beyond the raster's diagonal does.
 pub fn inflate(grid: &Grid, radius: f64) -> Grid {
+    let q = radius / grid.resolution;
+    // NaN, negative and sub-cell radii reach no other cell centre.
+    if q.is_nan() || q.floor() < 1.0 || grid.blocked_count() == 0 {
+        return grid.clone();
+    }
+    let r2 = q * q;
+    let mut out = grid.clone();
+    for (j, row) in squared_distances(grid).into_iter().enumerate() {
+        for (i, d2) in row.into_iter().enumerate() {
+            let c = &mut out.cells[j * grid.width + i];
+            if *c == Cell::Free && d2 as f64 <= r2 {
+                *c = Cell::Occupied;
+            }
+        }
+    }
+    out
+}
+
+/// For every cell, the squared distance in cells (`di^2 + dj^2`, exact integers) to the
+/// nearest blocked cell, row by row from j = 0. The grid must have a blocked cell.
+///
+/// The exact Euclidean distance transform of Meijster, Roerdink and Hesselink (2000):
+/// per column the distance to the nearest blocked cell, then per row the lower envelope
+/// of the parabolas `(i - u)^2 + g(u)^2`, in integer arithmetic. O(width x height).
+fn squared_distances(grid: &Grid) -> Vec<Vec<u64>> {
+    let (w, h) = (grid.width, grid.height);
+    // Farther than any cell: stands for "no blocked cell in this column".
+    let inf = (w + h) as u64;
+    let mut g = vec![inf; w * h];
+    for i in 0..w {
+        let blocked = |j: usize| grid.get(i, j).blocked();
+        let mut d = inf;
+        for j in 0..h {
+            d = if blocked(j) { 0 } else { (d + 1).min(inf) };
+            g[j * w + i] = d;
+        }
+        let mut d = inf;
+        for j in (0..h).rev() {
+            d = if blocked(j) { 0 } else { (d + 1).min(inf) };
+            g[j * w + i] = g[j * w + i].min(d);
+        }
+    }
+    let mut rows = Vec::with_capacity(h);
+    let (mut s, mut t) = (vec![0usize; w], vec![0usize; w]);
+    for j in 0..h {
+        let gr = &g[j * w..(j + 1) * w];
+        let f = |x: usize, u: usize| {
+            let dx = x.abs_diff(u) as u64;
+            dx * dx + gr[u] * gr[u]
+        };
+        // The first column x from which parabola u is below parabola v (v < u).
+        let sep = |v: usize, u: usize| -> usize {
+            let num = (u * u) as i128 - (v * v) as i128 + (gr[u] * gr[u]) as i128
+                - (gr[v] * gr[v]) as i128;
+            let den = 2 * (u - v) as i128;
+            // Floor division, then the next column.
+            (num.div_euclid(den) + 1).clamp(0, w as i128) as usize
+        };
+        let mut q = 0usize;
+        s[0] = 0;
+        t[0] = 0;
+        for u in 1..w {
+            let mut gone = false;
+            while f(t[q], s[q]) > f(t[q], u) {
+                if q == 0 {
+                    gone = true;
+                    break;
+                }
+                q -= 1;
+            }
+            if gone {
+                s[0] = u;
+                t[0] = 0;
+            } else {
+                let x = sep(s[q], u);
+                if x < w {
+                    q += 1;
+                    s[q] = u;
+                    t[q] = x;
+                }
+            }
+        }
+        let mut row = vec![0u64; w];
+        for x in (0..w).rev() {
+            row[x] = f(x, s[q]);
+            if x == t[q] && q > 0 {
+                q -= 1;
+            }
+        }
+        rows.push(row);
+    }
+    rows
+}
+
+/// The reference for [`inflate`]: every blocked cell stamps its disc (as the authors'
+/// `imdilate` did). Quadratic in the radius; for tests.
+pub fn inflate_brute(grid: &Grid, radius: f64) -> Grid {
     let k = (radius / grid.resolution).floor() as isize;
     if k <= 0 {
         return grid.clone();

@@ -31,13 +31,13 @@ fn tmp(name: &str) -> PathBuf {
 #[test]
 fn native_to_map_server_to_native_and_native_to_png_to_native_keep_the_raster() {
     for (k, map) in maps().iter().enumerate() {
-        let raster = rasterize(map, 0.1);
+        let raster = rasterize(map, 0.1).unwrap();
         for ext in ["yaml", "png"] {
             let path = tmp(&format!("map{k}.{ext}"));
             save_map(&path, map, &ExportOptions::default()).unwrap();
             let back = load_map(&path, &ImportOptions::default()).unwrap();
             assert_eq!(
-                rasterize(&back, 0.1),
+                rasterize(&back, 0.1).unwrap(),
                 raster,
                 "map {k} ({}) through .{ext}",
                 map.name

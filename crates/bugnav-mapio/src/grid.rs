@@ -6,6 +6,54 @@
 //! top-down; the readers and writers in [`crate::image` and `crate::mapserver`] do that flip.
 
 use bugnav_core::Vec2;
+use thiserror::Error;
+
+use crate::error::compact;
+
+/// Most cells a raster may have: 2^26 (e.g. 8192 x 8192; 64 MB at one byte per cell),
+/// the same as the largest image ([`crate::image::MAX_PIXELS`]), so that every image can
+/// become a raster and every raster an image. Rasters computed from a map (for A* or an
+/// image export) are checked against it before anything is allocated: a tiny resolution
+/// such as 1e-5 m would otherwise ask for terabytes.
+pub const MAX_GRID_CELLS: u64 = 1 << 26;
+
+/// A raster larger than [`MAX_GRID_CELLS`] (or of a non-finite size) was asked for.
+#[derive(Clone, Copy, Debug, Error, PartialEq)]
+#[error(
+    "a {} x {} raster has {} cells, more than the limit of {MAX_GRID_CELLS}",
+    compact(*.width),
+    compact(*.height),
+    compact(*.width * *.height)
+)]
+pub struct GridTooLarge {
+    /// Cells along x asked for.
+    pub width: f64,
+    /// Cells along y asked for.
+    pub height: f64,
+}
+
+/// Checks a raster size given as (possibly huge or non-finite) floats and returns it as
+/// integers: the gate every computed raster passes before it is allocated.
+///
+/// ```
+/// use bugnav_mapio::grid::{check_size, MAX_GRID_CELLS};
+/// assert_eq!(check_size(140.0, 140.0), Ok((140, 140)));
+/// let e = check_size(1.4e6, 1.4e6).unwrap_err();
+/// assert_eq!(e.to_string(), format!("a 1400000 x 1400000 raster has 1960000000000 cells, more than the limit of {MAX_GRID_CELLS}"));
+/// assert!(check_size(f64::INFINITY, 1.0).is_err());
+/// ```
+pub fn check_size(width: f64, height: f64) -> Result<(usize, usize), GridTooLarge> {
+    let ok = width.is_finite()
+        && height.is_finite()
+        && width >= 0.0
+        && height >= 0.0
+        && width * height <= MAX_GRID_CELLS as f64;
+    if ok {
+        Ok((width as usize, height as usize))
+    } else {
+        Err(GridTooLarge { width, height })
+    }
+}
 
 /// What a cell holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -58,6 +106,17 @@ impl Grid {
             origin,
             cells: vec![Cell::Free; width * height],
         }
+    }
+
+    /// [`Grid::new`], refused above [`MAX_GRID_CELLS`] before anything is allocated.
+    pub fn try_new(
+        width: usize,
+        height: usize,
+        resolution: f64,
+        origin: [f64; 2],
+    ) -> Result<Grid, GridTooLarge> {
+        let (width, height) = check_size(width as f64, height as f64)?;
+        Ok(Grid::new(width, height, resolution, origin))
     }
 
     /// The cell at (i, j). Panics out of bounds.

@@ -20,7 +20,8 @@
 //!   raster are ignored.
 //!
 //! Images are limited to [`MAX_PIXELS`] pixels; the dimensions are checked before anything
-//! is allocated.
+//! is allocated. Image files must be regular files of at most
+//! [`crate::fileio::MAX_IMAGE_FILE_BYTES`], checked before they are read.
 //!
 //! Pixel values become cells as described in [`cell_of_value`]: 205 ([`UNKNOWN_VALUE`],
 //! ROS's grey, as bugnav's own exports write unknown cells) is always [`Cell::Unknown`];
@@ -55,6 +56,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::EnvError;
+use crate::fileio::{MAX_IMAGE_FILE_BYTES, read_regular_file};
 use crate::grid::{Cell, Grid};
 use crate::options::{Axes, Endpoints, ImageOptions, WallColor};
 
@@ -270,7 +272,7 @@ pub fn value_of_cell(c: Cell) -> u8 {
 /// # std::fs::remove_file(&path).unwrap();
 /// ```
 pub fn read_image(path: &Path, opts: &ImageOptions) -> Result<(Grid, Endpoints), EnvError> {
-    let bytes = read_file(path)?;
+    let bytes = read_regular_file(path, MAX_IMAGE_FILE_BYTES, "map image")?;
     decode_image(&bytes, &path.display().to_string(), opts)
 }
 
@@ -777,15 +779,15 @@ pub fn write_png(path: &Path, grid: &Grid, endpoints: &Endpoints) -> Result<(), 
 /// # std::fs::remove_file(&path).unwrap();
 /// ```
 pub fn write_pgm(path: &Path, grid: &Grid) -> Result<(), EnvError> {
+    write_atomic(path, &pgm_bytes(path, grid)?)
+}
+
+/// The bytes [`write_pgm`] writes for `grid` (errors name `path`).
+pub(crate) fn pgm_bytes(path: &Path, grid: &Grid) -> Result<Vec<u8>, EnvError> {
     let (w, h) = check_grid(path, grid)?;
     let mut out = format!("P5\n# bugnav occupancy map\n{w} {h}\n255\n").into_bytes();
     out.extend(image_pixels(grid));
-    write_atomic(path, &out)
-}
-
-/// Reads a whole file; the error names it.
-pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, EnvError> {
-    std::fs::read(path).map_err(|e| EnvError::new(path.display(), format!("cannot read: {e}")))
+    Ok(out)
 }
 
 /// Writes `bytes` to `path` atomically and durably: to a temporary file in the same

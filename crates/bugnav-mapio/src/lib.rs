@@ -12,6 +12,7 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod fileio;
 pub mod grid;
 pub mod image;
 pub mod mapserver;

@@ -46,10 +46,12 @@ use std::path::{Path, PathBuf};
 use serde::de::{self, Deserialize, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 
 use crate::error::EnvError;
+use crate::fileio::{
+    MAX_IMAGE_FILE_BYTES, MAX_YAML_FILE_BYTES, read_capped, read_regular_file, same_file,
+};
 use crate::grid::{Cell, Grid};
 use crate::image::{
-    self, GrayImage, check_endpoints, check_grid, decode_gray, read_file, truncate_for_message,
-    write_atomic,
+    self, GrayImage, check_endpoints, check_grid, decode_gray, truncate_for_message, write_atomic,
 };
 use crate::options::Endpoints;
 
@@ -491,18 +493,19 @@ pub fn parse_map_server_yaml(text: &str, origin_name: &str) -> Result<MapServerY
 /// # std::fs::remove_dir_all(&dir).unwrap();
 /// ```
 pub fn read_map_server(yaml_path: &Path) -> Result<(Grid, Endpoints), EnvError> {
-    let bytes = read_file(yaml_path)?;
+    let bytes = read_regular_file(yaml_path, MAX_YAML_FILE_BYTES, "map_server YAML file")?;
     let text = std::str::from_utf8(&bytes)
         .map_err(|e| EnvError::new(yaml_path.display(), format!("is not UTF-8 text: {e}")))?;
     let yaml = parse_map_server_yaml(text, &yaml_path.display().to_string())?;
     let dir = yaml_path.parent().unwrap_or(Path::new(""));
     let image_path = dir.join(&yaml.image);
-    let image_bytes = std::fs::read(&image_path).map_err(|e| {
+    let image_bytes = read_capped(&image_path, MAX_IMAGE_FILE_BYTES, "map image").map_err(|e| {
         EnvError::new(
             yaml_path.display(),
             format!(
-                "cannot read its image {} (key `image`): {e}",
-                image_path.display()
+                "cannot read its image {} (key `image`): {}",
+                image_path.display(),
+                e.trim_start_matches("cannot read: ")
             ),
         )
     })?;
@@ -569,11 +572,130 @@ pub fn write_map_server(
 ) -> Result<(), EnvError> {
     check_grid(yaml_path, grid)?;
     check_endpoints(yaml_path, endpoints)?;
-    let fail = |m: &str| EnvError::new(yaml_path.display(), format!("cannot write the map: {m}"));
+    let image_path = default_image_path(yaml_path)?;
+    write_pair(
+        yaml_path,
+        &image_path,
+        &image::pgm_bytes(&image_path, grid)?,
+        grid,
+        endpoints,
+    )
+}
+
+/// The image [`write_map_server`] writes beside `yaml_path`: the same stem, `.pgm`.
+fn default_image_path(yaml_path: &Path) -> Result<PathBuf, EnvError> {
     let image_path = yaml_path.with_extension("pgm");
     if image_path == yaml_path {
-        return Err(fail("the YAML path ends in .pgm, the name of its image"));
+        return Err(EnvError::new(
+            yaml_path.display(),
+            "cannot write the map: the YAML path ends in .pgm, the name of its image",
+        ));
     }
+    Ok(image_path)
+}
+
+/// How many image names [`write_map_server_safely`] tries (`STEM.pgm`, `STEM-1.pgm`, ...).
+pub const IMAGE_NAME_TRIES: u32 = 100;
+
+/// [`write_map_server`] that never replaces a file it was not asked to write: not a file
+/// in `protected` (the inputs of a conversion, compared as files, not as spellings, see
+/// [`same_file`]), and not an unrelated file that happens to have the image's name. The
+/// image is the first of `STEM.pgm`, `STEM-1.pgm`, ... `STEM-99.pgm` that is not
+/// protected and either does not exist, or is the image the YAML already at
+/// `yaml_path` references (a previous output of the same command), or already holds
+/// exactly the bytes to be written. Returns the image's path. Refuses (one line) when
+/// the YAML itself is protected or no name is free.
+///
+/// Why a fresh name rather than an error: `bugnav env convert room.pgm room.yaml`
+/// should just work, writing `room-1.pgm` beside `room.yaml` instead of destroying its
+/// own input. The image is written first, then the YAML, each atomically; a kill in
+/// between leaves the new image (which the next run recognises by its bytes and reuses)
+/// and the old YAML.
+///
+/// ```
+/// use bugnav_mapio::mapserver::{read_map_server, write_map_server_safely};
+/// use bugnav_mapio::{Endpoints, Grid};
+/// let dir = std::env::temp_dir().join(format!("bugnav-doc-ms-safe-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// std::fs::write(dir.join("lab.pgm"), b"someone else's file").unwrap();
+/// let g = Grid::new(3, 2, 0.05, [0.0, 0.0]);
+/// let image = write_map_server_safely(&dir.join("lab.yaml"), &g, &Endpoints::default(), &[]).unwrap();
+/// assert_eq!(image, dir.join("lab-1.pgm"));
+/// assert_eq!(std::fs::read(dir.join("lab.pgm")).unwrap(), b"someone else's file");
+/// assert_eq!(read_map_server(&dir.join("lab.yaml")).unwrap().0, g);
+/// // Again: the YAML's own image is replaced, no third file appears.
+/// let again = write_map_server_safely(&dir.join("lab.yaml"), &g, &Endpoints::default(), &[]).unwrap();
+/// assert_eq!(again, image);
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// ```
+pub fn write_map_server_safely(
+    yaml_path: &Path,
+    grid: &Grid,
+    endpoints: &Endpoints,
+    protected: &[&Path],
+) -> Result<PathBuf, EnvError> {
+    check_grid(yaml_path, grid)?;
+    check_endpoints(yaml_path, endpoints)?;
+    let fail = |m: String| EnvError::new(yaml_path.display(), format!("cannot write the map: {m}"));
+    if let Some(p) = protected.iter().find(|p| same_file(yaml_path, p)) {
+        return Err(fail(format!(
+            "it is the input {}, which is never overwritten",
+            p.display()
+        )));
+    }
+    let default = default_image_path(yaml_path)?;
+    let bytes = image::pgm_bytes(&default, grid)?;
+    // The image the YAML already there references, if it is one of ours to replace.
+    let referenced = read_capped(yaml_path, MAX_YAML_FILE_BYTES, "map_server YAML file")
+        .ok()
+        .and_then(|b| String::from_utf8(b).ok())
+        .and_then(|t| parse_map_server_yaml(&t, "").ok())
+        .map(|y| yaml_path.parent().unwrap_or(Path::new("")).join(y.image));
+    let stem = default.file_stem().unwrap_or_default().to_os_string();
+    let candidates = (0..IMAGE_NAME_TRIES).map(|k| {
+        if k == 0 {
+            default.clone()
+        } else {
+            let mut name = stem.clone();
+            name.push(format!("-{k}.pgm"));
+            default.with_file_name(name)
+        }
+    });
+    let allowed = |c: &PathBuf| !protected.iter().any(|p| same_file(c, p)) && c != yaml_path;
+    // The YAML's own image first (a re-run replaces it, leaving no orphan), else the
+    // first name that is free or already holds these very bytes.
+    let own = candidates
+        .clone()
+        .find(|c| referenced.as_deref().is_some_and(|r| same_file(c, r)))
+        .filter(allowed);
+    let chosen = own.or_else(|| {
+        candidates.filter(allowed).find(|c| {
+            std::fs::symlink_metadata(c).is_err()
+                || read_capped(c, bytes.len() as u64, "map image").is_ok_and(|old| old == bytes)
+        })
+    });
+    if let Some(image_path) = chosen {
+        write_pair(yaml_path, &image_path, &bytes, grid, endpoints)?;
+        return Ok(image_path);
+    }
+    Err(fail(format!(
+        "{} and the next {} names for its image exist and are not this map's: \
+         move them or choose another name",
+        default.display(),
+        IMAGE_NAME_TRIES - 1
+    )))
+}
+
+/// Writes the PGM `image_bytes` to `image_path` (beside `yaml_path`), then the YAML
+/// naming it, both atomically.
+fn write_pair(
+    yaml_path: &Path,
+    image_path: &Path,
+    image_bytes: &[u8],
+    grid: &Grid,
+    endpoints: &Endpoints,
+) -> Result<(), EnvError> {
+    let fail = |m: &str| EnvError::new(yaml_path.display(), format!("cannot write the map: {m}"));
     let image_name = image_path
         .file_name()
         .and_then(|n| n.to_str())
@@ -603,7 +725,7 @@ pub fn write_map_server(
     if let Some([x, y]) = endpoints.target {
         yaml += &format!("target: [{}, {}]\n", yaml_float(x), yaml_float(y));
     }
-    image::write_pgm(&image_path, grid)?;
+    write_atomic(image_path, image_bytes)?;
     write_atomic(yaml_path, yaml.as_bytes())
 }
 

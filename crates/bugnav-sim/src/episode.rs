@@ -23,6 +23,16 @@ use crate::robot::{Pose, RobotParams};
 use crate::sensors::RangeSensors;
 use crate::world::{QueryScratch, World};
 
+/// Most control ticks one episode may run (time limit x tick rate): 10^7, a simulated
+/// 11.6 days at 10 Hz and about 13 s of computing, against the paper's 3 000 (300 s at
+/// 10 Hz). Front ends refuse longer episodes before running anything; a config beyond
+/// it is the mark of a typo (`1e9` for `1e2`), not of an experiment.
+pub const MAX_TICKS_PER_EPISODE: u64 = 10_000_000;
+
+/// Ticks recorded trajectories reserve memory for up front; longer ones grow as they go,
+/// so that a long time limit costs memory only when the robot really runs that long.
+const RESERVED_SAMPLES: usize = 1 << 16;
+
 /// How an episode is run. The defaults are the paper's protocol as run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EpisodeConfig {
@@ -150,6 +160,42 @@ pub fn run_episode<C: Controller + ?Sized>(
     controller: &mut C,
     cfg: &EpisodeConfig,
 ) -> EpisodeResult {
+    episode(world, controller, cfg, None)
+}
+
+/// [`run_episode`], handing every sample to `observer` as soon as it is produced (the
+/// ticks, then the final row), whether or not `cfg.record_trajectory` also keeps them.
+/// With recording off, a long episode can be written to disk as it runs in constant
+/// memory; the samples and the result are exactly those of [`run_episode`].
+///
+/// ```
+/// use bugnav_sim::{Map, World, episode::{run_episode, run_episode_with, EpisodeConfig}};
+/// use bugnav_core::algorithms::wf::WallFollowOnly;
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
+/// let world = World::new(Map::load(path).unwrap());
+/// let cfg = EpisodeConfig { time_limit: 10.0, record_trajectory: false, ..EpisodeConfig::default() };
+/// let mut seen = Vec::new();
+/// let res = run_episode_with(&world, &mut WallFollowOnly::as_run(0), &cfg, &mut |s| seen.push(*s));
+/// assert!(res.trajectory.is_empty());
+/// let all = run_episode(&world, &mut WallFollowOnly::as_run(0),
+///                       &EpisodeConfig { record_trajectory: true, ..cfg });
+/// assert_eq!(seen, all.trajectory);
+/// ```
+pub fn run_episode_with<C: Controller + ?Sized>(
+    world: &World,
+    controller: &mut C,
+    cfg: &EpisodeConfig,
+    observer: &mut dyn FnMut(&Sample),
+) -> EpisodeResult {
+    episode(world, controller, cfg, Some(observer))
+}
+
+fn episode<C: Controller + ?Sized>(
+    world: &World,
+    controller: &mut C,
+    cfg: &EpisodeConfig,
+    mut observer: Option<&mut dyn FnMut(&Sample)>,
+) -> EpisodeResult {
     let dt = 1.0 / cfg.tick_rate;
     let max_ticks = (cfg.time_limit * cfg.tick_rate).round() as u32;
     let sensors = RangeSensors::footbot(cfg.robot.radius);
@@ -166,10 +212,18 @@ pub fn run_episode<C: Controller + ?Sized>(
     };
     let mut prev_cmd = Twist::STOP;
     let mut trajectory = Vec::with_capacity(if cfg.record_trajectory {
-        max_ticks as usize + 1
+        (max_ticks as usize).saturating_add(1).min(RESERVED_SAMPLES)
     } else {
         0
     });
+    let mut keep = |sample: Sample, observer: &mut Option<&mut dyn FnMut(&Sample)>| {
+        if let Some(f) = observer {
+            f(&sample);
+        }
+        if cfg.record_trajectory {
+            trajectory.push(sample);
+        }
+    };
     let (mut path_length, mut contacts, mut contact_ticks, mut was_blocked) =
         (0.0, 0u32, 0u32, false);
     let (mut hits, mut leaves, mut reversals) = (0u32, 0u32, 0u32);
@@ -204,8 +258,8 @@ pub fn run_episode<C: Controller + ?Sized>(
         leaves += u32::from(events.leave);
         reversals += u32::from(events.reversal);
         let motion = cfg.robot.step(world, pose, cmd, dt, &mut scratch);
-        if cfg.record_trajectory {
-            trajectory.push(Sample {
+        if cfg.record_trajectory || observer.is_some() {
+            let sample = Sample {
                 tick,
                 time: tick as f64 * dt,
                 pose,
@@ -215,7 +269,8 @@ pub fn run_episode<C: Controller + ?Sized>(
                 state: controller.state_label(),
                 cmd,
                 blocked: motion.blocked,
-            });
+            };
+            keep(sample, &mut observer);
         }
         if motion.blocked {
             contact_ticks += 1;
@@ -231,8 +286,8 @@ pub fn run_episode<C: Controller + ?Sized>(
     };
     let time = tick as f64 * dt;
     let final_distance = (pose.position - target).norm();
-    if cfg.record_trajectory {
-        trajectory.push(Sample {
+    if cfg.record_trajectory || observer.is_some() {
+        let sample = Sample {
             tick,
             time,
             pose,
@@ -242,7 +297,8 @@ pub fn run_episode<C: Controller + ?Sized>(
             state: outcome.as_str(),
             cmd: Twist::STOP,
             blocked: false,
-        });
+        };
+        keep(sample, &mut observer);
     }
     let reason = match outcome {
         Outcome::ReachedGoal => format!(

@@ -33,6 +33,10 @@
 //!
 //! Unknown keys are errors, so that a typo never silently changes an experiment.
 //! [`Map::load`] reports any problem as one line naming the file.
+//!
+//! Sizes are bounded, so that a typo cannot exhaust the memory: every coordinate within
+//! +-[`MAX_COORDINATE`] m, box sides up to [`MAX_WALL_SIZE`], at most [`MAX_WALLS`] walls,
+//! and map files of at most [`MAX_MAP_FILE_BYTES`] that must be regular files.
 
 use std::path::Path;
 
@@ -43,6 +47,26 @@ use crate::geometry::{Segment, Vec2};
 
 /// The radius of the ARGoS FootBot, used for the robot and the target tower, m.
 pub const FOOTBOT_RADIUS: f64 = 0.085036758;
+
+/// Largest absolute value of any map coordinate (arena corners, start, target, wall
+/// centres and ends), m. 100 km is far beyond any indoor map (the paper's are 14 m wide)
+/// yet small enough that a FootBot radius is still resolved exactly by an `f64` there,
+/// and that the simulator's collision grid stays small (see [`crate::world`]).
+pub const MAX_COORDINATE: f64 = 1e5;
+
+/// Largest side of a box wall, m: twice [`MAX_COORDINATE`], so that a box never needs to
+/// be larger than the largest allowed arena.
+pub const MAX_WALL_SIZE: f64 = 2.0 * MAX_COORDINATE;
+
+/// Most walls a map may have. Generated maps have about 100 and a raster of a large
+/// building tens of thousands; the limit keeps the memory of the parsed map and of its
+/// collision grid below a few hundred MB.
+pub const MAX_WALLS: usize = 200_000;
+
+/// Largest native map file, bytes (32 MiB: a map of [`MAX_WALLS`] boxes takes about 20 MB).
+/// Checked before the file is read, so that a wrong path (a device, a huge log) fails at
+/// once instead of filling the memory.
+pub const MAX_MAP_FILE_BYTES: u64 = 32 << 20;
 
 /// An error in a map file: always names the file and what is wrong, on one line.
 #[derive(Debug, Error)]
@@ -201,6 +225,51 @@ impl Wall {
     }
 }
 
+/// Reads a whole file of at most `max` bytes that must be a regular file (never a device
+/// or a FIFO, which could block or never end); `what` names it in the message.
+fn read_capped(path: &Path, max: u64, what: &str) -> Result<Vec<u8>, String> {
+    use std::io::Read as _;
+    let check = |m: &std::fs::Metadata| {
+        if !m.is_file() {
+            return Err(format!(
+                "cannot read: not a regular file; a {what} must be a regular file"
+            ));
+        }
+        if m.len() > max {
+            return Err(format!(
+                "cannot read: the file is {} bytes, more than the limit of {max} bytes for a {what}",
+                m.len()
+            ));
+        }
+        Ok(())
+    };
+    // Checked before opening, as opening a FIFO would wait for a writer.
+    check(&std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?)?;
+    let f = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    check(&f.metadata().map_err(|e| format!("cannot read: {e}"))?)?;
+    let mut bytes = Vec::new();
+    // One byte more than allowed: a file that grew since it was checked is caught too.
+    f.take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read: {e}"))?;
+    if bytes.len() as u64 > max {
+        return Err(format!(
+            "cannot read: the file is more than the limit of {max} bytes for a {what}"
+        ));
+    }
+    Ok(bytes)
+}
+
+/// A number for one-line messages: as Rust writes it between 10^-6 and 10^15, else in
+/// scientific notation (1e300 written out has 301 digits).
+fn compact(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-6..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// Converts a TOML error to one line: "line L, column C: message" (shared by every
 /// TOML file bugnav reads).
 pub fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
@@ -228,8 +297,10 @@ impl Map {
     pub fn load(path: impl AsRef<Path>) -> Result<Map, MapError> {
         let path = path.as_ref();
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| MapError::new(&origin, format!("cannot read: {e}")))?;
+        let bytes = read_capped(path, MAX_MAP_FILE_BYTES, "map file")
+            .map_err(|m| MapError::new(&origin, m))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|e| MapError::new(&origin, format!("cannot read: not UTF-8 text ({e})")))?;
         Map::from_toml(&text, &origin)
     }
 
@@ -276,6 +347,7 @@ impl Map {
                 return err(format!("{key}: must be a finite number, found {x}"));
             }
         }
+        self.check_limits(origin)?;
         let (min, max) = (v(self.arena.min), v(self.arena.max));
         if !(max.x > min.x && max.y > min.y) {
             return err(format!(
@@ -337,6 +409,58 @@ impl Map {
         Ok(())
     }
 
+    /// The size limits: [`MAX_WALLS`], [`MAX_COORDINATE`] and [`MAX_WALL_SIZE`] (numbers
+    /// are already known to be finite).
+    fn check_limits(&self, origin: &str) -> Result<(), MapError> {
+        if self.walls.len() > MAX_WALLS {
+            return Err(MapError::new(
+                origin,
+                format!(
+                    "walls: {} walls, more than the limit of {MAX_WALLS}",
+                    self.walls.len()
+                ),
+            ));
+        }
+        let mut points: Vec<(String, [f64; 2])> = vec![
+            ("arena.min".into(), self.arena.min),
+            ("arena.max".into(), self.arena.max),
+            ("start.position".into(), self.start.position),
+            ("target.position".into(), self.target.position),
+        ];
+        for (i, w) in self.walls.iter().enumerate() {
+            match *w {
+                Wall::Box { center, size, .. } => {
+                    if let Some(s) = size.iter().find(|s| s.abs() > MAX_WALL_SIZE) {
+                        return Err(MapError::new(
+                            origin,
+                            format!(
+                                "walls[{i}].size: {} m is beyond the limit of {MAX_WALL_SIZE} m",
+                                compact(*s)
+                            ),
+                        ));
+                    }
+                    points.push((format!("walls[{i}].center"), center));
+                }
+                Wall::Segment { from, to } => {
+                    points.push((format!("walls[{i}].from"), from));
+                    points.push((format!("walls[{i}].to"), to));
+                }
+            }
+        }
+        for (key, p) in points {
+            if let Some(x) = p.iter().find(|x| x.abs() > MAX_COORDINATE) {
+                return Err(MapError::new(
+                    origin,
+                    format!(
+                        "{key}: coordinate {} is beyond the limit of +-{MAX_COORDINATE} m",
+                        compact(*x)
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// The start position.
     pub fn start_position(&self) -> Vec2 {
         v(self.start.position)
@@ -378,5 +502,105 @@ impl Map {
             })
             .collect();
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ROOM: &str = "[arena]\nmin = [-5.0, -5.0]\nmax = [5.0, 5.0]\n[start]\nposition = [-4.0, -4.0]\n[target]\nposition = [4.0, 4.0]\n";
+
+    #[test]
+    fn coordinates_beyond_the_limit_are_refused_by_key() {
+        for (text, key) in [
+            (
+                ROOM.replace("max = [5.0, 5.0]", "max = [1e300, 5.0]"),
+                "arena.max",
+            ),
+            (
+                ROOM.replace("min = [-5.0, -5.0]", "min = [-5.0, -100000.5]"),
+                "arena.min",
+            ),
+            (
+                format!(
+                    "{ROOM}[[walls]]\ntype = \"segment\"\nfrom = [1e300, 0.0]\nto = [1e300, 1.0]\n"
+                ),
+                "walls[0].from",
+            ),
+            (
+                format!(
+                    "{ROOM}[[walls]]\ntype = \"segment\"\nfrom = [0.0, 0.0]\nto = [4294967288.0, 1.0]\n"
+                ),
+                "walls[0].to",
+            ),
+            (
+                format!(
+                    "{ROOM}[[walls]]\ntype = \"box\"\ncenter = [1e9, 0.0]\nsize = [1.0, 1.0]\n"
+                ),
+                "walls[0].center",
+            ),
+            (
+                format!(
+                    "{ROOM}[[walls]]\ntype = \"box\"\ncenter = [0.0, 0.0]\nsize = [1.0, 3e5]\n"
+                ),
+                "walls[0].size",
+            ),
+        ] {
+            let e = Map::from_toml(&text, "m.toml").unwrap_err();
+            let line = e.to_string();
+            assert!(line.starts_with("m.toml: "), "{line}");
+            assert!(line.contains(key), "{line} (wanted {key})");
+            assert!(line.contains("limit"), "{line}");
+            assert!(!line.contains('\n'));
+        }
+        // The limit itself is allowed.
+        let text = ROOM.replace("min = [-5.0, -5.0]", "min = [-100000.0, -5.0]");
+        Map::from_toml(&text, "m.toml").unwrap();
+    }
+
+    #[test]
+    fn too_many_walls_are_refused() {
+        let mut map = Map::from_toml(ROOM, "m.toml").unwrap();
+        map.walls = vec![
+            Wall::Segment {
+                from: [0.0, 0.0],
+                to: [0.0, 0.1],
+            };
+            MAX_WALLS + 1
+        ];
+        let e = map.validate("m.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("walls") && e.contains(&MAX_WALLS.to_string()),
+            "{e}"
+        );
+        map.walls.pop();
+        map.validate("m.toml").unwrap();
+    }
+
+    #[test]
+    fn only_regular_files_of_bounded_size_are_read() {
+        let e = Map::load("/dev/zero").unwrap_err().to_string();
+        assert!(
+            e.starts_with("/dev/zero: ") && e.contains("regular file"),
+            "{e}"
+        );
+        let dir = std::env::temp_dir().join(format!("bugnav-map-cap-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let big = dir.join("big.toml");
+        // Sparse: no disk space is used.
+        std::fs::File::create(&big)
+            .unwrap()
+            .set_len(MAX_MAP_FILE_BYTES + 1)
+            .unwrap();
+        let e = Map::load(&big).unwrap_err().to_string();
+        assert!(e.contains(&MAX_MAP_FILE_BYTES.to_string()), "{e}");
+        assert!(
+            Map::load(&dir)
+                .unwrap_err()
+                .to_string()
+                .contains("regular file")
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -10,8 +10,64 @@
 use crate::geometry::{Circle, Ray, Segment, Vec2, ray_circle, ray_segment};
 use crate::map::Map;
 
-/// Side of a grid cell, m.
+/// Side of a grid cell, m, in every world that fits [`MAX_GRID_CELLS`] and
+/// [`MAX_GRID_ITEMS`] with it (every indoor map: up to about 1 km across).
 pub const CELL_SIZE: f64 = 1.0;
+
+/// Most cells the grid may have (2^20, 4 MB of cell index). A larger world gets cells of
+/// twice, four times, ... [`CELL_SIZE`] until it fits, so that the grid's memory is bounded
+/// whatever the coordinates. Queries stay exact (the grid only narrows the candidates);
+/// they merely look at more walls per cell in such a world.
+pub const MAX_GRID_CELLS: usize = 1 << 20;
+
+/// Most (cell, wall segment) entries the grid may hold, as estimated from the total
+/// length of the walls (2^24, 64 MB); cells grow as for [`MAX_GRID_CELLS`] beyond it.
+pub const MAX_GRID_ITEMS: usize = 1 << 24;
+
+/// A segment is listed in a cell when the cell's centre is within this many cell sides
+/// of it (just over half the cell's diagonal).
+const NEAR: f64 = 0.7072;
+
+/// The grid's cell side, origin and size for walls spanning `lo`..`hi` with segments of
+/// total length `total_len`, or `None` for a world too large for distances between cell
+/// centres and walls to be computed without overflow (beyond 1e150 m: only a map that
+/// skipped validation): it gets one cell holding everything.
+fn grid_shape(lo: Vec2, hi: Vec2, total_len: f64) -> Option<(f64, Vec2, usize, usize)> {
+    let mut cell = CELL_SIZE;
+    while cell <= 1e150 {
+        let origin = lo - Vec2::new(cell, cell);
+        let cols = ((hi.x - origin.x) / cell).ceil() + 2.0;
+        let rows = ((hi.y - origin.y) / cell).ceil() + 2.0;
+        // A segment is listed in at most the 3 x 3 neighbourhoods of the cells it
+        // crosses: 9 (1.42 len / cell + 2) entries, 13 len / cell plus a constant.
+        let items = 13.0 * total_len / cell;
+        if cols * rows <= MAX_GRID_CELLS as f64 && items <= MAX_GRID_ITEMS as f64 {
+            return Some((cell, origin, (cols as usize).max(1), (rows as usize).max(1)));
+        }
+        cell *= 2.0;
+    }
+    None
+}
+
+/// The x-range of the part of `s` whose y lies in `[y0, y1]`, if any.
+fn x_range_in_band(s: &Segment, y0: f64, y1: f64) -> Option<(f64, f64)> {
+    let e = s.b - s.a;
+    let (t0, t1) = if e.y == 0.0 {
+        if s.a.y < y0 || s.a.y > y1 {
+            return None;
+        }
+        (0.0, 1.0)
+    } else {
+        let (u0, u1) = ((y0 - s.a.y) / e.y, (y1 - s.a.y) / e.y);
+        let (u0, u1) = (u0.min(u1), u0.max(u1));
+        if u0 > 1.0 || u1 < 0.0 {
+            return None;
+        }
+        (u0.max(0.0), u1.min(1.0))
+    };
+    let (xa, xb) = (s.a.x + e.x * t0, s.a.x + e.x * t1);
+    Some((xa.min(xb), xa.max(xb)))
+}
 
 /// A map prepared for simulation.
 #[derive(Clone, Debug)]
@@ -19,6 +75,9 @@ pub struct World {
     segments: Vec<Segment>,
     circles: Vec<Circle>,
     origin: Vec2,
+    cell: f64,
+    /// `1 / cell`: cells are powers of two, so multiplying by it is exactly dividing.
+    inv_cell: f64,
     cols: usize,
     rows: usize,
     /// Cell `c` holds `items[cell_start[c]..cell_start[c + 1]]`.
@@ -71,13 +130,15 @@ impl World {
                 hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
             }
         }
-        let origin = lo - Vec2::new(CELL_SIZE, CELL_SIZE);
-        let cols = (((hi.x - origin.x) / CELL_SIZE).ceil() as usize + 2).max(1);
-        let rows = (((hi.y - origin.y) / CELL_SIZE).ceil() as usize + 2).max(1);
+        let total_len: f64 = segments.iter().map(|s| (s.b - s.a).norm()).sum();
+        let shape = grid_shape(lo, hi, total_len);
+        let (cell, origin, cols, rows) = shape.unwrap_or((f64::INFINITY, Vec2::ZERO, 1, 1));
         let mut w = World {
             segments,
             circles,
             origin,
+            cell,
+            inv_cell: 1.0 / cell,
             cols,
             rows,
             cell_start: Vec::new(),
@@ -85,16 +146,31 @@ impl World {
             map,
         };
         let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); cols * rows];
-        for (i, s) in w.segments.iter().enumerate() {
+        if shape.is_none() {
+            buckets[0] = (0..w.segments.len() as u32).collect();
+        }
+        for (i, s) in w.segments.iter().enumerate().filter(|_| shape.is_some()) {
             let (c0, r0) = w.cell_of(Vec2::new(s.a.x.min(s.b.x), s.a.y.min(s.b.y)));
             let (c1, r1) = w.cell_of(Vec2::new(s.a.x.max(s.b.x), s.a.y.max(s.b.y)));
+            let near = cell * NEAR;
             for r in r0..=r1 {
-                for c in c0..=c1 {
-                    // Keep only cells the segment really passes near (exact for
-                    // axis-aligned walls, conservative for the rest).
-                    let centre = w.origin
-                        + Vec2::new((c as f64 + 0.5) * CELL_SIZE, (r as f64 + 0.5) * CELL_SIZE);
-                    if s.distance(centre) <= CELL_SIZE * 0.7072 {
+                // Keep only cells the segment really passes near (exact for
+                // axis-aligned walls, conservative for the rest). Only the columns near
+                // the part of the segment level with this row can pass the test, so
+                // only those are tested (with a margin of a cell, against rounding):
+                // the work is proportional to the cells listed, not to the bounding box.
+                let yc = w.origin.y + (r as f64 + 0.5) * cell;
+                let Some((xa, xb)) =
+                    x_range_in_band(s, yc - near - 0.5 * cell, yc + near + 0.5 * cell)
+                else {
+                    continue;
+                };
+                let (ca, _) = w.cell_of(Vec2::new(xa - near, yc));
+                let (cb, _) = w.cell_of(Vec2::new(xb + near, yc));
+                for c in ca.saturating_sub(1).max(c0)..=(cb + 1).min(c1) {
+                    let centre =
+                        w.origin + Vec2::new((c as f64 + 0.5) * cell, (r as f64 + 0.5) * cell);
+                    if s.distance(centre) <= near {
                         buckets[r * cols + c].push(i as u32);
                     }
                 }
@@ -108,6 +184,17 @@ impl World {
         w
     }
 
+    /// Side of the grid's cells, m: [`CELL_SIZE`] unless the world is too large for it
+    /// (see [`MAX_GRID_CELLS`]); infinite (one cell) for a world of non-finite extent.
+    pub fn cell_size(&self) -> f64 {
+        self.cell
+    }
+
+    /// Columns and rows of the grid.
+    pub fn grid_size(&self) -> (usize, usize) {
+        (self.cols, self.rows)
+    }
+
     /// Every wall segment (the map's walls, then the arena's four edges).
     pub fn segments(&self) -> &[Segment] {
         &self.segments
@@ -119,8 +206,8 @@ impl World {
     }
 
     fn cell_of(&self, p: Vec2) -> (usize, usize) {
-        let c = ((p.x - self.origin.x) / CELL_SIZE).floor();
-        let r = ((p.y - self.origin.y) / CELL_SIZE).floor();
+        let c = ((p.x - self.origin.x) * self.inv_cell).floor();
+        let r = ((p.y - self.origin.y) * self.inv_cell).floor();
         let clamp = |x: f64, n: usize| {
             if x.is_nan() || x < 0.0 {
                 0
@@ -240,5 +327,166 @@ impl World {
     /// True if `p` is inside a closed wall (a box) of the map.
     pub fn inside_wall(&self, p: Vec2) -> bool {
         self.map.walls.iter().any(|w| w.contains(p))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::{Arena, Start, Target, Wall};
+
+    /// The grid's lists as the bounding-box scan (every cell of each segment's bounding
+    /// box tested) makes them: the reference the row-wise scan must equal exactly.
+    fn bbox_lists(w: &World) -> Vec<Vec<u32>> {
+        let mut buckets = vec![Vec::new(); w.cols * w.rows];
+        for (i, s) in w.segments.iter().enumerate() {
+            let (c0, r0) = w.cell_of(Vec2::new(s.a.x.min(s.b.x), s.a.y.min(s.b.y)));
+            let (c1, r1) = w.cell_of(Vec2::new(s.a.x.max(s.b.x), s.a.y.max(s.b.y)));
+            for r in r0..=r1 {
+                for c in c0..=c1 {
+                    let centre =
+                        w.origin + Vec2::new((c as f64 + 0.5) * w.cell, (r as f64 + 0.5) * w.cell);
+                    if s.distance(centre) <= w.cell * NEAR {
+                        buckets[r * w.cols + c].push(i as u32);
+                    }
+                }
+            }
+        }
+        buckets
+    }
+
+    fn lists(w: &World) -> Vec<Vec<u32>> {
+        (0..w.cols * w.rows)
+            .map(|c| w.items[w.cell_start[c] as usize..w.cell_start[c + 1] as usize].to_vec())
+            .collect()
+    }
+
+    fn map_with(walls: Vec<Wall>, half: f64) -> Map {
+        Map {
+            name: String::new(),
+            description: String::new(),
+            arena: Arena {
+                min: [-half, -half],
+                max: [half, half],
+            },
+            start: Start {
+                position: [-half + 1.0, -half + 1.0],
+                heading: 0.0,
+            },
+            target: Target {
+                position: [half - 1.0, half - 1.0],
+                radius: 0.085,
+            },
+            walls,
+        }
+    }
+
+    /// A small deterministic generator (splitmix64) for the random maps below.
+    struct Rng(u64);
+    impl Rng {
+        fn unit(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9e3779b97f4a7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d049bb133111eb);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    #[test]
+    fn row_scan_lists_exactly_what_the_bounding_box_scan_lists() {
+        let mut rng = Rng(7);
+        // Fewer of the large worlds: the reference scans whole bounding boxes.
+        for (half, maps) in [(3.0, 20), (10.0, 20), (40.0, 20), (5e3, 2), (1e5, 2)] {
+            for _ in 0..maps {
+                let mut walls = Vec::new();
+                for _ in 0..30 {
+                    let mut p = || {
+                        [
+                            (rng.unit() * 2.0 - 1.0) * half,
+                            (rng.unit() * 2.0 - 1.0) * half,
+                        ]
+                    };
+                    let (from, to) = (p(), p());
+                    walls.push(Wall::Segment { from, to });
+                    // Axis-aligned and nearly axis-aligned ones too.
+                    walls.push(Wall::Segment {
+                        from,
+                        to: [to[0], from[1]],
+                    });
+                    walls.push(Wall::Segment {
+                        from,
+                        to: [from[0] + 1e-9, to[1]],
+                    });
+                    walls.push(Wall::Box {
+                        center: p(),
+                        size: [rng.unit() * half, rng.unit() * 3.0 + 0.01],
+                        angle: rng.unit() * 7.0,
+                    });
+                }
+                let w = World::new(map_with(walls, half));
+                assert_eq!(lists(&w), bbox_lists(&w), "half-width {half}");
+            }
+        }
+        for name in ["mirrored_g", "room_box", "one_wall", "com_trap", "reversal"] {
+            let path = format!(
+                "{}/../../examples/maps/{name}.toml",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let w = World::new(Map::load(path).unwrap());
+            assert_eq!(w.cell_size(), CELL_SIZE, "{name}");
+            assert_eq!(lists(&w), bbox_lists(&w), "{name}");
+        }
+    }
+
+    #[test]
+    fn the_grid_stays_small_whatever_the_coordinates() {
+        let mut scratch = QueryScratch::default();
+        for (half, x) in [
+            (10.0, 1e300),
+            (10.0, 4294967288.0),
+            (10.0, 1e9),
+            (1e4, 0.0),
+            (1e5, 1e5),
+            (10.0, f64::MAX),
+        ] {
+            let walls = vec![
+                Wall::Segment {
+                    from: [x, 0.0],
+                    to: [x, 1.0],
+                },
+                Wall::Box {
+                    center: [0.0, 0.0],
+                    size: [1.0, 1.0],
+                    angle: 0.3,
+                },
+            ];
+            let w = World::new(map_with(walls, half));
+            let (cols, rows) = w.grid_size();
+            assert!(cols * rows <= MAX_GRID_CELLS, "{half} {x}: {cols} x {rows}");
+            // The box in the middle is still seen by rays and found by queries.
+            let ray = Ray {
+                origin: Vec2::new(-3.0, 0.0),
+                dir: Vec2::new(1.0, 0.0),
+            };
+            let d = w.cast_ray(&ray, 5.0, &mut scratch);
+            assert_eq!(d, w.cast_ray_brute(&ray, 5.0), "{half} {x}");
+            assert!((d - 2.5).abs() < 0.2, "{half} {x}: {d}");
+        }
+        // An infinite coordinate (a map that skipped validation): one cell, still exact.
+        let walls = vec![Wall::Segment {
+            from: [f64::INFINITY, 0.0],
+            to: [0.0, 0.5],
+        }];
+        let w = World::new(map_with(walls, 10.0));
+        assert_eq!(w.grid_size(), (1, 1));
+        let ray = Ray {
+            origin: Vec2::new(-3.0, -5.0),
+            dir: Vec2::new(0.0, 1.0),
+        };
+        assert_eq!(
+            w.cast_ray(&ray, 20.0, &mut scratch),
+            w.cast_ray_brute(&ray, 20.0)
+        );
     }
 }

@@ -1,0 +1,267 @@
+//! Reading map files with bounded memory, writing them so that a crash never leaves a
+//! half-written one, and telling whether two paths are the same file.
+//!
+//! Why: a map path is typed by a user or written in a YAML file by someone else. A
+//! mistaken `image: /dev/zero` would otherwise be read until the memory runs out, a FIFO
+//! would block for ever, and a multi-gigabyte file would be read whole before the image
+//! decoder's own size check could refuse it. So every file is checked to be a regular
+//! file of bounded size before a byte is read.
+
+use std::ffi::OsString;
+use std::fs::File;
+use std::io::{BufWriter, Read as _, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::error::EnvError;
+
+/// Largest map image file (PNG or PGM), bytes: 256 MiB. The largest image allowed
+/// ([`crate::image::MAX_PIXELS`] = 2^26 pixels) takes 64 MiB as 8-bit binary PGM, 128 MiB
+/// at 16 bits, and about 256 MiB as ASCII PGM at 8 bits ("255 " per pixel).
+pub const MAX_IMAGE_FILE_BYTES: u64 = 256 << 20;
+
+/// Largest map_server YAML file, bytes: 1 MiB (real ones are a few hundred bytes).
+pub const MAX_YAML_FILE_BYTES: u64 = 1 << 20;
+
+/// Reads a whole file that must be a regular file of at most `max` bytes; `what` says
+/// what the file is for in the message ("map image", ...). Errors name the file.
+///
+/// ```
+/// use bugnav_mapio::fileio::read_regular_file;
+/// let e = read_regular_file("/dev/zero".as_ref(), 1024, "map image").unwrap_err();
+/// assert_eq!(e.to_string(), "/dev/zero: cannot read: not a regular file (a map image must be one)");
+/// ```
+pub fn read_regular_file(path: &Path, max: u64, what: &str) -> Result<Vec<u8>, EnvError> {
+    read_capped(path, max, what).map_err(|m| EnvError::new(path.display(), m))
+}
+
+/// [`read_regular_file`] with the bare message (without the file name).
+pub(crate) fn read_capped(path: &Path, max: u64, what: &str) -> Result<Vec<u8>, String> {
+    let check = |m: &std::fs::Metadata| {
+        if !m.is_file() {
+            return Err(format!(
+                "cannot read: not a regular file (a {what} must be one)"
+            ));
+        }
+        if m.len() > max {
+            return Err(format!(
+                "cannot read: the file is {} bytes, more than the limit of {max} bytes for a {what}",
+                m.len()
+            ));
+        }
+        Ok(())
+    };
+    // Checked before opening, since opening a FIFO waits for a writer.
+    check(&std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?)?;
+    let f = File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    check(&f.metadata().map_err(|e| format!("cannot read: {e}"))?)?;
+    let mut bytes = Vec::new();
+    // One byte more than allowed, so that a file that grew since the check is caught.
+    f.take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read: {e}"))?;
+    if bytes.len() as u64 > max {
+        return Err(format!(
+            "cannot read: the file grew past the limit of {max} bytes for a {what}"
+        ));
+    }
+    Ok(bytes)
+}
+
+/// True when `a` and `b` name the same existing file (the same device and inode on Unix,
+/// the same canonical path elsewhere), whatever the spelling: `./m.pgm`, `m.pgm`, a
+/// symbolic or a hard link. False when either does not exist.
+///
+/// ```
+/// use bugnav_mapio::fileio::same_file;
+/// assert!(same_file("/etc/../etc/hostname".as_ref(), "/etc/hostname".as_ref())
+///     || !std::path::Path::new("/etc/hostname").exists());
+/// assert!(!same_file("/no/such/file".as_ref(), "/no/such/file".as_ref()));
+/// ```
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        match (std::fs::metadata(a), std::fs::metadata(b)) {
+            (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        match (a.canonicalize(), b.canonicalize()) {
+            (Ok(x), Ok(y)) => x == y,
+            _ => false,
+        }
+    }
+}
+
+/// A file written as a stream and put in place atomically: the bytes go to a temporary
+/// file beside `path` (`.NAME.PID.N.tmp`), which [`AtomicWriter::commit`] syncs, renames
+/// onto `path` and makes durable by syncing the folder. Until then `path` keeps its old
+/// content (or stays absent), whatever happens: a kill at any moment leaves the old file
+/// or the new one. Dropped without a commit (an error on the way), the temporary file is
+/// removed.
+///
+/// ```
+/// use std::io::Write;
+/// use bugnav_mapio::fileio::AtomicWriter;
+/// let path = std::env::temp_dir().join(format!("bugnav-doc-atomic-{}.csv", std::process::id()));
+/// let mut w = AtomicWriter::create(&path).unwrap();
+/// writeln!(w, "a,b").unwrap();
+/// assert!(!path.exists()); // not yet in place
+/// w.commit().unwrap();
+/// assert_eq!(std::fs::read_to_string(&path).unwrap(), "a,b\n");
+/// # std::fs::remove_file(&path).unwrap();
+/// ```
+#[derive(Debug)]
+pub struct AtomicWriter {
+    path: PathBuf,
+    dir: PathBuf,
+    tmp: PathBuf,
+    out: Option<BufWriter<File>>,
+}
+
+impl AtomicWriter {
+    /// Starts writing `path` (its folder must exist).
+    pub fn create(path: &Path) -> Result<AtomicWriter, EnvError> {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let Some(name) = path.file_name() else {
+            return Err(EnvError::new(
+                path.display(),
+                "cannot write: the path has no file name",
+            ));
+        };
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let mut tmp_name = OsString::from(".");
+        tmp_name.push(name);
+        tmp_name.push(format!(
+            ".{}.{}.tmp",
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        ));
+        let tmp = dir.join(tmp_name);
+        let f = File::create(&tmp).map_err(|e| {
+            EnvError::new(
+                path.display(),
+                format!("cannot write (temporary file): {e}"),
+            )
+        })?;
+        Ok(AtomicWriter {
+            path: path.to_path_buf(),
+            dir,
+            tmp,
+            out: Some(BufWriter::new(f)),
+        })
+    }
+
+    /// Syncs the bytes written, renames the temporary file onto the path and syncs the
+    /// folder.
+    pub fn commit(mut self) -> Result<(), EnvError> {
+        let fail = |what: &str, e: std::io::Error| {
+            EnvError::new(self.path.display(), format!("cannot write ({what}): {e}"))
+        };
+        let out = self.out.take().expect("committed once");
+        let f = out
+            .into_inner()
+            .map_err(|e| fail("temporary file", e.into_error()))?;
+        f.sync_all().map_err(|e| fail("temporary file", e))?;
+        drop(f);
+        std::fs::rename(&self.tmp, &self.path)
+            .map_err(|e| fail("renaming the temporary file", e))?;
+        File::open(&self.dir)
+            .and_then(|d| d.sync_all())
+            .map_err(|e| fail("syncing the folder", e))
+    }
+}
+
+impl Write for AtomicWriter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.out.as_mut().expect("not committed").write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.out.as_mut().expect("not committed").flush()
+    }
+}
+
+impl Drop for AtomicWriter {
+    fn drop(&mut self) {
+        if self.out.take().is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("bugnav-fileio-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn only_regular_files_within_the_limit_are_read() {
+        let d = dir("read");
+        let f = d.join("a.pgm");
+        std::fs::write(&f, b"12345").unwrap();
+        assert_eq!(read_regular_file(&f, 5, "map image").unwrap(), b"12345");
+        let e = read_regular_file(&f, 4, "map image").unwrap_err();
+        assert_eq!(e.origin, f.display().to_string());
+        assert!(
+            e.message.contains("5 bytes") && e.message.contains("limit of 4"),
+            "{e}"
+        );
+        let e = read_regular_file(&d, 4, "map image").unwrap_err();
+        assert!(e.message.contains("not a regular file"), "{e}");
+        let e = read_regular_file(&d.join("none"), 4, "map image").unwrap_err();
+        assert!(e.message.starts_with("cannot read: "), "{e}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn same_file_sees_through_spellings_and_links() {
+        let d = dir("same");
+        let a = d.join("a.pgm");
+        std::fs::write(&a, b"x").unwrap();
+        let dotted = d.join(".").join("a.pgm");
+        assert!(same_file(&a, &dotted));
+        std::fs::hard_link(&a, d.join("hard.pgm")).unwrap();
+        assert!(same_file(&a, &d.join("hard.pgm")));
+        #[cfg(unix)]
+        {
+            std::os::unix::fs::symlink(&a, d.join("soft.pgm")).unwrap();
+            assert!(same_file(&d.join("soft.pgm"), &a));
+        }
+        std::fs::write(d.join("b.pgm"), b"x").unwrap();
+        assert!(!same_file(&a, &d.join("b.pgm")));
+        assert!(!same_file(&a, &d.join("missing.pgm")));
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn atomic_writer_replaces_only_on_commit() {
+        let d = dir("atomic");
+        let p = d.join("t.csv");
+        std::fs::write(&p, b"old").unwrap();
+        let mut w = AtomicWriter::create(&p).unwrap();
+        w.write_all(b"new").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"old");
+        drop(w); // no commit: the old file stays, the temporary file goes
+        assert_eq!(std::fs::read(&p).unwrap(), b"old");
+        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
+        let mut w = AtomicWriter::create(&p).unwrap();
+        w.write_all(b"new").unwrap();
+        w.commit().unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"new");
+        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
+        assert!(AtomicWriter::create(&d.join("no/such/dir.csv")).is_err());
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+}
