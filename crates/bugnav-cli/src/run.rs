@@ -20,6 +20,7 @@ use bugnav_viz::{Marker, Picture, Track};
 use bugnav_mapio::error::compact;
 use bugnav_mapio::fileio::AtomicWriter;
 use bugnav_mapio::write_atomic;
+use bugnav_study::output::{TRAJECTORY_HEADER, trajectory_line};
 
 fn parse_algo(name: &str) -> Result<&'static AlgorithmInfo, String> {
     registry::find(name).map_err(|e| e.to_string())
@@ -205,38 +206,6 @@ pub fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
     data.render(map, title)
 }
 
-/// The header of `trajectory.csv`.
-const TRAJECTORY_HEADER: &str =
-    "tick,time_s,x,y,heading,est_x,est_y,range,state,events,v_cmd,w_cmd,blocked\n";
-
-/// One row of `trajectory.csv`, as `bugnav_study::output::trajectory_csv` writes it (a
-/// test holds the two equal), for writing rows as the episode produces them.
-fn write_trajectory_row(out: &mut impl std::io::Write, p: &Sample) -> std::io::Result<()> {
-    let e = p.events;
-    let events: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
-        .iter()
-        .filter(|(on, _)| *on)
-        .map(|(_, name)| *name)
-        .collect();
-    writeln!(
-        out,
-        "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-        p.tick,
-        p.time,
-        p.pose.position.x,
-        p.pose.position.y,
-        p.pose.heading,
-        p.estimate.x,
-        p.estimate.y,
-        p.range,
-        p.state,
-        events.join("+"),
-        p.cmd.v,
-        p.cmd.w,
-        u8::from(p.blocked)
-    )
-}
-
 /// Checks the episode's length against [`MAX_TICKS_PER_EPISODE`] before anything runs.
 fn check_ticks(time_limit: f64, tick_rate: f64) -> Result<u64> {
     let ticks = (time_limit * tick_rate).round();
@@ -296,7 +265,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let res = run_episode_with(&world, controller.as_mut(), &cfg, &mut |p| {
         pic.add(p);
         if io_error.is_none() {
-            io_error = write_trajectory_row(&mut csv, p).err();
+            io_error = csv.write_all(trajectory_line(p).as_bytes()).err();
         }
     });
     if let Some(e) = io_error {
@@ -406,7 +375,7 @@ mod tests {
                     },
                     &mut |p| {
                         pic.add(p);
-                        write_trajectory_row(&mut csv, p).unwrap();
+                        csv.extend_from_slice(trajectory_line(p).as_bytes());
                     },
                 );
                 assert_eq!(

@@ -52,8 +52,7 @@
 
 use std::fmt::Write as _;
 use std::io::{Cursor, Write as _};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 use crate::error::EnvError;
 use crate::fileio::{MAX_IMAGE_FILE_BYTES, read_regular_file};
@@ -795,43 +794,14 @@ pub(crate) fn pgm_bytes(path: &Path, grid: &Grid) -> Result<Vec<u8>, EnvError> {
 /// A crash at any moment leaves the old file or the new one (and perhaps a stale
 /// temporary file, which results folders clean up when they are next opened).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), EnvError> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let fail = |what: &str, e: std::io::Error| {
-        EnvError::new(path.display(), format!("cannot write ({what}): {e}"))
-    };
-    let Some(name) = path.file_name() else {
-        return Err(EnvError::new(
+    let mut w = crate::fileio::AtomicWriter::create(path)?;
+    w.write_all(bytes).map_err(|e| {
+        EnvError::new(
             path.display(),
-            "cannot write: the path has no file name",
-        ));
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(
-        ".{}.{}.tmp",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let tmp = dir.join(tmp_name);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp).map_err(|e| fail("temporary file", e))?;
-        f.write_all(bytes).map_err(|e| fail("temporary file", e))?;
-        f.sync_all().map_err(|e| fail("temporary file", e))?;
-        drop(f);
-        std::fs::rename(&tmp, path).map_err(|e| fail("renaming the temporary file", e))?;
-        // The rename is durable only once the folder's entry is on disk.
-        std::fs::File::open(&dir)
-            .and_then(|d| d.sync_all())
-            .map_err(|e| fail("syncing the folder", e))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+            format!("cannot write (temporary file): {e}"),
+        )
+    })?;
+    w.commit()
 }
 
 /// At most 60 characters of `s`, for quoting file content in messages.
