@@ -11,7 +11,9 @@ use std::time::Duration;
 
 use bugnav_env::load::{ImportOptions, load_map};
 use bugnav_sim::World;
-use fuzzing::{Campaign, Rng, Verdict, mutate, one_line_error, repo_file, safe_episode};
+use fuzzing::{
+    Campaign, Rng, SEED_EVERY, Verdict, mutated_seed, one_line_error, repo_file, safe_episode,
+};
 
 const DICTIONARY: &[&str] = &[
     "[[walls]]\ntype = \"segment\"\nfrom = [0.0, 0.0]\nto = [1.0, 1.0]\n",
@@ -57,22 +59,17 @@ fn corpus() -> &'static Vec<Vec<u8>> {
 }
 
 fn input(rng: &mut Rng, index: u64) -> Vec<(String, Vec<u8>)> {
-    let corpus = corpus();
-    let mut bytes = rng.pick(corpus).clone();
-    // Every 64th input is a seed as it is: those must be accepted.
-    if !index.is_multiple_of(64) {
-        for _ in 0..1 + rng.below(4) {
-            mutate(rng, &mut bytes, corpus, DICTIONARY);
-        }
-    }
-    vec![("map.toml".into(), bytes)]
+    vec![(
+        "map.toml".into(),
+        mutated_seed(rng, index, corpus(), DICTIONARY),
+    )]
 }
 
 fn check(dir: &Path, index: u64) -> Verdict {
     let path = dir.join("map.toml");
     match load_map(&path, &ImportOptions::default()) {
         Err(e) => {
-            if index.is_multiple_of(64) {
+            if index.is_multiple_of(SEED_EVERY) {
                 return Verdict::Violation(format!("an example map is refused: {e}"));
             }
             one_line_error(&e.to_string(), &path.display().to_string())

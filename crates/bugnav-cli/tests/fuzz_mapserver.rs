@@ -12,7 +12,9 @@ use std::time::Duration;
 use bugnav_env::load::{ExportOptions, ImportOptions, load_map, save_map};
 use bugnav_mapio::{Endpoints, ImageOptions};
 use bugnav_sim::{Map, World};
-use fuzzing::{Campaign, Rng, Verdict, mutate, one_line_error, repo_file, safe_episode};
+use fuzzing::{
+    Campaign, Rng, SEED_EVERY, Verdict, mutate, one_line_error, repo_file, safe_episode,
+};
 
 const YAML_DICTIONARY: &[&str] = &[
     "image: /dev/zero\n",
@@ -159,7 +161,7 @@ fn mutate_image(rng: &mut Rng, bytes: &mut Vec<u8>) {
 
 fn input(rng: &mut Rng, index: u64) -> Vec<(String, Vec<u8>)> {
     let s = seeds();
-    let pristine = index.is_multiple_of(64);
+    let pristine = index.is_multiple_of(SEED_EVERY);
     match index % 5 {
         // map_server: YAML + PGM, or + PNG.
         0..=2 => {
@@ -261,7 +263,7 @@ fn check(dir: &Path, index: u64) -> Verdict {
                 })
                 .unwrap_or_else(|| path.display().to_string());
             let verdict = one_line_error(&text, &origin);
-            if index.is_multiple_of(64) && index % 5 != 4 {
+            if index.is_multiple_of(SEED_EVERY) && index % 5 != 4 {
                 // A seed as written by bugnav must be read back.
                 return Verdict::Violation(format!("a seed is refused: {text}"));
             }

@@ -9,7 +9,7 @@ use std::sync::OnceLock;
 use std::time::Duration;
 
 use bugnav_study::study::Study;
-use fuzzing::{Campaign, Rng, Verdict, mutate, one_line_error, repo_file};
+use fuzzing::{Campaign, Rng, SEED_EVERY, Verdict, mutated_seed, one_line_error, repo_file};
 
 const DICTIONARY: &[&str] = &[
     "[[experiment]]\nname = \"x\"\nalgorithms = [\"wf\"]\nenvironments = { generated = 1 }\n",
@@ -72,14 +72,10 @@ fn corpus() -> &'static Vec<Vec<u8>> {
 }
 
 fn input(rng: &mut Rng, index: u64) -> Vec<(String, Vec<u8>)> {
-    let corpus = corpus();
-    let mut bytes = rng.pick(corpus).clone();
-    if !index.is_multiple_of(64) {
-        for _ in 0..1 + rng.below(4) {
-            mutate(rng, &mut bytes, corpus, DICTIONARY);
-        }
-    }
-    vec![("study.toml".into(), bytes)]
+    vec![(
+        "study.toml".into(),
+        mutated_seed(rng, index, corpus(), DICTIONARY),
+    )]
 }
 
 fn check(dir: &Path, index: u64) -> Verdict {
@@ -90,7 +86,7 @@ fn check(dir: &Path, index: u64) -> Verdict {
     let base = repo_file("examples/studies");
     match Study::from_toml(&text, origin, &base) {
         Err(e) => {
-            if index.is_multiple_of(64) {
+            if index.is_multiple_of(SEED_EVERY) {
                 return Verdict::Violation(format!("a seed study is refused: {e}"));
             }
             one_line_error(&e.to_string(), origin)

@@ -174,6 +174,22 @@ pub fn mutate(rng: &mut Rng, input: &mut Vec<u8>, corpus: &[Vec<u8>], dictionary
     }
 }
 
+/// Every this many inputs, a seed goes in unmutated: those must be accepted (a check
+/// that the campaign is not refusing everything for a reason of its own).
+pub const SEED_EVERY: u64 = 64;
+
+/// Input `index` of a campaign over one file: a seed from `corpus`, mutated 1 to 4 times
+/// (left as it is every [`SEED_EVERY`] inputs).
+pub fn mutated_seed(rng: &mut Rng, index: u64, corpus: &[Vec<u8>], dictionary: &[&str]) -> Vec<u8> {
+    let mut bytes = rng.pick(corpus).clone();
+    if !index.is_multiple_of(SEED_EVERY) {
+        for _ in 0..1 + rng.below(4) {
+            mutate(rng, &mut bytes, corpus, dictionary);
+        }
+    }
+    bytes
+}
+
 /// Byte ranges of the lines (with their newline).
 pub fn line_spans(input: &[u8]) -> Vec<(usize, usize)> {
     let mut v = Vec::new();
