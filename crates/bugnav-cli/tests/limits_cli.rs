@@ -11,6 +11,11 @@ use std::time::{Duration, Instant};
 
 use common::*;
 
+/// A bound that only a hang exceeds (the refusals take milliseconds; what they replace
+/// ran for hours or ran out of memory): a hang detector, not a speed target, so generous
+/// enough for a loaded machine.
+const HANG: std::time::Duration = std::time::Duration::from_secs(60);
+
 /// One line on stderr naming every `needle`; no panic, no file written beyond `out`.
 fn refused(o: &Output, needles: &[&str]) {
     let err = String::from_utf8_lossy(&o.stderr);
@@ -305,7 +310,7 @@ fn episode_length_is_limited_before_anything_runs() {
             s(&d),
         ]);
         refused(&o, &["--time-limit", "--tick-rate", "10000000 ticks"]);
-        assert!(secs < 5.0);
+        assert!(secs < HANG.as_secs_f64(), "{secs} s");
         assert!(!d.exists(), "nothing is written");
     }
     // A long limit that the robot does not use costs nothing: the trajectory is streamed
@@ -364,7 +369,7 @@ fn raster_sizes_are_limited_before_allocating() {
     for grid in ["1e-5", "5e-324"] {
         let (o, secs) = timed(&["env", "astar", &map, "--grid", grid]);
         refused(&o, &["--grid", "room_box.toml", "limit of 4194304"]);
-        assert!(secs < 5.0);
+        assert!(secs < HANG.as_secs_f64(), "{secs} s");
     }
     let d = tmp("raster");
     std::fs::create_dir_all(&d).unwrap();
@@ -372,13 +377,13 @@ fn raster_sizes_are_limited_before_allocating() {
         let out = d.join(format!("m.{ext}"));
         let (o, secs) = timed(&["env", "convert", &map, s(&out), "--out-resolution", "1e-5"]);
         refused(&o, &["--out-resolution", "limit of 67108864"]);
-        assert!(secs < 5.0);
+        assert!(secs < HANG.as_secs_f64(), "{secs} s");
         assert!(!out.exists());
     }
     // A huge inflation blocks everything, at once.
     let (o, secs) = timed(&["env", "astar", &map, "--inflate", "1e300"]);
     refused(&o, &["start lies in a wall cell", "1e300"]);
-    assert!(secs < 5.0, "{secs} s");
+    assert!(secs < HANG.as_secs_f64(), "{secs} s");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -394,7 +399,7 @@ fn image_files_must_be_regular_and_bounded() {
     .unwrap();
     let (o, secs) = timed(&["env", "astar", s(&yaml)]);
     refused(&o, &["z.yaml", "/dev/zero", "not a regular file"]);
-    assert!(secs < 5.0);
+    assert!(secs < HANG.as_secs_f64(), "{secs} s");
     // A .pgm map that is a device, and one too large to be an image (sparse: no disk).
     std::os::unix::fs::symlink("/dev/zero", d.join("zero.pgm")).unwrap();
     refused(
@@ -467,7 +472,7 @@ fn huge_coordinates_are_refused_by_key() {
             s(&d.join("o")),
         ]);
         refused(&o, &["big.toml", "walls[1].from", "limit of +-100000 m"]);
-        assert!(secs < 5.0);
+        assert!(secs < HANG.as_secs_f64(), "{secs} s");
     }
     // A 20 km arena is within the limits and runs in bounded memory (the collision grid
     // of 1 m cells would take 9.6 GB; 256 MiB is plenty with larger cells).

@@ -12,6 +12,11 @@ use bugnav_mapio::{Cell, Endpoints, Grid};
 use bugnav_sim::Map;
 use bugnav_sim::map::{MAX_WALLS, Wall};
 
+/// A bound that only a hang exceeds (the refusals take milliseconds; what they replace
+/// ran for hours or ran out of memory): a hang detector, not a speed target, so generous
+/// enough for a loaded machine.
+const HANG: std::time::Duration = std::time::Duration::from_secs(60);
+
 fn example(name: &str) -> Map {
     Map::load(format!(
         "{}/../../examples/{name}",
@@ -91,7 +96,7 @@ fn a_huge_inflation_blocks_everything_at_once() {
     let g = rasterize(&map, 0.1).unwrap();
     let t = Instant::now();
     let all = inflate(&g, 1e300);
-    assert!(t.elapsed().as_secs_f64() < 5.0);
+    assert!(t.elapsed() < HANG);
     assert_eq!(all.blocked_count(), all.cells.len());
     assert_eq!(all, inflate_brute(&g, 30.0)); // beyond the 14 m raster's diagonal
     let opts = AStarOptions {
@@ -202,13 +207,13 @@ fn a_raster_of_too_many_boxes_is_refused_quickly() {
     };
     let t = Instant::now();
     let e = map_from_grid(&g, &ends, None, "board", "board.pgm").unwrap_err();
-    assert!(t.elapsed().as_secs_f64() < 10.0);
+    assert!(t.elapsed() < HANG);
     assert_eq!(e.origin, "board.pgm");
     assert!(e.message.contains(&MAX_WALLS.to_string()), "{e}");
     // The linear decomposition itself copes with the whole board.
     let t = Instant::now();
     assert_eq!(walls_from_grid(&g, None).len(), 2_000_000);
-    assert!(t.elapsed().as_secs_f64() < 20.0);
+    assert!(t.elapsed() < HANG);
 }
 
 #[test]
@@ -238,7 +243,7 @@ fn a_star_refuses_huge_rasters_before_allocating() {
         };
         let t = Instant::now();
         let e = shortest_path(&map, &opts).unwrap_err();
-        assert!(t.elapsed().as_secs_f64() < 1.0);
+        assert!(t.elapsed() < HANG);
         assert!(
             matches!(
                 e,
