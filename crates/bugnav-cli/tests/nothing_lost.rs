@@ -304,6 +304,20 @@ fn studies_are_checked_before_the_first_byte_is_written() {
         !out.exists(),
         "--out was created before the study was checked"
     );
+    // Generator settings that pass their range checks but give no connected layout.
+    let g = root.join("gen.toml");
+    std::fs::write(
+        &g,
+        "name = \"gen\"\n[[experiment]]\nname = \"x\"\nalgorithms = [\"com1\"]\nenvironments = { generated = 2, generator = { corridor_density = 0.0001 } }\n",
+    )
+    .unwrap();
+    let out = root.join("gen-out");
+    let err = fails(&sweep(&g, &out, &[]));
+    assert!(err.contains("no connected layout"), "{err}");
+    assert!(
+        !out.exists(),
+        "--out was created before the environments were made"
+    );
     // Limits: every one refused at once, with one line naming the key and the limit.
     let cases = [
         (
