@@ -5,9 +5,12 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 
 use bugnav_mapio::write_atomic;
-use bugnav_study::output::{csv_field, csv_line, read_rows, trajectory_csv};
+use bugnav_sim::episode::EpisodeConfig;
+use bugnav_study::output::{csv_field, csv_line, read_rows, stream_trajectory};
+
+use crate::run::PictureData;
 use bugnav_study::row::Value;
-use bugnav_study::runner::{episode_environment, run_one};
+use bugnav_study::runner::{episode_environment, run_one_observed};
 
 /// The row as a JSON object, columns in file order.
 fn row_json(columns: &[(&'static str, Value)]) -> String {
@@ -37,17 +40,23 @@ pub fn rerun(dir: &Path, id: u64, out: &Path) -> Result<()> {
         );
     };
     let (world, astar) = episode_environment(&study, &key)?;
-    let (row, res) = run_one(&study, &key, &world, astar, true);
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create --out {}", out.display()))?;
-    write_atomic(&out.join("trajectory.csv"), trajectory_csv(&res).as_bytes())?;
+    let ticks = (study.file.time_limit * EpisodeConfig::default().tick_rate).round() as u64;
+    let mut pic = PictureData::new(ticks + 1);
+    let ((row, _), written) = stream_trajectory(
+        &out.join("trajectory.csv"),
+        |observer| run_one_observed(&study, &key, &world, astar, false, Some(observer)),
+        |p| pic.add(p),
+    );
+    written?;
     let title = format!(
         "episode {id}: {} in {} ({}), {}",
         row.algorithm, row.environment, row.experiment, row.outcome
     );
     write_atomic(
         &out.join("run.svg"),
-        crate::run::picture(&world.map, &res, &title).as_bytes(),
+        pic.render(&world.map, &title).as_bytes(),
     )?;
     write_atomic(
         &out.join("summary.json"),

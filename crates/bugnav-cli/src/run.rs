@@ -1,6 +1,5 @@
 //! `bugnav run`: one episode, written out.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -9,18 +8,15 @@ use serde::Serialize;
 
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
 use bugnav_core::{Events, Vec2};
-use bugnav_sim::episode::{
-    EpisodeConfig, EpisodeResult, MAX_TICKS_PER_EPISODE, Sample, run_episode_with,
-};
+use bugnav_sim::episode::{EpisodeConfig, MAX_TICKS_PER_EPISODE, Sample, run_episode_with};
 use bugnav_sim::registry::{self, AlgorithmInfo, ControllerParams};
 use bugnav_sim::seeds::{Purpose, derive};
 use bugnav_sim::{Map, World};
 use bugnav_viz::{Marker, Picture, Track};
 
 use bugnav_mapio::error::compact;
-use bugnav_mapio::fileio::AtomicWriter;
 use bugnav_mapio::write_atomic;
-use bugnav_study::output::{TRAJECTORY_HEADER, trajectory_line};
+use bugnav_study::output::stream_trajectory;
 
 fn parse_algo(name: &str) -> Result<&'static AlgorithmInfo, String> {
     registry::find(name).map_err(|e| e.to_string())
@@ -119,7 +115,7 @@ const MAX_PICTURE_MARKERS: usize = 10_000;
 
 /// The samples a picture of a run needs, gathered as they come: the tracks (every
 /// `stride`-th sample and the last) and the marked events.
-struct PictureData {
+pub(crate) struct PictureData {
     stride: u64,
     seen: u64,
     estimate: Vec<Vec2>,
@@ -131,7 +127,7 @@ struct PictureData {
 
 impl PictureData {
     /// For a run of at most `samples` samples.
-    fn new(samples: u64) -> Self {
+    pub(crate) fn new(samples: u64) -> Self {
         let stride = samples.div_ceil(MAX_PICTURE_POINTS).max(1);
         let reserve = samples.min(MAX_PICTURE_POINTS) as usize + 1;
         PictureData {
@@ -144,7 +140,7 @@ impl PictureData {
         }
     }
 
-    fn add(&mut self, p: &Sample) {
+    pub(crate) fn add(&mut self, p: &Sample) {
         if self.seen.is_multiple_of(self.stride) {
             self.estimate.push(p.estimate);
             self.truth.push(p.pose.position);
@@ -158,7 +154,7 @@ impl PictureData {
         }
     }
 
-    fn render(mut self, map: &Map, title: &str) -> String {
+    pub(crate) fn render(mut self, map: &Map, title: &str) -> String {
         if let Some((e, t)) = self.last.take() {
             self.estimate.push(e);
             self.truth.push(t);
@@ -194,16 +190,6 @@ impl PictureData {
         }
         pic.render()
     }
-}
-
-/// The picture of a run: the map, the true and estimated trajectories, and the hit,
-/// leave and reversal points.
-pub fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
-    let mut data = PictureData::new(res.trajectory.len() as u64);
-    for p in &res.trajectory {
-        data.add(p);
-    }
-    data.render(map, title)
 }
 
 /// Checks the episode's length against [`MAX_TICKS_PER_EPISODE`] before anything runs.
@@ -258,20 +244,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create --out {}", args.out.display()))?;
     let out = |name: &str| -> PathBuf { Path::new(&args.out).join(name) };
-    let csv_path = out("trajectory.csv");
-    let mut csv = AtomicWriter::create(&csv_path)?;
-    let mut io_error = csv.write_all(TRAJECTORY_HEADER.as_bytes()).err();
     let mut pic = PictureData::new(max_ticks + 1);
-    let res = run_episode_with(&world, controller.as_mut(), &cfg, &mut |p| {
-        pic.add(p);
-        if io_error.is_none() {
-            io_error = csv.write_all(trajectory_line(p).as_bytes()).err();
-        }
-    });
-    if let Some(e) = io_error {
-        bail!("{}: cannot write: {e}", csv_path.display());
-    }
-    csv.commit()?;
+    let (res, written) = stream_trajectory(
+        &out("trajectory.csv"),
+        |observer| run_episode_with(&world, controller.as_mut(), &cfg, observer),
+        |p| pic.add(p),
+    );
+    written?;
     let title = format!(
         "{} in {}: {} ({:.1} s)",
         algo.name,
@@ -328,6 +307,18 @@ pub fn run(args: &RunArgs) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use bugnav_sim::episode::EpisodeResult;
+    use bugnav_study::output::{TRAJECTORY_HEADER, trajectory_line};
+
+    /// The picture of a recorded run: the map, the true and estimated trajectories, and the
+    /// hit, leave and reversal points (the tests compare it with the streamed one).
+    fn picture(map: &Map, res: &EpisodeResult, title: &str) -> String {
+        let mut data = PictureData::new(res.trajectory.len() as u64);
+        for p in &res.trajectory {
+            data.add(p);
+        }
+        data.render(map, title)
+    }
     use bugnav_sim::episode::run_episode;
     use bugnav_sim::noise::NoiseModel;
 

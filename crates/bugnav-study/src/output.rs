@@ -16,6 +16,7 @@ use std::sync::Arc;
 
 use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
+use bugnav_mapio::fileio::AtomicWriter;
 use bugnav_sim::episode::{EpisodeResult, Sample};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
@@ -402,4 +403,61 @@ pub fn trajectory_csv(res: &EpisodeResult) -> String {
         s.push_str(&trajectory_line(p));
     }
     s
+}
+
+/// Runs an episode (`run`, handed the sample observer) while writing its trajectory CSV
+/// to `path` sample by sample ([`TRAJECTORY_HEADER`], then a [`trajectory_line`] each),
+/// atomically: the file appears complete, or not at all. Each sample also goes to `also`
+/// (a picture, say). Long episodes stream to disk in constant memory.
+///
+/// ```
+/// use bugnav_sim::{Map, World, episode::{run_episode_with, EpisodeConfig}};
+/// use bugnav_core::algorithms::wf::WallFollowOnly;
+/// let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
+/// let world = World::new(Map::load(map).unwrap());
+/// let path = std::env::temp_dir().join(format!("bugnav-doc-stream-{}.csv", std::process::id()));
+/// let cfg = EpisodeConfig { time_limit: 5.0, record_trajectory: false, ..EpisodeConfig::default() };
+/// let mut samples = 0;
+/// let (res, written) = bugnav_study::output::stream_trajectory(
+///     &path,
+///     |o| run_episode_with(&world, &mut WallFollowOnly::as_run(0), &cfg, o),
+///     |_| samples += 1,
+/// );
+/// written.unwrap();
+/// let text = std::fs::read_to_string(&path).unwrap();
+/// assert_eq!(text.lines().count(), 1 + samples);
+/// assert_eq!(samples, res.ticks as usize + 1); // every tick, then the final row
+/// # std::fs::remove_file(&path).unwrap();
+/// ```
+pub fn stream_trajectory<T>(
+    path: &Path,
+    run: impl FnOnce(&mut dyn FnMut(&Sample)) -> T,
+    mut also: impl FnMut(&Sample),
+) -> (T, Result<(), OutputError>) {
+    let mut file = AtomicWriter::create(path).map_err(|e| OutputError {
+        path: e.origin,
+        message: e.message,
+    });
+    let mut error: Option<OutputError> = None;
+    if let Ok(f) = &mut file
+        && let Err(e) = f.write_all(TRAJECTORY_HEADER.as_bytes())
+    {
+        error = Some(out_err(path, e));
+    }
+    let result = run(&mut |sample: &Sample| {
+        also(sample);
+        if let (Ok(f), None) = (&mut file, &error)
+            && let Err(e) = f.write_all(trajectory_line(sample).as_bytes())
+        {
+            error = Some(out_err(path, e));
+        }
+    });
+    let done = match (file, error) {
+        (Err(e), _) | (Ok(_), Some(e)) => Err(e),
+        (Ok(f), None) => f.commit().map_err(|e| OutputError {
+            path: e.origin,
+            message: e.message,
+        }),
+    };
+    (result, done)
 }

@@ -28,10 +28,8 @@ use bugnav_sim::registry::ControllerParams;
 use bugnav_sim::{Map, World};
 use thiserror::Error;
 
-use bugnav_mapio::fileio::AtomicWriter;
-
 use crate::folder::{FolderLock, InputFile, Provenance, input_hash, remove_stale_temporaries};
-use crate::output::{OutputError, ResultsWriter, TRAJECTORY_HEADER, trajectory_line};
+use crate::output::{OutputError, ResultsWriter, stream_trajectory};
 use crate::row::Row;
 use crate::study::{EnvironmentSource, EpisodeKey, Study};
 
@@ -369,35 +367,6 @@ pub fn run_one_observed(
     (row, res)
 }
 
-/// Runs an episode (`run`, given the sample observer) while writing its trajectory CSV to
-/// `path` sample by sample, atomically: the file appears complete, or not at all.
-fn stream_trajectory<T>(
-    path: &Path,
-    run: impl FnOnce(&mut dyn FnMut(&Sample)) -> (Row, T),
-) -> (Row, T, Result<(), RunError>) {
-    use std::io::Write as _;
-    let fail = |e: String| RunError::Folder(e);
-    let mut file = AtomicWriter::create(path).map_err(|e| fail(e.to_string()));
-    if let Ok(f) = &mut file
-        && let Err(e) = f.write_all(TRAJECTORY_HEADER.as_bytes())
-    {
-        file = Err(fail(format!("{}: {e}", path.display())));
-    }
-    let mut error: Option<RunError> = None;
-    let (row, res) = run(&mut |sample: &Sample| {
-        if let (Ok(f), None) = (&mut file, &error)
-            && let Err(e) = f.write_all(trajectory_line(sample).as_bytes())
-        {
-            error = Some(fail(format!("{}: {e}", path.display())));
-        }
-    });
-    let done = match (file, error) {
-        (Err(e), _) | (Ok(_), Some(e)) => Err(e),
-        (Ok(f), None) => f.commit().map_err(|e| fail(e.to_string())),
-    };
-    (row, res, done)
-}
-
 /// Writes `text` to `dir/name` atomically.
 fn write_file(dir: &Path, name: &str, text: &str) -> Result<(), RunError> {
     bugnav_mapio::write_atomic(&dir.join(name), text.as_bytes())
@@ -702,16 +671,23 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
                         let path = out
                             .join("trajectories")
                             .join(format!("episode_{:06}.csv", key.index));
-                        stream_trajectory(&path, |observer| {
-                            run_one_observed(
-                                study,
-                                &key,
-                                &env.world,
-                                env.astar,
-                                false,
-                                Some(observer),
-                            )
-                        })
+                        {
+                            let ((row, res), written) = stream_trajectory(
+                                &path,
+                                |observer| {
+                                    run_one_observed(
+                                        study,
+                                        &key,
+                                        &env.world,
+                                        env.astar,
+                                        false,
+                                        Some(observer),
+                                    )
+                                },
+                                |_| {},
+                            );
+                            (row, res, written.map_err(RunError::from))
+                        }
                     } else {
                         let (row, res) = run_one(study, &key, &env.world, env.astar, false);
                         (row, res, Ok(()))
