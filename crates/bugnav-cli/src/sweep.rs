@@ -1,6 +1,7 @@
 //! `bugnav sweep` and `bugnav study`: run a study, with a progress bar, stoppable with
 //! Ctrl-C (finished episodes stay on disk, the files stay valid).
 
+use std::io::IsTerminal as _;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -147,18 +148,27 @@ fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
     }
     let shard = flags.shard.unwrap_or(Shard::WHOLE);
     let total = shard.len(study.episodes());
-    let bar = if std::env::var_os("CI").is_some() {
-        ProgressBar::hidden()
-    } else {
+    // On a terminal a bar; elsewhere (a Slurm log, a pipe, CI) a plain line at every
+    // tenth of the episodes, so that a batch job's log shows progress.
+    let terminal = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    let bar = if terminal {
         ProgressBar::new(total)
+    } else {
+        ProgressBar::hidden()
     };
+    let lines = std::sync::Mutex::new(LogProgress::new(total));
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} episodes  {per_sec}  ETA {eta}  {msg}")
             .expect("valid template"),
     );
     bar.set_message(study.file.name.clone());
     let started = Instant::now();
-    let progress = |done: u64, _total: u64| bar.set_position(done);
+    let progress = |done: u64, _total: u64| {
+        bar.set_position(done);
+        if !terminal {
+            lines.lock().expect("no poisoning").update(done);
+        }
+    };
     let summary = run_study(
         study,
         &flags.out,
@@ -209,4 +219,62 @@ fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
         std::process::exit(130);
     }
     Ok(())
+}
+
+/// Progress as plain lines on stderr, one at every tenth of the episodes: done/total,
+/// the rate of the episodes run now (those recovered from an interrupted run aside) and
+/// the time left at that rate.
+struct LogProgress {
+    total: u64,
+    started: Instant,
+    /// The episodes already on disk when the sweep started (the first update).
+    resumed: Option<u64>,
+    /// The next tenth to report, 1 to 10.
+    next: u64,
+}
+
+impl LogProgress {
+    fn new(total: u64) -> Self {
+        LogProgress {
+            total,
+            started: Instant::now(),
+            resumed: None,
+            next: 1,
+        }
+    }
+
+    fn update(&mut self, done: u64) {
+        let resumed = *self.resumed.get_or_insert(done);
+        if self.total == 0 {
+            return;
+        }
+        let mut reached = None;
+        while self.next <= 10 && done * 10 >= self.next * self.total {
+            reached = Some(self.next);
+            self.next += 1;
+        }
+        // Tenths passed before this run started are not reported.
+        if reached.is_none() || done == resumed {
+            return;
+        }
+        let secs = self.started.elapsed().as_secs_f64();
+        let rate = (done - resumed) as f64 / secs.max(1e-9);
+        let left = (self.total - done) as f64 / rate.max(1e-9);
+        eprintln!(
+            "progress: {done}/{} episodes ({} %), {rate:.0} episodes/s, ETA {}",
+            self.total,
+            100 * done / self.total,
+            human_duration(left)
+        );
+    }
+}
+
+/// "42 s", "3 min 05 s", "2 h 07 min".
+fn human_duration(secs: f64) -> String {
+    let s = secs.round() as u64;
+    match s {
+        0..=59 => format!("{s} s"),
+        60..=3599 => format!("{} min {:02} s", s / 60, s % 60),
+        _ => format!("{} h {:02} min", s / 3600, (s % 3600) / 60),
+    }
 }

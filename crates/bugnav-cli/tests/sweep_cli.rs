@@ -128,3 +128,58 @@ fn ctrl_c_stops_cleanly_with_every_finished_episode_on_disk() {
     );
     assert!(out.join("runs.parquet").exists() && !out.join("runs.csv.part").exists());
 }
+
+#[test]
+fn without_a_terminal_progress_is_a_line_at_every_tenth() {
+    let out = tmp("sweep-progress");
+    let study = repo("examples/studies/smoke.toml");
+    let o = bugnav(&["sweep", &study, "--out", out.to_str().unwrap()]);
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("progress: "))
+        .collect();
+    assert_eq!(lines.len(), 10, "{err}");
+    assert!(
+        lines[0].starts_with("progress: 30/300 episodes (10 %), "),
+        "{err}"
+    );
+    assert!(
+        lines[9].starts_with("progress: 300/300 episodes (100 %), "),
+        "{err}"
+    );
+    assert!(
+        lines.iter().all(|l| l.contains("episodes/s, ETA ")),
+        "{err}"
+    );
+    // A resumed sweep reports only the tenths it reaches itself.
+    let rows = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let half: String = rows
+        .lines()
+        .take(1 + 160)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(out.join("runs.csv"), half).unwrap();
+    std::fs::remove_file(out.join("runs.parquet")).unwrap();
+    let provenance = std::fs::read_to_string(out.join("provenance.json")).unwrap();
+    std::fs::write(
+        out.join("provenance.json"),
+        provenance
+            .replace("\"complete\": true", "\"complete\": false")
+            .replace("\"written\": 300", "\"written\": 160"),
+    )
+    .unwrap();
+    let o = bugnav(&["sweep", &study, "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("progress: "))
+        .collect();
+    assert_eq!(lines.len(), 5, "{err}");
+    assert!(
+        lines[0].starts_with("progress: 180/300 episodes (60 %), "),
+        "{err}"
+    );
+}
