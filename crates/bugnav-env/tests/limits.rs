@@ -1,6 +1,7 @@
 //! Resource limits of rasters, A* and conversions: refused before allocating, linear work
 //! where the old code was quadratic, and the same results as before on ordinary inputs.
 
+use bugnav_core::rng::Pcg32;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -32,25 +33,10 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-/// splitmix64: a small deterministic generator for the random grids.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e3779b97f4a7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d049bb133111eb);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-}
-
-fn random_grid(rng: &mut Rng, w: usize, h: usize, density: u64) -> Grid {
+fn random_grid(rng: &mut Pcg32, w: usize, h: usize, density: u64) -> Grid {
     let mut g = Grid::new(w, h, 0.1, [-1.0, 2.0]);
     for c in g.cells.iter_mut() {
-        *c = match rng.below(100) {
+        *c = match rng.below(100) as u64 {
             x if x < density => Cell::Occupied,
             x if x < density + 3 => Cell::Unknown,
             _ => Cell::Free,
@@ -61,7 +47,7 @@ fn random_grid(rng: &mut Rng, w: usize, h: usize, density: u64) -> Grid {
 
 #[test]
 fn inflation_equals_stamping_every_disc() {
-    let mut rng = Rng(11);
+    let mut rng = Pcg32::new(11);
     for case in 0..300 {
         let (w, h) = (1 + rng.below(40) as usize, 1 + rng.below(40) as usize);
         let g = random_grid(&mut rng, w, h, [0, 1, 2, 10, 40][case % 5]);
@@ -173,7 +159,7 @@ fn walls_reference(grid: &Grid, thickness: Option<f64>) -> Vec<Wall> {
 
 #[test]
 fn linear_decomposition_equals_the_first_one() {
-    let mut rng = Rng(5);
+    let mut rng = Pcg32::new(5);
     for case in 0..400 {
         let (w, h) = (1 + rng.below(30) as usize, 1 + rng.below(30) as usize);
         let g = random_grid(&mut rng, w, h, [5, 30, 60, 97][case % 4]);

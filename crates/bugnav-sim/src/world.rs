@@ -381,21 +381,9 @@ mod tests {
         }
     }
 
-    /// A small deterministic generator (splitmix64) for the random maps below.
-    struct Rng(u64);
-    impl Rng {
-        fn unit(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9e3779b97f4a7c15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94d049bb133111eb);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
     #[test]
     fn row_scan_lists_exactly_what_the_bounding_box_scan_lists() {
-        let mut rng = Rng(7);
+        let mut rng = bugnav_core::rng::Pcg32::new(7);
         // Fewer of the large worlds: the reference scans whole bounding boxes.
         for (half, maps) in [(3.0, 20), (10.0, 20), (40.0, 20), (5e3, 2), (1e5, 2)] {
             for _ in 0..maps {
@@ -403,8 +391,8 @@ mod tests {
                 for _ in 0..30 {
                     let mut p = || {
                         [
-                            (rng.unit() * 2.0 - 1.0) * half,
-                            (rng.unit() * 2.0 - 1.0) * half,
+                            (rng.next_f64() * 2.0 - 1.0) * half,
+                            (rng.next_f64() * 2.0 - 1.0) * half,
                         ]
                     };
                     let (from, to) = (p(), p());
@@ -420,8 +408,8 @@ mod tests {
                     });
                     walls.push(Wall::Box {
                         center: p(),
-                        size: [rng.unit() * half, rng.unit() * 3.0 + 0.01],
-                        angle: rng.unit() * 7.0,
+                        size: [rng.next_f64() * half, rng.next_f64() * 3.0 + 0.01],
+                        angle: rng.next_f64() * 7.0,
                     });
                 }
                 let w = World::new(map_with(walls, half));

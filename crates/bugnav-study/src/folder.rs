@@ -175,24 +175,13 @@ impl Provenance {
     }
 }
 
-/// The hash of a map file's content, as recorded in [`InputFile`]: its bytes, and for a
-/// map_server YAML its image's bytes after them (when the YAML names one that exists).
+/// The hash of a map file's content, as recorded in [`InputFile`]: the bytes of every
+/// file that reading the map reads ([`bugnav_env::load::input_files`]: the file, and for a
+/// map_server YAML its image after it).
 pub fn input_hash(path: &Path) -> Result<u64, String> {
-    let mut bytes =
-        std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-    let yaml = matches!(
-        path.extension().and_then(|x| x.to_str()),
-        Some("yaml" | "yml")
-    );
-    if yaml
-        && let Ok(text) = std::str::from_utf8(&bytes)
-        && let Ok(y) =
-            bugnav_mapio::mapserver::parse_map_server_yaml(text, &path.display().to_string())
-    {
-        let image = path.parent().unwrap_or(Path::new("")).join(&y.image);
-        if let Ok(img) = std::fs::read(&image) {
-            bytes.extend_from_slice(&img);
-        }
+    let mut bytes = Vec::new();
+    for f in bugnav_env::load::input_files(path).map_err(|e| e.to_string())? {
+        bytes.extend(std::fs::read(&f).map_err(|e| format!("{}: cannot read: {e}", f.display()))?);
     }
     Ok(bugnav_sim::seeds::fnv1a(&bytes))
 }
