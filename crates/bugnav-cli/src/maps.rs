@@ -42,7 +42,7 @@ pub struct MapArgs {
     /// Images: which pixels are walls [default: black].
     #[arg(long, value_enum, help_heading = "Reading maps")]
     pub walls: Option<WallsArg>,
-    /// The authors' map PNGs (reference section 7): 0.1 m/px, centred, rows are X, white walls,
+    /// The authors' map PNGs (docs/as-run.md section 7): 0.1 m/px, centred, rows are X, white walls,
     /// start -5.5,-5.5 facing +x, target 4,4. Other flags still override.
     #[arg(long, help_heading = "Reading maps")]
     pub authors: bool,

@@ -3,7 +3,7 @@
 use crate::geometry::Vec2;
 use crate::sensors::Scan;
 
-/// A motion command in the authors' "twist units" (reference section 1.1).
+/// A motion command in the authors' "twist units" (docs/as-run.md section 1.1).
 ///
 /// The controllers were tuned in these units: `v = 1` is full forward speed and
 /// `w = 2.5` the turn-in-place rate. On the FootBot one unit is 0.34349 m/s (or rad/s);
@@ -26,7 +26,7 @@ impl Twist {
 }
 
 /// What the controller knows of the target: where it is relative to the robot's
-/// *estimated* position (reference section 1.3). It is never computed from the true pose.
+/// *estimated* position (docs/as-run.md section 1.3). It is never computed from the true pose.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TargetReading {
     /// Target minus estimated position, world axes, m.

@@ -85,7 +85,7 @@ impl Neg for Vec2 {
 }
 
 /// Wraps an angle to (-pi, pi], the convention of the ARGoS positioning sensor
-/// (reference section 1.2, item 4).
+/// (docs/as-run.md section 1.2, item 4).
 ///
 /// ```
 /// use bugnav_core::geometry::wrap_angle;

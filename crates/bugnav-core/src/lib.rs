@@ -13,7 +13,7 @@
 //!   the simulator (crate `bugnav-sim`) is one producer of observations, a real robot another.
 //! - All maths is `f64` through explicit [`libm`] calls, so the host simulation and a
 //!   microcontroller compute bit-identical controller outputs, and so the authors' literal
-//!   double-precision comparisons (reference section 2) keep their exact meaning.
+//!   double-precision comparisons (docs/as-run.md section 2) keep their exact meaning.
 //! - Randomness (the RANSAC fit, later recognition failures) comes from a seeded
 //!   [`rng::Pcg32`] owned by the controller: same seed, same run.
 //!

@@ -1,4 +1,4 @@
-//! The RANSAC wall estimate used by the bugs' hit test (reference section 1.2, item 3).
+//! The RANSAC wall estimate used by the bugs' hit test (docs/as-run.md section 1.2, item 3).
 //!
 //! The paper (section 3.3) says a RANSAC line fit through the front wedge estimates the
 //! wall's angle and so the true distance to it. The authors' code did this with
@@ -7,7 +7,7 @@
 //!
 //! 1. Only rays under 2 m count; with fewer than [`MIN_RAYS`] there is no estimate.
 //! 2. Each in-range wedge ray i gives the point (x_i, y_i) = (r_i sin(theta_i), r_i):
-//!    y is the raw range, not r cos(theta) (reference section 10, item 2).
+//!    y is the raw range, not r cos(theta) (docs/as-run.md section 10, item 2).
 //! 3. RANSAC fits y = a x + b: trials of 2 distinct points, inliers are points whose
 //!    absolute residual is strictly below the median absolute deviation of y; the best
 //!    trial has the most inliers (ties broken by R^2 on its inliers); at most 100 trials,

@@ -1,7 +1,7 @@
 //! The range-sensor layout the controllers are written for, and what one reading is.
 //!
 //! The authors modified the ARGoS FootBot's 24-reading proximity ring into single-beam
-//! range sensors of 2 m (paper section 3.2, Fig. 10b; reference section 1.2). The indices
+//! range sensors of 2 m (paper section 3.2, Fig. 10b; docs/as-run.md section 1.2). The indices
 //! below are the ones the authors' Python code assumes:
 //!
 //! | index | ray | angle (rad, 0 = ahead, + = left) |
@@ -101,7 +101,7 @@ impl Range {
 ///
 /// In the authors' code `direction = +1` keeps the wall on the robot's **left** (so the
 /// robot goes anticlockwise around obstacles). The paper's text calls `s_WF = 1`
-/// right-sided; bugnav follows the code (reference section 10, item 1).
+/// right-sided; bugnav follows the code (docs/as-run.md section 10, item 1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Side {
     /// Wall on the left (`s = +1`), the default of every bug.

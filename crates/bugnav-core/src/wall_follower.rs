@@ -1,12 +1,12 @@
 //! The wall follower that every bug algorithm shares (paper section 3.3, Fig. 10,
-//! appendix B, Algs. 6 and 7), as the authors' code ran it (reference section 2).
+//! appendix B, Algs. 6 and 7), as the authors' code ran it (docs/as-run.md section 2).
 //!
 //! The paper's pseudo-code gives the intent: turn away from a wall until aligned, follow
 //! it at `d_ref` using the two-ray perpendicular distance of the paper's equation (1),
 //! and make a wide turn when the front ray loses the wall at an outer corner. The code
 //! that produced the published results differs in detail, and bugnav follows the code:
 //!
-//! - "too close" is `r_min < d_ref + 0.1`, not `< d_ref` (reference 10.3);
+//! - "too close" is `r_min < d_ref + 0.1`, not `< d_ref` (as-run 10.3);
 //! - "aligned" is `|r_s - r_f cos 60deg| < 0.1`;
 //! - the alignment turn rate is 0.15, not the turn-in-place rate 2.5 (10.3);
 //! - around an outer corner the robot first drives straight for `d90` (0.805 m, with a
@@ -20,7 +20,7 @@
 //!
 //! The one deliberate change: the authors held one follower object per controller class
 //! for a whole batch, so its constants changed after the first leave of the process
-//! (reference section 2, "Which d_ref is in effect"; style.md "What to avoid"). Here a
+//! (docs/as-run.md section 2, "Which d_ref is in effect"). Here a
 //! follower belongs to one controller of one run, and its constants are parameters:
 //! [`WallFollowerParams::BUGS`] (d_ref 0.4, d90 0.805) is what the bugs ran with after
 //! that first leave, [`WallFollowerParams::WF_ONLY`] (0.5 / 0.875) what WF-only ran with.
@@ -124,7 +124,7 @@ impl WfState {
     }
 }
 
-/// The signals the follower reads each tick (reference section 2, "Inputs each tick").
+/// The signals the follower reads each tick (docs/as-run.md section 2, "Inputs each tick").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WfInputs {
     /// Side ray on the wall's side, `r_s` (as-run value: 1000 when out of range).
@@ -331,7 +331,7 @@ impl WallFollower {
         Twist::new(p.forward_speed, w)
     }
 
-    /// The ROTATE_AROUND_CORNER action (reference section 2, steps 1-5).
+    /// The ROTATE_AROUND_CORNER action (docs/as-run.md section 2, steps 1-5).
     fn around_corner(&mut self, s: f64, inp: WfInputs) -> Twist {
         let p = self.params;
         let mut cmd = Twist::STOP;
@@ -444,7 +444,7 @@ mod tests {
     }
 
     /// The rotate phase of the corner manoeuvre compares `psi - (psi + 1.5)` with -1.5 in
-    /// IEEE doubles (reference section 2): it never turns for psi < 0.5, and turns for
+    /// IEEE doubles (docs/as-run.md section 2): it never turns for psi < 0.5, and turns for
     /// some headings above, depending on rounding.
     #[test]
     fn rotate_phase_keeps_the_literal_double_comparison() {

@@ -1,7 +1,7 @@
 //! Export of a map as an ARGoS experiment file (`.argos`), so an environment can be
 //! cross-checked in the simulator the authors used: every wall a static box, the arena's
 //! edges as four more, a foot-bot at the start and a second, motionless one as the
-//! target "tower" (reference sections 1.3 and 5).
+//! target "tower" (docs/as-run.md sections 1.3 and 5).
 //!
 //! The controller is a placeholder Lua controller with the sensors the paper's robot
 //! used (proximity ring, positioning) and differential steering; ARGoS's foot-bot

@@ -1,5 +1,5 @@
 //! The A* optimum that trajectory lengths are normalised by (paper section 5.1;
-//! reference section 8).
+//! docs/as-run.md section 8).
 //!
 //! As the authors ran it: 8-connected on the occupancy raster, step cost 1 or sqrt(2)
 //! cells, a Euclidean heuristic (admissible, so lengths are optimal), corner cutting

@@ -41,7 +41,7 @@ use thiserror::Error;
 use crate::raster::map_from_grid;
 
 /// The generator's parameters. [`Default`] gives the values that produced the paper's
-/// maps (reference section 6.1, code of 17 Jan 2018 onwards).
+/// maps (docs/as-run.md section 6.1, code of 17 Jan 2018 onwards).
 #[derive(Clone, Debug, PartialEq)]
 pub struct GeneratorParams {
     /// Side of the square arena, m (the paper: 14).
@@ -201,7 +201,7 @@ impl GeneratorParams {
         (self.cell_size / self.resolution).round() as usize
     }
     /// The coarse cell of a world coordinate: `int(pos / cell + cells / 2)`, truncating
-    /// as C does (reference 6.1, step 1), clamped into the grid.
+    /// as C does (as-run 6.1, step 1), clamped into the grid.
     fn cell_of(&self, v: f64) -> usize {
         let c = (v / self.cell_size + (self.cells() / 2) as f64).trunc();
         (c.max(0.0) as usize).min(self.cells() - 1)

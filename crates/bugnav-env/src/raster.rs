@@ -6,7 +6,7 @@
 //! - [`walls_from_grid`]: blocked cells become boxes, one per maximal rectangle of a
 //!   greedy decomposition (runs along x, merged along y while they line up), optionally
 //!   thickened to a minimum wall thickness (the authors' 0.1 m lines became 0.2-0.4 m
-//!   boxes in ARGoS; reference section 6.1).
+//!   boxes in ARGoS; docs/as-run.md section 6.1).
 //!
 //! Without thickening the two are inverse: rasterizing the walls of a grid at its own
 //! resolution and origin gives the grid back, cell for cell (the round-trip tests rely

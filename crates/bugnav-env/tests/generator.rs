@@ -58,7 +58,7 @@ const PINNED: [u64; 3] = [
 fn corridor_walls_sit_on_the_papers_lattice() {
     // Corridor cells are 20 px, dilated by 4 px: their walls lie on pixel rows/columns
     // 16 and 3 (mod 20), 27 px (2.7 m) apart centre to centre, i.e. corridors 2.3-2.5 m
-    // wide once the walls are 0.2-0.4 m thick (reference 6.1, verified there on the
+    // wide once the walls are 0.2-0.4 m thick (as-run 6.1, verified there on the
     // authors' 209 images). The clearance squares (41 px around the cell centres 20k + 10)
     // add walls on 10 (mod 20).
     let p = GeneratorParams::default();

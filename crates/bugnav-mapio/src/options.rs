@@ -16,7 +16,7 @@ pub enum Axes {
     /// run top-down along -y, so the last row is the bottom (y = origin.y).
     #[default]
     Ros,
-    /// The authors' maps (reference section 7): image rows map to world X and columns to
+    /// The authors' maps (docs/as-run.md section 7): image rows map to world X and columns to
     /// world Y; row r, column c is cell (i, j) = (r, c).
     RowsAreX,
 }

@@ -5,10 +5,11 @@ TeX source (matlab2tikz / pgfplots data inline) into paper_figures.toml.
 
 Usage (from anywhere; standard library only):
 
-    python3 extract_paper_figures.py [path/to/paper.tex] [path/to/output.toml]
+    python3 extract_paper_figures.py path/to/paper.tex [path/to/output.toml]
 
-Defaults: /work/shared/paper/comparative-study-of-bug-algorithms.tex and
-paper_figures.toml next to this script.
+The paper's LaTeX source (comparative-study-of-bug-algorithms.tex, from the
+paper's arXiv source) is not part of the repository: give its path. The output
+defaults to paper_figures.toml next to this script.
 
 What is parsed
 --------------
@@ -39,7 +40,6 @@ import re
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-DEFAULT_TEX = "/work/shared/paper/comparative-study-of-bug-algorithms.tex"
 DEFAULT_OUT = os.path.join(HERE, "paper_figures.toml")
 
 ALGO = {
@@ -579,7 +579,7 @@ def cross_checks(success, length, regression, bootstrap):
     ok = all(round(float(bx[a]["mean"]), 2) == v for a, v in mean_ref.items())
     check("perfect box means Com 2.49, Com1 2.31, Bug2 2.82, Alg1 2.96, Alg2 2.23", ok,
           ", ".join("%s %.4f" % (a, float(bx[a]["mean"])) for a in bx))
-    check("Com lower whisker 0.39 (reference section 8)", round(float(bx["com"]["lower_whisker"]), 2) == 0.39,
+    check("Com lower whisker 0.39 (docs/as-run.md section 8)", round(float(bx["com"]["lower_whisker"]), 2) == 0.39,
           "Com lower whisker %s" % bx["com"]["lower_whisker"])
 
     # 7. box-plot consistency
@@ -673,7 +673,7 @@ def write_toml(path, tex_path, src, envs, figure_rows, success, length, regressi
     w("# extracted from the inline pgfplots/matlab2tikz data and tables of")
     w("#   %s" % tex_path)
     w("# by extract_paper_figures.py (same folder). Regenerate with")
-    w("#   python3 crates/bugnav-report/data/extract_paper_figures.py")
+    w("#   python3 crates/bugnav-report/data/extract_paper_figures.py PAPER.tex")
     w("# Do not edit by hand: edit the script instead.")
     w("#")
     w("# Conventions")
@@ -737,7 +737,7 @@ def write_toml(path, tex_path, src, envs, figure_rows, success, length, regressi
     w("# * App. C text swaps the table references (e.g. bootstrap 'trajectory' table said to come")
     w("#   from Fig. 12a); entries follow each table's own caption.")
     w("# * App. C 'logistic' rows are reproduced by an OLS line through the success fractions")
-    w("#   (reference section 9); slopes are per unit of the x the authors used (odometry sigma in")
+    w("#   (docs/as-run.md section 9); slopes are per unit of the x the authors used (odometry sigma in")
     w("#   m/tick; FP x = 0, 0.2, ..., 1.0 -- NOT the per-tick level; FN x = p/10 = 0..0.1; DT")
     w("#   sigma in m). Convert before comparing with bugnav's fits (see the informational block).")
     w("#")
@@ -859,14 +859,15 @@ def verify_source_lines(src, success, length, regression, bootstrap):
 
 
 def main():
-    tex = sys.argv[1] if len(sys.argv) > 1 else DEFAULT_TEX
+    if len(sys.argv) < 2:
+        sys.exit("usage: extract_paper_figures.py path/to/paper.tex [path/to/output.toml]")
+    tex = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) > 2 else DEFAULT_OUT
     src = Source(tex)
     envs, figure_rows, success, length, regression, bootstrap, notes = extract(src)
     verify_source_lines(src, success, length, regression, bootstrap)
     checks, info = cross_checks(success, length, regression, bootstrap)
-    shown = tex if tex != DEFAULT_TEX else DEFAULT_TEX
-    write_toml(out, shown, src, envs, figure_rows, success, length, regression, bootstrap, notes, checks, info)
+    write_toml(out, os.path.basename(tex), src, envs, figure_rows, success, length, regression, bootstrap, notes, checks, info)
     print("wrote %s: %d success bars, %d length boxes, %d regression rows, %d bootstrap cells"
           % (out, len(success), len(length), len(regression), len(bootstrap)))
     for ok, name, detail in checks:

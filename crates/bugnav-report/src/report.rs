@@ -712,7 +712,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
     // The paper's appendix C regressions beside the same regressions of this run, on the
     // paper's x scale: "linear" is OLS of length / A* on the level; the paper's
     // "logistic" rows are reproduced by an OLS line through the success rates
-    // (reference section 9), so that is what they are compared with.
+    // (docs/as-run.md section 9), so that is what they are compared with.
     let mut versus_reg = Table::new(
         "paper_vs_bugnav_regressions",
         "The paper's appendix C regressions beside this run's (on the paper's x scale)",

@@ -35,7 +35,7 @@ fn median_sorted(v: &[f64]) -> f64 {
     }
 }
 
-/// A box plot as the authors drew theirs (reference section 9: MATLAB `aboxplot` and
+/// A box plot as the authors drew theirs (docs/as-run.md section 9: MATLAB `aboxplot` and
 /// `quartile`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoxStats {

@@ -1,11 +1,11 @@
 //! One episode: a robot, a controller, a world, until the goal or the time limit
-//! (paper section 4; reference sections 1.3 and 5).
+//! (paper section 4; docs/as-run.md sections 1.3 and 5).
 //!
 //! Each control tick, in the order ARGoS ran them:
 //! 1. the goal test on the **true** distance (below the goal radius ends the run). The
 //!    authors' controllers stopped on ARGoS's range-and-bearing reading, which is
 //!    occlusion-checked and went stale (never reset between runs); the paper's success
-//!    metric used the true distance, and so does bugnav (reference 1.3, 10.18);
+//!    metric used the true distance, and so does bugnav (as-run 1.3, 10.18);
 //! 2. odometry integrates the previous command (see [`crate::odometry`]), with its noise;
 //! 3. the sensors scan from the true pose (with range noise, if any);
 //! 4. the controller gets an [`Observation`] whose target range and bearing come from

@@ -1,6 +1,6 @@
 //! # bugnav-sim: the 2-D world the controllers are tested in
 //!
-//! A kinematic simulation of the paper's set-up (section 3.2; reference section 1): a
+//! A kinematic simulation of the paper's set-up (section 3.2; docs/as-run.md section 1): a
 //! FootBot-sized disc with differential drive, 24 single-beam range sensors, dead
 //! reckoning, and walls that block it. It is built to be *exact* (geometric ray casts and
 //! swept-disc collisions, no time-step tunnelling, never an overlap) and *fast* (a

@@ -1,9 +1,9 @@
-//! Noise and failure models of a run (paper section 4; reference section 4), each
+//! Noise and failure models of a run (paper section 4; docs/as-run.md section 4), each
 //! drawn from its own seeded stream so that adding one never shifts another.
 //!
 //! | model | as the authors coded it | unit |
 //! |---|---|---|
-//! | odometry drift, [`OdometryNoise::AsCoded`] | each tick the estimate moves by N(0.035 v, sigma) along the true heading | sigma: m per tick (the paper's "0.1 m/s" is 1.0 here; reference 10.9) |
+//! | odometry drift, [`OdometryNoise::AsCoded`] | each tick the estimate moves by N(0.035 v, sigma) along the true heading | sigma: m per tick (the paper's "0.1 m/s" is 1.0 here; as-run 10.9) |
 //! | odometry drift, [`OdometryNoise::Velocity`] | the physically stated variant: speed noise and heading-rate noise | m/s and rad/s |
 //! | distance-to-target noise | the perceived range is N(range, sigma), a fresh draw each tick; the bearing stays exact | m |
 //! | range-sensor noise and dropouts | not in the paper: N(0, sigma) on each in-range reading, and a probability that a ray reads out of range | m, probability per ray and tick |

@@ -1,4 +1,4 @@
-//! Dead reckoning as the authors coded it (reference section 4, "Odometry").
+//! Dead reckoning as the authors coded it (docs/as-run.md section 4, "Odometry").
 //!
 //! Each tick, before the controller runs, the estimate advances by `0.035 * v` metres
 //! along the robot's (true, noise-free) heading, where `v` is the *previous* tick's

@@ -1,5 +1,5 @@
 //! The robot: a disc with differential drive, as the authors ran the ARGoS FootBot
-//! (reference section 1.1), moved kinematically and blocked by walls (section 1.4).
+//! (docs/as-run.md section 1.1), moved kinematically and blocked by walls (section 1.4).
 
 use bugnav_core::Twist;
 use bugnav_core::geometry::wrap_angle;

@@ -1,4 +1,4 @@
-//! The range sensors: 24 single-beam rays of 2 m from the body surface (reference
+//! The range sensors: 24 single-beam rays of 2 m from the body surface (docs/as-run.md
 //! section 1.2), cast exactly against the world.
 
 use bugnav_core::sensors::{MAX_RANGE, NUM_RAYS, RAY_ANGLES};

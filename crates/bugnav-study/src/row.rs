@@ -51,7 +51,7 @@ pub struct Row {
     pub ticks: u64,
     /// Length of the true path, m.
     pub path_length_m: f64,
-    /// The authors' trajectory length (reference section 5): the path plus the closest
+    /// The authors' trajectory length (docs/as-run.md section 5): the path plus the closest
     /// approach to the target (for a success, the path to the 1 m circle plus about 1 m).
     pub length_m: f64,
     /// A* optimum from start to target, m (NaN if none).

@@ -1,5 +1,5 @@
 //! Alg1 of Sankaranarayanan and Vidyasagar (paper section 2.2, Fig. 2d; pseudo-code
-//! Alg. 4; reference section 3.2, `alg_1`).
+//! Alg. 4; docs/as-run.md section 3.2, `alg_1`).
 //!
 //! Alg1 is Bug2 with a memory of hit points: when it comes back to a hit point it has
 //! stored, it reverses its local wall-following direction (a 180 degree turn), so that

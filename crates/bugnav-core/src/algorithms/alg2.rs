@@ -1,5 +1,5 @@
 //! Alg2 of Sankaranarayanan and Vidyasagar (paper section 2.2; pseudo-code Alg. 5;
-//! reference section 3.2, `alg_2`).
+//! docs/as-run.md section 3.2, `alg_2`).
 //!
 //! Alg2 is Com1 with a memory of hit points, as Alg1 is Bug2 with one: it leaves where
 //! the way to the target is free and it is closer than at the hit, and reverses its

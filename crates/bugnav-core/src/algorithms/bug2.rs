@@ -1,5 +1,5 @@
 //! Bug2 of Lumelsky and Stepanov (paper section 2.2, Fig. 2c; pseudo-code Alg. 3;
-//! reference section 3.2, `bug_2`).
+//! docs/as-run.md section 3.2, `bug_2`).
 //!
 //! Bug2 follows an obstacle until it meets the **M-line** (start to target) again at a
 //! point closer to the target than where it hit, then heads for the target.

@@ -1,5 +1,5 @@
 //! Com, the "common sense" algorithm of Lumelsky and Stepanov (paper section 2.2,
-//! Fig. 2a; pseudo-code Alg. 1; reference section 3.2, `com_bug`), and the engine of
+//! Fig. 2a; pseudo-code Alg. 1; docs/as-run.md section 3.2, `com_bug`), and the engine of
 //! Com1 ([`super::com1`]), which adds one condition.
 //!
 //! ```text
@@ -12,7 +12,7 @@
 //! ```
 //!
 //! "The way towards T is free" is, as the authors coded it, "the front ray on the wall
-//! side reads out of range" (reference 10.6): an outer corner or the end of a wall. The
+//! side reads out of range" (as-run 10.6): an outer corner or the end of a wall. The
 //! target direction itself is never examined; the only check is that a wall seen by
 //! RANSAC while turning back sends the robot straight back to wall following.
 //! Com has no memory: in the trap of the paper's Fig. 3(a) it circles forever.
@@ -87,7 +87,7 @@ impl Com {
     }
 
     /// How Com turns back to the target: straight 23 ticks, then an arc of
-    /// d_ref + 0.2; Com1 straight 20 ticks, arc d_ref + 0.4 (reference 3.1).
+    /// d_ref + 0.2; Com1 straight 20 ticks, arc d_ref + 0.4 (as-run 3.1).
     fn corner(&self) -> CornerTurn {
         let d_ref = self.follower.params().d_ref;
         match self.variant {

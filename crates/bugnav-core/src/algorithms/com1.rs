@@ -1,6 +1,6 @@
 //! Com1 (Class1) of Sankaranarayanan and Vidyasagar (paper section 2.2, Fig. 2d;
-//! pseudo-code Alg. 2; reference section 3.2). The authors' controller for it is
-//! `i_bug`, which the paper's figures label Com1 (reference 10.12).
+//! pseudo-code Alg. 2; docs/as-run.md section 3.2). The authors' controller for it is
+//! `i_bug`, which the paper's figures label Com1 (as-run 10.12).
 //!
 //! Com1 is Com with one memory: the distance from its last hit point to the target,
 //! `d(H, T)`. It leaves an obstacle only where the way is free **and** it is closer to

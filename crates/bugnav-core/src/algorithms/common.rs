@@ -1,6 +1,6 @@
 //! The pieces the bugs share, each written once: the hit test's wall estimate, hit
 //! points and the authors' box tests on them, the M-line, the two ways of turning back
-//! to the target, and the recognition failures of Alg1/Alg2 (reference section 3.1).
+//! to the target, and the recognition failures of Alg1/Alg2 (docs/as-run.md section 3.1).
 
 use crate::controller::Twist;
 use crate::geometry::Vec2;
@@ -229,7 +229,7 @@ impl MLine {
     }
 }
 
-/// Com, Com1 and Alg2's way back to the target after a leave (reference 3.1, "corner
+/// Com, Com1 and Alg2's way back to the target after a leave (as-run 3.1, "corner
 /// logic of ROTATE_TO_GOAL"): turn in place away from the wall if this is the run's
 /// first rotation or the target was on the open side when leaving; otherwise the target
 /// is behind the corner, so drive straight for a while and arc around the corner
@@ -277,7 +277,7 @@ pub fn turn_towards(p: &WallFollowerParams, last_bearing: f64) -> Twist {
     )
 }
 
-/// How false negatives are drawn (reference section 4): the authors' committed code
+/// How false negatives are drawn (docs/as-run.md section 4): the authors' committed code
 /// changed between the experiments, and the paper's FN data cannot tell which ran.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FalseNegativeModel {
@@ -289,7 +289,7 @@ pub enum FalseNegativeModel {
     PerTick,
 }
 
-/// Hit-point recognition failures of Alg1/Alg2 (paper section 4.3; reference section 4).
+/// Hit-point recognition failures of Alg1/Alg2 (paper section 4.3; docs/as-run.md section 4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RecognitionFailures {
     /// Probability of a false positive: per wall-following tick, and at each hit.
@@ -378,7 +378,7 @@ pub const REVERSAL_ANGLE: f64 = 3.04;
 pub const REVERSAL_MARGIN: f64 = 0.5;
 
 /// What Alg1 and Alg2 add to Bug2 and Com1: the local direction, a memory of hit
-/// points, and the reversal of the direction at a stored one (reference section 3.2).
+/// points, and the reversal of the direction at a stored one (docs/as-run.md section 3.2).
 ///
 /// - Hit points enter the memory only when the robot leaves ([`Reversal::remember`]),
 ///   so the current hit point is never "recognised".

@@ -5,7 +5,7 @@
 //!
 //! | file | behaviour | paper |
 //! |---|---|---|
-//! | [`wf`] | wall following only | section 3.3, Fig. 11a; reference 3.2 |
+//! | [`wf`] | wall following only | section 3.3, Fig. 11a; as-run 3.2 |
 //! | [`com`] | Com, the "common sense" algorithm | section 2.2, Alg. 1 |
 //! | [`com1`] | Com1 (Class1; the authors' `i_bug`) | section 2.2, Alg. 2 |
 //! | [`bug2`] | Bug2 | section 2.2, Alg. 3 |
@@ -22,7 +22,7 @@ pub mod com1;
 pub mod common;
 pub mod wf;
 
-/// Rotation towards the goal ends when the bearing is within this, rad (reference 3.1).
+/// Rotation towards the goal ends when the bearing is within this, rad (as-run 3.1).
 pub const BEARING_TOLERANCE: f64 = 0.05;
 
 /// The most memory any behaviour's whole state may take, bytes (checked by a test that

@@ -1,4 +1,4 @@
-//! WF: wall following only (paper section 3.3, Fig. 11a; reference section 3.2).
+//! WF: wall following only (paper section 3.3, Fig. 11a; docs/as-run.md section 3.2).
 //!
 //! Not a bug algorithm: it turns towards the target once, drives until something is
 //! within reach, and then follows that wall forever. It shows the wall follower on its
