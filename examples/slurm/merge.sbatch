@@ -10,4 +10,4 @@ shards=${2:?usage: sbatch merge.sbatch RESULTS_DIR N}
 bugnav=${BUGNAV:-bugnav}
 dirs=()
 for k in $(seq 1 "$shards"); do dirs+=("$results/shard_$k"); done
-exec "$bugnav" merge "$results/merged" "${dirs[@]}"
+exec "$bugnav" merge --out "$results/merged" "${dirs[@]}"

@@ -2,11 +2,11 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 
 use bugnav_mapio::write_atomic;
 use bugnav_sim::episode::EpisodeConfig;
-use bugnav_study::output::{csv_field, csv_line, read_rows, stream_trajectory};
+use bugnav_study::output::{TrajectoryFormat, csv_field, csv_line, read_rows, stream_trajectory};
 
 use crate::run::PictureData;
 use bugnav_study::row::Value;
@@ -18,7 +18,7 @@ fn row_json(columns: &[(&'static str, Value)]) -> String {
     for (k, v) in columns {
         let j = match v {
             Value::Str(s) => serde_json::Value::from(s.clone()),
-            Value::U64(x) => serde_json::Value::from(*x),
+            Value::I64(x) => serde_json::Value::from(*x),
             Value::F64(x) => serde_json::Number::from_f64(*x)
                 .map_or(serde_json::Value::Null, serde_json::Value::Number),
             Value::Bool(b) => serde_json::Value::from(*b),
@@ -28,8 +28,15 @@ fn row_json(columns: &[(&'static str, Value)]) -> String {
     serde_json::to_string_pretty(&serde_json::Value::Object(m)).expect("a map serialises") + "\n"
 }
 
-/// Re-runs episode `id` of the results in `dir`, writing to `out`.
-pub fn rerun(dir: &Path, id: u64, out: &Path) -> Result<()> {
+/// Re-runs episode `id` of the results in `dir`, writing to `out` (made ready by
+/// `prepare_out` once the episode is known to exist) with its trajectory in `format`.
+pub fn rerun(
+    dir: &Path,
+    id: u64,
+    out: &Path,
+    format: TrajectoryFormat,
+    prepare_out: impl FnOnce() -> Result<()>,
+) -> Result<()> {
     let (study, _) =
         bugnav_study::runner::results_study(dir).map_err(|e| anyhow::anyhow!("--from {e}"))?;
     let Some(key) = study.episode(id) else {
@@ -40,12 +47,12 @@ pub fn rerun(dir: &Path, id: u64, out: &Path) -> Result<()> {
         );
     };
     let (world, astar) = episode_environment(&study, &key)?;
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("cannot create --out {}", out.display()))?;
+    prepare_out()?;
     let ticks = (study.file.time_limit * EpisodeConfig::default().tick_rate).round() as u64;
     let mut pic = PictureData::new(ticks + 1);
     let ((row, _), written) = stream_trajectory(
-        &out.join("trajectory.csv"),
+        &out.join(crate::run::trajectory_file(format)),
+        format,
         |observer| run_one_observed(&study, &key, &world, astar, false, Some(observer)),
         |p| pic.add(p),
     );

@@ -16,7 +16,9 @@ use bugnav_viz::{Marker, Picture, Track};
 
 use bugnav_mapio::error::compact;
 use bugnav_mapio::write_atomic;
-use bugnav_study::output::stream_trajectory;
+use bugnav_study::output::{TrajectoryFormat, stream_trajectory};
+
+use crate::sweep::TrajectoryFormatArg;
 
 fn parse_algo(name: &str) -> Result<&'static AlgorithmInfo, String> {
     registry::find(name).map_err(|e| e.to_string())
@@ -53,9 +55,16 @@ pub struct RunArgs {
     /// Seed of the run's random streams: the same seed gives the same run, byte for byte.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Folder for trajectory.csv, summary.json and run.svg (created if missing).
+    /// Folder for trajectory.csv, summary.json and run.svg (created if missing; a folder
+    /// that is not empty is refused unless --force).
     #[arg(long, value_name = "DIR", default_value = "out/run")]
     out: PathBuf,
+    /// Write into --out even if it is not empty (its trajectory, summary and picture are replaced).
+    #[arg(long)]
+    force: bool,
+    /// File format of the trajectory: trajectory.csv or trajectory.parquet (columns in docs/results.md).
+    #[arg(long, value_name = "FORMAT", value_enum, default_value_t = TrajectoryFormatArg::Csv)]
+    trajectory_format: TrajectoryFormatArg,
     /// Time limit, simulated seconds (the paper's protocol: 300).
     #[arg(long, value_name = "S", default_value_t = 300.0, value_parser = crate::parse::positive, allow_negative_numbers = true)]
     time_limit: f64,
@@ -207,10 +216,43 @@ fn check_ticks(time_limit: f64, tick_rate: f64) -> Result<u64> {
     Ok(ticks as u64)
 }
 
+/// Creates the `--out` folder of `run`, refusing one that holds anything unless `force`
+/// (as `sweep` refuses a folder of other results): a run never silently mixes its files
+/// with someone else's. With `force`, a trajectory of the other format is removed, so the
+/// folder holds one run.
+fn prepare_out(out: &Path, force: bool, format: TrajectoryFormat) -> Result<()> {
+    if out.exists() && !out.is_dir() {
+        anyhow::bail!("--out {}: exists and is not a folder", out.display());
+    }
+    let occupied = std::fs::read_dir(out).map(|mut d| d.next().is_some()).unwrap_or(false);
+    if occupied && !force {
+        anyhow::bail!(
+            "--out {}: the folder is not empty; choose another, or pass --force to write over it",
+            out.display()
+        );
+    }
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create --out {}", out.display()))?;
+    for other in [TrajectoryFormat::Csv, TrajectoryFormat::Parquet] {
+        if other != format {
+            let _ = std::fs::remove_file(out.join(trajectory_file(other)));
+        }
+    }
+    Ok(())
+}
+
+/// The trajectory file of `run` in a format: `trajectory.csv` or `trajectory.parquet`.
+pub(crate) fn trajectory_file(format: TrajectoryFormat) -> String {
+    format!("trajectory.{}", format.extension())
+}
+
 /// Runs `bugnav run`.
 pub fn run(args: &RunArgs) -> Result<()> {
+    let format = TrajectoryFormat::from(args.trajectory_format);
     if let (Some(dir), Some(id)) = (&args.from, args.episode) {
-        return crate::rerun::rerun(dir, id, &args.out);
+        return crate::rerun::rerun(dir, id, &args.out, format, || {
+            prepare_out(&args.out, args.force, format)
+        });
     }
     let (Some(map_path), Some(algo)) = (&args.map, args.algo) else {
         anyhow::bail!("--map and --algo are required (or --from DIR --episode ID)");
@@ -241,12 +283,12 @@ pub fn run(args: &RunArgs) -> Result<()> {
         recognition,
     });
 
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create --out {}", args.out.display()))?;
+    prepare_out(&args.out, args.force, format)?;
     let out = |name: &str| -> PathBuf { Path::new(&args.out).join(name) };
     let mut pic = PictureData::new(max_ticks + 1);
     let (res, written) = stream_trajectory(
-        &out("trajectory.csv"),
+        &out(&trajectory_file(format)),
+        format,
         |observer| run_episode_with(&world, controller.as_mut(), &cfg, observer),
         |p| pic.add(p),
     );

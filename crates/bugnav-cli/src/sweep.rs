@@ -13,10 +13,29 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use bugnav_report::report::{ReportOptions, write_report};
 use bugnav_study::merge::merge;
+use bugnav_study::output::TrajectoryFormat;
 use bugnav_study::presets;
 use bugnav_study::runner::{RunOptions, Shard, run_study};
 use bugnav_study::study::Study;
 use bugnav_study::summary::success_table;
+
+/// `--trajectory-format`: how trajectories are written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TrajectoryFormatArg {
+    /// CSV, one line a control tick.
+    Csv,
+    /// Parquet, the same columns, typed.
+    Parquet,
+}
+
+impl From<TrajectoryFormatArg> for TrajectoryFormat {
+    fn from(f: TrajectoryFormatArg) -> TrajectoryFormat {
+        match f {
+            TrajectoryFormatArg::Csv => TrajectoryFormat::Csv,
+            TrajectoryFormatArg::Parquet => TrajectoryFormat::Parquet,
+        }
+    }
+}
 
 /// Flags shared by `sweep` and `study`.
 #[derive(Debug, Args)]
@@ -27,9 +46,12 @@ pub struct SweepFlags {
     /// Worker threads [default: all cores; at most 4 per core]. Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = crate::parse::count)]
     jobs: Option<usize>,
-    /// Also write every episode's trajectory to DIR/trajectories/episode_ID.csv.
+    /// Also write every episode's trajectory to DIR/trajectories/episode_ID.csv (or .parquet, see --trajectory-format).
     #[arg(long)]
     trajectories: bool,
+    /// File format of the trajectories written with --trajectories (columns in docs/results.md).
+    #[arg(long, value_name = "FORMAT", value_enum, default_value_t = TrajectoryFormatArg::Csv)]
+    trajectory_format: TrajectoryFormatArg,
     /// Run only shard K of N: the episodes whose id is K-1 modulo N (join them with `bugnav merge`).
     #[arg(long, value_name = "K/N", value_parser = Shard::parse)]
     shard: Option<Shard>,
@@ -45,6 +67,7 @@ pub struct SweepFlags {
 #[derive(Debug, Args)]
 pub struct MergeArgs {
     /// The merged results folder.
+    #[arg(long, value_name = "OUT")]
     out: PathBuf,
     /// The shard folders (from `bugnav sweep --shard K/N`).
     #[arg(required = true)]
@@ -99,8 +122,11 @@ pub fn merge_shards(args: &MergeArgs) -> Result<()> {
 
 /// Flags of `bugnav sweep`.
 #[derive(Debug, Args)]
+#[command(after_help = "The study file format, with a complete example and every key: docs/study-file.md \
+(examples: examples/studies/paper.toml, examples/studies/smoke.toml).\n\
+The columns of runs.csv, runs.parquet and the trajectories: docs/results.md.")]
 pub struct SweepArgs {
-    /// Study file (TOML; see examples/studies/).
+    /// Study file (TOML; every key in docs/study-file.md, examples in examples/studies/).
     study: PathBuf,
     #[command(flatten)]
     flags: SweepFlags,
@@ -112,6 +138,11 @@ pub struct StudyArgs {
     /// Preset: "paper" (the paper's five experiments, 10 025 episodes) or "smoke" (300 short ones).
     #[arg(value_name = "PRESET")]
     preset: String,
+    /// Run K independent map sets of the preset's sizes (new generator seeds for each set:
+    /// set k starts 1000 k seeds later); the report pools them and shows the spread across
+    /// sets. 1 is the preset as it is.
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = crate::parse::count)]
+    scale: usize,
     #[command(flatten)]
     flags: SweepFlags,
 }
@@ -124,7 +155,10 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
 
 /// Runs `bugnav study`: the preset, then its report.
 pub fn study(args: &StudyArgs) -> Result<()> {
-    let study = presets::preset(&args.preset)?;
+    let scale = u32::try_from(args.scale).unwrap_or(u32::MAX);
+    let study = presets::preset_scaled(&args.preset, scale).map_err(|e| {
+        anyhow::anyhow!("--scale {}: {}", args.scale, e.message)
+    })?;
     execute(&study, &args.flags)?;
     make_report(&args.flags.out, &ReportOptions::default())
 }
@@ -177,7 +211,7 @@ fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
             shard,
             force: flags.force,
             if_incomplete: flags.if_incomplete,
-            trajectories: flags.trajectories,
+            trajectories: flags.trajectories.then(|| flags.trajectory_format.into()),
             stop: &stop,
             progress: &progress,
         },

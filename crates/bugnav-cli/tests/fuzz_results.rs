@@ -95,7 +95,7 @@ fn options(shard: Shard) -> RunOptions<'static> {
         shard,
         force: false,
         if_incomplete: false,
-        trajectories: false,
+        trajectories: None,
         stop: &STOP,
         progress: &|_, _| {},
     }

@@ -225,6 +225,8 @@ fn killed_runs_leave_old_or_new_files_and_a_rerun_finishes() {
             "3000".into(),
             "--out".into(),
             s(out).into(),
+            // Each run writes over the last: the test is that overwriting is atomic.
+            "--force".into(),
         ]
     };
     let r = run(&reference);
@@ -357,7 +359,7 @@ fn long_runs_stream_their_trajectory() {
     assert_eq!(summary(&d)["ticks"], 200_000);
     let csv = std::fs::read_to_string(d.join("trajectory.csv")).unwrap();
     assert_eq!(csv.lines().count(), 200_002);
-    assert!(csv.lines().last().unwrap().starts_with("200000,20000,"));
+    assert!(csv.lines().last().unwrap().starts_with("200000,20000.0,"));
     let svg = std::fs::read_to_string(d.join("run.svg")).unwrap();
     assert!(svg.len() < 8_000_000, "{} bytes", svg.len());
     std::fs::remove_dir_all(&d).unwrap();

@@ -99,7 +99,7 @@ fn a_locked_folder_is_refused_by_sweep_merge_and_report_and_left_untouched() {
     let pid = format!("PID {}", std::process::id());
     for o in [
         sweep(&study, &out, &["--force"]),
-        bugnav(&["merge", out.to_str().unwrap(), out.to_str().unwrap()]),
+        bugnav(&["merge", "--out", out.to_str().unwrap(), out.to_str().unwrap()]),
         bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]),
     ] {
         let err = fails(&o);
@@ -243,6 +243,7 @@ fn any_unicode_name_round_trips_and_control_characters_are_refused() {
     let merged = root.join("merged");
     ok(&bugnav(&[
         "merge",
+        "--out",
         merged.to_str().unwrap(),
         shards[0].to_str().unwrap(),
         shards[1].to_str().unwrap(),

@@ -2,9 +2,14 @@
 //! `runs.parquet` and trajectories, and of `bugnav run`'s trajectory and picture for every
 //! example map and behaviour, are pinned by hash. A change that is not meant to alter
 //! behaviour must leave these hashes as they are; one that is meant to must say so and
-//! update them (the failure prints the new values). The values were computed with the
-//! release build of the commit before the crash-safety work (issue 10), so they also show
-//! that it changed no result.
+//! update them (the failure prints the new values).
+//!
+//! History: first computed with the release build before the crash-safety work (issue
+//! 10), which left them unchanged. Changed once on purpose, by the file-format work of
+//! issue 11 (floats always with a decimal point, `time_s` as tick / rate, signed counts
+//! and seeds in Parquet, the `noise_axis` and `noise_level` columns). That change was
+//! checked to alter no simulated value: every number of the smoke study's 300 rows and
+//! 300 trajectories read back equal (time_s within 1e-9 s, seeds equal as bits).
 
 mod common;
 
@@ -96,9 +101,9 @@ fn every_example_run_s_trajectory_and_picture_are_unchanged() {
 
 /// runs.csv, runs.parquet, trajectories of `sweep examples/studies/smoke.toml --trajectories`.
 const PINNED_SMOKE: [u64; 3] = [
-    0xdf3d_deea_b19a_2882,
-    0x21e0_df73_4fc9_126b,
-    0xb1e1_4601_aed3_ca46,
+    0x0f7a_8ab7_f8aa_f310,
+    0x724c_032a_0b50_aff5,
+    0xbd5e_d37d_8a3a_23c2,
 ];
 /// trajectory.csv and run.svg of `run --map M --algo A` over examples/maps x `bugnav algos`.
-const PINNED_RUNS: u64 = 0xf33f_8c4f_4102_c590;
+const PINNED_RUNS: u64 = 0xe140_f042_5f41_d46c;

@@ -109,13 +109,13 @@ fn three_shards_merged_equal_the_unsharded_sweep_and_gaps_are_named() {
     }
     let merged = tmp("survive-merged");
     let dirs: Vec<&str> = shards.iter().map(|d| d.to_str().unwrap()).collect();
-    let mut args = vec!["merge", merged.to_str().unwrap()];
+    let mut args = vec!["merge", "--out", merged.to_str().unwrap()];
     args.extend(&dirs);
     ok(&bugnav(&args));
     same_files(&merged, &full);
     // One shard missing, or one given twice.
     let bad = tmp("survive-merged-bad");
-    let o = bugnav(&["merge", bad.to_str().unwrap(), dirs[0], dirs[1]]);
+    let o = bugnav(&["merge", "--out", bad.to_str().unwrap(), dirs[0], dirs[1]]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         !o.status.success() && err.contains("episodes missing: 2, 5, 8"),
@@ -123,6 +123,7 @@ fn three_shards_merged_equal_the_unsharded_sweep_and_gaps_are_named() {
     );
     let o = bugnav(&[
         "merge",
+        "--out",
         bad.to_str().unwrap(),
         dirs[0],
         dirs[1],

@@ -4,6 +4,7 @@
 //!   logistic regression by maximum likelihood with McFadden's pseudo-R^2, and the
 //!   two-sample bootstrap test; each checked against numpy/scipy/statsmodels values;
 //! - [`charts`]: grouped bar charts and box plots as SVG;
+//! - [`conclusions`]: the paper's conclusions, each tested on the run's data;
 //! - [`report`]: `DIR/report/index.html` from a results folder, with the figures as SVG
 //!   files, the tables as CSV and Markdown, and the paper's published numbers beside
 //!   this run's.
@@ -12,5 +13,6 @@
 #![deny(missing_docs)]
 
 pub mod charts;
+pub mod conclusions;
 pub mod report;
 pub mod stats;

@@ -285,6 +285,9 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             "success %",
             "Wilson low %",
             "Wilson high %",
+            "map sets",
+            "set min %",
+            "set max %",
         ],
     );
     let mut lengths = Table::new(
@@ -354,6 +357,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
                 let n = sel.len() as u64;
                 let (lo, hi) = wilson(k, n);
                 let rate = 100.0 * k as f64 / n as f64;
+                let (sets, set_lo, set_hi) = set_spread(e, &sel);
                 success.rows.push(vec![
                     e.name.clone(),
                     axis_name.into(),
@@ -364,6 +368,9 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
                     fmt(rate, 1),
                     fmt(100.0 * lo, 1),
                     fmt(100.0 * hi, 1),
+                    sets.to_string(),
+                    fmt(set_lo, 1),
+                    fmt(set_hi, 1),
                 ]);
                 bars.push(Some(Bar {
                     value: rate,
@@ -652,6 +659,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             "bugnav success %",
             "difference (pp)",
             "bugnav 95 % interval",
+            "bugnav set range",
             "paper inside",
             "paper median",
             "bugnav median",
@@ -699,6 +707,10 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             fmt(rate, 1),
             fmt(rate - p.success_percent, 1),
             format!("{:.1}-{:.1}", 100.0 * lo, 100.0 * hi),
+            {
+                let (_, set_lo, set_hi) = set_spread(e, &sel);
+                format!("{set_lo:.1}-{set_hi:.1}")
+            },
             if inside { "yes" } else { "no" }.into(),
             paper_median.map_or("-".into(), |(m, _)| fmt(m, 2)),
             ours_median.map_or("-".into(), |m| fmt(m, 2)),
@@ -780,7 +792,25 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             o(|l| l.r2),
         ]);
     }
-    tables.extend([success, lengths, boot, reg, versus, versus_reg]);
+    // The paper's conclusions, tested (first among the tables, and a section of its own).
+    let claims = crate::conclusions::test_claims(&study, &rows, opts.resamples);
+    let mut conclusions = Table::new(
+        "conclusions",
+        "The paper's conclusions, tested on this run's data",
+        &["claim", "experiment", "test", "statistic", "p_value", "verdict"],
+    );
+    for c in &claims {
+        conclusions.rows.push(vec![
+            c.claim.clone(),
+            c.experiment.clone(),
+            c.test.clone(),
+            c.statistic.clone(),
+            format!("{:.3e}", c.p_value),
+            c.verdict.as_str().into(),
+        ]);
+    }
+    let conclusions_html = conclusions_section(&conclusions, rows.len());
+    tables.extend([conclusions, success, lengths, boot, reg, versus, versus_reg]);
 
     // Files.
     for (file, _, svg) in &figures {
@@ -854,9 +884,10 @@ success rates, which is what the paper's appendix C tables actually report.</p>
         "<script>\ndocument.getElementById('successes-only').addEventListener('change', function (e) {\n",
         "  document.body.classList.toggle('successes-only', e.target.checked);\n});\n</script>\n"
     ));
+    html.push_str(&conclusions_html);
     html.push_str("<h2>Figures</h2>\n");
     html.push_str(&sections);
-    for t in &tables {
+    for t in tables.iter().filter(|t| t.name != "conclusions") {
         let _ = write!(
             html,
             "<h2>{}</h2>\n<p><a href=\"tables/{n}.csv\">{n}.csv</a> · <a href=\"tables/{n}.md\">{n}.md</a></p>\n{}\n",
@@ -874,6 +905,61 @@ success rates, which is what the paper's appendix C tables actually report.</p>
         tables: tables.len(),
         paper_table,
     })
+}
+
+/// The spread of a cell's success rate across the study's map sets (`map_sets`): the
+/// number of sets with episodes in the cell, and the lowest and highest rate among
+/// them, %. One set gives its own rate twice.
+fn set_spread(e: &Experiment, sel: &[&Row]) -> (usize, f64, f64) {
+    let mut per_set: std::collections::BTreeMap<usize, (u64, u64)> = Default::default();
+    for r in sel {
+        let s = per_set
+            .entry(e.environments.map_set(r.env_index as usize))
+            .or_default();
+        s.0 += u64::from(r.success);
+        s.1 += 1;
+    }
+    let rates = per_set.values().map(|(k, n)| 100.0 * *k as f64 / *n as f64);
+    let lo = rates.clone().fold(f64::INFINITY, f64::min);
+    let hi = rates.fold(f64::NEG_INFINITY, f64::max);
+    (per_set.len(), lo, hi)
+}
+
+/// The Conclusions section of the page: each claim with its verdict, or a note that
+/// the study has none of the paper's experiments.
+fn conclusions_section(t: &Table, episodes: usize) -> String {
+    let mut s = String::from("<h2 id=\"conclusions\">Conclusions</h2>\n");
+    if t.rows.is_empty() {
+        s.push_str("<p>This study has none of the paper's experiments, so none of its conclusions is tested here.</p>\n");
+        return s;
+    }
+    let e = crate::charts::esc;
+    let _ = write!(
+        s,
+        "<p>Each claim the paper draws from its figures, tested on the {episodes} episodes of this run \
+         (all map sets pooled) at alpha = {ALPHA}; the tests and their assumptions are in the \
+         table's test column (<a href=\"tables/conclusions.csv\">conclusions.csv</a>).</p>\n<table><thead><tr>\
+         <th>claim</th><th>test</th><th>statistic</th><th>p</th><th>verdict</th></tr></thead><tbody>"
+    );
+    for r in &t.rows {
+        let colour = match r[5].as_str() {
+            "holds" => "#1a7f37",
+            "fails" => "#cf222e",
+            _ => "#9a6700",
+        };
+        let _ = write!(
+            s,
+            "<tr><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td>\
+             <td style=\"color:{colour};font-weight:bold\">{}</td></tr>",
+            e(&r[0]),
+            e(&r[2]),
+            e(&r[3]),
+            e(&r[4]),
+            e(&r[5])
+        );
+    }
+    s.push_str("</tbody></table>\n");
+    s
 }
 
 /// The page's note on episodes whose environment has no A* path (empty if there are

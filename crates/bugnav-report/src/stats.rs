@@ -262,3 +262,137 @@ pub fn bootstrap_mean_test(a: &[f64], b: &[f64], resamples: u32, rng: &mut Pcg32
     }
     (d, (1.0 + extreme as f64) / (1.0 + resamples as f64))
 }
+
+/// The standard normal distribution function, Φ(z) = erfc(-z / √2) / 2.
+///
+/// ```
+/// use bugnav_report::stats::normal_cdf;
+/// assert_eq!(normal_cdf(0.0), 0.5);
+/// assert!((normal_cdf(1.959_963_984_540_054) - 0.975).abs() < 1e-12);
+/// ```
+pub fn normal_cdf(z: f64) -> f64 {
+    0.5 * libm::erfc(-z / core::f64::consts::SQRT_2)
+}
+
+/// Successes out of trials: one cell of a study (an algorithm at one noise level).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Count {
+    /// Successful episodes.
+    pub successes: u64,
+    /// Episodes.
+    pub n: u64,
+}
+
+impl Count {
+    /// The success rate (NaN without episodes).
+    pub fn rate(&self) -> f64 {
+        self.successes as f64 / self.n as f64
+    }
+    /// The binomial variance of the rate, p (1 - p) / n.
+    pub fn variance(&self) -> f64 {
+        let p = self.rate();
+        p * (1.0 - p) / self.n as f64
+    }
+}
+
+/// A z statistic and its one-sided p-value, P(Z <= z) under the null: small when the
+/// evidence is for "less than".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZTest {
+    /// The statistic.
+    pub z: f64,
+    /// One-sided p-value for the alternative "below", Φ(z).
+    pub p_below: f64,
+}
+
+impl ZTest {
+    fn new(z: f64) -> ZTest {
+        ZTest {
+            z,
+            p_below: normal_cdf(z),
+        }
+    }
+    /// The one-sided p-value for the alternative "above", 1 - Φ(z).
+    pub fn p_above(&self) -> f64 {
+        normal_cdf(-self.z)
+    }
+}
+
+/// Two-proportion z-test with the pooled variance (the textbook test of equal rates):
+/// z = (p_a - p_b) / sqrt(p (1 - p) (1/n_a + 1/n_b)), p the pooled rate. NaN z when the
+/// pooled rate is 0 or 1 (the rates are then equal).
+///
+/// ```
+/// use bugnav_report::stats::{two_proportion, Count};
+/// let t = two_proportion(Count { successes: 60, n: 100 }, Count { successes: 90, n: 100 });
+/// assert!(t.z < -4.0 && t.p_below < 1e-5);
+/// ```
+pub fn two_proportion(a: Count, b: Count) -> ZTest {
+    let pooled = (a.successes + b.successes) as f64 / (a.n + b.n) as f64;
+    let se = (pooled * (1.0 - pooled) * (1.0 / a.n as f64 + 1.0 / b.n as f64)).sqrt();
+    ZTest::new((a.rate() - b.rate()) / se)
+}
+
+/// Whether the drop of one rate between two levels differs from another's: z of
+/// (a0 - a1) - (b0 - b1) with the unpooled variances of the four rates added (a
+/// difference-in-differences of proportions, treating the four cells as independent
+/// samples). Positive z: `a` drops more.
+///
+/// ```
+/// use bugnav_report::stats::{drop_difference, Count};
+/// let c = |k| Count { successes: k, n: 200 };
+/// let t = drop_difference([c(180), c(120)], [c(180), c(175)]);
+/// assert!(t.z > 5.0 && t.p_above() < 1e-6);
+/// ```
+pub fn drop_difference(a: [Count; 2], b: [Count; 2]) -> ZTest {
+    let d = (a[0].rate() - a[1].rate()) - (b[0].rate() - b[1].rate());
+    let se = (a[0].variance() + a[1].variance() + b[0].variance() + b[1].variance()).sqrt();
+    ZTest::new(d / se)
+}
+
+/// The Cochran-Armitage test for a trend in proportions over ordered levels `x` (the
+/// noise levels): T = Σ x_i (r_i - n_i p), Var T = p (1 - p) (Σ n_i x_i² - (Σ n_i x_i)² / N),
+/// z = T / sqrt(Var T). Negative z: the rate falls as x grows.
+///
+/// ```
+/// use bugnav_report::stats::{cochran_armitage, Count};
+/// let c = |k| Count { successes: k, n: 100 };
+/// let t = cochran_armitage(&[0.0, 1.0, 2.0], &[c(90), c(80), c(70)]);
+/// assert!(t.z < -3.0 && t.p_below < 0.001);
+/// ```
+pub fn cochran_armitage(x: &[f64], counts: &[Count]) -> ZTest {
+    let big_n: f64 = counts.iter().map(|c| c.n as f64).sum();
+    let p = counts.iter().map(|c| c.successes as f64).sum::<f64>() / big_n;
+    let t: f64 = x
+        .iter()
+        .zip(counts)
+        .map(|(x, c)| x * (c.successes as f64 - c.n as f64 * p))
+        .sum();
+    let sx: f64 = x.iter().zip(counts).map(|(x, c)| c.n as f64 * x).sum();
+    let sxx: f64 = x.iter().zip(counts).map(|(x, c)| c.n as f64 * x * x).sum();
+    let var = p * (1.0 - p) * (sxx - sx * sx / big_n);
+    ZTest::new(t / var.sqrt())
+}
+
+/// Two one-sided tests (TOST) that two rates are equivalent within `margin`: the
+/// p-value of rejecting both |p_a - p_b| >= margin nulls, with the unpooled normal
+/// approximation; small when the rates are shown to be within the margin. Returns the
+/// difference and the p-value.
+///
+/// ```
+/// use bugnav_report::stats::{equivalence, Count};
+/// let c = |k| Count { successes: k, n: 400 };
+/// let (d, p) = equivalence(c(360), c(356), 0.1);
+/// assert!((d - 0.01).abs() < 1e-12 && p < 1e-6);
+/// assert!(equivalence(c(360), c(300), 0.1).1 > 0.5);
+/// ```
+pub fn equivalence(a: Count, b: Count, margin: f64) -> (f64, f64) {
+    let d = a.rate() - b.rate();
+    let se = (a.variance() + b.variance()).sqrt();
+    if se == 0.0 {
+        return (d, if d.abs() < margin { 0.0 } else { 1.0 });
+    }
+    let lower = normal_cdf(-(d + margin) / se); // H0: d <= -margin
+    let upper = normal_cdf((d - margin) / se); // H0: d >= margin
+    (d, lower.max(upper))
+}

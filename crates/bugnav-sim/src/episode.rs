@@ -261,7 +261,8 @@ fn episode<C: Controller + ?Sized>(
         if cfg.record_trajectory || observer.is_some() {
             let sample = Sample {
                 tick,
-                time: tick as f64 * dt,
+                // tick / rate, not tick * dt: 568 / 10 is 56.8, 568 * 0.1 is 56.800000000000004.
+                time: f64::from(tick) / cfg.tick_rate,
                 pose,
                 estimate: odo.position,
                 range: obs.target.range,
@@ -284,7 +285,7 @@ fn episode<C: Controller + ?Sized>(
         prev_cmd = cmd;
         tick += 1;
     };
-    let time = tick as f64 * dt;
+    let time = f64::from(tick) / cfg.tick_rate;
     let final_distance = (pose.position - target).norm();
     if cfg.record_trajectory || observer.is_some() {
         let sample = Sample {

@@ -1,4 +1,4 @@
-//! Joining the shards of a sweep (`bugnav merge OUT DIR...`).
+//! Joining the shards of a sweep (`bugnav merge --out OUT DIR...`).
 //!
 //! The shards must come from the same study file and together hold every episode
 //! exactly once; anything missing or duplicated is reported by episode id, never

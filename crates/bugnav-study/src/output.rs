@@ -14,7 +14,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_array::{ArrayRef, BooleanArray, Float64Array, Int64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
 use bugnav_mapio::fileio::AtomicWriter;
 use bugnav_sim::episode::{EpisodeResult, Sample};
@@ -27,6 +27,15 @@ use crate::row::{Row, Value};
 
 /// Rows per Parquet row group (also how many rows wait in memory for Parquet).
 const BATCH: usize = 4096;
+
+/// The Parquet writer settings of every file bugnav writes: Snappy, and bugnav's
+/// version as the writer.
+fn parquet_properties() -> WriterProperties {
+    WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_created_by(format!("bugnav {}", env!("CARGO_PKG_VERSION")))
+        .build()
+}
 
 /// A results file could not be written.
 #[derive(Debug, Error)]
@@ -52,10 +61,31 @@ pub fn csv_field(v: &Value) -> String {
             format!("\"{}\"", s.replace('"', "\"\""))
         }
         Value::Str(s) => s.clone(),
-        Value::U64(x) => x.to_string(),
-        Value::F64(x) => x.to_string(),
+        Value::I64(x) => x.to_string(),
+        Value::F64(x) => float_field(*x),
         Value::Bool(b) => b.to_string(),
     }
+}
+
+/// A float as `runs.csv` and the trajectory files write it: the shortest text that
+/// reads back to the same bits, always with a decimal point (`0.0`, `60.0`), so that a
+/// reader that guesses column types from the text (pandas, polars, DuckDB) sees a float
+/// column even when every value in its sample happens to be whole. NaN is `NaN`.
+///
+/// ```
+/// use bugnav_study::output::float_field;
+/// assert_eq!(float_field(0.0), "0.0");
+/// assert_eq!(float_field(56.8), "56.8");
+/// assert_eq!(float_field(-3.0), "-3.0");
+/// assert_eq!(float_field(f64::NAN), "NaN");
+/// assert_eq!(float_field(1e-7), "0.0000001");
+/// ```
+pub fn float_field(x: f64) -> String {
+    let mut s = x.to_string();
+    if x.is_finite() && !s.contains('.') {
+        s.push_str(".0");
+    }
+    s
 }
 
 /// Splits one CSV line (without its newline) into fields, undoing [`csv_field`]'s quoting.
@@ -101,7 +131,7 @@ pub fn row_from_fields(fields: Vec<String>) -> Result<Row, String> {
             let bad = |_| format!("column {name}: cannot read '{f}'");
             Ok(match t {
                 Value::Str(_) => Value::Str(f.clone()),
-                Value::U64(_) => Value::U64(
+                Value::I64(_) => Value::I64(
                     f.parse()
                         .map_err(|e: std::num::ParseIntError| bad(e.to_string()))?,
                 ),
@@ -181,7 +211,7 @@ pub fn schema() -> Arc<Schema> {
         .map(|(name, v)| {
             let t = match v {
                 Value::Str(_) => DataType::Utf8,
-                Value::U64(_) => DataType::UInt64,
+                Value::I64(_) => DataType::Int64,
                 Value::F64(_) => DataType::Float64,
                 Value::Bool(_) => DataType::Boolean,
             };
@@ -202,9 +232,9 @@ pub fn record_batch(rows: &[Row], schema: &Arc<Schema>) -> RecordBatch {
                     Value::Str(s) => s.as_str(),
                     _ => unreachable!("column types follow Row::columns"),
                 }))),
-                DataType::UInt64 => {
-                    Arc::new(UInt64Array::from_iter_values(cells.map(|v| match v {
-                        Value::U64(x) => *x,
+                DataType::Int64 => {
+                    Arc::new(Int64Array::from_iter_values(cells.map(|v| match v {
+                        Value::I64(x) => *x,
                         _ => unreachable!("column types follow Row::columns"),
                     })))
                 }
@@ -272,10 +302,7 @@ impl ResultsWriter {
                 .map_err(|e| out_err(&csv_path, e))?,
         );
         let schema = schema();
-        let props = WriterProperties::builder()
-            .set_compression(Compression::SNAPPY)
-            .set_created_by(format!("bugnav {}", env!("CARGO_PKG_VERSION")))
-            .build();
+        let props = parquet_properties();
         let file = File::create(&pq_path).map_err(|e| out_err(&pq_path, e))?;
         let parquet = ArrowWriter::try_new(file, schema.clone(), Some(props))
             .map_err(|e| out_err(&pq_path, e))?;
@@ -371,26 +398,21 @@ pub const TRAJECTORY_HEADER: &str =
 /// state, events and command (or the final row with the outcome). Written sample by
 /// sample, a long episode streams to disk in constant memory.
 pub fn trajectory_line(p: &Sample) -> String {
-    let e = p.events;
-    let events: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
-        .iter()
-        .filter(|(on, _)| *on)
-        .map(|(_, name)| *name)
-        .collect();
+    let f = float_field;
     format!(
         "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
         p.tick,
-        p.time,
-        p.pose.position.x,
-        p.pose.position.y,
-        p.pose.heading,
-        p.estimate.x,
-        p.estimate.y,
-        p.range,
+        f(p.time),
+        f(p.pose.position.x),
+        f(p.pose.position.y),
+        f(p.pose.heading),
+        f(p.estimate.x),
+        f(p.estimate.y),
+        f(p.range),
         p.state,
-        events.join("+"),
-        p.cmd.v,
-        p.cmd.w,
+        events_text(p),
+        f(p.cmd.v),
+        f(p.cmd.w),
         u8::from(p.blocked)
     )
 }
@@ -405,21 +427,180 @@ pub fn trajectory_csv(res: &EpisodeResult) -> String {
     s
 }
 
-/// Runs an episode (`run`, handed the sample observer) while writing its trajectory CSV
-/// to `path` sample by sample ([`TRAJECTORY_HEADER`], then a [`trajectory_line`] each),
-/// atomically: the file appears complete, or not at all. Each sample also goes to `also`
-/// (a picture, say). Long episodes stream to disk in constant memory.
+/// How a trajectory is written: CSV ([`TRAJECTORY_HEADER`] and a [`trajectory_line`]
+/// a sample) or Parquet (the same columns, typed: see [`trajectory_schema`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TrajectoryFormat {
+    /// `.csv`, one text line a sample.
+    #[default]
+    Csv,
+    /// `.parquet`, in row groups of [`BATCH`] samples.
+    Parquet,
+}
+
+impl TrajectoryFormat {
+    /// The file extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            TrajectoryFormat::Csv => "csv",
+            TrajectoryFormat::Parquet => "parquet",
+        }
+    }
+}
+
+/// The Parquet schema of a trajectory: the CSV's columns with their types (`blocked` is
+/// 0 or 1, as in the CSV, so both files read the same).
+pub fn trajectory_schema() -> Arc<Schema> {
+    let f = |name: &str, t: DataType| Field::new(name, t, false);
+    let float = |name: &str| f(name, DataType::Float64);
+    Arc::new(Schema::new(vec![
+        f("tick", DataType::Int64),
+        float("time_s"),
+        float("x"),
+        float("y"),
+        float("heading"),
+        float("est_x"),
+        float("est_y"),
+        float("range"),
+        f("state", DataType::Utf8),
+        f("events", DataType::Utf8),
+        float("v_cmd"),
+        float("w_cmd"),
+        f("blocked", DataType::Int64),
+    ]))
+}
+
+fn events_text(p: &Sample) -> String {
+    let e = p.events;
+    let names: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
+        .iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, name)| *name)
+        .collect();
+    names.join("+")
+}
+
+/// Samples as one record batch of [`trajectory_schema`].
+fn trajectory_batch(samples: &[Sample], schema: &Arc<Schema>) -> RecordBatch {
+    let float = |f: fn(&Sample) -> f64| -> ArrayRef {
+        Arc::new(Float64Array::from_iter_values(samples.iter().map(f)))
+    };
+    let columns: Vec<ArrayRef> = vec![
+        Arc::new(Int64Array::from_iter_values(samples.iter().map(|p| i64::from(p.tick)))),
+        float(|p| p.time),
+        float(|p| p.pose.position.x),
+        float(|p| p.pose.position.y),
+        float(|p| p.pose.heading),
+        float(|p| p.estimate.x),
+        float(|p| p.estimate.y),
+        float(|p| p.range),
+        Arc::new(StringArray::from_iter_values(samples.iter().map(|p| p.state))),
+        Arc::new(StringArray::from_iter_values(samples.iter().map(events_text))),
+        float(|p| p.cmd.v),
+        float(|p| p.cmd.w),
+        Arc::new(Int64Array::from_iter_values(samples.iter().map(|p| i64::from(p.blocked)))),
+    ];
+    RecordBatch::try_new(schema.clone(), columns).expect("columns match the schema")
+}
+
+/// Where a streamed trajectory goes.
+enum TrajectorySink {
+    Csv(AtomicWriter),
+    Parquet {
+        writer: ArrowWriter<AtomicWriter>,
+        schema: Arc<Schema>,
+        pending: Vec<Sample>,
+    },
+}
+
+impl TrajectorySink {
+    fn create(path: &Path, format: TrajectoryFormat) -> Result<TrajectorySink, OutputError> {
+        let file = AtomicWriter::create(path).map_err(|e| OutputError {
+            path: e.origin,
+            message: e.message,
+        })?;
+        Ok(match format {
+            TrajectoryFormat::Csv => {
+                let mut file = file;
+                file.write_all(TRAJECTORY_HEADER.as_bytes())
+                    .map_err(|e| out_err(path, e))?;
+                TrajectorySink::Csv(file)
+            }
+            TrajectoryFormat::Parquet => {
+                let schema = trajectory_schema();
+                let writer = ArrowWriter::try_new(file, schema.clone(), Some(parquet_properties()))
+                    .map_err(|e| out_err(path, e))?;
+                TrajectorySink::Parquet {
+                    writer,
+                    schema,
+                    pending: Vec::with_capacity(BATCH),
+                }
+            }
+        })
+    }
+
+    fn push(&mut self, path: &Path, sample: &Sample) -> Result<(), OutputError> {
+        match self {
+            TrajectorySink::Csv(f) => f
+                .write_all(trajectory_line(sample).as_bytes())
+                .map_err(|e| out_err(path, e)),
+            TrajectorySink::Parquet {
+                writer,
+                schema,
+                pending,
+            } => {
+                pending.push(sample.clone());
+                if pending.len() == BATCH {
+                    writer
+                        .write(&trajectory_batch(pending, schema))
+                        .map_err(|e| out_err(path, e))?;
+                    pending.clear();
+                }
+                Ok(())
+            }
+        }
+    }
+
+    fn commit(self, path: &Path) -> Result<(), OutputError> {
+        let file = match self {
+            TrajectorySink::Csv(f) => f,
+            TrajectorySink::Parquet {
+                mut writer,
+                schema,
+                pending,
+            } => {
+                if !pending.is_empty() {
+                    writer
+                        .write(&trajectory_batch(&pending, &schema))
+                        .map_err(|e| out_err(path, e))?;
+                }
+                writer.into_inner().map_err(|e| out_err(path, e))?
+            }
+        };
+        file.commit().map_err(|e| OutputError {
+            path: e.origin,
+            message: e.message,
+        })
+    }
+}
+
+/// Runs an episode (`run`, handed the sample observer) while writing its trajectory to
+/// `path` in `format`, sample by sample, atomically: the file appears complete, or not at
+/// all. Each sample also goes to `also` (a picture, say). Long episodes stream to disk in
+/// constant memory (a CSV line, or a Parquet row group, at a time).
 ///
 /// ```
 /// use bugnav_sim::{Map, World, episode::{run_episode_with, EpisodeConfig}};
 /// use bugnav_core::algorithms::wf::WallFollowOnly;
+/// use bugnav_study::output::{stream_trajectory, TrajectoryFormat};
 /// let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
 /// let world = World::new(Map::load(map).unwrap());
 /// let path = std::env::temp_dir().join(format!("bugnav-doc-stream-{}.csv", std::process::id()));
 /// let cfg = EpisodeConfig { time_limit: 5.0, record_trajectory: false, ..EpisodeConfig::default() };
 /// let mut samples = 0;
-/// let (res, written) = bugnav_study::output::stream_trajectory(
+/// let (res, written) = stream_trajectory(
 ///     &path,
+///     TrajectoryFormat::Csv,
 ///     |o| run_episode_with(&world, &mut WallFollowOnly::as_run(0), &cfg, o),
 ///     |_| samples += 1,
 /// );
@@ -431,33 +612,23 @@ pub fn trajectory_csv(res: &EpisodeResult) -> String {
 /// ```
 pub fn stream_trajectory<T>(
     path: &Path,
+    format: TrajectoryFormat,
     run: impl FnOnce(&mut dyn FnMut(&Sample)) -> T,
     mut also: impl FnMut(&Sample),
 ) -> (T, Result<(), OutputError>) {
-    let mut file = AtomicWriter::create(path).map_err(|e| OutputError {
-        path: e.origin,
-        message: e.message,
-    });
+    let mut sink = TrajectorySink::create(path, format);
     let mut error: Option<OutputError> = None;
-    if let Ok(f) = &mut file
-        && let Err(e) = f.write_all(TRAJECTORY_HEADER.as_bytes())
-    {
-        error = Some(out_err(path, e));
-    }
     let result = run(&mut |sample: &Sample| {
         also(sample);
-        if let (Ok(f), None) = (&mut file, &error)
-            && let Err(e) = f.write_all(trajectory_line(sample).as_bytes())
+        if let (Ok(s), None) = (&mut sink, &error)
+            && let Err(e) = s.push(path, sample)
         {
-            error = Some(out_err(path, e));
+            error = Some(e);
         }
     });
-    let done = match (file, error) {
+    let done = match (sink, error) {
         (Err(e), _) | (Ok(_), Some(e)) => Err(e),
-        (Ok(f), None) => f.commit().map_err(|e| OutputError {
-            path: e.origin,
-            message: e.message,
-        }),
+        (Ok(s), None) => s.commit(path),
     };
     (result, done)
 }

@@ -21,6 +21,21 @@ pub const NAMES: &[&str] = &["paper", "smoke"];
 /// assert_eq!(paper.episodes(), 10_025);
 /// ```
 pub fn preset(name: &str) -> Result<Study, StudyError> {
+    preset_scaled(name, 1)
+}
+
+/// A preset on `map_sets` independent map sets (`bugnav study NAME --scale K`): the
+/// preset's text with `map_sets = K` in front, so that the results folder's copy of the
+/// study says how it was run. One set is the preset exactly, text and all.
+///
+/// ```
+/// let five = bugnav_study::presets::preset_scaled("paper", 5).unwrap();
+/// assert_eq!(five.episodes(), 5 * 10_025);
+/// assert!(five.text.starts_with("map_sets = 5\n"));
+/// assert_eq!(bugnav_study::presets::preset_scaled("paper", 1).unwrap().text,
+///            bugnav_study::presets::PAPER);
+/// ```
+pub fn preset_scaled(name: &str, map_sets: u32) -> Result<Study, StudyError> {
     let text = match name {
         "paper" => PAPER,
         "smoke" => SMOKE,
@@ -31,5 +46,9 @@ pub fn preset(name: &str) -> Result<Study, StudyError> {
             });
         }
     };
-    Study::from_toml(text, &format!("preset {name}"), Path::new("."))
+    if map_sets == 1 {
+        return Study::from_toml(text, &format!("preset {name}"), Path::new("."));
+    }
+    let scaled = format!("map_sets = {map_sets}\n{text}");
+    Study::from_toml(&scaled, &format!("preset {name}"), Path::new("."))
 }

@@ -1,5 +1,12 @@
 //! One row of results per episode, and the one column list that both the CSV and the
 //! Parquet writers use.
+//!
+//! Each column has one type that every reader agrees on (docs/results.md): counts are
+//! signed 64-bit integers (so `hits - leaves` can go below zero in pandas, polars and
+//! DuckDB alike), floats are always written as floats (`0.0`, never `0`), and the
+//! 64-bit seeds are written as their bits read as a signed 64-bit integer: half of them
+//! do not fit an `i64` as unsigned numbers, and an unsigned column is read differently
+//! by each tool (pandas `uint64`, polars `i64` that fails, DuckDB `UBIGINT`/`HUGEINT`).
 
 use crate::study::NoiseLevels;
 
@@ -8,8 +15,8 @@ use crate::study::NoiseLevels;
 pub enum Value {
     /// Text.
     Str(String),
-    /// Unsigned integer.
-    U64(u64),
+    /// Integer (a count or an index; signed 64-bit in Parquet).
+    I64(i64),
     /// Float (NaN when undefined, e.g. no A* optimum).
     F64(f64),
     /// Flag.
@@ -35,6 +42,10 @@ pub struct Row {
     pub trial: u64,
     /// Noise levels.
     pub noise: NoiseLevels,
+    /// The noise axis this row's cell stands for (see [`crate::study::Experiment::noise_label`]).
+    pub noise_axis: String,
+    /// The cell's level on [`Row::noise_axis`] (0.0 for `none`, NaN for a combination).
+    pub noise_level: f64,
     /// Seed of the controller's streams.
     pub controller_seed: u64,
     /// Seed of the noise streams.
@@ -82,35 +93,55 @@ impl Row {
         let mut c = vec![
             ("study", Str(self.study.clone())),
             ("experiment", Str(self.experiment.clone())),
-            ("episode", U64(self.episode)),
+            ("episode", I64(count(self.episode))),
             ("environment", Str(self.environment.clone())),
-            ("env_index", U64(self.env_index)),
+            ("env_index", I64(count(self.env_index))),
             ("algorithm", Str(self.algorithm.clone())),
-            ("trial", U64(self.trial)),
+            ("trial", I64(count(self.trial))),
         ];
         c.extend(self.noise.named().iter().map(|(k, v)| (*k, F64(*v))));
         c.extend([
-            ("controller_seed", U64(self.controller_seed)),
-            ("noise_seed", U64(self.noise_seed)),
+            ("noise_axis", Str(self.noise_axis.clone())),
+            ("noise_level", F64(self.noise_level)),
+            ("controller_seed", I64(seed_bits(self.controller_seed))),
+            ("noise_seed", I64(seed_bits(self.noise_seed))),
             ("outcome", Str(self.outcome.clone())),
             ("success", Bool(self.success)),
             ("reason", Str(self.reason.clone())),
             ("time_s", F64(self.time_s)),
-            ("ticks", U64(self.ticks)),
+            ("ticks", I64(count(self.ticks))),
             ("path_length_m", F64(self.path_length_m)),
             ("length_m", F64(self.length_m)),
             ("astar_m", F64(self.astar_m)),
             ("normalized_length", F64(self.normalized_length)),
-            ("hits", U64(self.hits)),
-            ("leaves", U64(self.leaves)),
-            ("reversals", U64(self.reversals)),
-            ("contacts", U64(self.contacts)),
-            ("contact_ticks", U64(self.contact_ticks)),
+            ("hits", I64(count(self.hits))),
+            ("leaves", I64(count(self.leaves))),
+            ("reversals", I64(count(self.reversals))),
+            ("contacts", I64(count(self.contacts))),
+            ("contact_ticks", I64(count(self.contact_ticks))),
             ("final_distance_m", F64(self.final_distance_m)),
             ("min_distance_m", F64(self.min_distance_m)),
         ]);
         c
     }
+}
+
+/// A count as the signed integer the files hold. Counts are bounded far below
+/// `i64::MAX` (at most 10^7 ticks an episode and episodes a study), so this never saturates
+/// in practice; it saturates rather than wraps if it ever did.
+fn count(x: u64) -> i64 {
+    i64::try_from(x).unwrap_or(i64::MAX)
+}
+
+/// A seed as the files hold it: its 64 bits read as a signed integer (in numpy,
+/// `np.int64(s).view(np.uint64)` gives the unsigned seed back).
+pub fn seed_bits(seed: u64) -> i64 {
+    seed as i64
+}
+
+/// The inverse of [`seed_bits`].
+pub fn seed_from_bits(bits: i64) -> u64 {
+    bits as u64
 }
 
 /// A row that could not be read back.
@@ -135,8 +166,13 @@ impl Row {
             other => Err(RowError(format!("expected text, found {other:?}"))),
         };
         let u = |v: Value| match v {
-            Value::U64(x) => Ok(x),
+            Value::I64(x) => u64::try_from(x)
+                .map_err(|_| RowError(format!("expected a count, found {x}"))),
             other => Err(RowError(format!("expected an integer, found {other:?}"))),
+        };
+        let seed = |v: Value| match v {
+            Value::I64(x) => Ok(seed_from_bits(x)),
+            other => Err(RowError(format!("expected a seed, found {other:?}"))),
         };
         let f = |v: Value| match v {
             Value::F64(x) => Ok(x),
@@ -168,8 +204,10 @@ impl Row {
             algorithm,
             trial,
             noise: NoiseLevels::from_values(levels),
-            controller_seed: u(next())?,
-            noise_seed: u(next())?,
+            noise_axis: s(next())?,
+            noise_level: f(next())?,
+            controller_seed: seed(next())?,
+            noise_seed: seed(next())?,
             outcome: s(next())?,
             success: b(next())?,
             reason: s(next())?,
@@ -205,7 +243,9 @@ mod tests {
             algorithm: "alg2".into(),
             trial: 1,
             noise: NoiseLevels::from_values([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]),
-            controller_seed: 11,
+            noise_axis: "odometry_sigma=0.1+velocity_sigma=0.2".into(),
+            noise_level: f64::NAN,
+            controller_seed: u64::MAX,
             noise_seed: 12,
             outcome: "time_limit".into(),
             success: false,
@@ -227,5 +267,9 @@ mod tests {
         let back = Row::from_values(row.columns().into_iter().map(|(_, v)| v).collect()).unwrap();
         assert_eq!(format!("{back:?}"), format!("{row:?}")); // NaN != NaN, so compare text
         assert!(Row::from_values(vec![]).is_err());
+        assert_eq!(seed_bits(u64::MAX), -1);
+        for s in [0, 1, u64::MAX, 1 << 63, 0x0123_4567_89ab_cdef] {
+            assert_eq!(seed_from_bits(seed_bits(s)), s);
+        }
     }
 }

@@ -29,7 +29,7 @@ use bugnav_sim::{Map, World};
 use thiserror::Error;
 
 use crate::folder::{FolderLock, InputFile, Provenance, input_hash, remove_stale_temporaries};
-use crate::output::{OutputError, ResultsWriter, stream_trajectory};
+use crate::output::{OutputError, ResultsWriter, TrajectoryFormat, stream_trajectory};
 use crate::row::Row;
 use crate::study::{EnvironmentSource, EpisodeKey, Study};
 
@@ -129,8 +129,8 @@ pub struct RunOptions<'a> {
     /// them without running or writing anything, instead of refusing (for job arrays
     /// whose tasks may run again).
     pub if_incomplete: bool,
-    /// Write each episode's trajectory to `trajectories/episode_ID.csv`.
-    pub trajectories: bool,
+    /// Write each episode's trajectory to `trajectories/episode_ID.csv` (or `.parquet`).
+    pub trajectories: Option<TrajectoryFormat>,
     /// Set to stop the sweep cleanly.
     pub stop: &'a AtomicBool,
     /// Called after each written episode with (written, total).
@@ -266,8 +266,8 @@ pub fn episode_environment(study: &Study, key: &EpisodeKey) -> Result<(World, f6
 
 fn prepare(study: &Study, source: &EnvironmentSource, i: usize) -> Result<Prepared, String> {
     let map: Map = match source {
-        EnvironmentSource::Generated { params, first, .. } => {
-            generate(params, first + i as u64).map_err(|e| e.to_string())?
+        EnvironmentSource::Generated { params, .. } => {
+            generate(params, source.seed(i).expect("generated")).map_err(|e| e.to_string())?
         }
         EnvironmentSource::Files(files) => {
             load_map(&files[i], &ImportOptions::default()).map_err(|e| e.to_string())?
@@ -336,6 +336,7 @@ pub fn run_one_observed(
         None => run_episode(world, controller.as_mut(), &cfg),
     };
     let length = res.path_length + res.min_distance;
+    let (noise_axis, noise_level) = e.noise_label(&e.cells[key.cell]);
     let row = Row {
         study: study.file.name.clone(),
         experiment: e.name.clone(),
@@ -345,6 +346,8 @@ pub fn run_one_observed(
         algorithm: algo.name.to_string(),
         trial: key.trial as u64,
         noise: e.cells[key.cell],
+        noise_axis,
+        noise_level,
         controller_seed,
         noise_seed,
         outcome: res.outcome.as_str().to_string(),
@@ -587,7 +590,7 @@ fn complete_rows(
 /// let study = bugnav_study::presets::preset("smoke").unwrap();
 /// let stop = AtomicBool::new(false);
 /// let opts = RunOptions {
-///     jobs: 2, shard: Shard::WHOLE, force: false, if_incomplete: false, trajectories: false,
+///     jobs: 2, shard: Shard::WHOLE, force: false, if_incomplete: false, trajectories: None,
 ///     stop: &stop, progress: &|_, _| {},
 /// };
 /// let summary = run_study(&study, std::path::Path::new("out/smoke"), &opts).unwrap();
@@ -639,7 +642,7 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
     }
     .write(out)
     .map_err(RunError::Folder)?;
-    if opts.trajectories {
+    if opts.trajectories.is_some() {
         std::fs::create_dir_all(out.join("trajectories"))
             .map_err(|e| RunError::Folder(format!("--out {}: {e}", out.display())))?;
     }
@@ -666,14 +669,17 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
                         .episode(opts.shard.id(j))
                         .expect("shard ids lie in the study");
                     let env = &worlds[slots[key.experiment][key.environment]];
-                    let (row, res, traj) = if opts.trajectories {
+                    let (row, res, traj) = if let Some(format) = opts.trajectories {
                         // Streamed to its file as it runs, in place before its row.
-                        let path = out
-                            .join("trajectories")
-                            .join(format!("episode_{:06}.csv", key.index));
+                        let path = out.join("trajectories").join(format!(
+                            "episode_{:06}.{}",
+                            key.index,
+                            format.extension()
+                        ));
                         {
                             let ((row, res), written) = stream_trajectory(
                                 &path,
+                                format,
                                 |observer| {
                                     run_one_observed(
                                         study,

@@ -26,7 +26,10 @@
 //! lists cells explicitly instead. Environments: `{ generated = N, first_seed = 0,
 //! generator = { p_straight = 0.7, ... } }` or `{ folder = "maps/" }` (every native
 //! .toml and map_server .yaml in it, by name; a relative folder is relative to the study
-//! file; images belong to their YAML files and are not maps of their own).
+//! file; images belong to their YAML files and are not maps of their own). A top-level
+//! `map_sets = K` runs every generated list on K disjoint seed sets, 1000 seeds apart
+//! (the study seen at the scale of K map samples; the report pools them and shows the
+//! spread between sets).
 //!
 //! Everything is checked before anything runs; an error names the file and the key.
 
@@ -60,6 +63,12 @@ fn default_time_limit() -> f64 {
 fn default_goal_radius() -> f64 {
     1.0
 }
+fn default_map_sets() -> u32 {
+    1
+}
+fn is_one(n: &u32) -> bool {
+    *n == 1
+}
 fn default_trials() -> u32 {
     1
 }
@@ -88,6 +97,12 @@ pub struct StudyFile {
     /// How the A* optimum is computed.
     #[serde(default)]
     pub astar: AStarFile,
+    /// Independent map sets: every generated environment list is run on `map_sets`
+    /// disjoint sets of generator seeds, set `k` starting [`MAP_SET_STRIDE`] × k seeds
+    /// after the list's own first seed (`bugnav study paper --scale K`). One set (the
+    /// default) is the study as written.
+    #[serde(default = "default_map_sets", skip_serializing_if = "is_one")]
+    pub map_sets: u32,
     /// The experiments, run in order.
     #[serde(rename = "experiment")]
     pub experiments: Vec<ExperimentFile>,
@@ -385,14 +400,17 @@ impl NoiseLevels {
 /// Where an experiment's environments come from, resolved.
 #[derive(Clone, Debug, PartialEq)]
 pub enum EnvironmentSource {
-    /// The generator with these parameters, seeds `first..first + count`.
+    /// The generator with these parameters: `sets` map sets of `count` environments,
+    /// set `k` with seeds `first + k * MAP_SET_STRIDE ..` (one set: `first..first + count`).
     Generated {
         /// Generator parameters.
         params: GeneratorParams,
         /// First seed.
         first: u64,
-        /// Number of environments.
+        /// Environments per map set.
         count: u32,
+        /// Map sets (the study's `map_sets`).
+        sets: u32,
     },
     /// Map files, sorted by name.
     Files(Vec<PathBuf>),
@@ -402,8 +420,29 @@ impl EnvironmentSource {
     /// Number of environments.
     pub fn len(&self) -> usize {
         match self {
+            EnvironmentSource::Generated { count, sets, .. } => *count as usize * *sets as usize,
+            EnvironmentSource::Files(f) => f.len(),
+        }
+    }
+    /// Environments per map set (all of them for map files, which form one set).
+    pub fn per_set(&self) -> usize {
+        match self {
             EnvironmentSource::Generated { count, .. } => *count as usize,
             EnvironmentSource::Files(f) => f.len(),
+        }
+    }
+    /// The map set environment `i` belongs to.
+    pub fn map_set(&self, i: usize) -> usize {
+        i / self.per_set().max(1)
+    }
+    /// The generator seed of environment `i` (generated environments only).
+    pub fn seed(&self, i: usize) -> Option<u64> {
+        match self {
+            EnvironmentSource::Generated { first, count, .. } => {
+                let (set, j) = (i / *count as usize, i % *count as usize);
+                Some(first + set as u64 * MAP_SET_STRIDE + j as u64)
+            }
+            EnvironmentSource::Files(_) => None,
         }
     }
     /// True when there are none.
@@ -413,7 +452,9 @@ impl EnvironmentSource {
     /// The name of environment `i` as recorded in rows: `generated:SEED` or the file name.
     pub fn name(&self, i: usize) -> String {
         match self {
-            EnvironmentSource::Generated { first, .. } => format!("generated:{}", first + i as u64),
+            EnvironmentSource::Generated { .. } => {
+                format!("generated:{}", self.seed(i).expect("generated"))
+            }
             EnvironmentSource::Files(f) => f[i]
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
@@ -437,9 +478,46 @@ pub struct Experiment {
     pub trials: u32,
     /// How false negatives are drawn.
     pub fn_model: FalseNegativeModel,
+    /// The noise axes whose level changes across the cells, as indices into [`AXES`]
+    /// (worked out once: [`Experiment::noise_label`] runs for every row).
+    pub varying: Vec<usize>,
 }
 
 impl Experiment {
+    /// Which noise level a cell stands for, as the `noise_axis` and `noise_level`
+    /// columns of `runs.csv` say it: `("none", 0.0)` for a noise-free cell; the axis the
+    /// experiment sweeps and the cell's level on it when it sweeps one; otherwise the
+    /// one non-zero axis and its level, or, for a cell with several (a combination), a
+    /// readable label such as `odometry_sigma=0.1+false_positive=0.001` and NaN, since no
+    /// single number is its level.
+    ///
+    /// ```
+    /// let study = bugnav_study::study::Study::from_toml(
+    ///     "name = \"s\"\n[[experiment]]\nname = \"e\"\nalgorithms = [\"alg1\"]\n\
+    ///      environments = { generated = 1 }\nnoise = { false_positive = [0.0, 0.01] }\n",
+    ///     "s.toml",
+    ///     std::path::Path::new("."),
+    /// ).unwrap();
+    /// let e = &study.experiments[0];
+    /// assert_eq!(e.noise_label(&e.cells[0]), ("none".to_string(), 0.0));
+    /// assert_eq!(e.noise_label(&e.cells[1]), ("false_positive".to_string(), 0.01));
+    /// ```
+    pub fn noise_label(&self, cell: &NoiseLevels) -> (String, f64) {
+        let values = cell.values();
+        let nonzero: Vec<usize> = (0..AXES.len()).filter(|&k| values[k] != 0.0).collect();
+        match (nonzero.as_slice(), self.varying.as_slice()) {
+            ([], _) => ("none".into(), 0.0),
+            (_, &[k]) | (&[k], _) => (AXES[k].into(), values[k]),
+            (many, _) => (
+                many.iter()
+                    .map(|&k| format!("{}={}", AXES[k], values[k]))
+                    .collect::<Vec<_>>()
+                    .join("+"),
+                f64::NAN,
+            ),
+        }
+    }
+
     /// Episodes of this experiment.
     pub fn episodes(&self) -> u64 {
         (self.environments.len() as u64)
@@ -464,6 +542,12 @@ pub struct Study {
     /// then records [`Study::base`], so that `report` and `run --from` find the maps).
     pub relative_folders: bool,
 }
+
+/// The distance between the first generator seeds of consecutive map sets: set `k` of a
+/// list starting at seed `s` starts at `s + 1000 k`, so sets of up to 1000 maps never share one.
+pub const MAP_SET_STRIDE: u64 = 1000;
+/// At most this many map sets per study.
+pub const MAX_MAP_SETS: u32 = 1000;
 
 /// At most this many noise cells per experiment (the product of its axes).
 pub const MAX_CELLS: u64 = 100_000;
@@ -548,6 +632,12 @@ impl Study {
                 bugnav_sim::episode::MAX_TICKS_PER_EPISODE
             )));
         }
+        if file.map_sets == 0 || file.map_sets > MAX_MAP_SETS {
+            return Err(err(format!(
+                "map_sets: must be 1 to {MAX_MAP_SETS}, found {}",
+                file.map_sets
+            )));
+        }
         check_name("name", &file.name).map_err(err)?;
         if file.experiments.is_empty() {
             return Err(err("experiment: the study has no [[experiment]]".into()));
@@ -563,7 +653,7 @@ impl Study {
                     e.name
                 )));
             }
-            let x = resolve_experiment(e, &key, base).map_err(err)?;
+            let x = resolve_experiment(e, &key, base, file.map_sets).map_err(err)?;
             episodes = episodes.saturating_add(x.episodes());
             if episodes > MAX_EPISODES {
                 return Err(err(format!(
@@ -663,7 +753,12 @@ impl Study {
     }
 }
 
-fn resolve_experiment(e: &ExperimentFile, key: &str, base: &Path) -> Result<Experiment, String> {
+fn resolve_experiment(
+    e: &ExperimentFile,
+    key: &str,
+    base: &Path,
+    map_sets: u32,
+) -> Result<Experiment, String> {
     if e.algorithms.is_empty() {
         return Err(format!(
             "{key}.algorithms: the list is empty; valid names: {}",
@@ -713,7 +808,19 @@ fn resolve_experiment(e: &ExperimentFile, key: &str, base: &Path) -> Result<Expe
     for (k, c) in cells.iter().enumerate() {
         c.check(&format!("{key}.noise (cell {k})"))?;
     }
-    let environments = resolve_environments(&e.environments, &format!("{key}.environments"), base)?;
+    let environments = resolve_environments(
+        &e.environments,
+        &format!("{key}.environments"),
+        base,
+        map_sets,
+    )?;
+    let varying = (0..AXES.len())
+        .filter(|&k| {
+            cells
+                .iter()
+                .any(|c| c.values()[k].to_bits() != cells[0].values()[k].to_bits())
+        })
+        .collect();
     Ok(Experiment {
         name: e.name.clone(),
         algorithms,
@@ -721,6 +828,7 @@ fn resolve_experiment(e: &ExperimentFile, key: &str, base: &Path) -> Result<Expe
         cells,
         trials: e.trials,
         fn_model,
+        varying,
     })
 }
 
@@ -764,7 +872,18 @@ fn resolve_environments(
     e: &EnvironmentsFile,
     key: &str,
     base: &Path,
+    sets: u32,
 ) -> Result<EnvironmentSource, String> {
+    if sets > 1 && e.folder.is_some() {
+        return Err(format!(
+            "{key}.folder: map_sets = {sets} needs generated environments (a folder is one map set)"
+        ));
+    }
+    if sets > 1 && e.generated.is_some_and(|n| u64::from(n) > MAP_SET_STRIDE) {
+        return Err(format!(
+            "{key}.generated: with map_sets = {sets}, at most {MAP_SET_STRIDE} environments per set (the sets' seeds are {MAP_SET_STRIDE} apart)"
+        ));
+    }
     match (e.generated, &e.folder) {
         (Some(_), Some(_)) => Err(format!("{key}: give either generated or folder, not both")),
         (None, None) => Err(format!("{key}: give generated = N or folder = \"...\"")),
@@ -785,6 +904,7 @@ fn resolve_environments(
                 params,
                 first: e.first_seed,
                 count,
+                sets,
             })
         }
         (None, Some(folder)) => {

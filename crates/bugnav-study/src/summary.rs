@@ -40,6 +40,20 @@ pub fn no_astar_path(rows: &[Row]) -> (usize, usize) {
     (episodes, envs.len())
 }
 
+/// `1 trial`, `2 trials`: a count and its noun.
+///
+/// ```
+/// assert_eq!(bugnav_study::summary::plural(1, "trial"), "1 trial");
+/// assert_eq!(bugnav_study::summary::plural(200, "environment"), "200 environments");
+/// ```
+pub fn plural(n: u64, noun: &str) -> String {
+    if n == 1 {
+        format!("{n} {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 /// The table for `rows` of `study`: one block per experiment, one line per noise cell,
 /// one column per algorithm with "success % (median length / A*)".
 pub fn success_table(study: &Study, rows: &[Row]) -> String {
@@ -51,10 +65,10 @@ pub fn success_table(study: &Study, rows: &[Row]) -> String {
         }
         let _ = writeln!(
             s,
-            "{} ({} environments x {} trials)",
+            "{} ({} x {})",
             e.name,
-            e.environments.len(),
-            e.trials
+            plural(e.environments.len() as u64, "environment"),
+            plural(u64::from(e.trials), "trial")
         );
         let _ = write!(s, "  {:<28}", "noise");
         for a in &e.algorithms {

@@ -51,7 +51,7 @@ fn run(
             force: false,
             if_incomplete: false,
             jobs,
-            trajectories: false,
+            trajectories: None,
             stop: &stop,
             progress: &progress,
         },
@@ -182,7 +182,11 @@ fn a_stopped_sweep_leaves_valid_files_holding_a_prefix() {
         stopped.written
     );
     // The rows written are exactly the first ones of the full run.
-    assert_eq!(stopped.rows[..], all.rows[..stopped.written as usize]);
+    // (Compared as text: a combination cell's noise_level is NaN, and NaN != NaN.)
+    let lines = |rows: &[bugnav_study::row::Row]| -> Vec<String> {
+        rows.iter().map(bugnav_study::output::csv_line).collect()
+    };
+    assert_eq!(lines(&stopped.rows), lines(&all.rows[..stopped.written as usize]));
     let csv = std::fs::read_to_string(part.join("runs.csv")).unwrap();
     let full_csv = std::fs::read_to_string(full.join("runs.csv")).unwrap();
     assert!(full_csv.starts_with(&csv));
@@ -217,7 +221,7 @@ fn a_stopped_sweep_leaves_valid_files_holding_a_prefix() {
         force: false,
         if_incomplete: false,
         jobs: 1,
-        trajectories: false,
+        trajectories: None,
         stop: &stop,
         progress: &|_, _| {},
     };
@@ -240,7 +244,7 @@ fn trajectories_on_request() {
             force: false,
             if_incomplete: false,
             jobs: 2,
-            trajectories: true,
+            trajectories: Some(bugnav_study::output::TrajectoryFormat::Csv),
             stop: &stop,
             progress: &|_, _| {},
         },
