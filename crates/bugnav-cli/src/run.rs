@@ -239,6 +239,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let mut controller = (algo.build)(&ControllerParams {
         seed: controller_seed,
         recognition,
+        tick_rate: cfg.tick_rate,
     });
 
     std::fs::create_dir_all(&args.out)
@@ -353,6 +354,7 @@ mod tests {
                         false_positive: 0.002,
                         ..RecognitionFailures::default()
                     },
+                    ..ControllerParams::default()
                 };
                 let recorded = run_episode(&world, (a.build)(&params).as_mut(), &cfg);
                 let mut csv = TRAJECTORY_HEADER.as_bytes().to_vec();

@@ -49,9 +49,16 @@ pub struct WallFollowerParams {
     pub correction_rate: f64,
     /// The speed the manoeuvre timers assume, m/s (the code's 0.35).
     pub assumed_speed: f64,
-    /// Control ticks per second the timers assume.
+    /// Control ticks per second the controller runs at. The authors' timers counted
+    /// ticks of their 10 Hz loop ([`AS_RUN_TICKS_PER_SECOND`]); bugnav states them in
+    /// time and converts with this, so that a manoeuvre lasts as long at any tick rate
+    /// (docs/as-run.md section 4.1). Set it to the simulator's tick rate.
     pub ticks_per_second: f64,
 }
+
+/// The control rate the authors ran, and counted their timers in, Hz (docs/as-run.md
+/// section 1.1).
+pub const AS_RUN_TICKS_PER_SECOND: f64 = 10.0;
 
 impl WallFollowerParams {
     /// The bugs' constants as they ran (after `init()`): d_ref 0.4 m, d90 0.805 m.
@@ -74,6 +81,31 @@ impl WallFollowerParams {
         d90: 2.5 * 0.35,
         ..Self::BUGS
     };
+
+    /// These constants for a controller running at `ticks_per_second` Hz.
+    pub const fn at_tick_rate(self, ticks_per_second: f64) -> Self {
+        WallFollowerParams {
+            ticks_per_second,
+            ..self
+        }
+    }
+
+    /// A timer of `n` ticks of the authors' 10 Hz loop, in ticks of this controller's
+    /// rate: the same duration (docs/as-run.md section 4.1). Exactly `n` at 10 Hz, so
+    /// that the as-run results stay bit-identical.
+    ///
+    /// ```
+    /// use bugnav_core::wall_follower::WallFollowerParams;
+    /// assert_eq!(WallFollowerParams::BUGS.as_run_ticks(23), 23.0);
+    /// assert_eq!(WallFollowerParams::BUGS.at_tick_rate(20.0).as_run_ticks(23), 46.0);
+    /// ```
+    pub fn as_run_ticks(&self, n: u32) -> f64 {
+        if self.ticks_per_second == AS_RUN_TICKS_PER_SECOND {
+            n as f64
+        } else {
+            n as f64 * (self.ticks_per_second / AS_RUN_TICKS_PER_SECOND)
+        }
+    }
 }
 
 /// `close(a, b, m)` of the authors' code: `b - m < a < b + m`, strict.

@@ -36,7 +36,9 @@ const RESERVED_SAMPLES: usize = 1 << 16;
 /// How an episode is run. The defaults are the paper's protocol as run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EpisodeConfig {
-    /// Control ticks per second.
+    /// Control ticks per second. Noise levels and the odometry step are stated for the
+    /// authors' 10 Hz and converted (docs/as-run.md section 4.1); the controller must be
+    /// built for the same rate (`ControllerParams::tick_rate` of [`crate::registry`]).
     pub tick_rate: f64,
     /// Time limit, s.
     pub time_limit: f64,
@@ -44,7 +46,9 @@ pub struct EpisodeConfig {
     pub goal_radius: f64,
     /// The robot.
     pub robot: RobotParams,
-    /// Odometry step per tick per twist unit, m.
+    /// Odometry step per 0.1 s tick per twist unit, m (the as-run 0.035); at other
+    /// tick rates the step per tick is scaled with the period ([`crate::noise::step_per_tick`],
+    /// docs/as-run.md section 4.1).
     pub odometry_step_per_unit: f64,
     /// Keep the per-tick trajectory (off for benchmarks and large sweeps).
     pub record_trajectory: bool,
@@ -208,7 +212,7 @@ fn episode<C: Controller + ?Sized>(
     };
     let mut odo = DeadReckoning {
         position: pose.position,
-        step_per_unit: cfg.odometry_step_per_unit,
+        step_per_unit: crate::noise::step_per_tick(cfg.odometry_step_per_unit, cfg.tick_rate),
     };
     let mut prev_cmd = Twist::STOP;
     let mut trajectory = Vec::with_capacity(if cfg.record_trajectory {

@@ -3,13 +3,36 @@
 //!
 //! | model | as the authors coded it | unit |
 //! |---|---|---|
-//! | odometry drift, [`OdometryNoise::AsCoded`] | each tick the estimate moves by N(0.035 v, sigma) along the true heading | sigma: m per tick (the paper's "0.1 m/s" is 1.0 here; as-run 10.9) |
+//! | odometry drift, [`OdometryNoise::AsCoded`] | each tick the estimate moves by N(0.035 v, sigma) along the true heading | sigma: m per 0.1 s tick (the paper's "0.1 m/s" is 1.0 here; as-run 10.9) |
 //! | odometry drift, [`OdometryNoise::Velocity`] | the physically stated variant: speed noise and heading-rate noise | m/s and rad/s |
 //! | distance-to-target noise | the perceived range is N(range, sigma), a fresh draw each tick; the bearing stays exact | m |
-//! | range-sensor noise and dropouts | not in the paper: N(0, sigma) on each in-range reading, and a probability that a ray reads out of range | m, probability per ray and tick |
+//! | range-sensor noise and dropouts | not in the paper: N(0, sigma) on each in-range reading, and a probability that a ray reads out of range | m, probability per ray and reading |
 //!
 //! Hit-point recognition failures belong to the controllers that recognise hit points
 //! (`bugnav_core::algorithms::common::RecognitionFailures`).
+//!
+//! ## The tick rate (docs/as-run.md section 4.1)
+//!
+//! The authors ran 10 control ticks a second and stated every level per tick. bugnav
+//! keeps those levels as the inputs (so a study file means what the paper's levels
+//! meant) and reads them as levels **per 0.1 s**, converting to the tick actually run,
+//! so that a run at 20 Hz has the same drift per metre and the same failure rate per
+//! second as at 10 Hz. At exactly 10 Hz every conversion is the identity, bit for bit
+//! (the functions below return their input unchanged), so the as-run results do not move.
+//!
+//! | model | what it is | at a tick of dt seconds |
+//! |---|---|---|
+//! | odometry step 0.035 v | a speed: 0.35 m/s per unit | `0.035 (0.1 / dt) v` ([`step_per_tick`]) |
+//! | as-coded odometry sigma | a random walk of the estimate | `sigma sqrt(dt / 0.1)` ([`random_walk_sigma`]): the same variance per metre and per second |
+//! | velocity-model sigmas | white speed and heading-rate noise, stated as the sd of a 0.1 s average | per-tick sd `sigma sqrt(0.1 / dt)` ([`white_noise_sigma`]) |
+//! | false positives | a rate in time: a draw every tick of a segment | `1 - (1 - p)^(dt / 0.1)` ([`rate_per_tick`]) |
+//! | false negatives, per tick | a draw every tick while at a stored hit point | `p^(dt / 0.1)` ([`miss_per_tick`]) |
+//! | false negatives, per segment | one draw per wall-following segment: an event | unchanged |
+//! | distance-to-target, range noise, dropouts | a property of each reading | unchanged |
+//!
+//! Per-reading noise is not converted: a sensor reading has its error whatever the rate
+//! it is read at. Its effect on a run does depend on the rate (more readings a second,
+//! more chances of a low range reading below r_H), as it would on a real robot.
 
 use bugnav_core::rng::Pcg32;
 use bugnav_core::{Range, Scan, Twist};
@@ -22,14 +45,18 @@ use crate::seeds::{Purpose, derive};
 pub enum OdometryNoise {
     /// The authors' model: the per-tick displacement estimate `0.035 v` gets Gaussian
     /// noise of `sigma_per_tick` metres, along the true heading, even when standing
-    /// still. Levels as run: 0.05 to 0.20.
+    /// still. Levels as run: 0.05 to 0.20. At other tick rates than 10 Hz the level is
+    /// that of a 0.1 s tick, and the per-tick sd is [`random_walk_sigma`] of it.
     AsCoded {
-        /// Standard deviation of the per-tick displacement, m per tick.
+        /// Standard deviation of the displacement per 0.1 s tick, m (the as-run level;
+        /// the per-tick value at the actual tick rate follows from it).
         sigma_per_tick: f64,
     },
     /// Speed noise and heading-rate noise, in physical units: the estimate moves by
     /// `(0.35 v + N(0, sigma_speed)) dt` along a heading estimate whose error grows by
-    /// `N(0, sigma_heading_rate) dt` a tick. The controller still reads the true heading
+    /// `N(0, sigma_heading_rate) dt` a tick at 10 Hz. Both are white noise stated as the
+    /// sd of a 0.1 s average: at other rates the per-tick sd is [`white_noise_sigma`] of
+    /// it, so that the drift per second does not depend on the rate. The controller still reads the true heading
     /// (as the authors' robots did); only the position estimate suffers.
     Velocity {
         /// Standard deviation of the speed, m/s.
@@ -70,6 +97,89 @@ pub struct NoiseStreams {
     heading_error: f64,
 }
 
+/// The tick period the authors ran and stated their per-tick levels for, s.
+pub const AS_RUN_TICK_PERIOD: f64 = 0.1;
+
+/// The tick rate the authors ran, Hz.
+pub const AS_RUN_TICK_RATE: f64 = 10.0;
+
+/// The odometry step per tick, m per unit of v, at `tick_rate` Hz, from the as-run step
+/// per 0.1 s tick: the same assumed speed (0.35 m/s per unit) at any rate. Exactly
+/// `step_10hz` at 10 Hz.
+///
+/// ```
+/// use bugnav_sim::noise::step_per_tick;
+/// assert_eq!(step_per_tick(0.035, 10.0), 0.035);
+/// assert!((step_per_tick(0.035, 20.0) - 0.0175).abs() < 1e-15);
+/// ```
+pub fn step_per_tick(step_10hz: f64, tick_rate: f64) -> f64 {
+    if tick_rate == AS_RUN_TICK_RATE {
+        step_10hz
+    } else {
+        step_10hz * (AS_RUN_TICK_RATE / tick_rate)
+    }
+}
+
+/// The per-tick sd of a random walk whose sd per 0.1 s tick is `sigma_10hz`, at a tick
+/// of `dt` s: `sigma sqrt(dt / 0.1)`, the same variance per second (and per metre, at a
+/// given speed). Exactly `sigma_10hz` at `dt` = 0.1.
+///
+/// ```
+/// use bugnav_sim::noise::random_walk_sigma;
+/// assert_eq!(random_walk_sigma(0.1, 0.1), 0.1);
+/// assert!((random_walk_sigma(0.1, 0.05) - 0.1 / 2f64.sqrt()).abs() < 1e-15);
+/// ```
+pub fn random_walk_sigma(sigma_10hz: f64, dt: f64) -> f64 {
+    if dt == AS_RUN_TICK_PERIOD {
+        sigma_10hz
+    } else {
+        sigma_10hz * (dt / AS_RUN_TICK_PERIOD).sqrt()
+    }
+}
+
+/// The per-tick sd of white noise stated as the sd of a 0.1 s average, at a tick of `dt`
+/// s: `sigma sqrt(0.1 / dt)`, so that its integral over a second has the same variance
+/// at any rate. Exactly `sigma_10hz` at `dt` = 0.1.
+pub fn white_noise_sigma(sigma_10hz: f64, dt: f64) -> f64 {
+    if dt == AS_RUN_TICK_PERIOD {
+        sigma_10hz
+    } else {
+        sigma_10hz * (AS_RUN_TICK_PERIOD / dt).sqrt()
+    }
+}
+
+/// The per-tick probability of an event that happens with probability `p_10hz` per 0.1 s
+/// tick, at a tick of `dt` s: `1 - (1 - p)^(dt / 0.1)`, the same rate per second (the
+/// chance of no event in a second is the same). Exactly `p_10hz` at `dt` = 0.1 (where
+/// the formula would not always round back to `p`).
+///
+/// ```
+/// use bugnav_sim::noise::rate_per_tick;
+/// assert_eq!(rate_per_tick(0.0025, 0.1), 0.0025);
+/// let p20 = rate_per_tick(0.0025, 0.05);
+/// assert!(((1.0 - p20) * (1.0 - p20) - (1.0 - 0.0025)).abs() < 1e-15);
+/// assert_eq!(rate_per_tick(0.0, 0.05), 0.0);
+/// assert_eq!(rate_per_tick(1.0, 0.05), 1.0);
+/// ```
+pub fn rate_per_tick(p_10hz: f64, dt: f64) -> f64 {
+    if dt == AS_RUN_TICK_PERIOD {
+        p_10hz
+    } else {
+        1.0 - (1.0 - p_10hz).powf(dt / AS_RUN_TICK_PERIOD)
+    }
+}
+
+/// The per-tick probability of a miss that has probability `p_10hz` per 0.1 s tick, at
+/// a tick of `dt` s: `p^(dt / 0.1)`, so that the chance of missing for a whole second is
+/// the same at any rate. Exactly `p_10hz` at `dt` = 0.1.
+pub fn miss_per_tick(p_10hz: f64, dt: f64) -> f64 {
+    if dt == AS_RUN_TICK_PERIOD {
+        p_10hz
+    } else {
+        p_10hz.powf(dt / AS_RUN_TICK_PERIOD)
+    }
+}
+
 /// Per-source stream keys (part of the meaning of recorded seeds: never renumber).
 const ODOMETRY: u64 = 1;
 const DISTANCE: u64 = 2;
@@ -94,7 +204,9 @@ impl NoiseStreams {
     }
 
     /// The estimate's displacement this tick, from the previous command and the true
-    /// heading. `step_per_unit` is the as-coded 0.035 m per tick per unit; `dt` the tick.
+    /// heading. `step_per_unit` is the odometry step of this tick per unit (the as-coded
+    /// 0.035 m at 10 Hz, [`step_per_tick`] of it otherwise); `dt` the tick, s, which
+    /// converts the noise levels (module docs, "The tick rate").
     pub fn odometry_step(
         &mut self,
         previous: Twist,
@@ -106,7 +218,7 @@ impl NoiseStreams {
             OdometryNoise::AsCoded { sigma_per_tick } => {
                 let mut step = step_per_unit * previous.v;
                 if sigma_per_tick > 0.0 {
-                    step += sigma_per_tick * self.odometry.next_normal();
+                    step += random_walk_sigma(sigma_per_tick, dt) * self.odometry.next_normal();
                 }
                 Vec2::from_angle(heading) * step
             }
@@ -117,10 +229,12 @@ impl NoiseStreams {
                 let assumed_speed = step_per_unit / dt; // 0.35 m/s per unit
                 let mut speed = assumed_speed * previous.v;
                 if sigma_speed > 0.0 {
-                    speed += sigma_speed * self.odometry.next_normal();
+                    speed += white_noise_sigma(sigma_speed, dt) * self.odometry.next_normal();
                 }
                 if sigma_heading_rate > 0.0 {
-                    self.heading_error += sigma_heading_rate * dt * self.odometry.next_normal();
+                    self.heading_error += white_noise_sigma(sigma_heading_rate, dt)
+                        * dt
+                        * self.odometry.next_normal();
                 }
                 Vec2::from_angle(heading + self.heading_error) * (speed * dt)
             }

@@ -8,6 +8,11 @@
 //!   a +1.9 % scale error even without noise;
 //! - it integrates the command even while a wall blocks the robot.
 //!
+//! At tick rates other than the authors' 10 Hz the step per tick is scaled with the tick
+//! period (`0.035 (10 Hz / rate) v`, [`crate::noise::step_per_tick`]): the model is a
+//! speed, 0.35 m/s per unit, and the estimate must not drift faster per metre because
+//! the loop runs faster (docs/as-run.md section 4.1). At 10 Hz the step is 0.035 exactly.
+//!
 //! One plain bug is fixed: the authors did not reset the last command between runs, so
 //! a run's first step used the previous run's last command. Here a run starts at rest.
 //! The displacement, with its noise, comes from [`crate::noise::NoiseStreams`].
@@ -17,7 +22,7 @@ use bugnav_core::Twist;
 use crate::geometry::Vec2;
 use crate::noise::NoiseStreams;
 
-/// The as-run odometry step per tick per twist unit of forward speed, m.
+/// The as-run odometry step per 10 Hz tick per twist unit of forward speed, m.
 pub const AS_RUN_STEP_PER_UNIT: f64 = 0.035;
 
 /// A dead-reckoning position estimate.
@@ -34,12 +39,12 @@ pub const AS_RUN_STEP_PER_UNIT: f64 = 0.035;
 pub struct DeadReckoning {
     /// The estimated position, world frame.
     pub position: Vec2,
-    /// Metres per tick per unit of commanded forward speed.
+    /// Metres per tick per unit of commanded forward speed, at the tick rate run.
     pub step_per_unit: f64,
 }
 
 impl DeadReckoning {
-    /// An estimate starting at `start`, with the as-run step.
+    /// An estimate starting at `start`, with the as-run step (10 Hz).
     pub fn new(start: Vec2) -> Self {
         DeadReckoning {
             position: start,

@@ -2,25 +2,92 @@
 //!
 //! To add one: implement [`bugnav_core::Controller`] in a file of its own and add an
 //! [`AlgorithmInfo`] line to [`ALGORITHMS`]. Nothing else needs to change: the CLI's
-//! `--algo`, `bugnav algos` and the studies all read this table.
+//! `--algo`, `bugnav algos` and the studies all read this table. Its `senses` field says
+//! which noise inputs the behaviour reads (docs/as-run.md section 4.2); a test in
+//! `bugnav-study` checks it against runs, so a new behaviour with a wrong line fails.
+//!
+//! [`ignored_noise`] names the noise settings of a run or study cell that a behaviour
+//! ignores, so that front ends can warn instead of silently running a level that
+//! changes nothing.
 
 use bugnav_core::Controller;
-use bugnav_core::algorithms::common::RecognitionFailures;
+use bugnav_core::Side;
+use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
 use bugnav_core::algorithms::{
-    alg1::Alg1, alg2::Alg2, bug2::Bug2, com::Com, com1, wf::WallFollowOnly,
+    alg1::Alg1,
+    alg2::Alg2,
+    bug2::Bug2,
+    com::{Com, Variant},
+    wf::{StartState, WallFollowOnly},
 };
+use bugnav_core::wall_follower::WallFollowerParams;
 use thiserror::Error;
+
+use crate::noise::{AS_RUN_TICK_RATE, miss_per_tick, rate_per_tick};
 
 /// A controller for one run, ready to be stepped by the simulator.
 pub type BoxedController = Box<dyn Controller + Send>;
 
 /// What a controller is built from, for one run.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControllerParams {
     /// Seed of the controller's own random streams (RANSAC, recognition failures).
     pub seed: u64,
-    /// Hit-point recognition failures (used by Alg1 and Alg2).
+    /// Hit-point recognition failures (used by Alg1 and Alg2), at the as-run levels:
+    /// per 0.1 s tick where they are per tick (docs/as-run.md section 4.1).
     pub recognition: RecognitionFailures,
+    /// Control ticks per second the controller will run at: the episode's
+    /// `EpisodeConfig::tick_rate`. The no_std controllers count ticks; this converts
+    /// their 10 Hz timers and per-tick failure rates (see [`ControllerParams::recognition_per_tick`]).
+    pub tick_rate: f64,
+}
+
+impl Default for ControllerParams {
+    /// Seed 0, perfect recognition, the as-run 10 Hz.
+    fn default() -> Self {
+        ControllerParams {
+            seed: 0,
+            recognition: RecognitionFailures::NONE,
+            tick_rate: AS_RUN_TICK_RATE,
+        }
+    }
+}
+
+impl ControllerParams {
+    /// The recognition failures per tick of [`ControllerParams::tick_rate`]
+    /// (docs/as-run.md section 4.1): false positives are a rate in time (a draw every
+    /// tick of a wall-following segment; the draw at a hit is the hit tick's draw, and
+    /// no other is made on that tick), so they keep their rate per second
+    /// ([`rate_per_tick`]); per-tick false negatives keep the chance of missing a
+    /// stored hit point for a whole second ([`miss_per_tick`]); per-segment false
+    /// negatives are one draw per segment, an event, and stay. At 10 Hz, unchanged.
+    ///
+    /// ```
+    /// use bugnav_sim::registry::ControllerParams;
+    /// use bugnav_core::algorithms::common::RecognitionFailures;
+    /// let mut p = ControllerParams::default();
+    /// p.recognition = RecognitionFailures { false_positive: 0.0025, ..RecognitionFailures::NONE };
+    /// assert_eq!(p.recognition_per_tick(), p.recognition);
+    /// p.tick_rate = 20.0;
+    /// assert!(p.recognition_per_tick().false_positive < 0.00125 + 1e-9);
+    /// ```
+    pub fn recognition_per_tick(&self) -> RecognitionFailures {
+        let r = self.recognition;
+        let dt = 1.0 / self.tick_rate;
+        RecognitionFailures {
+            false_positive: rate_per_tick(r.false_positive, dt),
+            false_negative: match r.model {
+                FalseNegativeModel::PerSegment => r.false_negative,
+                FalseNegativeModel::PerTick => miss_per_tick(r.false_negative, dt),
+            },
+            model: r.model,
+        }
+    }
+
+    /// The follower constants `base` at this tick rate.
+    fn follower(&self, base: WallFollowerParams) -> WallFollowerParams {
+        base.at_tick_rate(self.tick_rate)
+    }
 }
 
 /// One registered behaviour.
@@ -32,39 +99,230 @@ pub struct AlgorithmInfo {
     pub summary: &'static str,
     /// Builds a fresh controller for one run.
     pub build: fn(&ControllerParams) -> BoxedController,
+    /// The noise inputs it reads (docs/as-run.md section 4.2). A setting on any other
+    /// input leaves its runs exactly as without it.
+    pub senses: &'static [NoiseInput],
 }
+
+/// A noise input a behaviour may read (docs/as-run.md section 4.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum NoiseInput {
+    /// The odometry estimate: the position, and from it the target's relative position,
+    /// bearing and range (odometry drift of either model).
+    Odometry,
+    /// The perceived range to the target (distance-to-target noise). It reaches only
+    /// the range; the bearing and the relative target come from odometry.
+    DistanceToTarget,
+    /// The range sensors (range noise and dropouts).
+    RangeSensors,
+    /// Recognition of stored hit points (false positives and false negatives).
+    HitPointRecognition,
+}
+
+impl NoiseInput {
+    /// Every input.
+    pub const ALL: [NoiseInput; 4] = [
+        NoiseInput::Odometry,
+        NoiseInput::DistanceToTarget,
+        NoiseInput::RangeSensors,
+        NoiseInput::HitPointRecognition,
+    ];
+
+    /// In words, for messages ("only alg1, alg2 use hit-point recognition").
+    pub const fn describe(self) -> &'static str {
+        match self {
+            NoiseInput::Odometry => "odometry",
+            NoiseInput::DistanceToTarget => "the distance to the target",
+            NoiseInput::RangeSensors => "the range sensors",
+            NoiseInput::HitPointRecognition => "hit-point recognition",
+        }
+    }
+}
+
+/// One noise setting as studies name it (the `NoiseLevels` keys of `bugnav-study`; the
+/// CLI's flag is the key with dashes) and the input it perturbs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NoiseSetting {
+    /// The key, e.g. `false_positive`.
+    pub key: &'static str,
+    /// What it perturbs.
+    pub input: NoiseInput,
+}
+
+/// Every noise setting, in the order of the study's noise axes.
+pub const NOISE_SETTINGS: &[NoiseSetting] = &[
+    NoiseSetting {
+        key: "odometry_sigma",
+        input: NoiseInput::Odometry,
+    },
+    NoiseSetting {
+        key: "velocity_sigma",
+        input: NoiseInput::Odometry,
+    },
+    NoiseSetting {
+        key: "heading_rate_sigma",
+        input: NoiseInput::Odometry,
+    },
+    NoiseSetting {
+        key: "false_positive",
+        input: NoiseInput::HitPointRecognition,
+    },
+    NoiseSetting {
+        key: "false_negative",
+        input: NoiseInput::HitPointRecognition,
+    },
+    NoiseSetting {
+        key: "distance_sigma",
+        input: NoiseInput::DistanceToTarget,
+    },
+    NoiseSetting {
+        key: "range_sigma",
+        input: NoiseInput::RangeSensors,
+    },
+    NoiseSetting {
+        key: "range_dropout",
+        input: NoiseInput::RangeSensors,
+    },
+];
+
+/// The setting named `key`, if there is one.
+pub fn noise_setting(key: &str) -> Option<&'static NoiseSetting> {
+    NOISE_SETTINGS.iter().find(|s| s.key == key)
+}
+
+/// The noise settings among `levels` that `algorithm` ignores: those with a level
+/// above 0 whose input is not in its [`AlgorithmInfo::senses`], as their
+/// [`NoiseSetting::key`]s, in the order given. `levels` are (key, level) pairs as
+/// `bugnav_study::study::NoiseLevels::named` gives them; a key that is no noise setting
+/// is never reported. An empty answer means every non-zero setting can change the runs.
+///
+/// Why: a level a behaviour cannot sense gives exactly the noise-free runs, which a
+/// results table would otherwise present as robustness (docs/as-run.md section 4.2).
+///
+/// ```
+/// use bugnav_sim::registry::{find, ignored_noise};
+/// let levels = [("false_positive", 0.5), ("distance_sigma", 0.0), ("range_sigma", 0.1)];
+/// assert_eq!(ignored_noise(find("bug2").unwrap(), &levels), vec!["false_positive"]);
+/// assert!(ignored_noise(find("alg1").unwrap(), &levels).is_empty());
+/// ```
+pub fn ignored_noise(algorithm: &AlgorithmInfo, levels: &[(&str, f64)]) -> Vec<&'static str> {
+    levels
+        .iter()
+        .filter(|(_, level)| *level > 0.0)
+        .filter_map(|(key, _)| noise_setting(key))
+        .filter(|s| !algorithm.senses.contains(&s.input))
+        .map(|s| s.key)
+        .collect()
+}
+
+/// The registered behaviours that read `input`, by name.
+pub fn sensing(input: NoiseInput) -> Vec<&'static str> {
+    ALGORITHMS
+        .iter()
+        .filter(|a| a.senses.contains(&input))
+        .map(|a| a.name)
+        .collect()
+}
+
+/// Why a setting is ignored, for a warning: "only alg1, alg2 use hit-point
+/// recognition" (or "no behaviour uses ..."). `key` is a [`NoiseSetting::key`].
+///
+/// ```
+/// assert_eq!(bugnav_sim::registry::why_ignored("false_positive"),
+///            "only alg1, alg2 use hit-point recognition");
+/// ```
+pub fn why_ignored(key: &str) -> String {
+    let Some(s) = noise_setting(key) else {
+        return format!("'{key}' is not a noise setting");
+    };
+    let users = sensing(s.input);
+    if users.is_empty() {
+        format!("no behaviour uses {}", s.input.describe())
+    } else {
+        format!("only {} use {}", users.join(", "), s.input.describe())
+    }
+}
+
+/// What WF and Com read: odometry (the bearing to the target) and the range sensors;
+/// never the range to the target or a hit-point memory.
+const ODOMETRY_AND_RANGES: &[NoiseInput] = &[NoiseInput::Odometry, NoiseInput::RangeSensors];
+/// What Com1 and Bug2 add: the range to the target (Com1's and Bug2's "closer than at
+/// the hit" tests).
+const WITH_DISTANCE: &[NoiseInput] = &[
+    NoiseInput::Odometry,
+    NoiseInput::RangeSensors,
+    NoiseInput::DistanceToTarget,
+];
+/// Alg1 and Alg2 read everything, hit-point recognition too.
+const EVERYTHING: &[NoiseInput] = &NoiseInput::ALL;
 
 /// Every registered behaviour, in the order `bugnav algos` lists them.
 pub const ALGORITHMS: &[AlgorithmInfo] = &[
     AlgorithmInfo {
         name: "wf",
         summary: "wall following only: turn to the target, drive to the first wall, follow it (left-hand) forever",
-        build: |p| Box::new(WallFollowOnly::as_run(p.seed)),
+        build: |p| {
+            Box::new(WallFollowOnly::new(
+                Side::Left,
+                StartState::RotateToGoal,
+                p.follower(WallFollowerParams::WF_ONLY),
+            ))
+        },
+        senses: ODOMETRY_AND_RANGES,
     },
     AlgorithmInfo {
         name: "com",
         summary: "Com: head for the target; follow a wall until the way towards the target is free; no memory",
-        build: |p| Box::new(Com::as_run(p.seed)),
+        build: |p| {
+            Box::new(Com::new(
+                Variant::Com,
+                p.follower(WallFollowerParams::BUGS),
+                p.seed,
+            ))
+        },
+        senses: ODOMETRY_AND_RANGES,
     },
     AlgorithmInfo {
         name: "com1",
         summary: "Com1 (Class1): as Com, but leave only closer to the target than at the last hit point",
-        build: |p| Box::new(com1::as_run(p.seed)),
+        build: |p| {
+            Box::new(Com::new(
+                Variant::Com1,
+                p.follower(WallFollowerParams::BUGS),
+                p.seed,
+            ))
+        },
+        senses: WITH_DISTANCE,
     },
     AlgorithmInfo {
         name: "bug2",
         summary: "Bug2: follow a wall until back on the start-target M-line, closer than at the hit point",
-        build: |p| Box::new(Bug2::as_run(p.seed)),
+        build: |p| Box::new(Bug2::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
     },
     AlgorithmInfo {
         name: "alg1",
         summary: "Alg1: Bug2 that reverses its wall-following direction at a stored hit point",
-        build: |p| Box::new(Alg1::as_run(p.recognition, p.seed)),
+        build: |p| {
+            Box::new(Alg1::new(
+                p.follower(WallFollowerParams::BUGS),
+                p.recognition_per_tick(),
+                p.seed,
+            ))
+        },
+        senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "alg2",
         summary: "Alg2: Com1 that reverses its wall-following direction at a stored hit point",
-        build: |p| Box::new(Alg2::as_run(p.recognition, p.seed)),
+        build: |p| {
+            Box::new(Alg2::new(
+                p.follower(WallFollowerParams::BUGS),
+                p.recognition_per_tick(),
+                p.seed,
+            ))
+        },
+        senses: EVERYTHING,
     },
 ];
 

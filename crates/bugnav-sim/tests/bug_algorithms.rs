@@ -23,6 +23,7 @@ fn run_with(world: &World, algo: &str, recognition: RecognitionFailures) -> Epis
     let mut c = (find(algo).unwrap().build)(&ControllerParams {
         seed: 42,
         recognition,
+        ..ControllerParams::default()
     });
     run_episode(world, c.as_mut(), &EpisodeConfig::default())
 }

@@ -319,10 +319,6 @@ pub fn run_one_observed(
     let e = &study.experiments[key.experiment];
     let algo = e.algorithms[key.algorithm];
     let (controller_seed, noise_seed) = study.seeds(key);
-    let mut controller = (algo.build)(&ControllerParams {
-        seed: controller_seed,
-        recognition: study.recognition(key),
-    });
     let cfg = EpisodeConfig {
         time_limit: study.file.time_limit,
         goal_radius: study.file.goal_radius,
@@ -331,6 +327,11 @@ pub fn run_one_observed(
         noise_seed,
         ..EpisodeConfig::default()
     };
+    let mut controller = (algo.build)(&ControllerParams {
+        seed: controller_seed,
+        recognition: study.recognition(key),
+        tick_rate: cfg.tick_rate,
+    });
     let res = match observer {
         Some(o) => run_episode_with(world, controller.as_mut(), &cfg, o),
         None => run_episode(world, controller.as_mut(), &cfg),

@@ -87,7 +87,7 @@ impl Alg2 {
         self.reversal.side()
     }
 
-    /// The turn back to the target: straight 23 ticks, then an arc of d_ref + 0.3.
+    /// The turn back to the target: straight 23 ticks of 10 Hz (2.3 s), then an arc of d_ref + 0.3.
     fn corner(&self) -> CornerTurn {
         CornerTurn {
             straight_ticks: 23,

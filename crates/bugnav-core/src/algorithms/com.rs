@@ -86,8 +86,8 @@ impl Com {
         self.phase.state
     }
 
-    /// How Com turns back to the target: straight 23 ticks, then an arc of
-    /// d_ref + 0.2; Com1 straight 20 ticks, arc d_ref + 0.4 (as-run 3.1).
+    /// How Com turns back to the target: straight 23 ticks of 10 Hz (2.3 s), then an arc of
+    /// d_ref + 0.2; Com1 straight 20 ticks (2.0 s), arc d_ref + 0.4 (as-run 3.1, 4.1).
     fn corner(&self) -> CornerTurn {
         let d_ref = self.follower.params().d_ref;
         match self.variant {

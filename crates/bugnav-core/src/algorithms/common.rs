@@ -236,7 +236,9 @@ impl MLine {
 /// towards the wall side.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CornerTurn {
-    /// Ticks of straight driving before the arc.
+    /// Ticks of straight driving before the arc, counted in the authors' 10 Hz ticks
+    /// (converted to the controller's rate by [`WallFollowerParams::as_run_ticks`], so
+    /// that the straight run is as long at any tick rate; docs/as-run.md section 4.1).
     pub straight_ticks: u32,
     /// Radius of the arc around the corner, m.
     pub arc_radius: f64,
@@ -256,7 +258,7 @@ impl CornerTurn {
         let target_on_open_side = last_bearing * s < 0.0;
         if first_rotation || target_on_open_side {
             Twist::new(0.0, -p.turn_rate * s)
-        } else if elapsed < self.straight_ticks {
+        } else if (elapsed as f64) < p.as_run_ticks(self.straight_ticks) {
             Twist::new(p.forward_speed, 0.0)
         } else {
             Twist::new(p.forward_speed, s / self.arc_radius)
