@@ -216,6 +216,20 @@ pub fn run(args: &RunArgs) -> Result<()> {
         anyhow::bail!("--map and --algo are required (or --from DIR --episode ID)");
     };
     let max_ticks = check_ticks(args.time_limit, args.tick_rate)?;
+    // A setting the behaviour cannot sense changes nothing: say so, and carry on
+    // (docs/as-run.md section 4.2).
+    let levels = [
+        ("false_positive", args.false_positive),
+        ("false_negative", args.false_negative),
+    ];
+    for key in registry::ignored_noise(algo, &levels) {
+        eprintln!(
+            "warning: {} ignores --{} ({})",
+            algo.name,
+            key.replace('_', "-"),
+            registry::why_ignored(key)
+        );
+    }
     let map = args.map_args.load(map_path)?;
     let world = World::new(map);
     // The samples go to disk and to the picture as they come, not into memory.

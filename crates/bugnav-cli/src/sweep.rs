@@ -130,6 +130,11 @@ pub fn study(args: &StudyArgs) -> Result<()> {
 }
 
 fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {
+    // Levels an algorithm cannot sense run as the noise-free cells: say so, and carry on
+    // (docs/as-run.md section 4.2).
+    for w in study.ignored_noise() {
+        eprintln!("{w}");
+    }
     let jobs = flags
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));

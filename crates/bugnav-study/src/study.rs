@@ -28,7 +28,10 @@
 //! .toml and map_server .yaml in it, by name; a relative folder is relative to the study
 //! file; images belong to their YAML files and are not maps of their own).
 //!
-//! Everything is checked before anything runs; an error names the file and the key.
+//! Everything is checked before anything runs; an error names the file and the key. A
+//! level that a listed algorithm cannot sense (false positives for Bug2, say) is not an
+//! error, but [`Study::ignored_noise`] names it, and the CLI warns before running
+//! (docs/as-run.md section 4.2).
 
 use std::path::{Path, PathBuf};
 
@@ -184,7 +187,7 @@ pub struct GeneratorFile {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseAxes {
-    /// As-coded odometry sigma, m per tick.
+    /// As-coded odometry sigma, m per 0.1 s tick (docs/as-run.md section 4.1).
     #[serde(default = "zero_axis")]
     pub odometry_sigma: Vec<f64>,
     /// Velocity-model speed sigma, m/s.
@@ -229,7 +232,7 @@ impl Default for NoiseAxes {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseLevels {
-    /// As-coded odometry sigma, m per tick.
+    /// As-coded odometry sigma, m per 0.1 s tick (docs/as-run.md section 4.1).
     #[serde(default)]
     pub odometry_sigma: f64,
     /// Velocity-model speed sigma, m/s.
@@ -449,6 +452,32 @@ impl Experiment {
     }
 }
 
+/// A noise setting that an experiment sets (above 0 in at least one cell) for an
+/// algorithm that ignores it: its cells run exactly as the noise-free ones
+/// (docs/as-run.md section 4.2). [`std::fmt::Display`] gives the one-line warning.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct IgnoredNoise {
+    /// The experiment's name.
+    pub experiment: String,
+    /// The algorithm.
+    pub algorithm: &'static str,
+    /// The setting, as the study file names it (`false_positive`).
+    pub setting: &'static str,
+}
+
+impl std::fmt::Display for IgnoredNoise {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "warning: experiment '{}': {} ignores {} ({})",
+            self.experiment,
+            self.algorithm,
+            self.setting,
+            registry::why_ignored(self.setting)
+        )
+    }
+}
+
 /// A validated study.
 #[derive(Clone, Debug)]
 pub struct Study {
@@ -649,6 +678,32 @@ impl Study {
             derive(self.file.seed, Purpose::Controller, &keys),
             derive(self.file.seed, Purpose::Noise, &keys),
         )
+    }
+
+    /// Every (experiment, algorithm, setting) where the experiment sets a level the
+    /// algorithm ignores ([`registry::ignored_noise`]), once each: in file order of the
+    /// experiments and algorithms, then in the order of [`registry::NOISE_SETTINGS`].
+    pub fn ignored_noise(&self) -> Vec<IgnoredNoise> {
+        let mut out = Vec::new();
+        for e in &self.experiments {
+            for algo in &e.algorithms {
+                let ignored: Vec<&'static str> = e
+                    .cells
+                    .iter()
+                    .flat_map(|cell| registry::ignored_noise(algo, &cell.named()))
+                    .collect();
+                for s in registry::NOISE_SETTINGS {
+                    if ignored.contains(&s.key) {
+                        out.push(IgnoredNoise {
+                            experiment: e.name.clone(),
+                            algorithm: algo.name,
+                            setting: s.key,
+                        });
+                    }
+                }
+            }
+        }
+        out
     }
 
     /// The recognition failures of an episode's noise cell.
