@@ -69,7 +69,8 @@ impl ControllerParams {
     /// p.recognition = RecognitionFailures { false_positive: 0.0025, ..RecognitionFailures::NONE };
     /// assert_eq!(p.recognition_per_tick(), p.recognition);
     /// p.tick_rate = 20.0;
-    /// assert!(p.recognition_per_tick().false_positive < 0.00125 + 1e-9);
+    /// let fp = p.recognition_per_tick().false_positive; // 1 - sqrt(1 - 0.0025)
+    /// assert!(fp > 0.00125 && fp < 0.001251);
     /// ```
     pub fn recognition_per_tick(&self) -> RecognitionFailures {
         let r = self.recognition;
