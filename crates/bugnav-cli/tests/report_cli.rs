@@ -19,7 +19,7 @@ fn report_of_a_small_sweep_has_every_figure_and_table() {
         "--resamples",
         "500",
     ]));
-    assert!(text.contains("4 figures, 6 tables"), "{text}");
+    assert!(text.contains("4 figures, 7 tables"), "{text}");
     let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
     assert!(html.contains("<svg") && html.contains("Wilson"));
     for t in [
@@ -28,6 +28,7 @@ fn report_of_a_small_sweep_has_every_figure_and_table() {
         "bootstrap",
         "regressions",
         "paper_vs_bugnav",
+        "conclusions",
     ] {
         for ext in ["csv", "md"] {
             assert!(
@@ -36,6 +37,10 @@ fn report_of_a_small_sweep_has_every_figure_and_table() {
             );
         }
     }
+    // The smoke study has none of the paper's experiments: its conclusions table is empty.
+    assert!(html.contains("none of its conclusions is tested here"), "no conclusions note");
+    let conclusions = std::fs::read_to_string(out.join("report/tables/conclusions.csv")).unwrap();
+    assert_eq!(conclusions, "claim,experiment,test,statistic,p_value,verdict\n");
     // The page is self-contained: nothing is fetched from elsewhere.
     assert!(!html.contains("<script src") && !html.contains("<link") && !html.contains("@import"));
     // The regression table has the three models for each algorithm of the swept axis.

@@ -118,7 +118,7 @@ fn ctrl_c_stops_cleanly_with_every_finished_episode_on_disk() {
     assert!(rows > 50 && rows < 10_025, "{rows} rows");
     // Every row is complete and the ids are the first ones, in order.
     for (k, line) in csv.lines().skip(1).enumerate() {
-        assert_eq!(line.split(',').count(), 33, "row {k} is incomplete");
+        assert_eq!(line.split(',').count(), 35, "row {k} is incomplete");
         assert_eq!(line.split(',').nth(2).unwrap(), k.to_string());
     }
     let provenance = std::fs::read_to_string(out.join("provenance.json")).unwrap();

@@ -18,7 +18,9 @@ use serde::Deserialize;
 use thiserror::Error;
 
 use crate::charts::{Bar, bar_chart, box_chart, colour};
-use crate::stats::{ALPHA, BoxStats, bootstrap_mean_test, box_stats, logistic, ols, wilson};
+use crate::stats::{
+    ALPHA, BoxStats, Count, bootstrap_mean_test, box_stats, logistic, ols, two_proportion, wilson,
+};
 
 /// Why there is no report.
 #[derive(Debug, Error)]
@@ -288,6 +290,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             "map sets",
             "set min %",
             "set max %",
+            "ignored noise",
         ],
     );
     let mut lengths = Table::new(
@@ -342,7 +345,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
         let names: Vec<&str> = e.algorithms.iter().map(|a| a.name).collect();
         let mut bar_series = Vec::new();
         let (mut box_all, mut box_ok) = (Vec::new(), Vec::new());
-        for a in &names {
+        for (ai, a) in names.iter().enumerate() {
             let mut bars = Vec::new();
             let (mut all, mut ok) = (Vec::new(), Vec::new());
             for c in 0..e.cells.len() {
@@ -371,6 +374,9 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
                     sets.to_string(),
                     fmt(set_lo, 1),
                     fmt(set_hi, 1),
+                    // A level the algorithm does not read: the cell repeats the noise-free one.
+                    bugnav_sim::registry::ignored_noise(e.algorithms[ai], &e.cells[c].named())
+                        .join("+"),
                 ]);
                 bars.push(Some(Bar {
                     value: rate,
@@ -660,6 +666,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             "difference (pp)",
             "bugnav 95 % interval",
             "bugnav set range",
+            "p (paper vs bugnav)",
             "paper inside",
             "paper median",
             "bugnav median",
@@ -710,6 +717,25 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             {
                 let (_, set_lo, set_hi) = set_spread(e, &sel);
                 format!("{set_lo:.1}-{set_hi:.1}")
+            },
+            {
+                // The paper's rate is itself a sample, of one map set: compare it with the
+                // pooled rate by a two-sided two-proportion test, the paper's count taken
+                // as the size of one of this run's map sets.
+                let n_paper = (e.environments.per_set() as u64 * e.trials as u64).max(1);
+                let paper_count = Count {
+                    successes: (p.success_percent / 100.0 * n_paper as f64).round() as u64,
+                    n: n_paper,
+                };
+                let t = two_proportion(
+                    Count {
+                        successes: k,
+                        n: sel.len() as u64,
+                    },
+                    paper_count,
+                );
+                let p2 = (2.0 * t.p_below.min(t.p_above())).min(1.0);
+                if p2.is_nan() { "-".into() } else { format!("{p2:.2e}") }
             },
             if inside { "yes" } else { "no" }.into(),
             paper_median.map_or("-".into(), |(m, _)| fmt(m, 2)),
@@ -868,11 +894,12 @@ resampling, statistic = difference of means, {resamples} resamples, two-sided, a
 neither the statistic nor alpha: these are assumptions). Regressions: OLS of length / A* on the noise level;
 logistic regression of success by maximum likelihood, with McFadden's pseudo-R^2; and the OLS line through the
 success rates, which is what the paper's appendix C tables actually report.</p>
-{no_path}"#,
+{no_path}{ignored}"#,
         name = crate::charts::esc(&study.file.name),
         episodes = rows.len(),
         dir = crate::charts::esc(&dir.display().to_string()),
         no_path = no_path_note(&rows),
+        ignored = ignored_note(&study),
         seed = study.file.seed,
         version = env!("CARGO_PKG_VERSION"),
         resamples = opts.resamples,
@@ -960,6 +987,33 @@ fn conclusions_section(t: &Table, episodes: usize) -> String {
     }
     s.push_str("</tbody></table>\n");
     s
+}
+
+/// The page's note on noise settings that an algorithm of the study does not read (empty
+/// if there are none); the success table marks those cells in its "ignored noise" column.
+fn ignored_note(study: &Study) -> String {
+    let ignored = study.ignored_noise();
+    if ignored.is_empty() {
+        return String::new();
+    }
+    let items: Vec<String> = ignored
+        .iter()
+        .map(|i| {
+            format!(
+                "<li>{}: {} ignores {} ({})</li>",
+                crate::charts::esc(&i.experiment),
+                i.algorithm,
+                i.setting,
+                bugnav_sim::registry::why_ignored(i.setting)
+            )
+        })
+        .collect();
+    format!(
+        "<div class=\"note\" id=\"ignored-noise\"><p>Some cells set noise that their algorithm does not read; \
+         the success table marks them (column \"ignored noise\"), and their differences from the noise-free \
+         cell are sampling only:</p><ul>{}</ul></div>\n",
+        items.join("")
+    )
 }
 
 /// The page's note on episodes whose environment has no A* path (empty if there are

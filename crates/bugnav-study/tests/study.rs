@@ -300,3 +300,55 @@ proptest::proptest! {
         proptest::prop_assert_eq!(bugnav_study::output::csv_line(&row), bugnav_study::output::csv_line(&rows[id as usize]));
     }
 }
+
+#[test]
+fn map_sets_add_disjoint_seed_sets_and_leave_the_first_set_as_it_was() {
+    let one = study(SMALL).unwrap();
+    let three = study(&format!("map_sets = 3\n{SMALL}")).unwrap();
+    assert_eq!(three.episodes(), 3 * one.episodes());
+    let e = &three.experiments[0].environments;
+    assert_eq!(e.len(), 9);
+    let names: Vec<String> = (0..9).map(|i| e.name(i)).collect();
+    assert_eq!(
+        names,
+        [0, 1, 2, 1000, 1001, 1002, 2000, 2001, 2002].map(|s| format!("generated:{s}"))
+    );
+    assert_eq!((0..9).map(|i| e.map_set(i)).collect::<Vec<_>>(), [0, 0, 0, 1, 1, 1, 2, 2, 2]);
+    // Set 0 of the scaled study is the unscaled study, row for row (same seeds, same
+    // environments); sets 1 and 2 run other maps.
+    let (a, b) = (tmp("sets-one"), tmp("sets-three"));
+    let ra = run(&one, &a, 2, None);
+    let rb = run(&three, &b, 2, None);
+    let line = |r: &bugnav_study::row::Row| {
+        let mut r = r.clone();
+        (r.episode, r.env_index) = (0, 0);
+        bugnav_study::output::csv_line(&r)
+    };
+    let mut first: Vec<String> = rb
+        .rows
+        .iter()
+        .filter(|r| r.env_index < 3)
+        .map(line)
+        .collect();
+    let mut base: Vec<String> = ra.rows.iter().map(line).collect();
+    first.sort();
+    base.sort();
+    assert_eq!(first, base);
+    assert!(rb.rows.iter().any(|r| r.environment == "generated:2002"));
+    for (text, message) in [
+        (format!("map_sets = 0\n{SMALL}"), "map_sets: must be 1 to 1000, found 0"),
+        (
+            format!("map_sets = 2\n{}", SMALL.replace("{ generated = 3 }", "{ folder = \".\" }")),
+            "map_sets = 2 needs generated environments",
+        ),
+        (
+            format!("map_sets = 2\n{}", SMALL.replace("generated = 3", "generated = 1001")),
+            "at most 1000 environments per set",
+        ),
+    ] {
+        let err = study(&text).unwrap_err();
+        assert!(err.contains(message), "{err}");
+    }
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
