@@ -383,7 +383,7 @@ pub fn cochran_armitage(x: &[f64], counts: &[Count]) -> ZTest {
 /// use bugnav_report::stats::{equivalence, Count};
 /// let c = |k| Count { successes: k, n: 400 };
 /// let (d, p) = equivalence(c(360), c(356), 0.1);
-/// assert!((d - 0.01).abs() < 1e-12 && p < 1e-6);
+/// assert!((d - 0.01).abs() < 1e-12 && p < 1e-4); // z = -4.15 against the nearer margin
 /// assert!(equivalence(c(360), c(300), 0.1).1 > 0.5);
 /// ```
 pub fn equivalence(a: Count, b: Count, margin: f64) -> (f64, f64) {
