@@ -160,6 +160,37 @@ fn all_parts(parts: &[(String, ZTest)], below: bool) -> Option<(String, f64, Ver
     ))
 }
 
+/// "Noise lowers `algo`'s success rate": a one-sided Cochran-Armitage test over the
+/// experiment's levels.
+fn trend(cells: &Cells, algo: &str) -> Option<(String, f64, Verdict)> {
+    let (x, s) = (cells.levels()?, cells.series(algo)?);
+    let t = cochran_armitage(&x, &s);
+    Some((
+        format!("z = {:.2} ({} -> {})", t.z, pct(s[0]), pct(s[s.len() - 1])),
+        t.p_below,
+        verdict(t.p_below, t.p_above()),
+    ))
+}
+
+/// "Noise hurts `a` more than `b`": a one-sided difference-in-differences test of their
+/// drops from the first level to the last.
+fn drop_more(cells: &Cells, a: &str, b: &str) -> Option<(String, f64, Verdict)> {
+    let (da, db) = (cells.ends(a)?, cells.ends(b)?);
+    let t = drop_difference(da, db);
+    Some((
+        format!(
+            "z = {:.2} ({a} {} -> {}, {b} {} -> {})",
+            t.z,
+            pct(da[0]),
+            pct(da[1]),
+            pct(db[0]),
+            pct(db[1])
+        ),
+        t.p_above(),
+        verdict(t.p_above(), t.p_below),
+    ))
+}
+
 /// Tests the paper's claims on `rows` of `study`; `resamples` for the bootstrap test.
 ///
 /// ```
@@ -300,44 +331,18 @@ pub fn test_claims(study: &Study, rows: &[Row], resamples: u32) -> Vec<Claim> {
     }
 
     if let Some(cells) = find("false_positive") {
-        if let (Some(x), Some(s)) = (cells.levels(), cells.series("alg1")) {
-            let t = cochran_armitage(&x, &s);
-            push(
-                "False positives of hit-point recognition lower Alg1's success rate (section 5.3, Fig. 16b)",
-                "false_positive",
-                "one-sided Cochran-Armitage trend test, decreasing",
-                Some((
-                    format!(
-                        "z = {:.2} ({} -> {})",
-                        t.z,
-                        pct(s[0]),
-                        pct(s[s.len() - 1])
-                    ),
-                    t.p_below,
-                    verdict(t.p_below, t.p_above()),
-                )),
-            );
-        }
-        if let (Some(a1), Some(a2)) = (cells.ends("alg1"), cells.ends("alg2")) {
-            let t = drop_difference(a1, a2);
-            push(
-                "False positives hurt Alg1 more than Alg2, whose freer leave condition makes it hardly sensitive (section 5.3, section 6.2)",
-                "false_positive",
-                "one-sided difference-in-differences z-test of the drops, no false positives to the highest rate",
-                Some((
-                    format!(
-                        "z = {:.2} (alg1 {} -> {}, alg2 {} -> {})",
-                        t.z,
-                        pct(a1[0]),
-                        pct(a1[1]),
-                        pct(a2[0]),
-                        pct(a2[1])
-                    ),
-                    t.p_above(),
-                    verdict(t.p_above(), t.p_below),
-                )),
-            );
-        }
+        push(
+            "False positives of hit-point recognition lower Alg1's success rate (section 5.3, Fig. 16b)",
+            "false_positive",
+            "one-sided Cochran-Armitage trend test, decreasing",
+            trend(&cells, "alg1"),
+        );
+        push(
+            "False positives hurt Alg1 more than Alg2, whose freer leave condition makes it hardly sensitive (section 5.3, section 6.2)",
+            "false_positive",
+            "one-sided difference-in-differences z-test of the drops, no false positives to the highest rate",
+            drop_more(&cells, "alg1", "alg2"),
+        );
     }
 
     if let Some(cells) = find("false_negative") {
@@ -386,44 +391,18 @@ pub fn test_claims(study: &Study, rows: &[Row], resamples: u32) -> Vec<Claim> {
     }
 
     if let Some(cells) = find("distance_noise") {
-        if let (Some(x), Some(s)) = (cells.levels(), cells.series("com1")) {
-            let t = cochran_armitage(&x, &s);
-            push(
-                "Distance-to-target noise lowers Com1's success rate (section 5.4, Fig. 18b)",
-                "distance_noise",
-                "one-sided Cochran-Armitage trend test, decreasing",
-                Some((
-                    format!(
-                        "z = {:.2} ({} -> {})",
-                        t.z,
-                        pct(s[0]),
-                        pct(s[s.len() - 1])
-                    ),
-                    t.p_below,
-                    verdict(t.p_below, t.p_above()),
-                )),
-            );
-        }
-        if let (Some(c1), Some(a2)) = (cells.ends("com1"), cells.ends("alg2")) {
-            let t = drop_difference(c1, a2);
-            push(
-                "Distance-to-target noise hurts Com1 more than Alg2, which can fall back on its stored hit points (section 5.4, section 6.2)",
-                "distance_noise",
-                "one-sided difference-in-differences z-test of the drops, no noise to the highest sigma",
-                Some((
-                    format!(
-                        "z = {:.2} (com1 {} -> {}, alg2 {} -> {})",
-                        t.z,
-                        pct(c1[0]),
-                        pct(c1[1]),
-                        pct(a2[0]),
-                        pct(a2[1])
-                    ),
-                    t.p_above(),
-                    verdict(t.p_above(), t.p_below),
-                )),
-            );
-        }
+        push(
+            "Distance-to-target noise lowers Com1's success rate (section 5.4, Fig. 18b)",
+            "distance_noise",
+            "one-sided Cochran-Armitage trend test, decreasing",
+            trend(&cells, "com1"),
+        );
+        push(
+            "Distance-to-target noise hurts Com1 more than Alg2, which can fall back on its stored hit points (section 5.4, section 6.2)",
+            "distance_noise",
+            "one-sided difference-in-differences z-test of the drops, no noise to the highest sigma",
+            drop_more(&cells, "com1", "alg2"),
+        );
     }
     out
 }
