@@ -28,6 +28,11 @@
 //! .toml and map_server .yaml in it, by name; a relative folder is relative to the study
 //! file; images belong to their YAML files and are not maps of their own).
 //!
+//! `[report]` (optional) says how `bugnav report` draws the study: `env = N` picks the
+//! environment of the trajectory figures (an index into each experiment's
+//! environments, default 0; it must exist in every experiment). `bugnav report --env`
+//! overrides it. It changes no episode, only the pictures.
+//!
 //! Everything is checked before anything runs; an error names the file and the key.
 
 use std::path::{Path, PathBuf};
@@ -91,6 +96,20 @@ pub struct StudyFile {
     /// The experiments, run in order.
     #[serde(rename = "experiment")]
     pub experiments: Vec<ExperimentFile>,
+    /// How the report draws the study (absent: the defaults).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub report: Option<ReportFile>,
+}
+
+/// `[report]`: choices of the report, kept in the study so that a study's figures can
+/// be made again the same way; they change no episode.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportFile {
+    /// The environment of the trajectory figures: an index into every experiment's
+    /// environments.
+    #[serde(default)]
+    pub env: usize,
 }
 
 /// `[astar]`: the optimum that lengths are normalised by.
@@ -571,6 +590,17 @@ impl Study {
                 )));
             }
             experiments.push(x);
+        }
+        if let Some(r) = &file.report
+            && let Some(e) = experiments.iter().find(|e| r.env >= e.environments.len())
+        {
+            return Err(err(format!(
+                "report.env: {} is out of range: experiment '{}' has {} environments (0 to {})",
+                r.env,
+                e.name,
+                e.environments.len(),
+                e.environments.len().saturating_sub(1)
+            )));
         }
         let relative_folders = file.experiments.iter().any(|e| {
             e.environments

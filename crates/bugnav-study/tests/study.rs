@@ -97,6 +97,21 @@ fn bad_study_files_are_refused_naming_the_key_and_the_file() {
             SMALL.replace("[[experiment]]", "[[experimnt]]"),
             "unknown field `experimnt`",
         ),
+        (
+            SMALL.replace("[[experiment]]", "[report]\nenv = 3\n\n[[experiment]]"),
+            "report.env: 3 is out of range",
+        ),
+        (
+            SMALL.replace(
+                "[[experiment]]",
+                "[report]\nenvironment = 1\n\n[[experiment]]",
+            ),
+            "unknown field `environment`",
+        ),
+        (
+            SMALL.replace("[[experiment]]", "[report]\nenv = -1\n\n[[experiment]]"),
+            "line 6, column 7: invalid value: integer `-1`, expected usize",
+        ),
     ];
     for (text, expect) in cases {
         let e = study(&text).unwrap_err();
@@ -106,6 +121,13 @@ fn bad_study_files_are_refused_naming_the_key_and_the_file() {
         );
         assert_eq!(e.lines().count(), 1, "{e}");
     }
+}
+
+#[test]
+fn the_report_table_picks_an_existing_environment() {
+    let s = study(&SMALL.replace("[[experiment]]", "[report]\nenv = 2\n\n[[experiment]]")).unwrap();
+    assert_eq!(s.file.report.map(|r| r.env), Some(2));
+    assert_eq!(study(SMALL).unwrap().file.report, None);
 }
 
 #[test]

@@ -5,8 +5,18 @@
 //! coordinates are metres with y up; the picture flips y.
 //!
 //! It knows maps and trajectories, nothing of how they were produced.
+//!
+//! - [`Picture`]: one map with tracks and markers (`bugnav run`'s `run.svg`, whose
+//!   bytes are pinned by a test);
+//! - [`panels`]: small multiples for the report, one panel per run, with axes in
+//!   metres, a scale bar, direction arrows and a legend of the symbols;
+//! - [`pdf`]: any of these SVGs (and the report's charts) as a PDF whose text stays
+//!   text, without dependencies.
 
 #![deny(missing_docs)]
+
+pub mod panels;
+pub mod pdf;
 
 use std::fmt::Write;
 
