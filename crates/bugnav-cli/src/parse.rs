@@ -65,3 +65,27 @@ pub fn pair(s: &str) -> Result<[f64; 2], String> {
         _ => Err(format!("expected X,Y (finite numbers), found '{s}'")),
     }
 }
+
+/// The report's figure formats (SVG is always written: the page embeds it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Formats {
+    /// Also PDF.
+    pub pdf: bool,
+}
+
+/// The report's figure formats: a comma-separated list of `svg` and `pdf`.
+pub fn formats(s: &str) -> Result<Formats, String> {
+    let mut pdf = false;
+    for f in s.split(',').map(str::trim) {
+        match f {
+            "svg" => {}
+            "pdf" => pdf = true,
+            _ => {
+                return Err(format!(
+                    "unknown format '{f}'; formats: svg, pdf (comma-separated)"
+                ));
+            }
+        }
+    }
+    Ok(Formats { pdf })
+}

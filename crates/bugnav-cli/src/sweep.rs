@@ -62,6 +62,12 @@ pub struct ReportArgs {
     /// Skip the trajectory figures (they re-run a few episodes).
     #[arg(long)]
     no_trajectories: bool,
+    /// Environment of the trajectory figures: an index into each experiment's environments [default: the study's `[report] env`, else 0].
+    #[arg(long, value_name = "ID")]
+    env: Option<usize>,
+    /// Figure formats, comma-separated: svg (always written), pdf (also report/figures/NAME.pdf).
+    #[arg(long, value_name = "LIST", default_value = "svg", value_parser = crate::parse::formats)]
+    format: crate::parse::Formats,
 }
 
 /// Runs `bugnav report`.
@@ -69,6 +75,8 @@ pub fn report(args: &ReportArgs) -> Result<()> {
     let opts = ReportOptions {
         resamples: args.resamples.max(1),
         trajectories: !args.no_trajectories,
+        env: args.env,
+        pdf: args.format.pdf,
     };
     make_report(&args.dir, &opts)
 }

@@ -184,6 +184,7 @@ fn check(dir: &Path, index: u64) -> Verdict {
                 &ReportOptions {
                     resamples: 20,
                     trajectories: false,
+                    ..Default::default()
                 },
             )
             .map(|_| ())

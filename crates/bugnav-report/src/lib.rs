@@ -6,11 +6,15 @@
 //! - [`charts`]: grouped bar charts and box plots as SVG;
 //! - [`report`]: `DIR/report/index.html` from a results folder, with the figures as SVG
 //!   files, the tables as CSV and Markdown, and the paper's published numbers beside
-//!   this run's.
+//!   this run's; trajectory figures as small multiples (`trajectories`), every figure
+//!   also as PDF on request, a table of contents at the top (`toc`).
 //!
 //! It reads results folders; it never changes them.
 #![deny(missing_docs)]
 
 pub mod charts;
+mod paper;
 pub mod report;
 pub mod stats;
+mod toc;
+mod trajectories;

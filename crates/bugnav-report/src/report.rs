@@ -11,13 +11,12 @@ use bugnav_core::rng::{Pcg32, mix64};
 use bugnav_study::folder::FolderLock;
 use bugnav_study::output::read_rows;
 use bugnav_study::row::Row;
-use bugnav_study::runner::{episode_environment, results_study, run_one};
+use bugnav_study::runner::results_study;
 use bugnav_study::study::{AXES, Experiment, Study};
-use bugnav_viz::{Marker, Picture, Track};
 use serde::Deserialize;
 use thiserror::Error;
 
-use crate::charts::{Bar, bar_chart, box_chart, colour};
+use crate::charts::{Bar, bar_chart, box_chart};
 use crate::stats::{ALPHA, BoxStats, bootstrap_mean_test, box_stats, logistic, ols, wilson};
 
 /// Why there is no report.
@@ -32,6 +31,11 @@ pub struct ReportOptions {
     pub resamples: u32,
     /// Re-run a few episodes to draw trajectory figures.
     pub trajectories: bool,
+    /// The environment of the trajectory figures (`--env`; `None`: the study's
+    /// `[report] env`, else 0).
+    pub env: Option<usize>,
+    /// Also write every figure as PDF (`--format svg,pdf`), for papers.
+    pub pdf: bool,
 }
 
 impl Default for ReportOptions {
@@ -39,6 +43,8 @@ impl Default for ReportOptions {
         ReportOptions {
             resamples: crate::stats::BOOTSTRAP_RESAMPLES,
             trajectories: true,
+            env: None,
+            pdf: false,
         }
     }
 }
@@ -263,6 +269,8 @@ pub fn write_report(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary, R
 
 fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary, ReportError> {
     let (study, rows) = load(dir)?;
+    let env = crate::trajectories::environment(&study, opts.env)?;
+    let is_paper = crate::paper::is_paper_study(&study);
     let out = dir.join("report");
     let io = |p: &Path, e: std::io::Error| ReportError(format!("{}: {e}", p.display()));
     for d in [out.clone(), out.join("figures"), out.join("tables")] {
@@ -514,8 +522,9 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
         figures.push((
             format!("{slug}_success.svg"),
             format!(
-                "{}: success rate per algorithm (cf. the paper's Figs. 12a, 14a, 16b/d, 18b)",
-                e.name
+                "{}: success rate per algorithm{}",
+                e.name,
+                cite(is_paper, &e.name, crate::paper::Kind::Success)
             ),
             bar_chart(
                 &format!("{}: reached the goal", e.name),
@@ -527,8 +536,9 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
         figures.push((
             format!("{slug}_length_all.svg"),
             format!(
-                "{}: trajectory length / A*, all runs (failures included, as in the paper)",
-                e.name
+                "{}: trajectory length / A*, all runs (failures included, as in the paper){}",
+                e.name,
+                cite(is_paper, &e.name, crate::paper::Kind::Length)
             ),
             box_chart(
                 &format!("{}: length / A*, all runs", e.name),
@@ -551,90 +561,9 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
         ));
     }
 
-    // Trajectory figures: re-run episodes of environment 0 with their trajectories.
+    // Trajectory figures: re-run episodes of the chosen environment (trajectories.rs).
     if opts.trajectories {
-        for (x, e) in study.experiments.iter().enumerate() {
-            let runs: Vec<(String, &'static str, u64)> = if sweep_axis(e).is_none() {
-                e.algorithms
-                    .iter()
-                    .enumerate()
-                    .map(|(k, a)| (a.name.to_string(), colour(a.name), k as u64))
-                    .collect()
-            } else {
-                let a = e.algorithms.len() - 1;
-                let palette = [
-                    "#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d",
-                    "#666666",
-                ];
-                (0..e.cells.len())
-                    .map(|c| {
-                        (
-                            format!("{} at {}", e.algorithms[a].name, level_label(e, c)),
-                            palette[c % 8],
-                            (c * e.algorithms.len() + a) as u64,
-                        )
-                    })
-                    .collect()
-            };
-            let offset: u64 = study.experiments[..x].iter().map(|p| p.episodes()).sum();
-            let mut picture_map = None;
-            let mut tracks = Vec::new();
-            let mut markers = Vec::new();
-            for (label, col, local) in runs {
-                let id = offset + local * e.trials as u64;
-                let Some(key) = study.episode(id) else {
-                    continue;
-                };
-                let Ok((world, astar)) = episode_environment(&study, &key) else {
-                    continue;
-                };
-                let (row, res) = run_one(&study, &key, &world, astar, true);
-                tracks.push(Track {
-                    points: res.trajectory.iter().map(|s| s.pose.position).collect(),
-                    label: format!("{label}: {}", row.outcome),
-                    color: col,
-                    dashed: false,
-                });
-                for smp in res
-                    .trajectory
-                    .iter()
-                    .filter(|s| s.events.hit || s.events.leave)
-                {
-                    let kind = if smp.events.hit { "hit" } else { "leave" };
-                    markers.push(Marker {
-                        position: smp.pose.position,
-                        label: format!("{kind} point ({label})"),
-                        color: if smp.events.hit { "#d62728" } else { "#2ca02c" },
-                    });
-                }
-                picture_map.get_or_insert(world.map.clone());
-            }
-            if let Some(map) = picture_map {
-                let title = format!("{}: trajectories in {}", e.name, e.environments.name(0));
-                let mut pic = Picture::new(&map, &title);
-                for t in tracks {
-                    pic.track(t);
-                }
-                for m in markers {
-                    pic.marker(m);
-                }
-                let slug = e.name.replace(|c: char| !c.is_ascii_alphanumeric(), "_");
-                let caption = if sweep_axis(e).is_none() {
-                    format!(
-                        "{}: every algorithm in {} (cf. the paper's Fig. 13)",
-                        e.name,
-                        e.environments.name(0)
-                    )
-                } else {
-                    format!(
-                        "{}: one algorithm at increasing noise in {} (cf. the paper's Figs. 15, 17, 19)",
-                        e.name,
-                        e.environments.name(0)
-                    )
-                };
-                figures.push((format!("{slug}_trajectories.svg"), caption, pic.render()));
-            }
-        }
+        figures.extend(crate::trajectories::figures(&study, env));
     }
 
     // Paper vs bugnav.
@@ -786,6 +715,12 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
     for (file, _, svg) in &figures {
         let p = out.join("figures").join(file);
         bugnav_mapio::write_atomic(&p, svg.as_bytes()).map_err(|e| ReportError(e.to_string()))?;
+        if opts.pdf {
+            let pdf = bugnav_viz::pdf::svg_to_pdf(svg)
+                .map_err(|e| ReportError(format!("{file}: {e}")))?;
+            let p = p.with_extension("pdf");
+            bugnav_mapio::write_atomic(&p, &pdf).map_err(|e| ReportError(e.to_string()))?;
+        }
     }
     for t in &tables {
         for (ext, text) in [
@@ -806,9 +741,15 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
         } else {
             "other"
         };
+        let pdf = if opts.pdf {
+            let p = file.replace(".svg", ".pdf");
+            format!(" · <a href=\"figures/{p}\">{p}</a>")
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             sections,
-            "<figure id=\"{file}\" class=\"{class}\">{svg}<figcaption>{caption} (<a href=\"figures/{file}\">{file}</a>)</figcaption></figure>"
+            "<figure id=\"{file}\" class=\"{class}\">{svg}<figcaption>{caption} (<a href=\"figures/{file}\">{file}</a>{pdf})</figcaption></figure>"
         );
     }
     let mut html = String::new();
@@ -848,24 +789,26 @@ success rates, which is what the paper's appendix C tables actually report.</p>
         resamples = opts.resamples,
         alpha = ALPHA,
     );
+    html.push_str(crate::toc::MARK);
     html.push_str(concat!(
         "<div class=\"switch\"><label><input type=\"checkbox\" id=\"successes-only\"> ",
         "box plots of successful runs only (the paper includes failures)</label></div>\n",
         "<script>\ndocument.getElementById('successes-only').addEventListener('change', function (e) {\n",
         "  document.body.classList.toggle('successes-only', e.target.checked);\n});\n</script>\n"
     ));
-    html.push_str("<h2>Figures</h2>\n");
+    html.push_str("<h2 id=\"figures\">Figures</h2>\n");
     html.push_str(&sections);
     for t in &tables {
         let _ = write!(
             html,
-            "<h2>{}</h2>\n<p><a href=\"tables/{n}.csv\">{n}.csv</a> · <a href=\"tables/{n}.md\">{n}.md</a></p>\n{}\n",
+            "<h2 id=\"table-{n}\">{}</h2>\n<p><a href=\"tables/{n}.csv\">{n}.csv</a> · <a href=\"tables/{n}.md\">{n}.md</a></p>\n{}\n",
             t.title,
             t.html(),
             n = t.name
         );
     }
     html.push_str("</body></html>\n");
+    let html = crate::toc::with_contents(&html);
     let index = out.join("index.html");
     bugnav_mapio::write_atomic(&index, html.as_bytes()).map_err(|e| ReportError(e.to_string()))?;
     Ok(ReportSummary {
@@ -874,6 +817,12 @@ success rates, which is what the paper's appendix C tables actually report.</p>
         tables: tables.len(),
         paper_table,
     })
+}
+
+/// " (cf. the paper's Fig. N)" for the paper's own study, else nothing.
+fn cite(is_paper: bool, experiment: &str, kind: crate::paper::Kind) -> String {
+    crate::paper::figure(is_paper, experiment, kind)
+        .map_or(String::new(), |f| format!(" (cf. the paper's {f})"))
 }
 
 /// The page's note on episodes whose environment has no A* path (empty if there are
