@@ -36,6 +36,9 @@ fn plain(html: &str) -> String {
     out
 }
 
+/// A heading's id and title, and its figures' ids and captions.
+type Section = (String, String, Vec<(String, String)>);
+
 /// `html` with ids on its `<h2>`s and the contents at [`MARK`] (unchanged if the mark is
 /// missing).
 pub(crate) fn with_contents(html: &str) -> String {
@@ -44,8 +47,7 @@ pub(crate) fn with_contents(html: &str) -> String {
     };
     let (head, body) = html.split_at(mark + MARK.len());
     let mut page = String::new();
-    // (id, title, figures as (id, caption))
-    let mut sections: Vec<(String, String, Vec<(String, String)>)> = Vec::new();
+    let mut sections: Vec<Section> = Vec::new();
     let mut rest = body;
     while let Some(at) = rest.find(['<']) {
         page.push_str(&rest[..at]);

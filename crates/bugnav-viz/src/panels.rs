@@ -285,11 +285,10 @@ impl<'a> SmallMultiples<'a> {
         let (x0, y0) = (AXIS_W, TITLE_H);
         let _ = writeln!(
             s,
-            r#"<text x="{}" y="13" font-size="12" text-anchor="middle">{}</text><text x="{}" y="27" font-size="10" fill="{}" text-anchor="middle">{}</text>"#,
+            r##"<text x="{}" y="13" font-size="12" text-anchor="middle">{}</text><text x="{}" y="27" font-size="10" fill="#444" text-anchor="middle">{}</text>"##,
             f(x0 + mw / 2.0),
             escape(&p.title),
             f(x0 + mw / 2.0),
-            "#444",
             escape(&p.subtitle)
         );
         // Axes: ticks every `step` metres on the bottom and left edges.

@@ -630,7 +630,8 @@ fn assemble(w: f64, h: f64, content: &str) -> Vec<u8> {
     let xref = out.len();
     let mut x = format!("xref\n0 {}\n0000000000 65535 f \n", objects.len() + 1);
     for o in offsets {
-        let _ = write!(x, "{o:010} 00000 n \n");
+        // Each entry is exactly 20 bytes, ending in space and newline.
+        x.push_str(&format!("{o:010} 00000 n \n"));
     }
     let _ = write!(
         x,
