@@ -177,7 +177,7 @@ struct PaperLength {
 const PAPER_DATA: &str = include_str!("../data/paper_figures.toml");
 
 /// The axis an experiment sweeps (the first whose level changes), if any.
-fn sweep_axis(e: &Experiment) -> Option<usize> {
+pub(crate) fn sweep_axis(e: &Experiment) -> Option<usize> {
     (0..AXES.len()).find(|&k| {
         e.cells
             .iter()

@@ -11,7 +11,7 @@ use bugnav_viz::panels::{EventKind, Panel, SmallMultiples};
 
 use crate::charts::colour;
 use crate::paper;
-use crate::report::ReportError;
+use crate::report::{ReportError, sweep_axis};
 
 /// Colours of the noise levels in a sweep's panels (Dark2, then grey).
 const LEVELS: [&str; 8] = [
@@ -45,15 +45,6 @@ pub(crate) fn environment(study: &Study, flag: Option<usize>) -> Result<usize, R
     }
 }
 
-/// The axis an experiment sweeps and its levels' labels, as in the report's tables.
-fn axis_of(e: &bugnav_study::study::Experiment) -> Option<usize> {
-    (0..AXES.len()).find(|&k| {
-        e.cells
-            .iter()
-            .any(|c| c.values()[k] != e.cells[0].values()[k])
-    })
-}
-
 /// A human outcome for a panel's subtitle.
 fn outcome(row: &bugnav_study::row::Row) -> String {
     let what = if row.success {
@@ -79,7 +70,7 @@ pub(crate) fn figures(study: &Study, env: usize) -> Vec<(String, String, String)
     let is_paper = paper::is_paper_study(study);
     let mut out = Vec::new();
     for (x, e) in study.experiments.iter().enumerate() {
-        let axis = axis_of(e);
+        let axis = sweep_axis(e);
         let a_count = e.algorithms.len();
         // (title, colour, algorithm, cell) of each panel.
         let runs: Vec<(String, &'static str, usize, usize)> = match axis {
