@@ -19,7 +19,8 @@ pub(crate) enum Kind {
 
 /// Whether `study` is the paper's: its study file says the same as the preset's
 /// (compared parsed, so comments, key order and layout do not matter, nor do the
-/// description and the `[report]` choices, which change no episode). A copy with any
+/// description and the `[report]` choices, which change no episode, nor `map_sets`:
+/// `study paper --scale K` runs the paper's experiments on more maps). A copy with any
 /// other change (fewer environments, another seed) is a study of its own.
 pub(crate) fn is_paper_study(study: &Study) -> bool {
     let Ok(paper) = presets::preset("paper") else {
@@ -29,6 +30,7 @@ pub(crate) fn is_paper_study(study: &Study) -> bool {
         let mut f = f.clone();
         f.description.clear();
         f.report = None;
+        f.map_sets = 1;
         f
     };
     essence(&study.file) == essence(&paper.file)
@@ -66,6 +68,7 @@ mod tests {
         let with_report = format!("{}\n[report]\nenv = 3\n", presets::PAPER);
         let s = Study::from_toml(&with_report, "copy", std::path::Path::new(".")).unwrap();
         assert!(is_paper_study(&s));
+        assert!(is_paper_study(&presets::preset_scaled("paper", 5).unwrap()));
         let other = presets::PAPER.replace("seed = 2018", "seed = 2019");
         let s = Study::from_toml(&other, "copy", std::path::Path::new(".")).unwrap();
         assert!(!is_paper_study(&s));

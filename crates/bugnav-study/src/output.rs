@@ -507,7 +507,8 @@ fn trajectory_batch(samples: &[Sample], schema: &Arc<Schema>) -> RecordBatch {
 enum TrajectorySink {
     Csv(AtomicWriter),
     Parquet {
-        writer: ArrowWriter<AtomicWriter>,
+        // Boxed: the writer is large beside the CSV variant's file.
+        writer: Box<ArrowWriter<AtomicWriter>>,
         schema: Arc<Schema>,
         pending: Vec<Sample>,
     },
@@ -531,7 +532,7 @@ impl TrajectorySink {
                 let writer = ArrowWriter::try_new(file, schema.clone(), Some(parquet_properties()))
                     .map_err(|e| out_err(path, e))?;
                 TrajectorySink::Parquet {
-                    writer,
+                    writer: Box::new(writer),
                     schema,
                     pending: Vec::with_capacity(BATCH),
                 }
@@ -549,7 +550,7 @@ impl TrajectorySink {
                 schema,
                 pending,
             } => {
-                pending.push(sample.clone());
+                pending.push(*sample);
                 if pending.len() == BATCH {
                     writer
                         .write(&trajectory_batch(pending, schema))
