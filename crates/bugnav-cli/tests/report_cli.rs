@@ -94,3 +94,43 @@ fn missing_empty_and_incompatible_folders_give_clear_errors() {
     let o = bugnav(&["report", old.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("has not finished"));
 }
+
+/// A study on two map sets with a noise setting one of its algorithms ignores: the
+/// success table gives the spread across the sets and marks the ignored cells, the bar
+/// chart draws the set range, and the page lists the ignored setting.
+#[test]
+fn the_report_shows_map_set_spread_and_ignored_noise() {
+    let d = tmp("report-sets");
+    std::fs::create_dir_all(&d).unwrap();
+    let study = d.join("sets.toml");
+    std::fs::write(
+        &study,
+        "name = \"sets\"\nmap_sets = 2\ntime_limit = 30.0\n[[experiment]]\nname = \"fp\"\n\
+         algorithms = [\"bug2\", \"alg2\"]\nenvironments = { generated = 3 }\n\
+         noise = { false_positive = [0.0, 0.01] }\n",
+    )
+    .unwrap();
+    let out = d.join("out");
+    let o = bugnav(&["sweep", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bug2 ignores false_positive"), "{err}");
+    ok(&bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]));
+    let table = std::fs::read_to_string(out.join("report/tables/success.csv")).unwrap();
+    let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (algo, level, sets, ignored, n) =
+        (col("algorithm"), col("level"), col("map sets"), col("ignored noise"), col("episodes"));
+    for line in table.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f[sets], "2", "{line}");
+        assert_eq!(f[n], "6", "{line}");
+        let expect = if f[algo] == "bug2" && f[level] != "0" { "false_positive" } else { "" };
+        assert_eq!(f[ignored], expect, "{line}");
+    }
+    let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
+    assert!(html.contains("id=\"ignored-noise\"") && html.contains("bug2 ignores false_positive"));
+    let chart = std::fs::read_to_string(out.join("report/figures/fp_success.svg")).unwrap();
+    assert!(chart.contains("map sets"), "no set range in the bar chart");
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -124,6 +124,9 @@ pub struct Bar {
     pub lo: f64,
     /// Upper end of the error bar.
     pub hi: f64,
+    /// The lowest and highest rate across map sets, when there are several (drawn as
+    /// two short grey ticks across the bar).
+    pub sets: Option<(f64, f64)>,
 }
 
 /// A grouped bar chart (groups along x, one bar per series in each group) with error
@@ -175,6 +178,15 @@ pub fn bar_chart(
                 y_of(b.hi),
                 6.0
             );
+            if let Some((lo, hi)) = b.sets {
+                let _ = writeln!(
+                    s,
+                    r##"<path d="M{x:.1} {:.1}h{w:.1}M{x:.1} {:.1}h{w:.1}" stroke="#555" stroke-width="2" fill="none"><title>{name}: map sets {lo:.1}-{hi:.1} %</title></path>"##,
+                    y_of(lo),
+                    y_of(hi),
+                    w = bw * 0.9
+                );
+            }
         }
     }
     group_labels(&mut s, groups, gw, x_label);

@@ -390,6 +390,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
                     value: rate,
                     lo: 100.0 * lo,
                     hi: 100.0 * hi,
+                    sets: (sets > 1).then_some((set_lo, set_hi)),
                 }));
                 let v_all: Vec<f64> = sel.iter().map(|r| r.normalized_length).collect();
                 let v_ok: Vec<f64> = sel
@@ -535,8 +536,16 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
         figures.push((
             format!("{slug}_success.svg"),
             format!(
-                "{}: success rate per algorithm{}",
+                "{}: success rate per algorithm{}{}",
                 e.name,
+                if study.file.map_sets > 1 {
+                    format!(
+                        ", pooled over {} map sets (grey ticks: the lowest and highest set)",
+                        study.file.map_sets
+                    )
+                } else {
+                    String::new()
+                },
                 cite(is_paper, &e.name, crate::paper::Kind::Success)
             ),
             bar_chart(
