@@ -72,8 +72,69 @@ pub struct Picture<'a> {
     markers: Vec<Marker>,
 }
 
-fn f(x: f64) -> String {
+/// A coordinate as the pictures write it: two decimals.
+pub(crate) fn f(x: f64) -> String {
     format!("{x:.2}")
+}
+
+/// How [`walls_svg`] draws walls.
+pub(crate) struct WallStyle {
+    /// Fill of a box.
+    pub fill: &'static str,
+    /// Outline of a box, and colour of a segment wall.
+    pub stroke: &'static str,
+    /// `stroke-width` of a box's outline (none: the SVG default).
+    pub outline_width: Option<&'static str>,
+    /// `stroke-width` of a segment wall.
+    pub line_width: &'static str,
+}
+
+/// The walls of `map` as SVG: boxes as filled polygons, segments as lines, in picture
+/// coordinates given by `px`. One drawing for `run.svg` and the report's panels.
+pub(crate) fn walls_svg(
+    s: &mut String,
+    map: &Map,
+    px: impl Fn(Vec2) -> (f64, f64),
+    style: &WallStyle,
+) {
+    let outline = style
+        .outline_width
+        .map_or(String::new(), |w| format!(" stroke-width=\"{w}\""));
+    for wall in &map.walls {
+        match wall {
+            Wall::Box { .. } => {
+                let pts: Vec<String> = wall
+                    .segments()
+                    .iter()
+                    .map(|seg| {
+                        let (x, y) = px(seg.a);
+                        format!("{},{}", f(x), f(y))
+                    })
+                    .collect();
+                let _ = writeln!(
+                    s,
+                    r#"<polygon points="{}" fill="{}" stroke="{}"{outline}/>"#,
+                    pts.join(" "),
+                    style.fill,
+                    style.stroke
+                );
+            }
+            Wall::Segment { from, to } => {
+                let (x1, y1) = px(Vec2::new(from[0], from[1]));
+                let (x2, y2) = px(Vec2::new(to[0], to[1]));
+                let _ = writeln!(
+                    s,
+                    r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="{}"/>"#,
+                    f(x1),
+                    f(y1),
+                    f(x2),
+                    f(y2),
+                    style.stroke,
+                    style.line_width
+                );
+            }
+        }
+    }
 }
 
 impl<'a> Picture<'a> {
@@ -155,37 +216,17 @@ impl<'a> Picture<'a> {
             f((a.max[0] - a.min[0]) * SCALE),
             f((a.max[1] - a.min[1]) * SCALE)
         );
-        for wall in &self.map.walls {
-            match wall {
-                Wall::Box { .. } => {
-                    let pts: Vec<String> = wall
-                        .segments()
-                        .iter()
-                        .map(|seg| {
-                            let (x, y) = self.px(seg.a);
-                            format!("{},{}", f(x), f(y))
-                        })
-                        .collect();
-                    let _ = writeln!(
-                        s,
-                        r##"<polygon points="{}" fill="#555" stroke="#333"/>"##,
-                        pts.join(" ")
-                    );
-                }
-                Wall::Segment { from, to } => {
-                    let (x1, y1) = self.px(Vec2::new(from[0], from[1]));
-                    let (x2, y2) = self.px(Vec2::new(to[0], to[1]));
-                    let _ = writeln!(
-                        s,
-                        r##"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#333" stroke-width="3"/>"##,
-                        f(x1),
-                        f(y1),
-                        f(x2),
-                        f(y2)
-                    );
-                }
-            }
-        }
+        walls_svg(
+            &mut s,
+            self.map,
+            |p| self.px(p),
+            &WallStyle {
+                fill: "#555",
+                stroke: "#333",
+                outline_width: None,
+                line_width: "3",
+            },
+        );
         for t in &self.tracks {
             let pts: Vec<String> = t
                 .points

@@ -11,7 +11,7 @@
 use std::fmt::Write;
 
 use bugnav_core::Vec2;
-use bugnav_sim::map::{Map, Wall};
+use bugnav_sim::map::Map;
 
 /// Pixels per metre in a panel (a 14 m arena is 280 px wide).
 const SCALE: f64 = 20.0;
@@ -82,9 +82,7 @@ pub struct SmallMultiples<'a> {
     columns: usize,
 }
 
-fn f(x: f64) -> String {
-    format!("{x:.2}")
-}
+use crate::f;
 
 /// The tick step, m: the first of 1, 2, 5, 10, ... giving at most 8 intervals.
 fn tick_step(span: f64) -> f64 {
@@ -327,37 +325,17 @@ impl<'a> SmallMultiples<'a> {
             f(y0 + mh / 2.0)
         );
         // The map.
-        for wall in &self.map.walls {
-            match wall {
-                Wall::Box { .. } => {
-                    let pts: Vec<String> = wall
-                        .segments()
-                        .iter()
-                        .map(|seg| {
-                            let (x, y) = self.px(seg.a);
-                            format!("{},{}", f(x), f(y))
-                        })
-                        .collect();
-                    let _ = writeln!(
-                        s,
-                        r##"<polygon points="{}" fill="#bbb" stroke="#888" stroke-width="0.5"/>"##,
-                        pts.join(" ")
-                    );
-                }
-                Wall::Segment { from, to } => {
-                    let (x1, y1) = self.px(Vec2::new(from[0], from[1]));
-                    let (x2, y2) = self.px(Vec2::new(to[0], to[1]));
-                    let _ = writeln!(
-                        s,
-                        r##"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#888" stroke-width="2"/>"##,
-                        f(x1),
-                        f(y1),
-                        f(x2),
-                        f(y2)
-                    );
-                }
-            }
-        }
+        crate::walls_svg(
+            s,
+            self.map,
+            |p| self.px(p),
+            &crate::WallStyle {
+                fill: "#bbb",
+                stroke: "#888",
+                outline_width: Some("0.5"),
+                line_width: "2",
+            },
+        );
         let _ = writeln!(
             s,
             r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="black" stroke-width="1"/>"#,
