@@ -62,17 +62,32 @@ fn the_smoke_study_s_results_and_trajectories_are_unchanged() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// The behaviours and example maps whose runs are pinned: the paper's six and the maps
+/// that existed when the pin was taken. Behaviours and maps added since have pins of
+/// their own (or none), so that adding one never moves this hash.
+const PINNED_ALGOS: [&str; 6] = ["wf", "com", "com1", "bug2", "alg1", "alg2"];
+const PINNED_MAPS: [&str; 5] = [
+    "com_trap.toml",
+    "mirrored_g.toml",
+    "one_wall.toml",
+    "reversal.toml",
+    "room_box.toml",
+];
+
 #[test]
 fn every_example_run_s_trajectory_and_picture_are_unchanged() {
     let algos = ok(&bugnav(&["algos"]));
-    let names: Vec<&str> = algos
+    let listed: Vec<&str> = algos
         .lines()
         .filter_map(|l| l.split_whitespace().next())
         .collect();
-    assert!(names.len() >= 6, "{algos}");
+    for a in PINNED_ALGOS {
+        assert!(listed.contains(&a), "{a} is no longer listed: {algos}");
+    }
+    let names = PINNED_ALGOS;
     let mut files = Vec::new();
     let root = tmp("pinned-runs");
-    for map in sorted_files(Path::new(&repo("examples/maps"))) {
+    for map in PINNED_MAPS.map(|m| Path::new(&repo("examples/maps")).join(m)) {
         for algo in &names {
             let out = root.join(format!(
                 "{}-{algo}",

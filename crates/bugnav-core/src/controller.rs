@@ -124,4 +124,11 @@ pub trait Controller {
     fn events(&self) -> Events {
         Events::NONE
     }
+    /// True once the behaviour's own test has concluded that the target cannot be
+    /// reached (Bug1 back at its hit point with the way to the target blocked, say). The
+    /// simulator then ends the run with the outcome `unreachable`, distinct from a time
+    /// limit. Behaviours without such a test keep the default: never.
+    fn unreachable(&self) -> bool {
+        false
+    }
 }

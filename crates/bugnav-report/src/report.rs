@@ -299,6 +299,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             "set min %",
             "set max %",
             "ignored noise",
+            "unreachable",
         ],
     );
     let mut lengths = Table::new(
@@ -385,6 +386,12 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
                     // A level the algorithm does not read: the cell repeats the noise-free one.
                     bugnav_sim::registry::ignored_noise(e.algorithms[ai], &e.cells[c].named())
                         .join("+"),
+                    // Runs the algorithm ended itself, judging the target unreachable
+                    // (never right in a generated map: its start and target are connected).
+                    sel.iter()
+                        .filter(|r| r.outcome == "unreachable")
+                        .count()
+                        .to_string(),
                 ]);
                 bars.push(Some(Bar {
                     value: rate,

@@ -80,6 +80,9 @@ pub enum Outcome {
     ReachedGoal,
     /// The time limit passed first.
     TimeLimit,
+    /// The behaviour's own test concluded that the target cannot be reached
+    /// ([`bugnav_core::Controller::unreachable`]).
+    Unreachable,
 }
 
 impl Outcome {
@@ -88,6 +91,7 @@ impl Outcome {
         match self {
             Outcome::ReachedGoal => "reached_goal",
             Outcome::TimeLimit => "time_limit",
+            Outcome::Unreachable => "unreachable",
         }
     }
 }
@@ -233,11 +237,15 @@ fn episode<C: Controller + ?Sized>(
     let (mut hits, mut leaves, mut reversals) = (0u32, 0u32, 0u32);
     let mut min_distance = f64::INFINITY;
     let mut tick = 0u32;
+    let mut gave_up = false;
     let outcome = loop {
         let distance = (pose.position - target).norm();
         min_distance = min_distance.min(distance);
         if distance < cfg.goal_radius {
             break Outcome::ReachedGoal;
+        }
+        if gave_up {
+            break Outcome::Unreachable;
         }
         if tick >= max_ticks {
             break Outcome::TimeLimit;
@@ -258,6 +266,7 @@ fn episode<C: Controller + ?Sized>(
         };
         let cmd = controller.step(&obs);
         let events = controller.events();
+        gave_up = controller.unreachable();
         hits += u32::from(events.hit);
         leaves += u32::from(events.leave);
         reversals += u32::from(events.reversal);
@@ -313,6 +322,9 @@ fn episode<C: Controller + ?Sized>(
         Outcome::TimeLimit => format!(
             "time limit of {} s reached {final_distance:.3} m from the target (closest approach {min_distance:.3} m)",
             cfg.time_limit
+        ),
+        Outcome::Unreachable => format!(
+            "the algorithm found the target unreachable at t = {time:.1} s, {final_distance:.3} m from it (closest approach {min_distance:.3} m)"
         ),
     };
     EpisodeResult {

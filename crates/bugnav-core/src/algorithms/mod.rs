@@ -20,6 +20,7 @@ pub mod bug2;
 pub mod com;
 pub mod com1;
 pub mod common;
+pub mod primitives;
 pub mod wf;
 
 /// Rotation towards the goal ends when the bearing is within this, rad (as-run 3.1).

@@ -1,0 +1,195 @@
+//! Building blocks of the survey's bugs, written once (docs/survey.md, "Shared
+//! primitives"): the M-line crossing test, point matching with an arming latch,
+//! arclength since an anchor, and the free range towards the target.
+//!
+//! The five paper bugs keep their as-run tests (the slope-like M-line tolerance, the
+//! 1 m square for matching, in [`super::common`]): these are for the other bugs, which
+//! follow their original papers, adapted to the robot as documented in each file.
+//! Heap-free and `no_std`, like the rest of the core.
+
+use crate::geometry::Vec2;
+use crate::sensors::{MAX_RANGE, RAY_ANGLES, Range, Scan, WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START};
+
+/// Default tolerance of [`MLineCrossing`] around the line itself, m.
+pub const M_LINE_EPSILON: f64 = 0.1;
+
+/// The M-line (start to target) and whether the robot meets it, by sign change.
+///
+/// The signed offset `e = cross(T - S, x - S) / |T - S|` changes sign, or comes within
+/// `epsilon`, when the robot meets the line; the projection `t = dot(T - S, x - S) /
+/// |T - S|^2` must lie in (0, 1), i.e. between start and target. Unlike a tolerance
+/// band alone, a sign change cannot be stepped over at speed.
+///
+/// ```
+/// use bugnav_core::{Vec2, algorithms::primitives::MLineCrossing};
+/// let mut m = MLineCrossing::new(Vec2::new(0.0, 0.0), Vec2::new(10.0, 0.0), 0.1);
+/// assert!(!m.update(Vec2::new(3.0, 1.0)));
+/// assert!(m.update(Vec2::new(3.2, -0.5))); // crossed between the two ticks
+/// assert!(!m.update(Vec2::new(12.0, -0.5)));   // beyond the target: not the M-line
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MLineCrossing {
+    start: Vec2,
+    target: Vec2,
+    epsilon: f64,
+    last_offset: Option<f64>,
+}
+
+impl MLineCrossing {
+    /// The M-line from `start` to `target`, met within `epsilon` metres.
+    pub fn new(start: Vec2, target: Vec2, epsilon: f64) -> Self {
+        MLineCrossing {
+            start,
+            target,
+            epsilon,
+            last_offset: None,
+        }
+    }
+
+    /// The signed lateral offset of `x` from the line, m (positive to the left of S -> T).
+    pub fn offset(&self, x: Vec2) -> f64 {
+        let d = self.target - self.start;
+        d.cross(x - self.start) / d.norm().max(1e-12)
+    }
+
+    /// Where `x` projects onto the line: 0 at the start, 1 at the target.
+    pub fn progress(&self, x: Vec2) -> f64 {
+        let d = self.target - self.start;
+        d.dot(x - self.start) / d.norm2().max(1e-24)
+    }
+
+    /// Feeds this tick's position; true if the robot meets the M-line now (its offset
+    /// changed sign since the last tick, or is within epsilon, between S and T).
+    pub fn update(&mut self, x: Vec2) -> bool {
+        let e = self.offset(x);
+        let crossed = self.last_offset.is_some_and(|last| last * e <= 0.0);
+        self.last_offset = Some(e);
+        let t = self.progress(x);
+        (crossed || e.abs() < self.epsilon) && t > 0.0 && t < 1.0
+    }
+
+    /// Forgets the last offset (after a jump, so that no crossing is invented).
+    pub fn reset(&mut self) {
+        self.last_offset = None;
+    }
+}
+
+/// Radius within which a position matches a stored point, m.
+pub const MATCH_RADIUS: f64 = 0.5;
+/// How far the robot must have been from a stored point before a match counts, m.
+pub const ARM_RADIUS: f64 = 1.0;
+
+/// A stored point (a hit point, say) and whether the robot is back at it, with an
+/// arming latch: a match counts only once the robot has been farther than
+/// [`ARM_RADIUS`] from the point since it was stored or last matched. Without the
+/// latch a robot standing at H would "return to H" on the very next tick.
+///
+/// ```
+/// use bugnav_core::{Vec2, algorithms::primitives::StoredPoint};
+/// let mut h = StoredPoint::new(Vec2::new(0.0, 0.0));
+/// assert!(!h.update(Vec2::new(0.1, 0.0))); // still at H: not armed yet
+/// assert!(!h.update(Vec2::new(3.0, 0.0))); // away: armed
+/// assert!(h.update(Vec2::new(0.2, 0.1)));  // back: a match
+/// assert!(!h.update(Vec2::new(0.1, 0.1))); // and disarmed again
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StoredPoint {
+    /// The point.
+    pub point: Vec2,
+    armed: bool,
+}
+
+impl StoredPoint {
+    /// A point just stored (not armed).
+    pub fn new(point: Vec2) -> Self {
+        StoredPoint {
+            point,
+            armed: false,
+        }
+    }
+
+    /// Feeds this tick's position; true on a match (which disarms the latch).
+    pub fn update(&mut self, x: Vec2) -> bool {
+        let d = (x - self.point).norm();
+        if d > ARM_RADIUS {
+            self.armed = true;
+        }
+        if self.armed && d < MATCH_RADIUS {
+            self.armed = false;
+            return true;
+        }
+        false
+    }
+}
+
+/// Distance travelled (by the position estimate) since an anchor.
+///
+/// ```
+/// use bugnav_core::{Vec2, algorithms::primitives::Arclength};
+/// let mut s = Arclength::default();
+/// for x in [0.0, 1.0, 3.0] { s.update(Vec2::new(x, 0.0)); }
+/// assert_eq!(s.length, 3.0);
+/// s.anchor();
+/// assert_eq!(s.length, 0.0);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Arclength {
+    /// Metres since the anchor.
+    pub length: f64,
+    last: Option<Vec2>,
+}
+
+impl Arclength {
+    /// Adds the step to `x`.
+    pub fn update(&mut self, x: Vec2) {
+        if let Some(l) = self.last {
+            self.length += (x - l).norm();
+        }
+        self.last = Some(x);
+    }
+    /// Starts counting again from the last position.
+    pub fn anchor(&mut self) {
+        self.length = 0.0;
+    }
+}
+
+/// Half-width of the corridor [`free_range`] keeps clear: the body's radius plus 5 cm, m.
+pub const CORRIDOR_HALF_WIDTH: f64 = 0.085 + 0.05;
+
+/// The free distance towards a bearing (relative to the heading), measured from the
+/// body's surface, for a corridor as wide as the robot: the smallest reading among the
+/// rays that a wall at their range would put inside the corridor. Defined only where
+/// the robot can see: within the front wedge, or within 3 degrees of a side ray; `None`
+/// elsewhere (callers treat that as "not free"). Out-of-range rays count as the
+/// sensor's range.
+///
+/// ```
+/// use bugnav_core::{sensors::{Scan, Range}, algorithms::primitives::free_range};
+/// let mut scan = Scan::open();
+/// assert_eq!(free_range(&scan, 0.0), Some(2.0));
+/// scan.rays[13] = Range::Hit(0.7); // a wall almost straight ahead
+/// assert_eq!(free_range(&scan, 0.0), Some(0.7));
+/// assert_eq!(free_range(&scan, 2.5), None); // behind: not visible
+/// ```
+pub fn free_range(scan: &Scan, bearing: f64) -> Option<f64> {
+    let reading = |i: usize| match scan.rays[i] {
+        Range::Hit(d) => d,
+        Range::OutOfRange => MAX_RANGE,
+    };
+    if bearing.abs() <= WEDGE_HALF_ANGLE {
+        let mut free = MAX_RANGE;
+        for i in WEDGE_START..WEDGE_START + WEDGE_LEN {
+            let r = reading(i);
+            let half = libm::asin((CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0));
+            if (RAY_ANGLES[i] - bearing).abs() <= half {
+                free = free.min(r);
+            }
+        }
+        return Some(free);
+    }
+    let side = 3f64.to_radians();
+    [crate::sensors::LEFT, crate::sensors::RIGHT]
+        .into_iter()
+        .find(|&i| (RAY_ANGLES[i] - bearing).abs() <= side)
+        .map(reading)
+}
