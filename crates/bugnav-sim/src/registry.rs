@@ -16,8 +16,11 @@ use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
 use bugnav_core::algorithms::{
     alg1::Alg1,
     alg2::Alg2,
+    bug1::Bug1,
     bug2::Bug2,
+    bug2_original::Bug2Original,
     com::{Com, Variant},
+    distbug::DistBug,
     wf::{StartState, WallFollowOnly},
 };
 use bugnav_core::wall_follower::WallFollowerParams;
@@ -324,6 +327,24 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
             ))
         },
         senses: EVERYTHING,
+    },
+    AlgorithmInfo {
+        name: "bug1",
+        summary: "Bug1: go round the whole obstacle, return the shorter way to its point closest to the target, leave there; unreachable if blocked there (docs/survey.md) [adaptation: hit at d_ref + 0.1, loop closed by a 0.5 m match, arrival at Q by arclength and range]",
+        build: |p| Box::new(Bug1::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
+    },
+    AlgorithmInfo {
+        name: "bug2-original",
+        summary: "Bug2 as Lumelsky defined it: leave on the M-line closer than H only if the way to the target is free; unreachable back at H (docs/survey.md) [adaptation: sign-change M-line, free = no hit after turning to the target]",
+        build: |p| Box::new(Bug2Original::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
+    },
+    AlgorithmInfo {
+        name: "distbug",
+        summary: "DistBug (basic): leave when the free range towards the target promises a point STEP closer than any on this boundary; side from the wall's slope; unreachable back at H (docs/survey.md) [adaptation: free range only in the wedge or side rays, counted from the hit distance; reconstruction: STEP = 0.5 m]",
+        build: |p| Box::new(DistBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
     },
 ];
 

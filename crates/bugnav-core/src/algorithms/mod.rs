@@ -11,15 +11,21 @@
 //! | [`bug2`] | Bug2 | section 2.2, Alg. 3 |
 //! | [`alg1`] | Alg1 | section 2.2, Alg. 4 |
 //! | [`alg2`] | Alg2 | section 2.2, Alg. 5 |
+//! | [`bug1`] | Bug1 (Lumelsky & Stepanov), original semantics | docs/survey.md, "Bug1" |
+//! | [`bug2_original`] | Bug2 with Lumelsky's semantics | docs/survey.md, "Bug2, original semantics" |
+//! | [`distbug`] | DistBug (Kamon & Rivlin), basic | docs/survey.md, "DistBug" |
 //!
 //! [`common`] holds what they share, written once.
 
 pub mod alg1;
 pub mod alg2;
+pub mod bug1;
 pub mod bug2;
+pub mod bug2_original;
 pub mod com;
 pub mod com1;
 pub mod common;
+pub mod distbug;
 pub mod primitives;
 pub mod wf;
 
@@ -47,6 +53,9 @@ mod tests {
             ("bug2", size_of::<bug2::Bug2>()),
             ("alg1", size_of::<alg1::Alg1>()),
             ("alg2", size_of::<alg2::Alg2>()),
+            ("bug1", size_of::<bug1::Bug1>()),
+            ("bug2-original", size_of::<bug2_original::Bug2Original>()),
+            ("distbug", size_of::<distbug::DistBug>()),
             (
                 "(wall follower)",
                 size_of::<crate::wall_follower::WallFollower>(),

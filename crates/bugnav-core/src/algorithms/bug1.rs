@@ -1,0 +1,326 @@
+//! Bug1 of Lumelsky and Stepanov (1986/1987), original semantics, adapted to this robot
+//! (docs/survey.md, "Bug1").
+//!
+//! Bug1 goes round the whole obstacle before it decides anything: from the hit point H
+//! it follows the boundary until it is back at H, remembering the point Q of the loop
+//! closest to the target and how far along the loop Q was. Then it goes back to Q the
+//! shorter way round, and leaves there towards the target. If the straight way to the
+//! target from Q runs straight into the obstacle, no leave point on this obstacle can
+//! do better, so the target is unreachable. Because it sees the whole boundary first, it
+//! never meets an obstacle twice and its path is at most D + 1.5 times the perimeters.
+//!
+//! ```text
+//!              bearing ok                       hit (d_hat < d_ref + 0.1): H, Q := H, s := 0
+//! RotateToGoal -----------> Forward -------------------------------------------> Circumnavigate
+//!   ^   |  aligned at Q, wall ahead:      |  hit within 0.5 m of Q:                  |
+//!   |   +---------> UNREACHABLE <---------+                       back at H (latched):
+//!   |                                                  s(Q) <= p/2 |            | s(Q) > p/2
+//!   |                                                              v            v
+//!   +---- at Q: arclength reached and d(x) = d(Q) ---- Return <- TurnComp <- Rotate180
+//! ```
+//!
+//! Adaptations: contact is the hit test at d_ref + 0.1 m, and the "boundary" is the
+//! curve the wall follower traces at d_ref; back at H is a [`StoredPoint`] match; the
+//! way back the other way is the reversal manoeuvre of Alg1/Alg2 (a turn in place away
+//! from the wall until the heading has changed by [`REVERSAL_ANGLE`], one more tick,
+//! then following with the other side); arrival at Q is decided by the arclength and
+//! the distance to the target together (see [`Bug1::step`]); the reachability test is
+//! the hit test at the end of the turn towards the target at Q, or within
+//! [`BLOCKED_PROBE`] of Q. The local direction is fixed: wall on the left.
+
+use super::BEARING_TOLERANCE;
+use super::com::HIT_MARGIN;
+use super::common::{Phase, REVERSAL_ANGLE, stream_seeds, turn_towards, wall_distance};
+use super::primitives::{Arclength, StoredPoint};
+use crate::controller::{Controller, Events, Observation, Twist};
+use crate::geometry::{Vec2, wrap_angle};
+use crate::rng::Pcg32;
+use crate::sensors::Side;
+use crate::wall_follower::{WallFollower, WallFollowerParams};
+
+/// A hit this close to the leave point Q, on the way out, means the straight line from
+/// Q towards the target enters the obstacle: the reachability test fails, m.
+pub const BLOCKED_PROBE: f64 = 0.5;
+/// On the way back to Q, the robot looks for Q from this much before the arclength
+/// says it is there, m: the loop was closed up to the match radius before H itself.
+pub const RETURN_EARLY: f64 = 0.6;
+/// ... and gives up looking this much after, leaving where it is, m.
+pub const RETURN_LATE: f64 = 0.8;
+/// "At Q": the distance to the target within this of Q's, m.
+pub const AT_Q_TOLERANCE: f64 = 0.05;
+
+/// The 180 degree turnaround the contact bugs share (Alg1/Alg2's ROTATE_180 and
+/// TURN_COMP): turn in place away from the wall until the heading has changed by more
+/// than [`REVERSAL_ANGLE`], then follow with the wall on the other side.
+///
+/// ```
+/// use bugnav_core::{Side, algorithms::bug1::Turnaround, wall_follower::WallFollowerParams};
+/// let mut t = Turnaround::start(Side::Left, 0.0);
+/// assert_eq!(t.side(), Side::Right);
+/// assert!(t.twist(&WallFollowerParams::BUGS).w < 0.0); // away from the left-hand wall
+/// assert!(!t.complete(1.5));
+/// assert!(t.complete(-3.1));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turnaround {
+    side: Side,
+    start_heading: f64,
+}
+
+impl Turnaround {
+    /// Starts turning about from following `side` at `heading`.
+    pub fn start(side: Side, heading: f64) -> Self {
+        Turnaround {
+            side: side.flipped(),
+            start_heading: heading,
+        }
+    }
+    /// The side to follow after the turn.
+    pub fn side(&self) -> Side {
+        self.side
+    }
+    /// True once the heading has turned by more than [`REVERSAL_ANGLE`].
+    pub fn complete(&self, heading: f64) -> bool {
+        libm::fabs(wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE
+    }
+    /// The command: in place, in the turn-away sense of the old side (as Alg1's).
+    pub fn twist(&self, p: &WallFollowerParams) -> Twist {
+        Twist::new(0.0, p.turn_rate * self.side.sign())
+    }
+}
+
+/// Bug1's states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    /// Turning in place towards the target (from the start, or at the leave point Q).
+    RotateToGoal,
+    /// Driving straight at the target.
+    Forward,
+    /// Going round the whole obstacle from H, wall on the left, updating the registers.
+    Circumnavigate,
+    /// Turning about, to go back to Q the other way (the shorter one).
+    Rotate180,
+    /// One more tick of the turn (as Alg1's TURN_COMP).
+    TurnComp,
+    /// Following the boundary to Q.
+    Return,
+}
+
+impl State {
+    /// The label recorded in trajectories; while following, the follower's state.
+    pub fn label(self, follower: &WallFollower) -> &'static str {
+        match self {
+            State::RotateToGoal => "rotate_to_goal",
+            State::Forward => "forward",
+            State::Circumnavigate | State::Return => follower.state().label(),
+            State::Rotate180 => "rotate_180",
+            State::TurnComp => "turn_comp",
+        }
+    }
+}
+
+/// What Bug1 remembers of the current obstacle: the book's three registers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Registers {
+    /// The hit point H, with its latch.
+    hit: StoredPoint,
+    /// The arclength since H (then, on the way back, since the decision at H).
+    arclength: Arclength,
+    /// The point Q of the loop closest to the target, and its distance to the target.
+    q: Vec2,
+    q_range: f64,
+    /// The arclength from H to Q.
+    q_arclength: f64,
+    /// The length to go back to Q, once the loop is closed.
+    return_length: f64,
+}
+
+impl Registers {
+    fn at_hit(x: Vec2, range: f64) -> Self {
+        let mut arclength = Arclength::default();
+        arclength.update(x);
+        Registers {
+            hit: StoredPoint::new(x),
+            arclength,
+            q: x,
+            q_range: range,
+            q_arclength: 0.0,
+            return_length: 0.0,
+        }
+    }
+}
+
+/// Bug1.
+///
+/// ```
+/// use bugnav_core::{Controller, Observation, algorithms::bug1::Bug1};
+/// let mut b = Bug1::with_defaults(1);
+/// b.step(&Observation::empty());
+/// assert_eq!(b.state_label(), "forward");
+/// assert!(!b.unreachable());
+/// ```
+#[derive(Clone, Debug)]
+pub struct Bug1 {
+    phase: Phase<State>,
+    follower: WallFollower,
+    ransac: Pcg32,
+    side: Side,
+    turnaround: Turnaround,
+    registers: Registers,
+    /// The leave point Q while the reachability test is still running.
+    leaving: Option<Vec2>,
+    last_bearing: f64,
+    unreachable: bool,
+    events: Events,
+}
+
+impl Bug1 {
+    /// Bug1 with the bugs' follower constants.
+    pub fn with_defaults(seed: u64) -> Self {
+        Self::new(WallFollowerParams::BUGS, seed)
+    }
+
+    /// Bug1 with the given follower constants; `seed` seeds the RANSAC fit.
+    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+        Bug1 {
+            phase: Phase::new(State::RotateToGoal),
+            follower: WallFollower::new(params),
+            ransac: Pcg32::new(stream_seeds(seed).0),
+            side: Side::Left,
+            turnaround: Turnaround::start(Side::Right, 0.0),
+            registers: Registers::at_hit(Vec2::ZERO, f64::INFINITY),
+            leaving: None,
+            last_bearing: 0.0,
+            unreachable: false,
+            events: Events::NONE,
+        }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> State {
+        self.phase.state
+    }
+
+    /// The leave point Q of the current obstacle so far, and its distance to the target.
+    pub fn closest_point(&self) -> (Vec2, f64) {
+        (self.registers.q, self.registers.q_range)
+    }
+
+    /// Concludes that the target cannot be reached.
+    fn give_up(&mut self) {
+        self.unreachable = true;
+    }
+}
+
+impl Controller for Bug1 {
+    /// One tick. Arrival at Q on the way back: Q is where the distance to the target was
+    /// smallest, so from [`RETURN_EARLY`] before the arclength to Q the robot leaves as
+    /// soon as its distance to the target is within [`AT_Q_TOLERANCE`] of Q's, and at the
+    /// latest [`RETURN_LATE`] after it.
+    fn step(&mut self, obs: &Observation) -> Twist {
+        let p = *self.follower.params();
+        let d_hit = p.d_ref + HIT_MARGIN;
+        self.events = Events::NONE;
+        if self.unreachable {
+            return Twist::STOP;
+        }
+        let x = obs.position;
+        match self.phase.state {
+            State::RotateToGoal => {
+                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                    // The reachability test, right after turning towards the target at Q.
+                    if self.leaving.is_some() && wall_distance(&obs.scan, &mut self.ransac) < d_hit
+                    {
+                        self.give_up();
+                        return Twist::STOP;
+                    }
+                    self.phase.enter(State::Forward, obs.tick);
+                }
+            }
+            State::Forward => {
+                if let Some(q) = self.leaving
+                    && (x - q).norm() > BLOCKED_PROBE
+                {
+                    self.leaving = None;
+                }
+                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                    if self.leaving.is_some() {
+                        self.give_up();
+                        return Twist::STOP;
+                    }
+                    self.registers = Registers::at_hit(x, obs.target.range);
+                    self.side = Side::Left;
+                    self.events.hit = true;
+                    self.phase.enter(State::Circumnavigate, obs.tick);
+                }
+            }
+            State::Circumnavigate => {
+                let r = &mut self.registers;
+                r.arclength.update(x);
+                if obs.target.range < r.q_range {
+                    r.q = x;
+                    r.q_range = obs.target.range;
+                    r.q_arclength = r.arclength.length;
+                }
+                if r.hit.update(x) {
+                    // The loop is closed: go to Q the shorter way.
+                    let loop_length = r.arclength.length;
+                    r.arclength.anchor();
+                    if r.q_arclength <= loop_length / 2.0 {
+                        r.return_length = r.q_arclength;
+                        self.phase.enter(State::Return, obs.tick);
+                    } else {
+                        r.return_length = loop_length - r.q_arclength;
+                        self.turnaround = Turnaround::start(self.side, obs.heading);
+                        self.side = self.turnaround.side();
+                        self.follower.restart();
+                        self.events.reversal = true;
+                        self.phase.enter(State::Rotate180, obs.tick);
+                    }
+                }
+            }
+            State::Rotate180 => {
+                if self.turnaround.complete(obs.heading) {
+                    self.phase.enter(State::TurnComp, obs.tick);
+                }
+            }
+            State::TurnComp => self.phase.enter(State::Return, obs.tick),
+            State::Return => {
+                let r = &mut self.registers;
+                r.arclength.update(x);
+                let s = r.arclength.length;
+                let at_q = s >= r.return_length - RETURN_EARLY
+                    && obs.target.range <= r.q_range + AT_Q_TOLERANCE;
+                if at_q || s >= r.return_length + RETURN_LATE {
+                    self.leaving = Some(x);
+                    self.last_bearing = obs.target.bearing;
+                    self.side = Side::Left;
+                    self.follower.restart();
+                    self.events.leave = true;
+                    self.phase.enter(State::RotateToGoal, obs.tick);
+                }
+            }
+        }
+        match self.phase.state {
+            State::RotateToGoal => turn_towards(&p, self.last_bearing),
+            State::Forward => Twist::new(p.forward_speed, 0.0),
+            State::Circumnavigate | State::Return => self.follower.follow(self.side, obs),
+            State::Rotate180 | State::TurnComp => self.turnaround.twist(&p),
+        }
+    }
+
+    fn state_label(&self) -> &'static str {
+        if self.unreachable {
+            return "unreachable";
+        }
+        self.phase.state.label(&self.follower)
+    }
+
+    fn events(&self) -> Events {
+        self.events
+    }
+
+    fn unreachable(&self) -> bool {
+        self.unreachable
+    }
+}
