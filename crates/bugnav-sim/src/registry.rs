@@ -337,7 +337,12 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
     AlgorithmInfo {
         name: "bug2-original",
         summary: "Bug2 as Lumelsky defined it: leave on the M-line closer than H only if the way to the target is free; unreachable back at H (docs/survey.md) [adaptation: sign-change M-line, free = no hit after turning to the target]",
-        build: |p| Box::new(Bug2Original::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        build: |p| {
+            Box::new(Bug2Original::new(
+                p.follower(WallFollowerParams::BUGS),
+                p.seed,
+            ))
+        },
         senses: WITH_DISTANCE,
     },
     AlgorithmInfo {

@@ -48,8 +48,15 @@ fn in_the_ring_the_new_bugs_report_unreachable_while_com_and_wf_time_out() {
         assert!(res.time < limit, "{algo}: {} s", res.time);
         // One hit on the ring, one loop round it: the test fired at the first chance.
         assert_eq!(res.hits, 1, "{algo}");
-        assert_eq!(res.trajectory.last().unwrap().state, "unreachable", "{algo}");
-        println!("{algo}: unreachable after {:.1} s, {:.2} m", res.time, res.path_length);
+        assert_eq!(
+            res.trajectory.last().unwrap().state,
+            "unreachable",
+            "{algo}"
+        );
+        println!(
+            "{algo}: unreachable after {:.1} s, {:.2} m",
+            res.time, res.path_length
+        );
     }
     for algo in ["com", "wf"] {
         let res = run(&w, algo);
@@ -66,7 +73,10 @@ fn in_the_u_trap_com_times_out_and_the_memory_bugs_get_out() {
     for algo in ["com1", "bug1", "bug2", "bug2-original"] {
         let res = run(&w, algo);
         assert_eq!(res.outcome, Outcome::ReachedGoal, "{algo}: {}", res.reason);
-        println!("{algo}: reached after {:.1} s, {:.2} m", res.time, res.path_length);
+        println!(
+            "{algo}: reached after {:.1} s, {:.2} m",
+            res.time, res.path_length
+        );
     }
 }
 
@@ -144,8 +154,15 @@ fn bug2_original_leaves_only_on_the_m_line_closer_than_the_hit() {
                 leaves += 1;
                 // Within epsilon of the line, plus one tick of travel (a sign change).
                 let off = m.offset(s.estimate).abs();
-                assert!(off < M_LINE_EPSILON + 0.05, "{map}: left {off:.3} m off the M-line");
-                assert!(s.range < hit_range, "{map}: left at {} >= {hit_range}", s.range);
+                assert!(
+                    off < M_LINE_EPSILON + 0.05,
+                    "{map}: left {off:.3} m off the M-line"
+                );
+                assert!(
+                    s.range < hit_range,
+                    "{map}: left at {} >= {hit_range}",
+                    s.range
+                );
             }
         }
         assert!(leaves >= 1, "{map}: no leave");

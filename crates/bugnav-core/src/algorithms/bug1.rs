@@ -10,13 +10,16 @@
 //! never meets an obstacle twice and its path is at most D + 1.5 times the perimeters.
 //!
 //! ```text
-//!              bearing ok                       hit (d_hat < d_ref + 0.1): H, Q := H, s := 0
-//! RotateToGoal -----------> Forward -------------------------------------------> Circumnavigate
-//!   ^   |  aligned at Q, wall ahead:      |  hit within 0.5 m of Q:                  |
-//!   |   +---------> UNREACHABLE <---------+                       back at H (latched):
-//!   |                                                  s(Q) <= p/2 |            | s(Q) > p/2
-//!   |                                                              v            v
-//!   +---- at Q: arclength reached and d(x) = d(Q) ---- Return <- TurnComp <- Rotate180
+//!              bearing ok            hit (d_hat < d_ref + 0.1): H, Q := H, s := 0
+//! RotateToGoal ----------> Forward -----------------------------------------> Circumnavigate
+//!   ^    |                   |                                                    |
+//!   |    | aligned at Q,     | hit within 0.5 m of Q                 back at H (latched)
+//!   |    | wall ahead        v                               s(Q) <= p/2 |        | s(Q) > p/2
+//!   |    +-------------> UNREACHABLE                                     |        v
+//!   |                                                                    |    Rotate180
+//!   |                                                                    |        | turned 3.04 rad
+//!   |                                                                    v        v
+//!   +---------- at Q: arclength to Q reached and d(x) = d(Q) ------- Return <- TurnComp
 //! ```
 //!
 //! Adaptations: contact is the hit test at d_ref + 0.1 m, and the "boundary" is the

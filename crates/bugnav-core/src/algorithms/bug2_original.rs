@@ -8,14 +8,14 @@
 //! unreachable.
 //!
 //! ```text
-//!              bearing ok                   hit (d_hat < d_ref + 0.1): H, d(H)
-//! RotateToGoal ----------> Forward ---------------------------------------> WallFollowing
-//!      ^                     ^                                                |    |
-//!      |                     |    aligned, no wall ahead                      |    | back at H
-//!      |                     +------------------------ CheckLeave <-----------+    v (latched)
-//!      |                                                 | aligned, wall    M-line   UNREACHABLE
-//!      |                                                 v ahead: blocked    met, closer than H
-//!      +--(start only)                            WallFollowing (same H)
+//!              bearing ok             hit (d_hat < d_ref + 0.1): H, d(H)
+//! RotateToGoal ----------> Forward --------------------------------------> WallFollowing
+//!                            ^                                              |  ^     |
+//!                            |   aligned, no wall ahead: leave              |  |     | back at H
+//!                            +----------------------------- CheckLeave <----+  |     v (latched)
+//!                                     M-line met, closer than H  |             |  UNREACHABLE
+//!                                                                +-------------+
+//!                                                  aligned, wall ahead: blocked (same H)
 //! ```
 //!
 //! Adaptations: contact is the hit test at d_ref + 0.1 m (as the other survey bugs);

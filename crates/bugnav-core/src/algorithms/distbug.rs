@@ -159,8 +159,8 @@ impl Controller for DistBug {
                     self.unreachable = true;
                     return Twist::STOP;
                 }
-                let free = free_range(&obs.scan, obs.target.bearing)
-                    .map_or(0.0, |f| (f - d_hit).max(0.0));
+                let free =
+                    free_range(&obs.scan, obs.target.bearing).map_or(0.0, |f| (f - d_hit).max(0.0));
                 if d - free <= 0.0 || d - free <= self.d_min - STEP {
                     self.last_bearing = obs.target.bearing;
                     self.follower.restart();
