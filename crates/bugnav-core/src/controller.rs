@@ -38,6 +38,35 @@ pub struct TargetReading {
     pub bearing: f64,
 }
 
+/// A beacon at the target, as IBug senses it (docs/survey.md, "IBug"): a signal
+/// strength and the direction it comes from, both measured from the robot's **true**
+/// pose, never from the position estimate, so odometry drift cannot reach them. Only
+/// the range behind the intensity may carry distance-to-target noise (the same draw as
+/// [`TargetReading::range`] gets in that tick).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BeaconReading {
+    /// Signal strength, [`BeaconReading::intensity_at`] of the (possibly noisy) true
+    /// range: strictly decreasing in the range, 1 at the beacon.
+    pub intensity: f64,
+    /// Bearing of the beacon relative to the heading, rad, in (-pi, pi], from the true
+    /// position (a tower-orientation sensor).
+    pub bearing: f64,
+}
+
+impl BeaconReading {
+    /// The intensity at `range` metres: `1 / (1 + d^2)` with `d = max(range, 0)`.
+    ///
+    /// ```
+    /// use bugnav_core::controller::BeaconReading;
+    /// assert_eq!(BeaconReading::intensity_at(0.0), 1.0);
+    /// assert!(BeaconReading::intensity_at(2.0) < BeaconReading::intensity_at(1.0));
+    /// ```
+    pub fn intensity_at(range: f64) -> f64 {
+        let d = range.max(0.0);
+        1.0 / (1.0 + d * d)
+    }
+}
+
 /// Everything a controller sees in one control tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Observation {
@@ -52,6 +81,8 @@ pub struct Observation {
     pub position: Vec2,
     /// The target, relative to the estimated position.
     pub target: TargetReading,
+    /// The beacon at the target, from the true pose (read by IBug only).
+    pub beacon: BeaconReading,
 }
 
 impl Observation {
@@ -66,6 +97,10 @@ impl Observation {
             target: TargetReading {
                 rel: Vec2::new(10.0, 0.0),
                 range: 10.0,
+                bearing: 0.0,
+            },
+            beacon: BeaconReading {
+                intensity: 1.0 / 101.0,
                 bearing: 0.0,
             },
         }

@@ -38,6 +38,6 @@ pub mod rng;
 pub mod sensors;
 pub mod wall_follower;
 
-pub use controller::{Controller, Events, Observation, TargetReading, Twist};
+pub use controller::{BeaconReading, Controller, Events, Observation, TargetReading, Twist};
 pub use geometry::Vec2;
 pub use sensors::{Range, Scan, Side};

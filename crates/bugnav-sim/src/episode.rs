@@ -9,12 +9,13 @@
 //! 2. odometry integrates the previous command (see [`crate::odometry`]), with its noise;
 //! 3. the sensors scan from the true pose (with range noise, if any);
 //! 4. the controller gets an [`Observation`] whose target range and bearing come from
-//!    the *estimated* position (the range with distance-to-target noise, if any), and
-//!    returns a command;
+//!    the *estimated* position (the range with distance-to-target noise, if any), plus
+//!    a beacon reading (IBug's intensity and bearing) from the *true* pose, whose range
+//!    carries the same distance error, and returns a command;
 //! 5. the robot moves for one tick, blocked by walls.
 
 use bugnav_core::geometry::wrap_angle;
-use bugnav_core::{Controller, Events, Observation, TargetReading, Twist};
+use bugnav_core::{BeaconReading, Controller, Events, Observation, TargetReading, Twist};
 
 use crate::geometry::Vec2;
 use crate::noise::{NoiseModel, NoiseStreams};
@@ -253,15 +254,24 @@ fn episode<C: Controller + ?Sized>(
         odo.update(prev_cmd, pose.heading, &mut noise, dt);
         let rel = target - odo.position;
         let local = rel.rotated(-pose.heading);
+        let scan = noise.scan(sensors.scan(world, &pose, &mut scratch), sensors.max_range);
+        let distance_error = noise.distance_error();
+        // The beacon (IBug's signal) is measured from the true pose: odometry never
+        // reaches it; the distance error of this tick does, as it does the range.
+        let true_local = (target - pose.position).rotated(-pose.heading);
         let obs = Observation {
             tick,
-            scan: noise.scan(sensors.scan(world, &pose, &mut scratch), sensors.max_range),
+            scan,
             heading: pose.heading,
             position: odo.position,
             target: TargetReading {
                 rel,
-                range: noise.distance(rel.norm()),
+                range: rel.norm() + distance_error,
                 bearing: local.y.atan2(local.x),
+            },
+            beacon: BeaconReading {
+                intensity: BeaconReading::intensity_at(distance + distance_error),
+                bearing: true_local.y.atan2(true_local.x),
             },
         };
         let cmd = controller.step(&obs);

@@ -243,10 +243,17 @@ impl NoiseStreams {
 
     /// The perceived range to the target.
     pub fn distance(&mut self, range: f64) -> f64 {
+        range + self.distance_error()
+    }
+
+    /// This tick's distance-to-target error, m (0 without that noise): one draw, so that
+    /// the estimated range and the beacon's range of a tick can carry the same error.
+    /// `range + distance_error()` is bit for bit [`NoiseStreams::distance`].
+    pub fn distance_error(&mut self) -> f64 {
         if self.model.distance_sigma > 0.0 {
-            range + self.model.distance_sigma * self.distance.next_normal()
+            self.model.distance_sigma * self.distance.next_normal()
         } else {
-            range
+            0.0
         }
     }
 

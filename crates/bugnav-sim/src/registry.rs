@@ -18,6 +18,11 @@ use bugnav_core::algorithms::{
     alg2::Alg2,
     bug2::Bug2,
     com::{Com, Variant},
+    ibug::IBug,
+    pledge::Pledge,
+    random_walk::RandomWalk,
+    rev1::Rev1,
+    rev2::Rev2,
     wf::{StartState, WallFollowOnly},
 };
 use bugnav_core::wall_follower::WallFollowerParams;
@@ -256,6 +261,14 @@ const WITH_DISTANCE: &[NoiseInput] = &[
 ];
 /// Alg1 and Alg2 read everything, hit-point recognition too.
 const EVERYTHING: &[NoiseInput] = &NoiseInput::ALL;
+/// Pledge and the random walker: the range sensors only (Pledge's preferred heading is
+/// the beacon's bearing at the start, measured from the true pose; headings are
+/// noise-free).
+const RANGES_ONLY: &[NoiseInput] = &[NoiseInput::RangeSensors];
+/// IBug: the range sensors and the beacon's intensity, whose range carries the
+/// distance-to-target noise; never odometry.
+const RANGES_AND_INTENSITY: &[NoiseInput] =
+    &[NoiseInput::RangeSensors, NoiseInput::DistanceToTarget];
 
 /// Every registered behaviour, in the order `bugnav algos` lists them.
 pub const ALGORITHMS: &[AlgorithmInfo] = &[
@@ -324,6 +337,48 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
             ))
         },
         senses: EVERYTHING,
+    },
+    AlgorithmInfo {
+        name: "rev1",
+        summary: "Rev1: Alg1 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test]",
+        build: |p| {
+            Box::new(Rev1::new(
+                p.follower(WallFollowerParams::BUGS),
+                Side::Left,
+                p.seed,
+            ))
+        },
+        senses: WITH_DISTANCE,
+    },
+    AlgorithmInfo {
+        name: "rev2",
+        summary: "Rev2: Alg2 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test]",
+        build: |p| {
+            Box::new(Rev2::new(
+                p.follower(WallFollowerParams::BUGS),
+                Side::Left,
+                p.seed,
+            ))
+        },
+        senses: WITH_DISTANCE,
+    },
+    AlgorithmInfo {
+        name: "pledge",
+        summary: "Pledge: keep a preferred heading; follow a wall until the unwrapped turn count is back at 0 [adaptation: heading = start bearing to the target, leave also needs a clear front]",
+        build: |p| Box::new(Pledge::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: RANGES_ONLY,
+    },
+    AlgorithmInfo {
+        name: "random-walk",
+        summary: "random walker: straight on; at an obstacle turn by a random oblique angle; no target knowledge [reconstruction: turn uniform in [pi/4, 7pi/4], clear-front redraws]",
+        build: |p| Box::new(RandomWalk::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: RANGES_ONLY,
+    },
+    AlgorithmInfo {
+        name: "ibug",
+        summary: "IBug: face the beacon and go; follow a wall until the intensity peaks above its value at the hit; no odometry [adaptation: intensity 1/(1+d^2) of the true range]",
+        build: |p| Box::new(IBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: RANGES_AND_INTENSITY,
     },
 ];
 

@@ -11,6 +11,11 @@
 //! | [`bug2`] | Bug2 | section 2.2, Alg. 3 |
 //! | [`alg1`] | Alg1 | section 2.2, Alg. 4 |
 //! | [`alg2`] | Alg2 | section 2.2, Alg. 5 |
+//! | [`rev1`] | Rev1 (Horiuchi and Noborio) | section 2.2; docs/survey.md |
+//! | [`rev2`] | Rev2 (Horiuchi and Noborio) | section 2.2; docs/survey.md |
+//! | [`pledge`] | the Pledge algorithm | section 2.1; docs/survey.md |
+//! | [`random_walk`] | the random walker | section 2.1; docs/survey.md |
+//! | [`ibug`] | IBug, the intensity bug (Taylor and LaValle) | section 2.4; docs/survey.md |
 //!
 //! [`common`] holds what they share, written once.
 
@@ -20,17 +25,24 @@ pub mod bug2;
 pub mod com;
 pub mod com1;
 pub mod common;
+pub mod ibug;
+pub mod pledge;
 pub mod primitives;
+pub mod random_walk;
+pub mod rev1;
+pub mod rev2;
 pub mod wf;
 
 /// Rotation towards the goal ends when the bearing is within this, rad (as-run 3.1).
 pub const BEARING_TOLERANCE: f64 = 0.05;
 
 /// The most memory any behaviour's whole state may take, bytes (checked by a test that
-/// prints every size). Alg1 and Alg2 are the largest (about 570 bytes): half of theirs is
-/// the list of [`common::HIT_POINT_CAPACITY`] hit points; the wall follower takes 152,
-/// 80 of which are its constants.
-pub const MAX_STATE_BYTES: usize = 576;
+/// prints every size). Alg1 and Alg2 take about 570 bytes: half of theirs is the list of
+/// [`common::HIT_POINT_CAPACITY`] hit points; the wall follower takes 152, 80 of which
+/// are its constants. Rev1 is the largest (600): its [`rev1::REV_CAPACITY`] (hit point,
+/// side) pairs carry an arming latch each (256 bytes), and its sign-change M-line test
+/// keeps the start, the target and the last offset (56).
+pub const MAX_STATE_BYTES: usize = 640;
 
 #[cfg(test)]
 mod tests {
@@ -47,6 +59,11 @@ mod tests {
             ("bug2", size_of::<bug2::Bug2>()),
             ("alg1", size_of::<alg1::Alg1>()),
             ("alg2", size_of::<alg2::Alg2>()),
+            ("rev1", size_of::<rev1::Rev1>()),
+            ("rev2", size_of::<rev2::Rev2>()),
+            ("pledge", size_of::<pledge::Pledge>()),
+            ("random-walk", size_of::<random_walk::RandomWalk>()),
+            ("ibug", size_of::<ibug::IBug>()),
             (
                 "(wall follower)",
                 size_of::<crate::wall_follower::WallFollower>(),

@@ -1,0 +1,158 @@
+//! The Pledge algorithm (Abelson and diSessa, *Turtle Geometry*; attributed to John
+//! Pledge; paper section 2.1; docs/survey.md, "Pledge").
+//!
+//! A maze solver with no notion of the target: it keeps one preferred heading and, while
+//! following a wall, an **unwrapped** count of how much it has turned since the hit. It
+//! leaves the wall only when that count is back at zero, i.e. when it has undone every
+//! turn the wall forced on it. A full loop counts 2 pi, not 0: that is what lets it out
+//! of a spiral or G-shaped trap where "leave when facing the preferred heading" circles.
+//!
+//! ```text
+//!            |heading - theta_p| < 0.05        hit (d_hat < d_ref + 0.1): turned := 0
+//! TurnToHeading ------------------> Go ----------------------------------> WallFollowing
+//!      ^                                                                        |
+//!      +---- |turned| < 5 deg and the way along theta_p clear (> d_hit + 0.2) ---+
+//! ```
+//!
+//! Adaptations to this robot (docs/survey.md): the preferred heading is the start's
+//! bearing to the beacon at the target (the original's "fixed oblique direction"; taken
+//! from the beacon so that no position estimate is read); the counter integrates the
+//! wrapped heading change of each tick; the leave test needs the front clear along the
+//! preferred heading as well, so that a robot parallel to a wall does not "leave" into
+//! the next one; wall following is left-handed.
+
+use super::BEARING_TOLERANCE;
+use super::com::HIT_MARGIN;
+use super::common::{Phase, stream_seeds, wall_distance};
+use super::primitives::free_range;
+use crate::controller::{Controller, Events, Observation, Twist};
+use crate::geometry::wrap_angle;
+use crate::rng::Pcg32;
+use crate::sensors::Side;
+use crate::wall_follower::{WallFollower, WallFollowerParams};
+
+/// The counter must be within this of zero to leave, rad (5 degrees).
+pub const LEAVE_TOLERANCE: f64 = 5.0 * core::f64::consts::PI / 180.0;
+/// The way along the preferred heading must be free beyond d_hit by this, m.
+pub const CLEAR_MARGIN: f64 = 0.2;
+
+/// Pledge's states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    /// Turning in place to the preferred heading.
+    TurnToHeading,
+    /// Driving straight along the preferred heading.
+    Go,
+    /// Following the wall, counting the turning.
+    WallFollowing,
+}
+
+/// Pledge.
+///
+/// ```
+/// use bugnav_core::{Controller, Observation, algorithms::pledge::Pledge};
+/// use bugnav_core::wall_follower::WallFollowerParams;
+/// let mut p = Pledge::new(WallFollowerParams::BUGS, 1);
+/// p.step(&Observation::empty()); // beacon straight ahead: go at once
+/// assert_eq!(p.state_label(), "go");
+/// assert_eq!(p.turned(), 0.0);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Pledge {
+    phase: Phase<State>,
+    follower: WallFollower,
+    ransac: Pcg32,
+    /// The preferred heading theta_p, world frame, rad.
+    preferred: f64,
+    /// The unwrapped total turning since the last hit, rad (left positive).
+    turned: f64,
+    last_heading: f64,
+    events: Events,
+}
+
+impl Pledge {
+    /// Pledge with the given follower constants; `seed` seeds its RANSAC stream.
+    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+        Pledge {
+            phase: Phase::new(State::TurnToHeading),
+            follower: WallFollower::new(params),
+            ransac: Pcg32::new(stream_seeds(seed).0),
+            preferred: 0.0,
+            turned: 0.0,
+            last_heading: 0.0,
+            events: Events::NONE,
+        }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> State {
+        self.phase.state
+    }
+
+    /// The turn counter: unwrapped turning since the last hit, rad (0 outside walls).
+    pub fn turned(&self) -> f64 {
+        self.turned
+    }
+
+    /// The preferred heading, rad.
+    pub fn preferred_heading(&self) -> f64 {
+        self.preferred
+    }
+}
+
+impl Controller for Pledge {
+    fn step(&mut self, obs: &Observation) -> Twist {
+        let p = *self.follower.params();
+        self.events = Events::NONE;
+        if obs.tick == 0 {
+            self.preferred = wrap_angle(obs.heading + obs.beacon.bearing);
+        }
+        let off = wrap_angle(self.preferred - obs.heading); // theta_p relative to the heading
+        let d_hit = p.d_ref + HIT_MARGIN;
+        match self.phase.state {
+            State::TurnToHeading => {
+                if libm::fabs(off) < BEARING_TOLERANCE {
+                    self.phase.enter(State::Go, obs.tick);
+                }
+            }
+            State::Go => {
+                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                    self.turned = 0.0;
+                    self.last_heading = obs.heading;
+                    self.events.hit = true;
+                    self.phase.enter(State::WallFollowing, obs.tick);
+                }
+            }
+            State::WallFollowing => {
+                self.turned += wrap_angle(obs.heading - self.last_heading);
+                self.last_heading = obs.heading;
+                let clear = free_range(&obs.scan, off).is_some_and(|f| f > d_hit + CLEAR_MARGIN);
+                if libm::fabs(self.turned) < LEAVE_TOLERANCE && clear {
+                    self.follower.restart();
+                    self.events.leave = true;
+                    self.phase.enter(State::TurnToHeading, obs.tick);
+                }
+            }
+        }
+        match self.phase.state {
+            State::TurnToHeading => {
+                let off = wrap_angle(self.preferred - obs.heading);
+                Twist::new(0.0, if off > 0.0 { p.turn_rate } else { -p.turn_rate })
+            }
+            State::Go => Twist::new(p.forward_speed, 0.0),
+            State::WallFollowing => self.follower.follow(Side::Left, obs),
+        }
+    }
+
+    fn state_label(&self) -> &'static str {
+        match self.phase.state {
+            State::TurnToHeading => "turn_to_heading",
+            State::Go => "go",
+            State::WallFollowing => self.follower.state().label(),
+        }
+    }
+
+    fn events(&self) -> Events {
+        self.events
+    }
+}

@@ -1,0 +1,364 @@
+//! Rev1 of Horiuchi and Noborio (ICRA 2001, "...with the alternative following"; paper
+//! sections 2.2 and 2.5; docs/survey.md, "Rev1 and Rev2").
+//!
+//! Rev1 extends Alg1: it keeps a list of its hit points together with the local
+//! direction (side) it chose at each, and *alternates*: a new hit point gets the
+//! opposite of the last side used, a revisited one the opposite of the side stored
+//! there. While following it reverses (Alg1's 180 degree turn) when it meets a stored
+//! hit point other than the current one. It leaves as Bug2 and Alg1 do: on the M-line,
+//! closer to the target than at the hit point.
+//!
+//! ```text
+//!                 bearing ok       hit: side by the alternation rule ([`RevMemory::at_hit`])
+//! RotateToGoal -------------> Forward ---------------------------------------> WallFollowing
+//!      ^                         | near the leave point: blocked, same side and H -----^ |  ^
+//!      +-- leave: meets the M-line, d(x) < d(H), 0.5 m away from H ----------------------+  |
+//!                        TurnComp <-- |heading change| > 3.04 -- Rotate180 <-- stored point, |
+//!                        (one tick) ------------------------------------------> once a segment
+//! back at H after a reversal: unreachable
+//! ```
+//!
+//! Reconstruction (the paper gives only the alternation; docs/survey.md): points match
+//! within 0.5 m with an arming latch ([`StoredPoint`]); one reversal per obstacle
+//! segment, whose new side is stored at the current hit point and becomes the last side;
+//! back at the current hit point without a reversal, it reverses there (to try the
+//! other way round); back at it after one, it concludes the target is unreachable. The
+//! first side is a parameter (left by default). Adaptation: a wall ahead within 0.5 m of
+//! the leave point right after leaving is no new hit (the way to the target enters the
+//! same obstacle there): following resumes with the same side and hit point.
+
+use super::BEARING_TOLERANCE;
+use super::alg1::LEAVE_MARGIN;
+use super::com::HIT_MARGIN;
+pub use super::common::ReversingState as State;
+use super::common::{
+    HitPoint, Phase, REVERSAL_ANGLE, away_from, start_as_hit_point, stream_seeds, turn_towards,
+    wall_distance,
+};
+use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint};
+use crate::controller::{Controller, Events, Observation, Twist};
+use crate::geometry::{Vec2, wrap_angle};
+use crate::rng::Pcg32;
+use crate::sensors::Side;
+use crate::wall_follower::{WallFollower, WallFollowerParams};
+
+/// How many (hit point, side) pairs Rev1 and Rev2 remember; the oldest is overwritten.
+pub const REV_CAPACITY: usize = 8;
+
+/// Rev1/Rev2's memory: the hit points with the side chosen at each, the last side
+/// used, and the index of the current hit point.
+///
+/// ```
+/// use bugnav_core::{Side, Vec2, algorithms::rev1::RevMemory};
+/// let mut m = RevMemory::new(Side::Left);
+/// assert_eq!(m.at_hit(Vec2::new(0.0, 0.0)), Side::Right); // new: opposite of the last side
+/// assert_eq!(m.at_hit(Vec2::new(5.0, 0.0)), Side::Left);  // new: alternates again
+/// assert_eq!(m.at_hit(Vec2::new(0.2, 0.1)), Side::Left);  // revisit: opposite of the stored Right
+/// assert_eq!(m.len(), 2);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct RevMemory {
+    points: [(StoredPoint, Side); REV_CAPACITY],
+    len: usize,
+    next: usize,
+    current: usize,
+    last_side: Side,
+}
+
+impl RevMemory {
+    /// Nothing stored; the first hit point gets the opposite of `last_side`.
+    pub fn new(last_side: Side) -> Self {
+        RevMemory {
+            points: [(StoredPoint::new(Vec2::ZERO), Side::Left); REV_CAPACITY],
+            len: 0,
+            next: 0,
+            current: 0,
+            last_side,
+        }
+    }
+
+    /// Number of stored hit points.
+    pub const fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when nothing is stored.
+    pub const fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The side used last (the current one while following).
+    pub const fn side(&self) -> Side {
+        self.last_side
+    }
+
+    /// A hit at `x`: a revisit of a stored hit point (within the match radius) takes
+    /// the opposite of its stored side and stores that; a new one takes the opposite of
+    /// the last side and is appended. Returns the side to follow.
+    pub fn at_hit(&mut self, x: Vec2) -> Side {
+        let stored = (0..self.len).find(|&k| (x - self.points[k].0.point).norm() < MATCH_RADIUS);
+        let side = match stored {
+            Some(k) => {
+                let side = self.points[k].1.flipped();
+                self.points[k] = (StoredPoint::new(self.points[k].0.point), side);
+                self.current = k;
+                side
+            }
+            None => {
+                let side = self.last_side.flipped();
+                self.points[self.next] = (StoredPoint::new(x), side);
+                self.current = self.next;
+                self.next = (self.next + 1) % REV_CAPACITY;
+                self.len = (self.len + 1).min(REV_CAPACITY);
+                side
+            }
+        };
+        self.last_side = side;
+        side
+    }
+
+    /// A following tick at `x`: feeds every stored point's latch. Returns (met a stored
+    /// point other than the current one, back at the current one).
+    pub fn while_following(&mut self, x: Vec2) -> (bool, bool) {
+        let (mut other, mut current) = (false, false);
+        for k in 0..self.len {
+            if self.points[k].0.update(x) {
+                if k == self.current {
+                    current = true;
+                } else {
+                    other = true;
+                }
+            }
+        }
+        (other, current)
+    }
+
+    /// A reversal: the side flips, is stored at the current hit point and becomes the
+    /// last side. Returns the new side.
+    pub fn reverse(&mut self) -> Side {
+        let side = self.last_side.flipped();
+        if self.len > 0 {
+            self.points[self.current].1 = side;
+        }
+        self.last_side = side;
+        side
+    }
+}
+
+/// Alg1's 180 degree turn (P8 of docs/survey.md), as [`super::common::Reversal`] makes
+/// it: in place, in the turn-away sense of the old side, until the heading has changed
+/// by more than [`REVERSAL_ANGLE`], plus one tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TurnAbout {
+    start_heading: f64,
+}
+
+impl TurnAbout {
+    /// Starts the turn at `heading`.
+    pub fn begin(heading: f64) -> Self {
+        TurnAbout {
+            start_heading: heading,
+        }
+    }
+    /// True once the heading has turned by more than [`REVERSAL_ANGLE`].
+    pub fn complete(&self, heading: f64) -> bool {
+        libm::fabs(wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE
+    }
+    /// The command, `new_side` being the side after the reversal.
+    pub fn twist(p: &WallFollowerParams, new_side: Side) -> Twist {
+        Twist::new(0.0, p.turn_rate * new_side.sign())
+    }
+}
+
+/// What Rev1 and Rev2 share: the memory, the reversal bookkeeping of a segment, and the
+/// unreachable verdict.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RevCore {
+    /// The (hit point, side) list.
+    pub memory: RevMemory,
+    /// The turn in progress.
+    pub turn: TurnAbout,
+    /// A reversal has happened in this obstacle segment.
+    pub reversed: bool,
+    /// The target was concluded unreachable.
+    pub unreachable: bool,
+    /// Returns to the current hit point, after the reversal, that mean it has been
+    /// all the way round: 1 if it reversed at the hit point, 2 if at another stored
+    /// point (it passes the hit point once on the way back).
+    returns_left: u8,
+}
+
+impl RevCore {
+    /// Nothing stored; `first_side` is the side of the first hit point.
+    pub fn new(first_side: Side) -> Self {
+        RevCore {
+            memory: RevMemory::new(first_side.flipped()),
+            turn: TurnAbout::default(),
+            reversed: false,
+            unreachable: false,
+            returns_left: 0,
+        }
+    }
+
+    /// A hit at `x` starting a new segment. Returns the side to follow.
+    pub fn at_hit(&mut self, x: Vec2) -> Side {
+        self.reversed = false;
+        self.memory.at_hit(x)
+    }
+
+    /// A following tick at `x` with heading `heading`, current hit point `hit`: true if
+    /// a reversal starts (sets [`RevCore::unreachable`] instead when back at the hit
+    /// point after a reversal).
+    pub fn while_following(&mut self, x: Vec2, hit: Vec2, heading: f64) -> bool {
+        let (other, current) = self.memory.while_following(x);
+        if current && self.reversed {
+            self.returns_left = self.returns_left.saturating_sub(1);
+            self.unreachable |= self.returns_left == 0;
+            return false;
+        }
+        let start = !self.reversed && (current || (other && away_from(hit, x, LEAVE_MARGIN)));
+        if start {
+            self.reversed = true;
+            self.returns_left = if current { 1 } else { 2 };
+            self.memory.reverse();
+            self.turn = TurnAbout::begin(heading);
+        }
+        start
+    }
+}
+
+/// Rev1.
+///
+/// ```
+/// use bugnav_core::{Controller, Observation, algorithms::rev1::Rev1};
+/// use bugnav_core::wall_follower::WallFollowerParams;
+/// use bugnav_core::Side;
+/// let mut r = Rev1::new(WallFollowerParams::BUGS, Side::Left, 1);
+/// r.step(&Observation::empty());
+/// assert_eq!(r.state_label(), "forward");
+/// ```
+#[derive(Clone, Debug)]
+pub struct Rev1 {
+    phase: Phase<State>,
+    follower: WallFollower,
+    ransac: Pcg32,
+    core: RevCore,
+    m_line: MLineCrossing,
+    hit: HitPoint,
+    leave_point: Option<Vec2>,
+    last_bearing: f64,
+    events: Events,
+}
+
+impl Rev1 {
+    /// Rev1 with the given follower constants and first side; `seed` seeds its RANSAC
+    /// stream.
+    pub fn new(params: WallFollowerParams, first_side: Side, seed: u64) -> Self {
+        Rev1 {
+            phase: Phase::new(State::RotateToGoal),
+            follower: WallFollower::new(params),
+            ransac: Pcg32::new(stream_seeds(seed).0),
+            core: RevCore::new(first_side),
+            m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
+            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
+            leave_point: None,
+            last_bearing: 0.0,
+            events: Events::NONE,
+        }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> State {
+        self.phase.state
+    }
+
+    /// The side followed (or last followed).
+    pub fn side(&self) -> Side {
+        self.core.memory.side()
+    }
+}
+
+impl Controller for Rev1 {
+    fn step(&mut self, obs: &Observation) -> Twist {
+        let p = *self.follower.params();
+        self.events = Events::NONE;
+        if obs.tick == 0 {
+            let target = obs.position + obs.target.rel;
+            self.m_line = MLineCrossing::new(obs.position, target, M_LINE_EPSILON);
+            self.hit = start_as_hit_point(obs.position, obs.target.range);
+        }
+        let d_hit = p.d_ref + HIT_MARGIN;
+        match self.phase.state {
+            State::RotateToGoal => {
+                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                    self.phase.enter(State::Forward, obs.tick);
+                }
+            }
+            State::Forward => {
+                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                    let blocked = self
+                        .leave_point
+                        .is_some_and(|l| (obs.position - l).norm() < MATCH_RADIUS);
+                    if !blocked {
+                        self.hit = HitPoint {
+                            position: obs.position,
+                            range: obs.target.range,
+                        };
+                        self.core.at_hit(obs.position);
+                        self.events.hit = true;
+                    }
+                    self.m_line.reset();
+                    self.phase.enter(State::WallFollowing, obs.tick);
+                }
+            }
+            State::WallFollowing => {
+                let on_m_line = self.m_line.update(obs.position);
+                if on_m_line
+                    && obs.target.range < self.hit.range
+                    && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
+                {
+                    self.last_bearing = obs.target.bearing;
+                    self.leave_point = Some(obs.position);
+                    self.follower.restart();
+                    self.events.leave = true;
+                    self.phase.enter(State::RotateToGoal, obs.tick);
+                } else if self
+                    .core
+                    .while_following(obs.position, self.hit.position, obs.heading)
+                {
+                    self.follower.restart();
+                    self.events.reversal = true;
+                    self.phase.enter(State::Rotate180, obs.tick);
+                }
+            }
+            State::Rotate180 => {
+                if self.core.turn.complete(obs.heading) {
+                    self.phase.enter(State::TurnComp, obs.tick);
+                }
+            }
+            State::TurnComp => {
+                self.m_line.reset();
+                self.phase.enter(State::WallFollowing, obs.tick);
+            }
+        }
+        let side = self.core.memory.side();
+        match self.phase.state {
+            State::RotateToGoal => turn_towards(&p, self.last_bearing),
+            State::Forward => Twist::new(p.forward_speed, 0.0),
+            State::WallFollowing => self.follower.follow(side, obs),
+            State::Rotate180 | State::TurnComp => TurnAbout::twist(&p, side),
+        }
+    }
+
+    fn state_label(&self) -> &'static str {
+        self.phase.state.label(&self.follower)
+    }
+
+    fn events(&self) -> Events {
+        self.events
+    }
+
+    fn unreachable(&self) -> bool {
+        self.core.unreachable
+    }
+}

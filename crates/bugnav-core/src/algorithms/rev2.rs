@@ -1,0 +1,173 @@
+//! Rev2 of Horiuchi and Noborio (ICRA 2001; paper sections 2.2 and 2.5; docs/survey.md,
+//! "Rev1 and Rev2").
+//!
+//! Rev2 is to Alg2 what Rev1 is to Alg1: Alg2's leave rule (the way towards the target
+//! is free and the robot is closer than at the hit point) with Rev1's alternating local
+//! direction and list of (hit point, side): see [`super::rev1`], whose memory, reversal
+//! and unreachable verdict ([`RevCore`]) it shares.
+//!
+//! ```text
+//!              bearing ok            hit: side by the alternation rule
+//! RotateToGoal -------------> Forward -------------------------------------> WallFollowing
+//!      |  ^  \___ else, wall ahead (d_hat < d_ref + 0.1): same side and H ___^ ^  |  |
+//!      |  +-- leave: front ray of the side out of range, d(x) < d(H), 0.05 from H --+  |
+//!                        TurnComp <-- |heading change| > 3.04 -- Rotate180 <-- stored point,
+//!                        (one tick) ------------------------------------------> once a segment
+//! back at H after a reversal: unreachable
+//! ```
+//!
+//! As in Alg2, "free" is the front ray of the followed side out of range and the turn
+//! back to the target is Alg2's corner turn ([`CornerTurn`]). Reconstruction: as
+//! [`super::rev1`] (matching, one reversal a segment, the termination).
+
+use super::BEARING_TOLERANCE;
+use super::com::{HIT_MARGIN, LEAVE_MARGIN};
+pub use super::common::ReversingState as State;
+use super::common::{
+    CornerTurn, HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, wall_distance,
+};
+use super::rev1::{RevCore, TurnAbout};
+use crate::controller::{Controller, Events, Observation, Twist};
+use crate::geometry::Vec2;
+use crate::rng::Pcg32;
+use crate::sensors::{MAX_RANGE, Side};
+use crate::wall_follower::{WallFollower, WallFollowerParams};
+
+/// Rev2.
+///
+/// ```
+/// use bugnav_core::{Controller, Observation, algorithms::rev2::Rev2};
+/// use bugnav_core::wall_follower::WallFollowerParams;
+/// use bugnav_core::Side;
+/// let mut r = Rev2::new(WallFollowerParams::BUGS, Side::Left, 1);
+/// r.step(&Observation::empty());
+/// assert_eq!(r.state_label(), "forward");
+/// ```
+#[derive(Clone, Debug)]
+pub struct Rev2 {
+    phase: Phase<State>,
+    follower: WallFollower,
+    ransac: Pcg32,
+    core: RevCore,
+    hit: HitPoint,
+    last_bearing: f64,
+    first_rotation: bool,
+    events: Events,
+}
+
+impl Rev2 {
+    /// Rev2 with the given follower constants and first side; `seed` seeds its RANSAC
+    /// stream.
+    pub fn new(params: WallFollowerParams, first_side: Side, seed: u64) -> Self {
+        Rev2 {
+            phase: Phase::new(State::RotateToGoal),
+            follower: WallFollower::new(params),
+            ransac: Pcg32::new(stream_seeds(seed).0),
+            core: RevCore::new(first_side),
+            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
+            last_bearing: 0.0,
+            first_rotation: true,
+            events: Events::NONE,
+        }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> State {
+        self.phase.state
+    }
+
+    /// The side followed (or last followed).
+    pub fn side(&self) -> Side {
+        self.core.memory.side()
+    }
+
+    /// Alg2's turn back to the target.
+    fn corner(&self) -> CornerTurn {
+        CornerTurn {
+            straight_ticks: 23,
+            arc_radius: self.follower.params().d_ref + 0.3,
+        }
+    }
+}
+
+impl Controller for Rev2 {
+    fn step(&mut self, obs: &Observation) -> Twist {
+        let p = *self.follower.params();
+        self.events = Events::NONE;
+        if obs.tick == 0 {
+            self.hit = start_as_hit_point(obs.position, obs.target.range);
+        }
+        let d_hit = p.d_ref + HIT_MARGIN;
+        match self.phase.state {
+            State::RotateToGoal => {
+                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                    self.first_rotation = false;
+                    self.phase.enter(State::Forward, obs.tick);
+                } else if !self.first_rotation
+                    && wall_distance(&obs.scan, &mut self.ransac) < d_hit
+                {
+                    self.phase.enter(State::WallFollowing, obs.tick);
+                }
+            }
+            State::Forward => {
+                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                    self.hit = HitPoint {
+                        position: obs.position,
+                        range: obs.target.range,
+                    };
+                    self.core.at_hit(obs.position);
+                    self.events.hit = true;
+                    self.phase.enter(State::WallFollowing, obs.tick);
+                }
+            }
+            State::WallFollowing => {
+                let front = obs.scan.front(self.core.memory.side());
+                if front >= MAX_RANGE
+                    && obs.target.range < self.hit.range
+                    && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
+                {
+                    self.last_bearing = obs.target.bearing;
+                    self.follower.restart();
+                    self.events.leave = true;
+                    self.phase.enter(State::RotateToGoal, obs.tick);
+                } else if self
+                    .core
+                    .while_following(obs.position, self.hit.position, obs.heading)
+                {
+                    self.follower.restart();
+                    self.events.reversal = true;
+                    self.phase.enter(State::Rotate180, obs.tick);
+                }
+            }
+            State::Rotate180 => {
+                if self.core.turn.complete(obs.heading) {
+                    self.phase.enter(State::TurnComp, obs.tick);
+                }
+            }
+            State::TurnComp => self.phase.enter(State::WallFollowing, obs.tick),
+        }
+        let side = self.core.memory.side();
+        match self.phase.state {
+            State::RotateToGoal => {
+                let elapsed = self.phase.elapsed(obs.tick);
+                self.corner()
+                    .twist(&p, side, self.first_rotation, self.last_bearing, elapsed)
+            }
+            State::Forward => Twist::new(p.forward_speed, 0.0),
+            State::WallFollowing => self.follower.follow(side, obs),
+            State::Rotate180 | State::TurnComp => TurnAbout::twist(&p, side),
+        }
+    }
+
+    fn state_label(&self) -> &'static str {
+        self.phase.state.label(&self.follower)
+    }
+
+    fn events(&self) -> Events {
+        self.events
+    }
+
+    fn unreachable(&self) -> bool {
+        self.core.unreachable
+    }
+}

@@ -1,0 +1,158 @@
+//! Scenario tests of Rev1, Rev2, Pledge, the random walker and IBug on the full robot
+//! (docs/survey.md), on the maps in `examples/maps/`.
+
+use bugnav_core::geometry::wrap_angle;
+use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, Outcome, run_episode};
+use bugnav_sim::noise::{NoiseModel, OdometryNoise};
+use bugnav_sim::registry::{ControllerParams, find};
+use bugnav_sim::{Map, World};
+
+fn world(name: &str) -> World {
+    World::new(
+        Map::load(format!(
+            "{}/../../examples/maps/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap(),
+    )
+}
+
+fn run_cfg(world: &World, algo: &str, seed: u64, cfg: &EpisodeConfig) -> EpisodeResult {
+    let mut c = (find(algo).unwrap().build)(&ControllerParams {
+        seed,
+        ..ControllerParams::default()
+    });
+    run_episode(world, c.as_mut(), cfg)
+}
+
+fn run(world: &World, algo: &str) -> EpisodeResult {
+    run_cfg(world, algo, 42, &EpisodeConfig::default())
+}
+
+#[test]
+fn rev1_rev2_and_ibug_reach_the_target_past_one_wall() {
+    let w = world("one_wall");
+    for algo in ["rev1", "rev2", "ibug"] {
+        let res = run(&w, algo);
+        assert_eq!(res.outcome, Outcome::ReachedGoal, "{algo}: {}", res.reason);
+        assert!(res.hits >= 1 && res.leaves >= 1, "{algo} never met the wall");
+    }
+}
+
+#[test]
+fn the_random_walker_reaches_the_target_past_one_wall_by_luck_and_deterministically() {
+    let w = world("one_wall");
+    let cfg = EpisodeConfig {
+        time_limit: 1200.0,
+        ..EpisodeConfig::default()
+    };
+    let reached = (1..=10)
+        .filter(|&seed| run_cfg(&w, "random-walk", seed, &cfg).outcome == Outcome::ReachedGoal)
+        .count();
+    println!("random-walk: {reached} of 10 seeds reach the target within 1200 s");
+    assert!(reached >= 5, "only {reached} of 10 seeds reached the target");
+    let poses = |seed| -> Vec<(f64, f64)> {
+        run_cfg(&w, "random-walk", seed, &cfg)
+            .trajectory
+            .iter()
+            .map(|s| (s.pose.position.x, s.pose.position.y))
+            .collect()
+    };
+    assert_eq!(poses(3), poses(3), "same seed, different walks");
+    assert_ne!(poses(3), poses(4), "different seeds, the same walk");
+}
+
+#[test]
+fn pledge_past_one_wall_leaves_facing_its_preferred_heading_and_then_circles_the_arena() {
+    // Pledge knows no target: it leaves the wall where its turn counter is back at 0,
+    // facing the start's bearing to the target, and that line misses the goal disc; in
+    // the closed arena its counter then grows by 2 pi a circuit and it never leaves again.
+    let w = world("one_wall");
+    let res = run(&w, "pledge");
+    assert_eq!(res.outcome, Outcome::TimeLimit, "{}", res.reason);
+    let preferred = core::f64::consts::FRAC_PI_4; // (-4, -4) to (4, 4)
+    let leaves: Vec<_> = res.trajectory.iter().filter(|s| s.events.leave).collect();
+    assert_eq!(leaves.len(), 1, "{} leaves", leaves.len());
+    let off = wrap_angle(leaves[0].pose.heading - preferred).abs();
+    assert!(off < 6f64.to_radians(), "left {off} rad off the preferred heading");
+}
+
+#[test]
+fn pledge_escapes_the_spiral_room_where_the_plain_wall_follower_circles() {
+    let w = world("spiral");
+    let inside = |x: f64, y: f64| x.abs() < 3.0 && y.abs() < 3.0;
+    let res = run(&w, "pledge");
+    let t = &res.trajectory;
+    let preferred = (-2.5f64).atan2(7.0); // (0, -1) to (7, -3.5)
+    let first_hit = t.iter().position(|s| s.events.hit).unwrap();
+    let leave = t.iter().position(|s| s.events.leave).expect("never left");
+    // The turning from the hit to the leave, unwrapped as Pledge counts it: inside the
+    // room it goes past -3 pi / 2 (three inner corners; measured -5.9 rad), and it is back
+    // at 0 at the leave, outside.
+    let mut turned = 0.0;
+    let mut full_loop_inside = false;
+    for k in first_hit + 1..=leave {
+        turned += wrap_angle(t[k].pose.heading - t[k - 1].pose.heading);
+        let p = t[k].pose.position;
+        full_loop_inside |= turned <= -1.5 * core::f64::consts::PI && inside(p.x, p.y);
+    }
+    println!("pledge: turned {turned:.3} rad from hit to leave");
+    assert!(full_loop_inside, "never turned past -3 pi / 2 inside the room");
+    assert!(turned.abs() < 6f64.to_radians(), "counter {turned} at the leave");
+    // It left outside the room, facing the preferred heading (counter back at 0).
+    let l = &t[leave];
+    assert!(!inside(l.pose.position.x, l.pose.position.y), "left inside, at {:?}", l.pose.position);
+    assert!(wrap_angle(l.pose.heading - preferred).abs() < 6f64.to_radians());
+    // The plain wall follower, started the same way, never gets out of the room's reach.
+    let wf = run(&w, "wf");
+    assert_eq!(wf.outcome, Outcome::TimeLimit, "{}", wf.reason);
+}
+
+#[test]
+fn rev1_crosses_the_comb() {
+    // Rev2 does not (it times out here, 300 s): see docs/survey.md, "Rev1 and Rev2".
+    let w = world("reversal");
+    for algo in ["rev1"] {
+        let res = run(&w, algo);
+        println!(
+            "{algo}: {:?} in {:.1} s, path {:.2} m, {} hits, {} reversals",
+            res.outcome, res.time, res.path_length, res.hits, res.reversals
+        );
+        assert_eq!(res.outcome, Outcome::ReachedGoal, "{algo}: {}", res.reason);
+    }
+}
+
+#[test]
+fn ibug_ignores_odometry_noise_entirely() {
+    for map in ["one_wall", "com_trap", "reversal", "mirrored_g"] {
+        let w = world(map);
+        let trace = |sigma: f64| -> Vec<(f64, f64, f64, f64, f64)> {
+            let cfg = EpisodeConfig {
+                noise: NoiseModel {
+                    odometry: OdometryNoise::AsCoded {
+                        sigma_per_tick: sigma,
+                    },
+                    ..NoiseModel::default()
+                },
+                noise_seed: 9,
+                ..EpisodeConfig::default()
+            };
+            run_cfg(&w, "ibug", 42, &cfg)
+                .trajectory
+                .iter()
+                .map(|s| {
+                    (
+                        s.pose.position.x,
+                        s.pose.position.y,
+                        s.pose.heading,
+                        s.cmd.v,
+                        s.cmd.w,
+                    )
+                })
+                .collect()
+        };
+        let clean = trace(0.0);
+        assert!(clean.len() > 100, "{map}: a trivial run");
+        assert_eq!(clean, trace(0.5), "{map}: odometry noise changed IBug's run");
+    }
+}
