@@ -371,7 +371,12 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
     AlgorithmInfo {
         name: "random-walk",
         summary: "random walker: straight on; at an obstacle turn by a random oblique angle; no target knowledge [reconstruction: turn uniform in [pi/4, 7pi/4], clear-front redraws]",
-        build: |p| Box::new(RandomWalk::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        build: |p| {
+            Box::new(RandomWalk::new(
+                p.follower(WallFollowerParams::BUGS),
+                p.seed,
+            ))
+        },
         senses: RANGES_ONLY,
     },
     AlgorithmInfo {

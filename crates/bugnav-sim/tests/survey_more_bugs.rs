@@ -35,7 +35,10 @@ fn rev1_rev2_and_ibug_reach_the_target_past_one_wall() {
     for algo in ["rev1", "rev2", "ibug"] {
         let res = run(&w, algo);
         assert_eq!(res.outcome, Outcome::ReachedGoal, "{algo}: {}", res.reason);
-        assert!(res.hits >= 1 && res.leaves >= 1, "{algo} never met the wall");
+        assert!(
+            res.hits >= 1 && res.leaves >= 1,
+            "{algo} never met the wall"
+        );
     }
 }
 
@@ -50,7 +53,10 @@ fn the_random_walker_reaches_the_target_past_one_wall_by_luck_and_deterministica
         .filter(|&seed| run_cfg(&w, "random-walk", seed, &cfg).outcome == Outcome::ReachedGoal)
         .count();
     println!("random-walk: {reached} of 10 seeds reach the target within 1200 s");
-    assert!(reached >= 5, "only {reached} of 10 seeds reached the target");
+    assert!(
+        reached >= 5,
+        "only {reached} of 10 seeds reached the target"
+    );
     let poses = |seed| -> Vec<(f64, f64)> {
         run_cfg(&w, "random-walk", seed, &cfg)
             .trajectory
@@ -74,7 +80,10 @@ fn pledge_past_one_wall_leaves_facing_its_preferred_heading_and_then_circles_the
     let leaves: Vec<_> = res.trajectory.iter().filter(|s| s.events.leave).collect();
     assert_eq!(leaves.len(), 1, "{} leaves", leaves.len());
     let off = wrap_angle(leaves[0].pose.heading - preferred).abs();
-    assert!(off < 6f64.to_radians(), "left {off} rad off the preferred heading");
+    assert!(
+        off < 6f64.to_radians(),
+        "left {off} rad off the preferred heading"
+    );
 }
 
 #[test]
@@ -97,11 +106,21 @@ fn pledge_escapes_the_spiral_room_where_the_plain_wall_follower_circles() {
         full_loop_inside |= turned <= -1.5 * core::f64::consts::PI && inside(p.x, p.y);
     }
     println!("pledge: turned {turned:.3} rad from hit to leave");
-    assert!(full_loop_inside, "never turned past -3 pi / 2 inside the room");
-    assert!(turned.abs() < 6f64.to_radians(), "counter {turned} at the leave");
+    assert!(
+        full_loop_inside,
+        "never turned past -3 pi / 2 inside the room"
+    );
+    assert!(
+        turned.abs() < 6f64.to_radians(),
+        "counter {turned} at the leave"
+    );
     // It left outside the room, facing the preferred heading (counter back at 0).
     let l = &t[leave];
-    assert!(!inside(l.pose.position.x, l.pose.position.y), "left inside, at {:?}", l.pose.position);
+    assert!(
+        !inside(l.pose.position.x, l.pose.position.y),
+        "left inside, at {:?}",
+        l.pose.position
+    );
     assert!(wrap_angle(l.pose.heading - preferred).abs() < 6f64.to_radians());
     // The plain wall follower, started the same way, never gets out of the room's reach.
     let wf = run(&w, "wf");
@@ -112,14 +131,12 @@ fn pledge_escapes_the_spiral_room_where_the_plain_wall_follower_circles() {
 fn rev1_crosses_the_comb() {
     // Rev2 does not (it times out here, 300 s): see docs/survey.md, "Rev1 and Rev2".
     let w = world("reversal");
-    for algo in ["rev1"] {
-        let res = run(&w, algo);
-        println!(
-            "{algo}: {:?} in {:.1} s, path {:.2} m, {} hits, {} reversals",
-            res.outcome, res.time, res.path_length, res.hits, res.reversals
-        );
-        assert_eq!(res.outcome, Outcome::ReachedGoal, "{algo}: {}", res.reason);
-    }
+    let res = run(&w, "rev1");
+    println!(
+        "rev1: {:?} in {:.1} s, path {:.2} m, {} hits, {} reversals",
+        res.outcome, res.time, res.path_length, res.hits, res.reversals
+    );
+    assert_eq!(res.outcome, Outcome::ReachedGoal, "rev1: {}", res.reason);
 }
 
 #[test]
@@ -153,6 +170,10 @@ fn ibug_ignores_odometry_noise_entirely() {
         };
         let clean = trace(0.0);
         assert!(clean.len() > 100, "{map}: a trivial run");
-        assert_eq!(clean, trace(0.5), "{map}: odometry noise changed IBug's run");
+        assert_eq!(
+            clean,
+            trace(0.5),
+            "{map}: odometry noise changed IBug's run"
+        );
     }
 }

@@ -103,8 +103,7 @@ impl Controller for Rev2 {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.first_rotation = false;
                     self.phase.enter(State::Forward, obs.tick);
-                } else if !self.first_rotation
-                    && wall_distance(&obs.scan, &mut self.ransac) < d_hit
+                } else if !self.first_rotation && wall_distance(&obs.scan, &mut self.ransac) < d_hit
                 {
                     self.phase.enter(State::WallFollowing, obs.tick);
                 }
