@@ -8,9 +8,7 @@
 //! Heap-free and `no_std`, like the rest of the core.
 
 use crate::geometry::Vec2;
-use crate::sensors::{
-    MAX_RANGE, RAY_ANGLES, Range, Scan, WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START,
-};
+use crate::sensors::{MAX_RANGE, RAY_ANGLES, Range, Scan, WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START};
 
 /// Default tolerance of [`MLineCrossing`] around the line itself, m.
 pub const M_LINE_EPSILON: f64 = 0.1;
