@@ -18,6 +18,7 @@ use bugnav_core::algorithms::{
     alg2::Alg2,
     bug2::Bug2,
     com::{Com, Variant},
+    sgba::Sgba,
     wf::{StartState, WallFollowOnly},
 };
 use bugnav_core::wall_follower::WallFollowerParams;
@@ -324,6 +325,12 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
             ))
         },
         senses: EVERYTHING,
+    },
+    AlgorithmInfo {
+        name: "sgba",
+        summary: "SGBA (one robot, bearing mode): head for the target; at a wall pick the side by the side rays; leave at an outer corner with the target on the open side; reverse the next side when found behind the hit point [adaptation: front = wedge rays within 5 deg, bugnav's wall follower, no lateral nudges, 1 m gate on the loop test]",
+        build: |p| Box::new(Sgba::new(p.follower(WallFollowerParams::BUGS))),
+        senses: ODOMETRY_AND_RANGES,
     },
 ];
 

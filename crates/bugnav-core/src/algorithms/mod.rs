@@ -11,6 +11,7 @@
 //! | [`bug2`] | Bug2 | section 2.2, Alg. 3 |
 //! | [`alg1`] | Alg1 | section 2.2, Alg. 4 |
 //! | [`alg2`] | Alg2 | section 2.2, Alg. 5 |
+//! | [`sgba`] | SGBA, single robot, bearing mode | docs/survey.md, "SGBA" |
 //!
 //! [`common`] holds what they share, written once.
 
@@ -21,6 +22,7 @@ pub mod com;
 pub mod com1;
 pub mod common;
 pub mod primitives;
+pub mod sgba;
 pub mod wf;
 
 /// Rotation towards the goal ends when the bearing is within this, rad (as-run 3.1).
@@ -47,6 +49,7 @@ mod tests {
             ("bug2", size_of::<bug2::Bug2>()),
             ("alg1", size_of::<alg1::Alg1>()),
             ("alg2", size_of::<alg2::Alg2>()),
+            ("sgba", size_of::<sgba::Sgba>()),
             (
                 "(wall follower)",
                 size_of::<crate::wall_follower::WallFollower>(),
