@@ -29,6 +29,7 @@
 
 pub mod episode;
 pub mod geometry;
+pub mod idealised;
 pub mod map;
 pub mod noise;
 pub mod odometry;

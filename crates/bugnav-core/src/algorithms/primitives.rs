@@ -178,10 +178,10 @@ pub fn free_range(scan: &Scan, bearing: f64) -> Option<f64> {
     };
     if bearing.abs() <= WEDGE_HALF_ANGLE {
         let mut free = MAX_RANGE;
-        for i in WEDGE_START..WEDGE_START + WEDGE_LEN {
+        for (i, angle) in RAY_ANGLES.iter().enumerate().skip(WEDGE_START).take(WEDGE_LEN) {
             let r = reading(i);
             let half = libm::asin((CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0));
-            if (RAY_ANGLES[i] - bearing).abs() <= half {
+            if (angle - bearing).abs() <= half {
                 free = free.min(r);
             }
         }

@@ -113,9 +113,8 @@ pub fn choose_side(left: Option<f64>, right: Option<f64>, previous: Side, flag: 
     let r = right.unwrap_or(f64::INFINITY);
     if l < r && l < SIDE_SEES {
         Side::Left
-    } else if r < l && r < SIDE_SEES {
-        Side::Right
-    } else if l >= SIDE_SEES && r >= SIDE_SEES {
+    } else if (r < l && r < SIDE_SEES) || (l >= SIDE_SEES && r >= SIDE_SEES) {
+        // The nearer wall is on the right, or neither side sees one (the default).
         Side::Right
     } else {
         previous
