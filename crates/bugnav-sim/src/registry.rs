@@ -26,6 +26,7 @@ use bugnav_core::algorithms::{
     random_walk::RandomWalk,
     rev1::Rev1,
     rev2::Rev2,
+    sgba::Sgba,
     wf::{StartState, WallFollowOnly},
 };
 use bugnav_core::wall_follower::WallFollowerParams;
@@ -410,6 +411,12 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         summary: "IBug: face the beacon and go; follow a wall until the intensity peaks above its value at the hit; no odometry [adaptation: intensity 1/(1+d^2) of the true range]",
         build: |p| Box::new(IBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
         senses: RANGES_AND_INTENSITY,
+    },
+    AlgorithmInfo {
+        name: "sgba",
+        summary: "SGBA (one robot, bearing mode): head for the target; at a wall pick the side by the side rays; leave at an outer corner with the target on the open side; reverse the next side when found behind the hit point [adaptation: front = wedge rays within 5 deg, bugnav's wall follower, no lateral nudges, 1 m gate on the loop test]",
+        build: |p| Box::new(Sgba::new(p.follower(WallFollowerParams::BUGS))),
+        senses: ODOMETRY_AND_RANGES,
     },
 ];
 

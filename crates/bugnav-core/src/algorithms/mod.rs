@@ -19,6 +19,7 @@
 //! | [`pledge`] | the Pledge algorithm | section 2.1; docs/survey.md |
 //! | [`random_walk`] | the random walker | section 2.1; docs/survey.md |
 //! | [`ibug`] | IBug, the intensity bug (Taylor and LaValle) | section 2.4; docs/survey.md |
+//! | [`sgba`] | SGBA, single robot, bearing mode | docs/survey.md, "SGBA" |
 //!
 //! [`common`] holds what they share, written once.
 
@@ -37,6 +38,7 @@ pub mod primitives;
 pub mod random_walk;
 pub mod rev1;
 pub mod rev2;
+pub mod sgba;
 pub mod wf;
 
 /// Rotation towards the goal ends when the bearing is within this, rad (as-run 3.1).
@@ -73,6 +75,7 @@ mod tests {
             ("pledge", size_of::<pledge::Pledge>()),
             ("random-walk", size_of::<random_walk::RandomWalk>()),
             ("ibug", size_of::<ibug::IBug>()),
+            ("sgba", size_of::<sgba::Sgba>()),
             (
                 "(wall follower)",
                 size_of::<crate::wall_follower::WallFollower>(),
