@@ -49,8 +49,11 @@ fn main() {
         Command::Merge(args) => sweep::merge_shards(&args),
         Command::Report(args) => sweep::report(&args),
         Command::Algos => {
+            // Name, the state's size (the memory it needs on a robot), summary.
             for a in bugnav_sim::registry::ALGORITHMS {
-                println!("{:<6} {}", a.name, a.summary);
+                let bytes = bugnav_core::algorithms::state_bytes(a.name)
+                    .map_or("-".to_string(), |b| format!("{b} B"));
+                println!("{:<14} {:>6}  {}", a.name, bytes, a.summary);
             }
             Ok(())
         }

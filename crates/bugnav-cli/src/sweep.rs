@@ -143,7 +143,7 @@ pub struct SweepArgs {
 /// Flags of `bugnav study`.
 #[derive(Debug, Args)]
 pub struct StudyArgs {
-    /// Preset: "paper" (the paper's five experiments, 10 025 episodes) or "smoke" (300 short ones).
+    /// Preset: "paper" (the paper's five experiments, 10 025 episodes), "smoke" (300 short ones) or "survey" (every behaviour on the paper's 200 maps, perfect localisation, 3 000 episodes).
     #[arg(value_name = "PRESET")]
     preset: String,
     /// Run K independent map sets of the preset's sizes (new generator seeds for each set:

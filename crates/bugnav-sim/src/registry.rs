@@ -450,3 +450,26 @@ pub fn find(name: &str) -> Result<&'static AlgorithmInfo, UnknownAlgorithm> {
             name: name.to_string(),
         })
 }
+
+#[cfg(test)]
+mod state_size_tests {
+    use super::ALGORITHMS;
+    use bugnav_core::algorithms::STATE_BYTES;
+
+    /// Every registered behaviour has its state size listed (for `bugnav algos` and the
+    /// README), and every listed size belongs to a registered behaviour; names are unique.
+    #[test]
+    fn every_behaviour_has_its_state_size_and_a_unique_name() {
+        for a in ALGORITHMS {
+            assert!(
+                STATE_BYTES.iter().any(|(n, _)| *n == a.name),
+                "{} has no entry in STATE_BYTES",
+                a.name
+            );
+            assert_eq!(ALGORITHMS.iter().filter(|b| b.name == a.name).count(), 1);
+        }
+        for (n, _) in STATE_BYTES {
+            assert!(ALGORITHMS.iter().any(|a| a.name == *n), "{n} is not registered");
+        }
+    }
+}

@@ -9,9 +9,12 @@ use crate::study::{Study, StudyError};
 pub const PAPER: &str = include_str!("../../../examples/studies/paper.toml");
 /// The smoke study (`examples/studies/smoke.toml`).
 pub const SMOKE: &str = include_str!("../../../examples/studies/smoke.toml");
+/// Every behaviour on the paper's 200 maps with perfect localisation
+/// (`examples/studies/survey.toml`).
+pub const SURVEY: &str = include_str!("../../../examples/studies/survey.toml");
 
 /// The names of the presets.
-pub const NAMES: &[&str] = &["paper", "smoke"];
+pub const NAMES: &[&str] = &["paper", "smoke", "survey"];
 
 /// A preset study by name.
 ///
@@ -39,6 +42,7 @@ pub fn preset_scaled(name: &str, map_sets: u32) -> Result<Study, StudyError> {
     let text = match name {
         "paper" => PAPER,
         "smoke" => SMOKE,
+        "survey" => SURVEY,
         _ => {
             return Err(StudyError {
                 origin: "bugnav study".into(),

@@ -52,6 +52,42 @@ pub const BEARING_TOLERANCE: f64 = 0.05;
 /// keeps the start, the target and the last offset (56).
 pub const MAX_STATE_BYTES: usize = 640;
 
+/// The size of each behaviour's whole state, bytes, by registered name: the memory it
+/// needs on a robot (`bugnav algos` prints it; a test keeps it under
+/// [`MAX_STATE_BYTES`], and the simulator's registry test checks that every registered
+/// behaviour is listed).
+///
+/// ```
+/// let (name, bytes) = bugnav_core::algorithms::STATE_BYTES[0];
+/// assert_eq!(name, "wf");
+/// assert!(bytes > 0 && bytes <= bugnav_core::algorithms::MAX_STATE_BYTES);
+/// ```
+pub const STATE_BYTES: &[(&str, usize)] = {
+    use core::mem::size_of;
+    &[
+        ("wf", size_of::<wf::WallFollowOnly>()),
+        ("com", size_of::<com::Com>()),
+        ("com1", size_of::<com::Com>()),
+        ("bug2", size_of::<bug2::Bug2>()),
+        ("alg1", size_of::<alg1::Alg1>()),
+        ("alg2", size_of::<alg2::Alg2>()),
+        ("bug1", size_of::<bug1::Bug1>()),
+        ("bug2-original", size_of::<bug2_original::Bug2Original>()),
+        ("distbug", size_of::<distbug::DistBug>()),
+        ("rev1", size_of::<rev1::Rev1>()),
+        ("rev2", size_of::<rev2::Rev2>()),
+        ("pledge", size_of::<pledge::Pledge>()),
+        ("random-walk", size_of::<random_walk::RandomWalk>()),
+        ("ibug", size_of::<ibug::IBug>()),
+        ("sgba", size_of::<sgba::Sgba>()),
+    ]
+};
+
+/// The state size of a registered behaviour, bytes (see [`STATE_BYTES`]).
+pub fn state_bytes(name: &str) -> Option<usize> {
+    STATE_BYTES.iter().find(|(n, _)| *n == name).map(|(_, b)| *b)
+}
+
 #[cfg(test)]
 mod tests {
     extern crate std;
@@ -60,22 +96,7 @@ mod tests {
 
     #[test]
     fn every_controller_state_fits_in_max_state_bytes() {
-        let sizes = [
-            ("wf", size_of::<wf::WallFollowOnly>()),
-            ("com", size_of::<com::Com>()),
-            ("com1", size_of::<com::Com>()),
-            ("bug2", size_of::<bug2::Bug2>()),
-            ("alg1", size_of::<alg1::Alg1>()),
-            ("alg2", size_of::<alg2::Alg2>()),
-            ("bug1", size_of::<bug1::Bug1>()),
-            ("bug2-original", size_of::<bug2_original::Bug2Original>()),
-            ("distbug", size_of::<distbug::DistBug>()),
-            ("rev1", size_of::<rev1::Rev1>()),
-            ("rev2", size_of::<rev2::Rev2>()),
-            ("pledge", size_of::<pledge::Pledge>()),
-            ("random-walk", size_of::<random_walk::RandomWalk>()),
-            ("ibug", size_of::<ibug::IBug>()),
-            ("sgba", size_of::<sgba::Sgba>()),
+        let parts = [
             (
                 "(wall follower)",
                 size_of::<crate::wall_follower::WallFollower>(),
@@ -85,7 +106,7 @@ mod tests {
                 size_of::<common::HitPointList<{ common::HIT_POINT_CAPACITY }>>(),
             ),
         ];
-        for (name, bytes) in sizes {
+        for &(name, bytes) in STATE_BYTES.iter().chain(&parts) {
             std::println!("size_of {name:<18} {bytes:>4} bytes");
             assert!(bytes <= MAX_STATE_BYTES, "{name}: {bytes} bytes");
         }
