@@ -379,7 +379,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
     },
     AlgorithmInfo {
         name: "rev2",
-        summary: "Rev2: Alg2 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test]",
+        summary: "Rev2: Alg2 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test; adaptation: free = the free range towards the target, not the wall-side ray]",
         build: |p| {
             Box::new(Rev2::new(
                 p.follower(WallFollowerParams::BUGS),

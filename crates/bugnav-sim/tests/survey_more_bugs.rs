@@ -128,15 +128,57 @@ fn pledge_escapes_the_spiral_room_where_the_plain_wall_follower_circles() {
 }
 
 #[test]
-fn rev1_crosses_the_comb() {
-    // Rev2 does not (it times out here, 300 s): see docs/survey.md, "Rev1 and Rev2".
+fn rev1_and_rev2_cross_the_comb() {
     let w = world("reversal");
-    let res = run(&w, "rev1");
-    println!(
-        "rev1: {:?} in {:.1} s, path {:.2} m, {} hits, {} reversals",
-        res.outcome, res.time, res.path_length, res.hits, res.reversals
-    );
-    assert_eq!(res.outcome, Outcome::ReachedGoal, "rev1: {}", res.reason);
+    for algo in ["rev1", "rev2"] {
+        let res = run(&w, algo);
+        println!(
+            "{algo}: {:?} in {:.1} s, path {:.2} m, {} hits, {} reversals",
+            res.outcome, res.time, res.path_length, res.hits, res.reversals
+        );
+        assert_eq!(res.outcome, Outcome::ReachedGoal, "{algo}: {}", res.reason);
+    }
+}
+
+/// The side chosen at each hit, read from the command of the hit's tick: the follower
+/// first turns in place away from the wall, clockwise (w < 0) with the wall on the left.
+fn sides_at_hits(res: &EpisodeResult) -> Vec<&'static str> {
+    res.trajectory
+        .iter()
+        .filter(|s| s.events.hit)
+        .map(|s| if s.cmd.w < 0.0 { "left" } else { "right" })
+        .collect()
+}
+
+#[test]
+fn rev1_and_rev2_alternate_their_side_then_reverse_at_the_first_hit_point_and_arrive() {
+    // Rev1 in the two posts joined at the top, Rev2 in the mirrored G: the second hit
+    // point is new, so it gets the other side, and that way leads back to the first hit
+    // point, where the robot reverses and then gets out.
+    for (map, algo) in [("alternation", "rev1"), ("mirrored_g", "rev2")] {
+        let res = run(&world(map), algo);
+        let t = &res.trajectory;
+        println!(
+            "{algo} in {map}: {:?} in {:.1} s, path {:.2} m, sides {:?}, {} reversals",
+            res.outcome,
+            res.time,
+            res.path_length,
+            sides_at_hits(&res),
+            res.reversals
+        );
+        assert_eq!(res.outcome, Outcome::ReachedGoal, "{algo}: {}", res.reason);
+        assert_eq!(sides_at_hits(&res), ["left", "right"], "{algo} in {map}");
+        assert_eq!(res.reversals, 1, "{algo} in {map}");
+        let first_hit = t.iter().find(|s| s.events.hit).unwrap().pose.position;
+        let reversal = t.iter().position(|s| s.events.reversal).unwrap();
+        let second_hit = t.iter().rposition(|s| s.events.hit).unwrap();
+        assert!(reversal > second_hit, "{algo} reversed before its second hit");
+        let at = t[reversal].pose.position;
+        assert!(
+            (at - first_hit).norm() < 0.6,
+            "{algo} reversed at {at:?}, not at its first hit point {first_hit:?}"
+        );
+    }
 }
 
 #[test]

@@ -10,15 +10,23 @@
 //!              bearing ok            hit: side by the alternation rule
 //! RotateToGoal -------------> Forward -------------------------------------> WallFollowing
 //!      |  ^  \___ else, wall ahead (d_hat < d_ref + 0.1): same side and H ___^ ^  |  |
-//!      |  +-- leave: front ray of the side out of range, d(x) < d(H), 0.05 from H --+  |
+//!      |  +-- leave: free towards the target, d(x) < d(H), 0.05 from H -------------+  |
 //!                        TurnComp <-- |heading change| > 3.04 -- Rotate180 <-- stored point,
 //!                        (one tick) ------------------------------------------> once a segment
 //! back at H after a reversal: unreachable
 //! ```
 //!
-//! As in Alg2, "free" is the front ray of the followed side out of range and the turn
-//! back to the target is Alg2's corner turn ([`CornerTurn`]). Reconstruction: as
-//! [`super::rev1`] (matching, one reversal a segment, the termination).
+//! The turn back to the target is Alg2's corner turn ([`CornerTurn`]). Reconstruction:
+//! as [`super::rev1`] (matching, one reversal a segment, the termination).
+//!
+//! Adaptation: "free towards the target" is the free range along the target's bearing
+//! ([`free_range`], a corridor as wide as the robot) reaching the sensor's range or the
+//! target, not the authors' proxy for Alg2 (the front ray of the followed side out of
+//! range). That proxy fires whenever the robot turns away from a wall, wherever the
+//! target is: in `examples/maps/reversal.toml` it made Rev2 leave while turning in place
+//! with the target behind it, drive a loop in the open, and hit the comb again inside a
+//! pocket, where the alternation and a reversal sent it round the whole arena border
+//! until the time limit (docs/survey.md, "Rev1 and Rev2").
 
 use super::BEARING_TOLERANCE;
 use super::com::{HIT_MARGIN, LEAVE_MARGIN};
@@ -26,12 +34,22 @@ pub use super::common::ReversingState as State;
 use super::common::{
     CornerTurn, HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, wall_distance,
 };
+use super::primitives::free_range;
 use super::rev1::{RevCore, TurnAbout};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{WallFollower, WallFollowerParams};
+
+/// Rev2's "the way towards the target is free": the free range along the target's
+/// bearing ([`free_range`], the robot's own corridor) reaches the sensor's range, or
+/// the target itself. Undefined (the target outside the wedge and off the side rays)
+/// counts as not free.
+pub fn toward_target_is_free(obs: &Observation) -> bool {
+    free_range(&obs.scan, obs.target.bearing)
+        .is_some_and(|f| f >= MAX_RANGE.min(obs.target.range))
+}
 
 /// Rev2.
 ///
@@ -120,8 +138,7 @@ impl Controller for Rev2 {
                 }
             }
             State::WallFollowing => {
-                let front = obs.scan.front(self.core.memory.side());
-                if front >= MAX_RANGE
+                if toward_target_is_free(obs)
                     && obs.target.range < self.hit.range
                     && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
                 {
