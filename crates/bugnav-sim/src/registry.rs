@@ -391,7 +391,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
     },
     AlgorithmInfo {
         name: "pledge",
-        summary: "Pledge: keep a preferred heading; follow a wall until the unwrapped turn count is back at 0 [adaptation: heading = start bearing to the target, leave also needs a clear front]",
+        summary: "Pledge: keep a preferred heading; follow a wall until the unwrapped turn count is back at 0 [adaptation: heading = bearing to the target at the start and again at each leave (a fixed heading misses a point goal), leave also needs a clear front]",
         build: |p| Box::new(Pledge::new(p.follower(WallFollowerParams::BUGS), p.seed)),
         senses: RANGES_ONLY,
     },

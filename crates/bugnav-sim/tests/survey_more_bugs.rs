@@ -69,21 +69,36 @@ fn the_random_walker_reaches_the_target_past_one_wall_by_luck_and_deterministica
 }
 
 #[test]
-fn pledge_past_one_wall_leaves_facing_its_preferred_heading_and_then_circles_the_arena() {
-    // Pledge knows no target: it leaves the wall where its turn counter is back at 0,
-    // facing the start's bearing to the target, and that line misses the goal disc; in
-    // the closed arena its counter then grows by 2 pi a circuit and it never leaves again.
+fn pledge_past_one_wall_leaves_facing_its_preferred_heading_then_re_aims_at_the_beacon() {
+    // Pledge leaves the wall where its turn counter is back at 0, facing the start's
+    // bearing to the target; that line passes the target 1.5 m off, outside the goal
+    // disc, so at the leave it re-aims at the beacon (the adaptation) and arrives.
     let w = world("one_wall");
     let res = run(&w, "pledge");
-    assert_eq!(res.outcome, Outcome::TimeLimit, "{}", res.reason);
+    println!(
+        "pledge: {:?} in {:.1} s, path {:.2} m",
+        res.outcome, res.time, res.path_length
+    );
+    assert_eq!(res.outcome, Outcome::ReachedGoal, "{}", res.reason);
     let preferred = core::f64::consts::FRAC_PI_4; // (-4, -4) to (4, 4)
-    let leaves: Vec<_> = res.trajectory.iter().filter(|s| s.events.leave).collect();
+    let t = &res.trajectory;
+    let leaves: Vec<usize> = (0..t.len()).filter(|&k| t[k].events.leave).collect();
     assert_eq!(leaves.len(), 1, "{} leaves", leaves.len());
-    let off = wrap_angle(leaves[0].pose.heading - preferred).abs();
+    let l = &t[leaves[0]];
+    let off = wrap_angle(l.pose.heading - preferred).abs();
     assert!(
         off < 6f64.to_radians(),
         "left {off} rad off the preferred heading"
     );
+    // Then it drives along the bearing to the target from the leave point, not along 45
+    // degrees: the first tick of driving after the leave heads at the target.
+    let go = t[leaves[0]..]
+        .iter()
+        .find(|s| s.state == "go")
+        .expect("never drove again");
+    let to_target = (4.0 - go.pose.position.y).atan2(4.0 - go.pose.position.x);
+    assert!(wrap_angle(go.pose.heading - to_target).abs() < 0.1);
+    assert!(wrap_angle(go.pose.heading - preferred).abs() > 0.1);
 }
 
 #[test]

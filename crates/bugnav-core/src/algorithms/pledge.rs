@@ -12,6 +12,7 @@
 //! TurnToHeading ------------------> Go ----------------------------------> WallFollowing
 //!      ^                                                                        |
 //!      +---- |turned| < 5 deg and the way along theta_p clear (> d_hit + 0.2) ---+
+//!            theta_p := the beacon's bearing now
 //! ```
 //!
 //! Adaptations to this robot (docs/survey.md): the preferred heading is the start's
@@ -19,7 +20,12 @@
 //! from the beacon so that no position estimate is read); the counter integrates the
 //! wrapped heading change of each tick; the leave test needs the front clear along the
 //! preferred heading as well, so that a robot parallel to a wall does not "leave" into
-//! the next one; wall following is left-handed.
+//! the next one; wall following is left-handed. And at each leave the preferred heading
+//! is re-aimed at the beacon (its bearing then, still no position estimate): a heading
+//! fixed at the start misses a point goal in open space (in `one_wall.toml` it passes
+//! 1.5 m off the target, outside the 1 m goal disc, and then circles the arena). The
+//! leave test itself is the original's: the unwrapped counter back at 0 relative to the
+//! heading at the hit, so the spiral and G traps are escaped as before.
 
 use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
@@ -94,7 +100,8 @@ impl Pledge {
         self.turned
     }
 
-    /// The preferred heading, rad.
+    /// The preferred heading, rad: the beacon's bearing at the start, then at the last
+    /// leave.
     pub fn preferred_heading(&self) -> f64 {
         self.preferred
     }
@@ -128,6 +135,8 @@ impl Controller for Pledge {
                 self.last_heading = obs.heading;
                 let clear = free_range(&obs.scan, off).is_some_and(|f| f > d_hit + CLEAR_MARGIN);
                 if libm::fabs(self.turned) < LEAVE_TOLERANCE && clear {
+                    // Adaptation: aim again at the beacon (see the module doc).
+                    self.preferred = wrap_angle(obs.heading + obs.beacon.bearing);
                     self.follower.restart();
                     self.events.leave = true;
                     self.phase.enter(State::TurnToHeading, obs.tick);
