@@ -33,10 +33,10 @@
 
 use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
-use super::common::{Phase, REVERSAL_ANGLE, stream_seeds, turn_towards, wall_distance};
-use super::primitives::{Arclength, StoredPoint};
+use super::common::{Phase, stream_seeds, turn_towards, wall_distance};
+use super::primitives::{Arclength, StoredPoint, Turnaround};
 use crate::controller::{Controller, Events, Observation, Twist};
-use crate::geometry::{Vec2, wrap_angle};
+use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{WallFollower, WallFollowerParams};
@@ -51,46 +51,6 @@ pub const RETURN_EARLY: f64 = 0.6;
 pub const RETURN_LATE: f64 = 0.8;
 /// "At Q": the distance to the target within this of Q's, m.
 pub const AT_Q_TOLERANCE: f64 = 0.05;
-
-/// The 180 degree turnaround the contact bugs share (Alg1/Alg2's ROTATE_180 and
-/// TURN_COMP): turn in place away from the wall until the heading has changed by more
-/// than [`REVERSAL_ANGLE`], then follow with the wall on the other side.
-///
-/// ```
-/// use bugnav_core::{Side, algorithms::bug1::Turnaround, wall_follower::WallFollowerParams};
-/// let mut t = Turnaround::start(Side::Left, 0.0);
-/// assert_eq!(t.side(), Side::Right);
-/// assert!(t.twist(&WallFollowerParams::BUGS).w < 0.0); // away from the left-hand wall
-/// assert!(!t.complete(1.5));
-/// assert!(t.complete(-3.1));
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Turnaround {
-    side: Side,
-    start_heading: f64,
-}
-
-impl Turnaround {
-    /// Starts turning about from following `side` at `heading`.
-    pub fn start(side: Side, heading: f64) -> Self {
-        Turnaround {
-            side: side.flipped(),
-            start_heading: heading,
-        }
-    }
-    /// The side to follow after the turn.
-    pub fn side(&self) -> Side {
-        self.side
-    }
-    /// True once the heading has turned by more than [`REVERSAL_ANGLE`].
-    pub fn complete(&self, heading: f64) -> bool {
-        libm::fabs(wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE
-    }
-    /// The command: in place, in the turn-away sense of the old side (as Alg1's).
-    pub fn twist(&self, p: &WallFollowerParams) -> Twist {
-        Twist::new(0.0, p.turn_rate * self.side.sign())
-    }
-}
 
 /// Bug1's states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,13 +1,18 @@
 //! Building blocks of the survey's bugs, written once (docs/survey.md, "Shared
 //! primitives"): the M-line crossing test, point matching with an arming latch,
-//! arclength since an anchor, and the free range towards the target.
+//! arclength since an anchor, the free range towards the target, and the 180 degree
+//! turnaround.
 //!
 //! The five paper bugs keep their as-run tests (the slope-like M-line tolerance, the
 //! 1 m square for matching, in [`super::common`]): these are for the other bugs, which
 //! follow their original papers, adapted to the robot as documented in each file.
 //! Heap-free and `no_std`, like the rest of the core.
 
-use crate::geometry::Vec2;
+use super::common::REVERSAL_ANGLE;
+use crate::controller::Twist;
+use crate::geometry::{Vec2, wrap_angle};
+use crate::sensors::Side;
+use crate::wall_follower::WallFollowerParams;
 use crate::sensors::{MAX_RANGE, RAY_ANGLES, Range, Scan, WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START};
 
 /// Default tolerance of [`MLineCrossing`] around the line itself, m.
@@ -193,4 +198,45 @@ pub fn free_range(scan: &Scan, bearing: f64) -> Option<f64> {
         .into_iter()
         .find(|&i| (RAY_ANGLES[i] - bearing).abs() <= side)
         .map(reading)
+}
+
+/// The 180 degree turnaround (P8; Alg1/Alg2's ROTATE_180 and TURN_COMP, which keep
+/// their own as-run copy in [`super::common::Reversal`]), shared by Bug1, Rev1 and Rev2:
+/// turn in place away from the wall until the heading has changed by more
+/// than [`REVERSAL_ANGLE`], one more tick (the caller's TURN_COMP), then follow with the wall on the other side.
+///
+/// ```
+/// use bugnav_core::{Side, algorithms::primitives::Turnaround, wall_follower::WallFollowerParams};
+/// let mut t = Turnaround::start(Side::Left, 0.0);
+/// assert_eq!(t.side(), Side::Right);
+/// assert!(t.twist(&WallFollowerParams::BUGS).w < 0.0); // away from the left-hand wall
+/// assert!(!t.complete(1.5));
+/// assert!(t.complete(-3.1));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turnaround {
+    side: Side,
+    start_heading: f64,
+}
+
+impl Turnaround {
+    /// Starts turning about from following `side` at `heading`.
+    pub fn start(side: Side, heading: f64) -> Self {
+        Turnaround {
+            side: side.flipped(),
+            start_heading: heading,
+        }
+    }
+    /// The side to follow after the turn.
+    pub fn side(&self) -> Side {
+        self.side
+    }
+    /// True once the heading has turned by more than [`REVERSAL_ANGLE`].
+    pub fn complete(&self, heading: f64) -> bool {
+        libm::fabs(wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE
+    }
+    /// The command: in place, in the turn-away sense of the old side (as Alg1's).
+    pub fn twist(&self, p: &WallFollowerParams) -> Twist {
+        Twist::new(0.0, p.turn_rate * self.side.sign())
+    }
 }

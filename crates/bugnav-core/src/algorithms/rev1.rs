@@ -32,12 +32,12 @@ use super::alg1::LEAVE_MARGIN;
 use super::com::HIT_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
-    HitPoint, Phase, REVERSAL_ANGLE, away_from, start_as_hit_point, stream_seeds, turn_towards,
+    HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, turn_towards,
     wall_distance,
 };
-use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint};
+use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint, Turnaround};
 use crate::controller::{Controller, Events, Observation, Twist};
-use crate::geometry::{Vec2, wrap_angle};
+use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{WallFollower, WallFollowerParams};
@@ -145,31 +145,6 @@ impl RevMemory {
     }
 }
 
-/// Alg1's 180 degree turn (P8 of docs/survey.md), as [`super::common::Reversal`] makes
-/// it: in place, in the turn-away sense of the old side, until the heading has changed
-/// by more than [`REVERSAL_ANGLE`], plus one tick.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct TurnAbout {
-    start_heading: f64,
-}
-
-impl TurnAbout {
-    /// Starts the turn at `heading`.
-    pub fn begin(heading: f64) -> Self {
-        TurnAbout {
-            start_heading: heading,
-        }
-    }
-    /// True once the heading has turned by more than [`REVERSAL_ANGLE`].
-    pub fn complete(&self, heading: f64) -> bool {
-        libm::fabs(wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE
-    }
-    /// The command, `new_side` being the side after the reversal.
-    pub fn twist(p: &WallFollowerParams, new_side: Side) -> Twist {
-        Twist::new(0.0, p.turn_rate * new_side.sign())
-    }
-}
-
 /// What Rev1 and Rev2 share: the memory, the reversal bookkeeping of a segment, and the
 /// unreachable verdict.
 #[derive(Clone, Debug, PartialEq)]
@@ -177,7 +152,7 @@ pub struct RevCore {
     /// The (hit point, side) list.
     pub memory: RevMemory,
     /// The turn in progress.
-    pub turn: TurnAbout,
+    pub turn: Turnaround,
     /// A reversal has happened in this obstacle segment.
     pub reversed: bool,
     /// The target was concluded unreachable.
@@ -193,7 +168,7 @@ impl RevCore {
     pub fn new(first_side: Side) -> Self {
         RevCore {
             memory: RevMemory::new(first_side.flipped()),
-            turn: TurnAbout::default(),
+            turn: Turnaround::start(first_side.flipped(), 0.0),
             reversed: false,
             unreachable: false,
             returns_left: 0,
@@ -220,8 +195,8 @@ impl RevCore {
         if start {
             self.reversed = true;
             self.returns_left = if current { 1 } else { 2 };
+            self.turn = Turnaround::start(self.memory.side(), heading);
             self.memory.reverse();
-            self.turn = TurnAbout::begin(heading);
         }
         start
     }
@@ -346,7 +321,7 @@ impl Controller for Rev1 {
             State::RotateToGoal => turn_towards(&p, self.last_bearing),
             State::Forward => Twist::new(p.forward_speed, 0.0),
             State::WallFollowing => self.follower.follow(side, obs),
-            State::Rotate180 | State::TurnComp => TurnAbout::twist(&p, side),
+            State::Rotate180 | State::TurnComp => self.core.turn.twist(&p),
         }
     }
 

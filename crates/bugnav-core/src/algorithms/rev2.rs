@@ -35,7 +35,7 @@ use super::common::{
     CornerTurn, HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, wall_distance,
 };
 use super::primitives::free_range;
-use super::rev1::{RevCore, TurnAbout};
+use super::rev1::RevCore;
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
@@ -171,7 +171,7 @@ impl Controller for Rev2 {
             }
             State::Forward => Twist::new(p.forward_speed, 0.0),
             State::WallFollowing => self.follower.follow(side, obs),
-            State::Rotate180 | State::TurnComp => TurnAbout::twist(&p, side),
+            State::Rotate180 | State::TurnComp => self.core.turn.twist(&p),
         }
     }
 
