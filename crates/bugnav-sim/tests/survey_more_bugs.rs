@@ -187,7 +187,10 @@ fn rev1_and_rev2_alternate_their_side_then_reverse_at_the_first_hit_point_and_ar
         let first_hit = t.iter().find(|s| s.events.hit).unwrap().pose.position;
         let reversal = t.iter().position(|s| s.events.reversal).unwrap();
         let second_hit = t.iter().rposition(|s| s.events.hit).unwrap();
-        assert!(reversal > second_hit, "{algo} reversed before its second hit");
+        assert!(
+            reversal > second_hit,
+            "{algo} reversed before its second hit"
+        );
         let at = t[reversal].pose.position;
         assert!(
             (at - first_hit).norm() < 0.6,

@@ -12,8 +12,8 @@ use super::common::REVERSAL_ANGLE;
 use crate::controller::Twist;
 use crate::geometry::{Vec2, wrap_angle};
 use crate::sensors::Side;
-use crate::wall_follower::WallFollowerParams;
 use crate::sensors::{MAX_RANGE, RAY_ANGLES, Range, Scan, WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START};
+use crate::wall_follower::WallFollowerParams;
 
 /// Default tolerance of [`MLineCrossing`] around the line itself, m.
 pub const M_LINE_EPSILON: f64 = 0.1;

@@ -32,8 +32,7 @@ use super::alg1::LEAVE_MARGIN;
 use super::com::HIT_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
-    HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, turn_towards,
-    wall_distance,
+    HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, turn_towards, wall_distance,
 };
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint, Turnaround};
 use crate::controller::{Controller, Events, Observation, Twist};

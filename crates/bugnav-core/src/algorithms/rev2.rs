@@ -47,8 +47,7 @@ use crate::wall_follower::{WallFollower, WallFollowerParams};
 /// the target itself. Undefined (the target outside the wedge and off the side rays)
 /// counts as not free.
 pub fn toward_target_is_free(obs: &Observation) -> bool {
-    free_range(&obs.scan, obs.target.bearing)
-        .is_some_and(|f| f >= MAX_RANGE.min(obs.target.range))
+    free_range(&obs.scan, obs.target.bearing).is_some_and(|f| f >= MAX_RANGE.min(obs.target.range))
 }
 
 /// Rev2.
