@@ -69,21 +69,36 @@ fn the_random_walker_reaches_the_target_past_one_wall_by_luck_and_deterministica
 }
 
 #[test]
-fn pledge_past_one_wall_leaves_facing_its_preferred_heading_and_then_circles_the_arena() {
-    // Pledge knows no target: it leaves the wall where its turn counter is back at 0,
-    // facing the start's bearing to the target, and that line misses the goal disc; in
-    // the closed arena its counter then grows by 2 pi a circuit and it never leaves again.
+fn pledge_past_one_wall_leaves_facing_its_preferred_heading_then_re_aims_at_the_beacon() {
+    // Pledge leaves the wall where its turn counter is back at 0, facing the start's
+    // bearing to the target; that line passes the target 1.5 m off, outside the goal
+    // disc, so at the leave it re-aims at the beacon (the adaptation) and arrives.
     let w = world("one_wall");
     let res = run(&w, "pledge");
-    assert_eq!(res.outcome, Outcome::TimeLimit, "{}", res.reason);
+    println!(
+        "pledge: {:?} in {:.1} s, path {:.2} m",
+        res.outcome, res.time, res.path_length
+    );
+    assert_eq!(res.outcome, Outcome::ReachedGoal, "{}", res.reason);
     let preferred = core::f64::consts::FRAC_PI_4; // (-4, -4) to (4, 4)
-    let leaves: Vec<_> = res.trajectory.iter().filter(|s| s.events.leave).collect();
+    let t = &res.trajectory;
+    let leaves: Vec<usize> = (0..t.len()).filter(|&k| t[k].events.leave).collect();
     assert_eq!(leaves.len(), 1, "{} leaves", leaves.len());
-    let off = wrap_angle(leaves[0].pose.heading - preferred).abs();
+    let l = &t[leaves[0]];
+    let off = wrap_angle(l.pose.heading - preferred).abs();
     assert!(
         off < 6f64.to_radians(),
         "left {off} rad off the preferred heading"
     );
+    // Then it drives along the bearing to the target from the leave point, not along 45
+    // degrees: the first tick of driving after the leave heads at the target.
+    let go = t[leaves[0]..]
+        .iter()
+        .find(|s| s.state == "go")
+        .expect("never drove again");
+    let to_target = (4.0 - go.pose.position.y).atan2(4.0 - go.pose.position.x);
+    assert!(wrap_angle(go.pose.heading - to_target).abs() < 0.1);
+    assert!(wrap_angle(go.pose.heading - preferred).abs() > 0.1);
 }
 
 #[test]
@@ -128,15 +143,60 @@ fn pledge_escapes_the_spiral_room_where_the_plain_wall_follower_circles() {
 }
 
 #[test]
-fn rev1_crosses_the_comb() {
-    // Rev2 does not (it times out here, 300 s): see docs/survey.md, "Rev1 and Rev2".
+fn rev1_and_rev2_cross_the_comb() {
     let w = world("reversal");
-    let res = run(&w, "rev1");
-    println!(
-        "rev1: {:?} in {:.1} s, path {:.2} m, {} hits, {} reversals",
-        res.outcome, res.time, res.path_length, res.hits, res.reversals
-    );
-    assert_eq!(res.outcome, Outcome::ReachedGoal, "rev1: {}", res.reason);
+    for algo in ["rev1", "rev2"] {
+        let res = run(&w, algo);
+        println!(
+            "{algo}: {:?} in {:.1} s, path {:.2} m, {} hits, {} reversals",
+            res.outcome, res.time, res.path_length, res.hits, res.reversals
+        );
+        assert_eq!(res.outcome, Outcome::ReachedGoal, "{algo}: {}", res.reason);
+    }
+}
+
+/// The side chosen at each hit, read from the command of the hit's tick: the follower
+/// first turns in place away from the wall, clockwise (w < 0) with the wall on the left.
+fn sides_at_hits(res: &EpisodeResult) -> Vec<&'static str> {
+    res.trajectory
+        .iter()
+        .filter(|s| s.events.hit)
+        .map(|s| if s.cmd.w < 0.0 { "left" } else { "right" })
+        .collect()
+}
+
+#[test]
+fn rev1_and_rev2_alternate_their_side_then_reverse_at_the_first_hit_point_and_arrive() {
+    // Rev1 in the two posts joined at the top, Rev2 in the mirrored G: the second hit
+    // point is new, so it gets the other side, and that way leads back to the first hit
+    // point, where the robot reverses and then gets out.
+    for (map, algo) in [("alternation", "rev1"), ("mirrored_g", "rev2")] {
+        let res = run(&world(map), algo);
+        let t = &res.trajectory;
+        println!(
+            "{algo} in {map}: {:?} in {:.1} s, path {:.2} m, sides {:?}, {} reversals",
+            res.outcome,
+            res.time,
+            res.path_length,
+            sides_at_hits(&res),
+            res.reversals
+        );
+        assert_eq!(res.outcome, Outcome::ReachedGoal, "{algo}: {}", res.reason);
+        assert_eq!(sides_at_hits(&res), ["left", "right"], "{algo} in {map}");
+        assert_eq!(res.reversals, 1, "{algo} in {map}");
+        let first_hit = t.iter().find(|s| s.events.hit).unwrap().pose.position;
+        let reversal = t.iter().position(|s| s.events.reversal).unwrap();
+        let second_hit = t.iter().rposition(|s| s.events.hit).unwrap();
+        assert!(
+            reversal > second_hit,
+            "{algo} reversed before its second hit"
+        );
+        let at = t[reversal].pose.position;
+        assert!(
+            (at - first_hit).norm() < 0.6,
+            "{algo} reversed at {at:?}, not at its first hit point {first_hit:?}"
+        );
+    }
 }
 
 #[test]
