@@ -50,7 +50,7 @@ pub struct Row {
     pub controller_seed: u64,
     /// Seed of the noise streams.
     pub noise_seed: u64,
-    /// `reached_goal` or `time_limit`.
+    /// `reached_goal`, `time_limit` or `unreachable`.
     pub outcome: String,
     /// Reached the goal.
     pub success: bool,
