@@ -33,7 +33,7 @@ fn run_warns_that_bug2_ignores_false_positives_and_carries_on() {
     assert!(ok, "{stderr}");
     assert!(
         stderr.contains(
-            "warning: bug2 ignores --false-positive (only alg1, alg2 use hit-point recognition)"
+            "warning: bug2 ignores --false-positive (only alg1, alg2, bug1, bug2-original, distbug, rev1, rev2 use hit-point recognition)"
         ),
         "{stderr}"
     );
@@ -101,9 +101,9 @@ noise = { false_positive = [0.0, 0.001, 0.002], distance_sigma = [0.0, 1.0] }
     assert_eq!(
         warnings,
         [
-            "warning: experiment 'fp': bug2 ignores false_positive (only alg1, alg2 use hit-point recognition)",
-            "warning: experiment 'fp': com ignores false_positive (only alg1, alg2 use hit-point recognition)",
-            "warning: experiment 'fp': com ignores distance_sigma (only com1, bug2, alg1, alg2 use the distance to the target)",
+            "warning: experiment 'fp': bug2 ignores false_positive (only alg1, alg2, bug1, bug2-original, distbug, rev1, rev2 use hit-point recognition)",
+            "warning: experiment 'fp': com ignores false_positive (only alg1, alg2, bug1, bug2-original, distbug, rev1, rev2 use hit-point recognition)",
+            "warning: experiment 'fp': com ignores distance_sigma (only com1, bug2, alg1, alg2, bug1, bug2-original, distbug, rev1, rev2, ibug use the distance to the target)",
         ],
         "{stderr}"
     );

@@ -234,12 +234,12 @@ pub fn sensing(input: NoiseInput) -> Vec<&'static str> {
         .collect()
 }
 
-/// Why a setting is ignored, for a warning: "only alg1, alg2 use hit-point
+/// Why a setting is ignored, for a warning: "only alg1, alg2, ... use hit-point
 /// recognition" (or "no behaviour uses ..."). `key` is a [`NoiseSetting::key`].
 ///
 /// ```
 /// assert_eq!(bugnav_sim::registry::why_ignored("false_positive"),
-///            "only alg1, alg2 use hit-point recognition");
+///            "only alg1, alg2, bug1, bug2-original, distbug, rev1, rev2 use hit-point recognition");
 /// ```
 pub fn why_ignored(key: &str) -> String {
     let Some(s) = noise_setting(key) else {
@@ -265,6 +265,15 @@ const WITH_DISTANCE: &[NoiseInput] = &[
 ];
 /// Alg1 and Alg2 read everything, hit-point recognition too.
 const EVERYTHING: &[NoiseInput] = &NoiseInput::ALL;
+/// The survey bugs that match stored points (Bug1, Bug2 with the original semantics,
+/// DistBug: the return to H; Rev1, Rev2: their list of hit points): everything, as Alg1
+/// and Alg2, hit-point recognition included.
+const WITH_RECOGNITION: &[NoiseInput] = &[
+    NoiseInput::Odometry,
+    NoiseInput::RangeSensors,
+    NoiseInput::DistanceToTarget,
+    NoiseInput::HitPointRecognition,
+];
 /// Pledge and the random walker: the range sensors only (Pledge's preferred heading is
 /// the beacon's bearing at the start, measured from the true pose; headings are
 /// noise-free).
@@ -344,9 +353,15 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
     },
     AlgorithmInfo {
         name: "bug1",
-        summary: "Bug1: go round the whole obstacle, return the shorter way to its point closest to the target, leave there; unreachable if blocked there (docs/survey.md) [adaptation: hit at d_ref + 0.1, loop closed by a 0.5 m match, arrival at Q by arclength and range]",
-        build: |p| Box::new(Bug1::new(p.follower(WallFollowerParams::BUGS), p.seed)),
-        senses: WITH_DISTANCE,
+        summary: "Bug1: go round the whole obstacle, return the shorter way to its point closest to the target, leave there; unreachable if blocked there (docs/survey.md) [adaptation: hit at d_ref + 0.1, loop closed by a 0.5 m match (recognition failures act on it), arrival at Q by arclength and range]",
+        build: |p| {
+            Box::new(Bug1::new(
+                p.follower(WallFollowerParams::BUGS),
+                p.recognition_per_tick(),
+                p.seed,
+            ))
+        },
+        senses: WITH_RECOGNITION,
     },
     AlgorithmInfo {
         name: "bug2-original",
@@ -354,40 +369,49 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         build: |p| {
             Box::new(Bug2Original::new(
                 p.follower(WallFollowerParams::BUGS),
+                p.recognition_per_tick(),
                 p.seed,
             ))
         },
-        senses: WITH_DISTANCE,
+        senses: WITH_RECOGNITION,
     },
     AlgorithmInfo {
         name: "distbug",
         summary: "DistBug (basic): leave when the free range towards the target promises a point STEP closer than any on this boundary; side from the wall's slope; unreachable back at H (docs/survey.md) [adaptation: free range only in the wedge or side rays, counted from the hit distance; reconstruction: STEP = 0.5 m]",
-        build: |p| Box::new(DistBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
-        senses: WITH_DISTANCE,
+        build: |p| {
+            Box::new(DistBug::new(
+                p.follower(WallFollowerParams::BUGS),
+                p.recognition_per_tick(),
+                p.seed,
+            ))
+        },
+        senses: WITH_RECOGNITION,
     },
     AlgorithmInfo {
         name: "rev1",
-        summary: "Rev1: Alg1 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test]",
+        summary: "Rev1: Alg1 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test, a false-positive revisit keeps the last side]",
         build: |p| {
             Box::new(Rev1::new(
                 p.follower(WallFollowerParams::BUGS),
                 Side::Left,
+                p.recognition_per_tick(),
                 p.seed,
             ))
         },
-        senses: WITH_DISTANCE,
+        senses: WITH_RECOGNITION,
     },
     AlgorithmInfo {
         name: "rev2",
-        summary: "Rev2: Alg2 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test; adaptation: free = the free range towards the target, not the wall-side ray]",
+        summary: "Rev2: Alg2 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test, a false-positive revisit keeps the last side; adaptation: free = the free range towards the target, not the wall-side ray]",
         build: |p| {
             Box::new(Rev2::new(
                 p.follower(WallFollowerParams::BUGS),
                 Side::Left,
+                p.recognition_per_tick(),
                 p.seed,
             ))
         },
-        senses: WITH_DISTANCE,
+        senses: WITH_RECOGNITION,
     },
     AlgorithmInfo {
         name: "pledge",

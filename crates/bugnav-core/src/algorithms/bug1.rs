@@ -30,10 +30,18 @@
 //! the distance to the target together (see [`Bug1::step`]); the reachability test is
 //! the hit test at the end of the turn towards the target at Q, or within
 //! [`BLOCKED_PROBE`] of Q. The local direction is fixed: wall on the left.
+//!
+//! Recognition failures (the paper's section 4.3, [`RecognitionFailures`]) act on the
+//! one match of a stored point, the return to H that closes the loop: a false positive
+//! closes it early, wherever the robot is; a false negative misses the pass at H, so the
+//! robot goes round once more (the latch is spent) and closes the loop the next time.
+//! The false-negative draw is held from the hit, as Alg1's per-segment model has it.
 
 use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
-use super::common::{Phase, stream_seeds, turn_towards, wall_distance};
+use super::common::{
+    Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards, wall_distance,
+};
 use super::primitives::{Arclength, StoredPoint, Turnaround};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -127,6 +135,7 @@ pub struct Bug1 {
     phase: Phase<State>,
     follower: WallFollower,
     ransac: Pcg32,
+    recognition: Recognition,
     side: Side,
     turnaround: Turnaround,
     registers: Registers,
@@ -138,17 +147,20 @@ pub struct Bug1 {
 }
 
 impl Bug1 {
-    /// Bug1 with the bugs' follower constants.
+    /// Bug1 with the bugs' follower constants and perfect recognition.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(WallFollowerParams::BUGS, RecognitionFailures::NONE, seed)
     }
 
-    /// Bug1 with the given follower constants; `seed` seeds the RANSAC fit.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    /// Bug1 with the given follower constants and recognition failures; `seed` seeds
+    /// the RANSAC fit and, in a stream of its own, the failures.
+    pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
+        let (ransac, recognition) = stream_seeds(seed);
         Bug1 {
             phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
-            ransac: Pcg32::new(stream_seeds(seed).0),
+            ransac: Pcg32::new(ransac),
+            recognition: Recognition::new(failures, recognition),
             side: Side::Left,
             turnaround: Turnaround::start(Side::Right, 0.0),
             registers: Registers::at_hit(Vec2::ZERO, f64::INFINITY),
@@ -212,6 +224,7 @@ impl Controller for Bug1 {
                         return Twist::STOP;
                     }
                     self.registers = Registers::at_hit(x, obs.target.range);
+                    self.recognition.start_segment();
                     self.side = Side::Left;
                     self.events.hit = true;
                     self.phase.enter(State::Circumnavigate, obs.tick);
@@ -225,8 +238,9 @@ impl Controller for Bug1 {
                     r.q_range = obs.target.range;
                     r.q_arclength = r.arclength.length;
                 }
-                if r.hit.update(x) {
-                    // The loop is closed: go to Q the shorter way.
+                if self.recognition.while_following(r.hit.update(x)) {
+                    // The loop is closed (or the robot believes so): go to Q the
+                    // shorter way.
                     let loop_length = r.arclength.length;
                     r.arclength.anchor();
                     if r.q_arclength <= loop_length / 2.0 {

@@ -27,10 +27,18 @@
 //! "closer than H" at H itself), and after a blocked check the robot must move that far
 //! before it tries again at the same crossing. The local direction is fixed: wall on
 //! the left, as in the as-run Bug2.
+//!
+//! Recognition failures (the paper's section 4.3, [`RecognitionFailures`]) act on the
+//! one match of a stored point, the return to H: a false positive ends the run as
+//! unreachable wherever the robot is; a false negative misses the pass at H, so the
+//! robot goes round once more (the latch is spent). The false-negative draw is held from
+//! the hit, as Alg1's per-segment model has it.
 
 use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
-use super::common::{Phase, stream_seeds, turn_towards, wall_distance};
+use super::common::{
+    Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards, wall_distance,
+};
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -78,6 +86,7 @@ pub struct Bug2Original {
     phase: Phase<State>,
     follower: WallFollower,
     ransac: Pcg32,
+    recognition: Recognition,
     m_line: MLineCrossing,
     hit: StoredPoint,
     hit_range: f64,
@@ -89,17 +98,20 @@ pub struct Bug2Original {
 }
 
 impl Bug2Original {
-    /// Bug2 (original) with the bugs' follower constants.
+    /// Bug2 (original) with the bugs' follower constants and perfect recognition.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(WallFollowerParams::BUGS, RecognitionFailures::NONE, seed)
     }
 
-    /// Bug2 (original) with the given follower constants; `seed` seeds the RANSAC fit.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    /// Bug2 (original) with the given follower constants and recognition failures;
+    /// `seed` seeds the RANSAC fit and, in a stream of its own, the failures.
+    pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
+        let (ransac, recognition) = stream_seeds(seed);
         Bug2Original {
             phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
-            ransac: Pcg32::new(stream_seeds(seed).0),
+            ransac: Pcg32::new(ransac),
+            recognition: Recognition::new(failures, recognition),
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
             hit: StoredPoint::new(Vec2::ZERO),
             hit_range: f64::INFINITY,
@@ -139,6 +151,7 @@ impl Controller for Bug2Original {
                 if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
                     self.hit = StoredPoint::new(x);
                     self.hit_range = obs.target.range;
+                    self.recognition.start_segment();
                     self.blocked_at = None;
                     self.m_line.reset();
                     self.events.hit = true;
@@ -147,7 +160,7 @@ impl Controller for Bug2Original {
             }
             State::WallFollowing => {
                 let on_m_line = self.m_line.update(x);
-                if self.hit.update(x) {
+                if self.recognition.while_following(self.hit.update(x)) {
                     self.unreachable = true;
                     return Twist::STOP;
                 }

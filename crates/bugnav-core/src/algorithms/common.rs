@@ -291,7 +291,8 @@ pub enum FalseNegativeModel {
     PerTick,
 }
 
-/// Hit-point recognition failures of Alg1/Alg2 (paper section 4.3; docs/as-run.md section 4).
+/// Hit-point recognition failures of Alg1/Alg2 (paper section 4.3; docs/as-run.md section 4),
+/// also drawn by the survey bugs that match stored points (docs/survey.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RecognitionFailures {
     /// Probability of a false positive: per wall-following tick, and at each hit.
@@ -349,6 +350,26 @@ impl Recognition {
                 recognised
             }
             FalseNegativeModel::PerTick => matches,
+        }
+    }
+
+    /// At a hit where there is nothing to recognise (a bug whose memory is only this
+    /// obstacle's hit point, as Bug1, DistBug and Bug2 with the original semantics):
+    /// starts a segment, drawing the false-negative draw it holds, as
+    /// [`Recognition::at_hit`] does, without a hit-time test.
+    ///
+    /// ```
+    /// use bugnav_core::algorithms::common::{Recognition, RecognitionFailures};
+    /// let f = RecognitionFailures { false_negative: 0.999_999, ..RecognitionFailures::NONE };
+    /// let mut r = Recognition::new(f, 7);
+    /// assert!(r.while_following(true)); // no segment yet: the held draw is 1
+    /// r.start_segment();
+    /// assert!(!r.while_following(true)); // this segment's draw (below 0.999999) misses
+    /// ```
+    pub fn start_segment(&mut self) {
+        match self.failures.model {
+            FalseNegativeModel::PerSegment => self.u_fn = self.rng.next_f64(),
+            FalseNegativeModel::PerTick => {}
         }
     }
 

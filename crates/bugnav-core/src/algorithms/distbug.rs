@@ -29,10 +29,16 @@
 //! RANSAC wall angle of the hit test. Reconstruction: `STEP` = 0.5 m (the original's
 //! value is not known to us). The "extended" DistBug's reversal criterion is not
 //! implemented.
+//!
+//! Recognition failures (the paper's section 4.3, [`RecognitionFailures`]) act on the
+//! one match of a stored point, the return to H: a false positive ends the run as
+//! unreachable wherever the robot is; a false negative misses the pass at H, so the
+//! robot goes round once more (the latch is spent). The false-negative draw is held from
+//! the hit, as Alg1's per-segment model has it.
 
 use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
-use super::common::{Phase, stream_seeds, turn_towards};
+use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
 use super::primitives::{StoredPoint, free_range};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
@@ -87,6 +93,7 @@ pub struct DistBug {
     phase: Phase<State>,
     follower: WallFollower,
     ransac: Pcg32,
+    recognition: Recognition,
     side: Side,
     hit: StoredPoint,
     d_min: f64,
@@ -96,17 +103,20 @@ pub struct DistBug {
 }
 
 impl DistBug {
-    /// DistBug with the bugs' follower constants.
+    /// DistBug with the bugs' follower constants and perfect recognition.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(WallFollowerParams::BUGS, RecognitionFailures::NONE, seed)
     }
 
-    /// DistBug with the given follower constants; `seed` seeds the RANSAC fit.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    /// DistBug with the given follower constants and recognition failures; `seed`
+    /// seeds the RANSAC fit and, in a stream of its own, the failures.
+    pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
+        let (ransac, recognition) = stream_seeds(seed);
         DistBug {
             phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
-            ransac: Pcg32::new(stream_seeds(seed).0),
+            ransac: Pcg32::new(ransac),
+            recognition: Recognition::new(failures, recognition),
             side: Side::Left,
             hit: StoredPoint::new(Vec2::ZERO),
             d_min: f64::INFINITY,
@@ -149,13 +159,14 @@ impl Controller for DistBug {
                 {
                     self.hit = StoredPoint::new(x);
                     self.d_min = d;
+                    self.recognition.start_segment();
                     self.side = choose_side(wall.angle, obs.target.bearing);
                     self.events.hit = true;
                     self.phase.enter(State::WallFollowing, obs.tick);
                 }
             }
             State::WallFollowing => {
-                if self.hit.update(x) {
+                if self.recognition.while_following(self.hit.update(x)) {
                     self.unreachable = true;
                     return Twist::STOP;
                 }

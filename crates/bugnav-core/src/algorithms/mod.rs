@@ -47,10 +47,12 @@ pub const BEARING_TOLERANCE: f64 = 0.05;
 /// The most memory any behaviour's whole state may take, bytes (checked by a test that
 /// prints every size). Alg1 and Alg2 take about 570 bytes: half of theirs is the list of
 /// [`common::HIT_POINT_CAPACITY`] hit points; the wall follower takes 152, 80 of which
-/// are its constants. Rev1 is the largest (600): its [`rev1::REV_CAPACITY`] (hit point,
-/// side) pairs carry an arming latch each (256 bytes), and its sign-change M-line test
-/// keeps the start, the target and the last offset (56).
-pub const MAX_STATE_BYTES: usize = 640;
+/// are its constants. Rev1 is the largest (656): its [`rev1::REV_CAPACITY`] (hit point,
+/// side) pairs carry an arming latch each (256 bytes), its sign-change M-line test
+/// keeps the start, the target and the last offset (56), and its hit-point recognition
+/// with failures (the rates, its own random stream and the held draw, 56) took it past
+/// the former 640.
+pub const MAX_STATE_BYTES: usize = 704;
 
 /// The size of each behaviour's whole state, bytes, by registered name: the memory it
 /// needs on a robot (`bugnav algos` prints it; a test keeps it under

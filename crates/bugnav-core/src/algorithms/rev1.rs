@@ -26,13 +26,21 @@
 //! first side is a parameter (left by default). Adaptation: a wall ahead within 0.5 m of
 //! the leave point right after leaving is no new hit (the way to the target enters the
 //! same obstacle there): following resumes with the same side and hit point.
+//!
+//! Recognition failures (the paper's section 4.3, [`RecognitionFailures`], as in Alg1)
+//! act on every match of a stored hit point ([`RevCore`]): at a hit, whether it is a
+//! revisit (a false negative stores it as new, with the alternated side; a false
+//! positive away from any stored point keeps the last side, as a revisit would flip it
+//! back — a reconstruction); while following, the meeting of another stored point (a
+//! reversal) and the return to the current one (a reversal, or the unreachable verdict).
 
 use super::BEARING_TOLERANCE;
 use super::alg1::LEAVE_MARGIN;
 use super::com::HIT_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
-    HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, turn_towards, wall_distance,
+    HitPoint, Phase, Recognition, RecognitionFailures, away_from, start_as_hit_point, stream_seeds,
+    turn_towards, wall_distance,
 };
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint, Turnaround};
 use crate::controller::{Controller, Events, Observation, Twist};
@@ -95,16 +103,30 @@ impl RevMemory {
     /// the opposite of its stored side and stores that; a new one takes the opposite of
     /// the last side and is appended. Returns the side to follow.
     pub fn at_hit(&mut self, x: Vec2) -> Side {
+        self.at_hit_recognising(x, |revisit| revisit)
+    }
+
+    /// [`RevMemory::at_hit`] where `recognise` says, from the truth (is `x` within the
+    /// match radius of a stored point?), whether the robot believes it is a revisit. A
+    /// missed revisit is stored as a new hit point; a believed revisit with no stored
+    /// point near keeps the last side (the alternation undone, as a revisit of the last
+    /// hit point would have it) and is stored as new.
+    pub fn at_hit_recognising(&mut self, x: Vec2, recognise: impl FnOnce(bool) -> bool) -> Side {
         let stored = (0..self.len).find(|&k| (x - self.points[k].0.point).norm() < MATCH_RADIUS);
-        let side = match stored {
-            Some(k) => {
+        let believed = recognise(stored.is_some());
+        let side = match (stored, believed) {
+            (Some(k), true) => {
                 let side = self.points[k].1.flipped();
                 self.points[k] = (StoredPoint::new(self.points[k].0.point), side);
                 self.current = k;
                 side
             }
-            None => {
-                let side = self.last_side.flipped();
+            (_, believed) => {
+                let side = if believed {
+                    self.last_side
+                } else {
+                    self.last_side.flipped()
+                };
                 self.points[self.next] = (StoredPoint::new(x), side);
                 self.current = self.next;
                 self.next = (self.next + 1) % REV_CAPACITY;
@@ -144,8 +166,8 @@ impl RevMemory {
     }
 }
 
-/// What Rev1 and Rev2 share: the memory, the reversal bookkeeping of a segment, and the
-/// unreachable verdict.
+/// What Rev1 and Rev2 share: the memory, the reversal bookkeeping of a segment, the
+/// unreachable verdict, and the recognition of stored hit points (with failures).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RevCore {
     /// The (hit point, side) list.
@@ -156,6 +178,7 @@ pub struct RevCore {
     pub reversed: bool,
     /// The target was concluded unreachable.
     pub unreachable: bool,
+    recognition: Recognition,
     /// Returns to the current hit point, after the reversal, that mean it has been
     /// all the way round: 1 if it reversed at the hit point, 2 if at another stored
     /// point (it passes the hit point once on the way back).
@@ -163,13 +186,15 @@ pub struct RevCore {
 }
 
 impl RevCore {
-    /// Nothing stored; `first_side` is the side of the first hit point.
-    pub fn new(first_side: Side) -> Self {
+    /// Nothing stored; `first_side` is the side of the first hit point; recognition
+    /// failures drawn from a stream seeded by `recognition_seed`.
+    pub fn new(first_side: Side, failures: RecognitionFailures, recognition_seed: u64) -> Self {
         RevCore {
             memory: RevMemory::new(first_side.flipped()),
             turn: Turnaround::start(first_side.flipped(), 0.0),
             reversed: false,
             unreachable: false,
+            recognition: Recognition::new(failures, recognition_seed),
             returns_left: 0,
         }
     }
@@ -177,7 +202,9 @@ impl RevCore {
     /// A hit at `x` starting a new segment. Returns the side to follow.
     pub fn at_hit(&mut self, x: Vec2) -> Side {
         self.reversed = false;
-        self.memory.at_hit(x)
+        let recognition = &mut self.recognition;
+        self.memory
+            .at_hit_recognising(x, |revisit| recognition.at_hit(revisit))
     }
 
     /// A following tick at `x` with heading `heading`, current hit point `hit`: true if
@@ -185,6 +212,8 @@ impl RevCore {
     /// point after a reversal).
     pub fn while_following(&mut self, x: Vec2, hit: Vec2, heading: f64) -> bool {
         let (other, current) = self.memory.while_following(x);
+        let other = self.recognition.while_following(other);
+        let current = self.recognition.while_following(current);
         if current && self.reversed {
             self.returns_left = self.returns_left.saturating_sub(1);
             self.unreachable |= self.returns_left == 0;
@@ -207,7 +236,8 @@ impl RevCore {
 /// use bugnav_core::{Controller, Observation, algorithms::rev1::Rev1};
 /// use bugnav_core::wall_follower::WallFollowerParams;
 /// use bugnav_core::Side;
-/// let mut r = Rev1::new(WallFollowerParams::BUGS, Side::Left, 1);
+/// use bugnav_core::algorithms::common::RecognitionFailures;
+/// let mut r = Rev1::new(WallFollowerParams::BUGS, Side::Left, RecognitionFailures::NONE, 1);
 /// r.step(&Observation::empty());
 /// assert_eq!(r.state_label(), "forward");
 /// ```
@@ -225,14 +255,20 @@ pub struct Rev1 {
 }
 
 impl Rev1 {
-    /// Rev1 with the given follower constants and first side; `seed` seeds its RANSAC
-    /// stream.
-    pub fn new(params: WallFollowerParams, first_side: Side, seed: u64) -> Self {
+    /// Rev1 with the given follower constants, first side and recognition failures;
+    /// `seed` seeds its RANSAC stream and, separately, the failures.
+    pub fn new(
+        params: WallFollowerParams,
+        first_side: Side,
+        failures: RecognitionFailures,
+        seed: u64,
+    ) -> Self {
+        let (ransac, recognition) = stream_seeds(seed);
         Rev1 {
             phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
-            ransac: Pcg32::new(stream_seeds(seed).0),
-            core: RevCore::new(first_side),
+            ransac: Pcg32::new(ransac),
+            core: RevCore::new(first_side, failures, recognition),
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
             hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
             leave_point: None,

@@ -17,7 +17,9 @@
 //! ```
 //!
 //! The turn back to the target is Alg2's corner turn ([`CornerTurn`]). Reconstruction:
-//! as [`super::rev1`] (matching, one reversal a segment, the termination).
+//! as [`super::rev1`] (matching, one reversal a segment, the termination). Recognition
+//! failures act as in Rev1, on every match of a stored hit point ([`RevCore`]): the
+//! revisit test at a hit, and the reversals and the return to H while following.
 //!
 //! Adaptation: "free towards the target" is the free range along the target's bearing
 //! ([`free_range`], a corridor as wide as the robot) reaching the sensor's range or the
@@ -32,7 +34,8 @@ use super::BEARING_TOLERANCE;
 use super::com::{HIT_MARGIN, LEAVE_MARGIN};
 pub use super::common::ReversingState as State;
 use super::common::{
-    CornerTurn, HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, wall_distance,
+    CornerTurn, HitPoint, Phase, RecognitionFailures, away_from, start_as_hit_point, stream_seeds,
+    wall_distance,
 };
 use super::primitives::free_range;
 use super::rev1::RevCore;
@@ -56,7 +59,8 @@ pub fn toward_target_is_free(obs: &Observation) -> bool {
 /// use bugnav_core::{Controller, Observation, algorithms::rev2::Rev2};
 /// use bugnav_core::wall_follower::WallFollowerParams;
 /// use bugnav_core::Side;
-/// let mut r = Rev2::new(WallFollowerParams::BUGS, Side::Left, 1);
+/// use bugnav_core::algorithms::common::RecognitionFailures;
+/// let mut r = Rev2::new(WallFollowerParams::BUGS, Side::Left, RecognitionFailures::NONE, 1);
 /// r.step(&Observation::empty());
 /// assert_eq!(r.state_label(), "forward");
 /// ```
@@ -73,14 +77,20 @@ pub struct Rev2 {
 }
 
 impl Rev2 {
-    /// Rev2 with the given follower constants and first side; `seed` seeds its RANSAC
-    /// stream.
-    pub fn new(params: WallFollowerParams, first_side: Side, seed: u64) -> Self {
+    /// Rev2 with the given follower constants, first side and recognition failures;
+    /// `seed` seeds its RANSAC stream and, separately, the failures.
+    pub fn new(
+        params: WallFollowerParams,
+        first_side: Side,
+        failures: RecognitionFailures,
+        seed: u64,
+    ) -> Self {
+        let (ransac, recognition) = stream_seeds(seed);
         Rev2 {
             phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
-            ransac: Pcg32::new(stream_seeds(seed).0),
-            core: RevCore::new(first_side),
+            ransac: Pcg32::new(ransac),
+            core: RevCore::new(first_side, failures, recognition),
             hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
             last_bearing: 0.0,
             first_rotation: true,
