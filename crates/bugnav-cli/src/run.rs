@@ -224,7 +224,9 @@ fn prepare_out(out: &Path, force: bool, format: TrajectoryFormat) -> Result<()> 
     if out.exists() && !out.is_dir() {
         anyhow::bail!("--out {}: exists and is not a folder", out.display());
     }
-    let occupied = std::fs::read_dir(out).map(|mut d| d.next().is_some()).unwrap_or(false);
+    let occupied = std::fs::read_dir(out)
+        .map(|mut d| d.next().is_some())
+        .unwrap_or(false);
     if occupied && !force {
         anyhow::bail!(
             "--out {}: the folder is not empty; choose another, or pass --force to write over it",

@@ -130,9 +130,11 @@ pub fn merge_shards(args: &MergeArgs) -> Result<()> {
 
 /// Flags of `bugnav sweep`.
 #[derive(Debug, Args)]
-#[command(after_help = "The study file format, with a complete example and every key: docs/study-file.md \
+#[command(
+    after_help = "The study file format, with a complete example and every key: docs/study-file.md \
 (examples: examples/studies/paper.toml, examples/studies/smoke.toml).\n\
-The columns of runs.csv, runs.parquet and the trajectories: docs/results.md.")]
+The columns of runs.csv, runs.parquet and the trajectories: docs/results.md."
+)]
 pub struct SweepArgs {
     /// Study file (TOML; every key in docs/study-file.md, examples in examples/studies/).
     study: PathBuf,
@@ -164,9 +166,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
 /// Runs `bugnav study`: the preset, then its report.
 pub fn study(args: &StudyArgs) -> Result<()> {
     let scale = u32::try_from(args.scale).unwrap_or(u32::MAX);
-    let study = presets::preset_scaled(&args.preset, scale).map_err(|e| {
-        anyhow::anyhow!("--scale {}: {}", args.scale, e.message)
-    })?;
+    let study = presets::preset_scaled(&args.preset, scale)
+        .map_err(|e| anyhow::anyhow!("--scale {}: {}", args.scale, e.message))?;
     execute(&study, &args.flags)?;
     make_report(&args.flags.out, &ReportOptions::default())
 }

@@ -321,7 +321,11 @@ fn a_merge_killed_at_every_crash_point_finishes_identically() {
         assert!(run(&strs(&a)));
     }
     let dir = f.root.join("merged");
-    let mut args = vec!["merge".to_string(), "--out".to_string(), dir.display().to_string()];
+    let mut args = vec![
+        "merge".to_string(),
+        "--out".to_string(),
+        dir.display().to_string(),
+    ];
     args.extend(shards.iter().map(|s| s.display().to_string()));
     let killed = every_crash_point("merge", &dir, None, &args, &f.reference);
     eprintln!("merge: {killed} kill points");

@@ -32,10 +32,17 @@ fn run_refuses_a_folder_that_is_not_empty_unless_forced() {
         "{err}"
     );
     assert_eq!(err.trim().lines().count(), 1, "{err}");
-    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1, "the refusal wrote something");
+    assert_eq!(
+        std::fs::read_dir(&d).unwrap().count(),
+        1,
+        "the refusal wrote something"
+    );
     // With --force it writes beside the file and leaves it alone.
     ok(&bugnav(&[run_args(out, &[&map]), vec!["--force"]].concat()));
-    assert_eq!(std::fs::read_to_string(d.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(d.join("notes.txt")).unwrap(),
+        "mine"
+    );
     assert!(d.join("trajectory.csv").exists() && d.join("summary.json").exists());
     // A second run into the same folder is refused too.
     assert!(!bugnav(&run_args(out, &[&map])).status.success());
@@ -60,11 +67,16 @@ fn parquet_trajectories_hold_what_the_csv_holds() {
     ));
     assert!(!p.join("trajectory.csv").exists());
     let csv = std::fs::read_to_string(c.join("trajectory.csv")).unwrap();
-    let lines: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
-    let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(p.join("trajectory.parquet")).unwrap())
-        .unwrap()
-        .build()
-        .unwrap();
+    let lines: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let reader =
+        ParquetRecordBatchReaderBuilder::try_new(File::open(p.join("trajectory.parquet")).unwrap())
+            .unwrap()
+            .build()
+            .unwrap();
     let mut k = 0;
     for batch in reader {
         let b = batch.unwrap();

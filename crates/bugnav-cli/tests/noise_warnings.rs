@@ -49,8 +49,14 @@ fn run_warns_once_per_ignored_flag() {
         "warn-wf",
     );
     assert!(ok, "{stderr}");
-    assert!(stderr.contains("warning: wf ignores --false-positive"), "{stderr}");
-    assert!(stderr.contains("warning: wf ignores --false-negative"), "{stderr}");
+    assert!(
+        stderr.contains("warning: wf ignores --false-positive"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("warning: wf ignores --false-negative"),
+        "{stderr}"
+    );
     assert_eq!(stderr.matches("warning:").count(), 2, "{stderr}");
 }
 
@@ -97,7 +103,10 @@ noise = { false_positive = [0.0, 0.001, 0.002], distance_sigma = [0.0, 1.0] }
     ]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{stderr}");
-    let warnings: Vec<&str> = stderr.lines().filter(|l| l.starts_with("warning:")).collect();
+    let warnings: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("warning:"))
+        .collect();
     assert_eq!(
         warnings,
         [

@@ -99,7 +99,12 @@ fn a_locked_folder_is_refused_by_sweep_merge_and_report_and_left_untouched() {
     let pid = format!("PID {}", std::process::id());
     for o in [
         sweep(&study, &out, &["--force"]),
-        bugnav(&["merge", "--out", out.to_str().unwrap(), out.to_str().unwrap()]),
+        bugnav(&[
+            "merge",
+            "--out",
+            out.to_str().unwrap(),
+            out.to_str().unwrap(),
+        ]),
         bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]),
     ] {
         let err = fails(&o);

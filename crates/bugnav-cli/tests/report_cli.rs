@@ -38,9 +38,15 @@ fn report_of_a_small_sweep_has_every_figure_and_table() {
         }
     }
     // The smoke study has none of the paper's experiments: its conclusions table is empty.
-    assert!(html.contains("none of its conclusions is tested here"), "no conclusions note");
+    assert!(
+        html.contains("none of its conclusions is tested here"),
+        "no conclusions note"
+    );
     let conclusions = std::fs::read_to_string(out.join("report/tables/conclusions.csv")).unwrap();
-    assert_eq!(conclusions, "claim,experiment,test,statistic,p_value,verdict\n");
+    assert_eq!(
+        conclusions,
+        "claim,experiment,test,statistic,p_value,verdict\n"
+    );
     // The page is self-contained: nothing is fetched from elsewhere.
     assert!(!html.contains("<script src") && !html.contains("<link") && !html.contains("@import"));
     // The regression table has the three models for each algorithm of the swept axis.
@@ -111,21 +117,39 @@ fn the_report_shows_map_set_spread_and_ignored_noise() {
     )
     .unwrap();
     let out = d.join("out");
-    let o = bugnav(&["sweep", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = bugnav(&[
+        "sweep",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     ok(&o);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bug2 ignores false_positive"), "{err}");
-    ok(&bugnav(&["report", out.to_str().unwrap(), "--no-trajectories"]));
+    ok(&bugnav(&[
+        "report",
+        out.to_str().unwrap(),
+        "--no-trajectories",
+    ]));
     let table = std::fs::read_to_string(out.join("report/tables/success.csv")).unwrap();
     let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (algo, level, sets, ignored, n) =
-        (col("algorithm"), col("level"), col("map sets"), col("ignored noise"), col("episodes"));
+    let (algo, level, sets, ignored, n) = (
+        col("algorithm"),
+        col("level"),
+        col("map sets"),
+        col("ignored noise"),
+        col("episodes"),
+    );
     for line in table.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
         assert_eq!(f[sets], "2", "{line}");
         assert_eq!(f[n], "6", "{line}");
-        let expect = if f[algo] == "bug2" && f[level] != "0" { "false_positive" } else { "" };
+        let expect = if f[algo] == "bug2" && f[level] != "0" {
+            "false_positive"
+        } else {
+            ""
+        };
         assert_eq!(f[ignored], expect, "{line}");
     }
     let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();

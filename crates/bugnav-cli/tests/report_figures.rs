@@ -65,7 +65,15 @@ fn one_panel_per_algorithm_of_the_chosen_environment_and_valid_pdfs() {
     let svg = figure(&out, "three_trajectories.svg");
     assert_eq!(svg.matches(r#"class="panel""#).count(), 3, "{svg}");
     assert!(svg.contains("three: trajectories in generated:1 (environment 1)"));
-    for label in ["x (m)", "y (m)", "bug2", "alg1", "alg2", "hit point", "leave point"] {
+    for label in [
+        "x (m)",
+        "y (m)",
+        "bug2",
+        "alg1",
+        "alg2",
+        "hit point",
+        "leave point",
+    ] {
         assert!(svg.contains(label), "{label}");
     }
     // Deterministic: the same report again gives the same bytes.
@@ -92,7 +100,10 @@ fn one_panel_per_algorithm_of_the_chosen_environment_and_valid_pdfs() {
     if let Some(o) = tool("pdftotext", &[pdf.to_str().unwrap(), "-"]) {
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(o.status.success());
-        assert!(text.contains("x (m)") && text.contains("generated:1 (environment 1)"), "{text}");
+        assert!(
+            text.contains("x (m)") && text.contains("generated:1 (environment 1)"),
+            "{text}"
+        );
     }
     let raw = String::from_utf8_lossy(&std::fs::read(&pdf).unwrap()).into_owned();
     assert!(raw.contains(r"(x \(m\)) Tj"));
@@ -134,7 +145,10 @@ fn env_comes_from_the_study_unless_the_flag_says_otherwise_and_must_exist() {
     assert!(figure(&out, "three_trajectories.svg").contains("(environment 1)"));
     ok(&report(&out, &["--env", "0"]));
     assert!(figure(&out, "three_trajectories.svg").contains("(environment 0)"));
-    for bad in [&["--env", "2"][..], &["--env", "2", "--no-trajectories"][..]] {
+    for bad in [
+        &["--env", "2"][..],
+        &["--env", "2", "--no-trajectories"][..],
+    ] {
         let o = report(&out, bad);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success(), "{err}");
@@ -146,5 +160,8 @@ fn env_comes_from_the_study_unless_the_flag_says_otherwise_and_must_exist() {
     }
     let o = report(&out, &["--format", "svg,png"]);
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.contains("--format") && err.contains("png"), "{err}");
+    assert!(
+        !o.status.success() && err.contains("--format") && err.contains("png"),
+        "{err}"
+    );
 }

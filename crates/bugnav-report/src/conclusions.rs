@@ -207,18 +207,19 @@ pub fn test_claims(study: &Study, rows: &[Row], resamples: u32) -> Vec<Claim> {
             .map(|e| Cells::new(e, rows))
     };
     let mut out = Vec::new();
-    let mut push = |claim: &str, experiment: &str, test: &str, r: Option<(String, f64, Verdict)>| {
-        if let Some((statistic, p_value, verdict)) = r {
-            out.push(Claim {
-                claim: claim.into(),
-                experiment: experiment.into(),
-                test: test.into(),
-                statistic,
-                p_value,
-                verdict,
-            });
-        }
-    };
+    let mut push =
+        |claim: &str, experiment: &str, test: &str, r: Option<(String, f64, Verdict)>| {
+            if let Some((statistic, p_value, verdict)) = r {
+                out.push(Claim {
+                    claim: claim.into(),
+                    experiment: experiment.into(),
+                    test: test.into(),
+                    statistic,
+                    p_value,
+                    verdict,
+                });
+            }
+        };
     let bugs = ["com", "com1", "bug2", "alg1", "alg2"];
 
     if let Some(cells) = find("perfect") {
@@ -264,7 +265,9 @@ pub fn test_claims(study: &Study, rows: &[Row], resamples: u32) -> Vec<Claim> {
             push(
                 "With perfect localisation Com1 and Alg2 (which leave the wall whenever the way is free) have shorter trajectories than Bug2 and Alg1 (which leave only on the M-line) (section 5.1, Fig. 12b)",
                 "perfect",
-                &format!("two-sample bootstrap test of mean length / A*, all runs, {resamples} resamples, two-sided, direction from the sign"),
+                &format!(
+                    "two-sample bootstrap test of mean length / A*, all runs, {resamples} resamples, two-sided, direction from the sign"
+                ),
                 Some((format!("mean difference = {d:.3}"), p, v)),
             );
         }
@@ -453,11 +456,19 @@ mod tests {
         }
         let claims = fp_claims(&s);
         assert_eq!(claims.len(), 2);
-        assert!(claims.iter().all(|c| c.verdict == Verdict::Holds), "{claims:#?}");
+        assert!(
+            claims.iter().all(|c| c.verdict == Verdict::Holds),
+            "{claims:#?}"
+        );
         // Flat data: inconclusive.
-        let flat: Vec<(&str, usize, u64)> =
-            (0..6).flat_map(|c| [("alg1", c, 85), ("alg2", c, 85)]).collect();
-        assert!(fp_claims(&flat).iter().all(|c| c.verdict == Verdict::Inconclusive));
+        let flat: Vec<(&str, usize, u64)> = (0..6)
+            .flat_map(|c| [("alg1", c, 85), ("alg2", c, 85)])
+            .collect();
+        assert!(
+            fp_claims(&flat)
+                .iter()
+                .all(|c| c.verdict == Verdict::Inconclusive)
+        );
         // Alg1 rising and Alg2 falling: both fail.
         let mut s: Vec<(&str, usize, u64)> = Vec::new();
         for c in 0..6 {

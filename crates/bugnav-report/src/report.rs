@@ -680,7 +680,11 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
                     paper_count,
                 );
                 let p2 = (2.0 * t.p_below.min(t.p_above())).min(1.0);
-                if p2.is_nan() { "-".into() } else { format!("{p2:.2e}") }
+                if p2.is_nan() {
+                    "-".into()
+                } else {
+                    format!("{p2:.2e}")
+                }
             },
             if inside { "yes" } else { "no" }.into(),
             paper_median.map_or("-".into(), |(m, _)| fmt(m, 2)),
@@ -768,7 +772,14 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
     let mut conclusions = Table::new(
         "conclusions",
         "The paper's conclusions, tested on this run's data",
-        &["claim", "experiment", "test", "statistic", "p_value", "verdict"],
+        &[
+            "claim",
+            "experiment",
+            "test",
+            "statistic",
+            "p_value",
+            "verdict",
+        ],
     );
     for c in &claims {
         conclusions.rows.push(vec![

@@ -186,13 +186,33 @@ fn proportion_tests_match_the_textbook_formulas() {
     let c = |successes, n| Count { successes, n };
     let t = two_proportion(c(60, 100), c(90, 100));
     close(t.z, -4.898_979_485_566_357_5, 1e-12, "two-proportion z");
-    close(t.p_below, 4.816_785_043_215_45e-7, 1e-18, "two-proportion p");
+    close(
+        t.p_below,
+        4.816_785_043_215_45e-7,
+        1e-18,
+        "two-proportion p",
+    );
     let t = cochran_armitage(&[0.0, 1.0, 2.0], &[c(90, 100), c(80, 100), c(70, 100)]);
     close(t.z, -3.535_533_905_932_737_3, 1e-12, "Cochran-Armitage z");
-    close(t.p_below, 2.034_760_087_224_799_5e-4, 1e-15, "Cochran-Armitage p");
+    close(
+        t.p_below,
+        2.034_760_087_224_799_5e-4,
+        1e-15,
+        "Cochran-Armitage p",
+    );
     let t = drop_difference([c(180, 200), c(120, 200)], [c(180, 200), c(175, 200)]);
-    close(t.z, 5.345_224_838_248_488, 1e-12, "difference-in-differences z");
+    close(
+        t.z,
+        5.345_224_838_248_488,
+        1e-12,
+        "difference-in-differences z",
+    );
     let (_, p) = equivalence(c(360, 400), c(356, 400), 0.1);
     close(p, 1.644_349_925_160_891_8e-5, 1e-15, "TOST p");
-    close(normal_cdf(-1.959_963_984_540_054), 0.025, 1e-15, "normal cdf");
+    close(
+        normal_cdf(-1.959_963_984_540_054),
+        0.025,
+        1e-15,
+        "normal cdf",
+    );
 }

@@ -83,11 +83,7 @@ impl Obstacle {
         };
         let mut s = 0.0;
         for i in 0..n {
-            assert!(
-                o.turn(i) >= 0.0,
-                "not convex at vertex {}",
-                (i + 1) % n
-            );
+            assert!(o.turn(i) >= 0.0, "not convex at vertex {}", (i + 1) % n);
             o.edge_start.push(s);
             s += o.edge(i).norm() + d_ref * o.turn(i);
         }
@@ -142,7 +138,11 @@ impl Obstacle {
     /// length), anticlockwise from the start of the offset of edge 0.
     pub fn point_at(&self, s: f64) -> Vec2 {
         let s = s.rem_euclid(self.length);
-        let i = self.edge_start.iter().rposition(|&e| e <= s).unwrap_or_default();
+        let i = self
+            .edge_start
+            .iter()
+            .rposition(|&e| e <= s)
+            .unwrap_or_default();
         let along = s - self.edge_start[i];
         let len = self.edge(i).norm();
         let n = self.normal(i);
@@ -169,7 +169,13 @@ impl Obstacle {
         let room = breaks
             .iter()
             .map(|&b| if sense > 0.0 { b - u } else { u - b })
-            .chain(breaks.iter().map(|&b| if sense > 0.0 { b + self.length - u } else { u + self.length - b }))
+            .chain(breaks.iter().map(|&b| {
+                if sense > 0.0 {
+                    b + self.length - u
+                } else {
+                    u + self.length - b
+                }
+            }))
             .filter(|&r| r > 1e-12)
             .fold(f64::INFINITY, f64::min);
         s + sense * step.min(room)
@@ -219,7 +225,12 @@ impl Obstacle {
                 let ang = n.cross(w).atan2(n.dot(w)).clamp(0.0, self.turn(i));
                 let radial = n.rotated(ang);
                 let dist = (x - (c + radial * self.d_ref)).norm();
-                offer(dist, self.edge_start[i] + e.norm() + ang * self.d_ref, radial, &mut normals);
+                offer(
+                    dist,
+                    self.edge_start[i] + e.norm() + ang * self.d_ref,
+                    radial,
+                    &mut normals,
+                );
             }
         }
         (normals, nearest)
@@ -269,7 +280,9 @@ impl Obstacle {
         let dir = b - a;
         let (normals, nearest) = self.pieces_at(a);
         if !normals.is_empty() {
-            return self.enters_at(a, dir).then(|| (0.0, nearest.map_or(0.0, |n| n.1)));
+            return self
+                .enters_at(a, dir)
+                .then(|| (0.0, nearest.map_or(0.0, |n| n.1)));
         }
         let mut best: Option<(f64, f64)> = None;
         let mut offer = |t: f64, s: f64| {
@@ -296,7 +309,11 @@ impl Obstacle {
             if self.d_ref > 0.0 {
                 let c = self.v(i + 1);
                 let m = a - c;
-                let (qa, qb, qc) = (dir.norm2(), 2.0 * m.dot(dir), m.norm2() - self.d_ref.powi(2));
+                let (qa, qb, qc) = (
+                    dir.norm2(),
+                    2.0 * m.dot(dir),
+                    m.norm2() - self.d_ref.powi(2),
+                );
                 let disc = qb * qb - 4.0 * qa * qc;
                 if disc >= 0.0 && qa > 0.0 {
                     let t = (-qb - disc.sqrt()) / (2.0 * qa);
@@ -382,7 +399,11 @@ fn straight_until_hit(scene: &Scene, x: &mut Vec2, ds: f64, run: &mut Run) -> Op
     let t = scene.target;
     while (t - *x).norm() > 0.0 {
         let rest = (t - *x).norm();
-        let next = if rest <= ds { t } else { *x + (t - *x) * (ds / rest) };
+        let next = if rest <= ds {
+            t
+        } else {
+            *x + (t - *x) * (ds / rest)
+        };
         let hit = scene
             .obstacles
             .iter()
@@ -487,7 +508,11 @@ pub fn bug1(scene: &Scene, ds: f64) -> Run {
         let p = r2.length;
         let r3 = p - r2_at_q;
         // RETURN the shorter way: forward p - R3, or back R3.
-        let (way, sense) = if p - r3 <= r3 { (p - r3, 1.0) } else { (r3, -1.0) };
+        let (way, sense) = if p - r3 <= r3 {
+            (p - r3, 1.0)
+        } else {
+            (r3, -1.0)
+        };
         let mut ret = Arclength::default();
         ret.update(x);
         while ret.length < way {

@@ -263,17 +263,10 @@ const WITH_DISTANCE: &[NoiseInput] = &[
     NoiseInput::RangeSensors,
     NoiseInput::DistanceToTarget,
 ];
-/// Alg1 and Alg2 read everything, hit-point recognition too.
+/// Alg1 and Alg2 read everything, hit-point recognition too; so do the survey bugs that
+/// match stored points (Bug1, Bug2 with the original semantics, DistBug: the return to H;
+/// Rev1, Rev2: their list of hit points).
 const EVERYTHING: &[NoiseInput] = &NoiseInput::ALL;
-/// The survey bugs that match stored points (Bug1, Bug2 with the original semantics,
-/// DistBug: the return to H; Rev1, Rev2: their list of hit points): everything, as Alg1
-/// and Alg2, hit-point recognition included.
-const WITH_RECOGNITION: &[NoiseInput] = &[
-    NoiseInput::Odometry,
-    NoiseInput::RangeSensors,
-    NoiseInput::DistanceToTarget,
-    NoiseInput::HitPointRecognition,
-];
 /// Pledge and the random walker: the range sensors only (Pledge's preferred heading is
 /// the beacon's bearing at the start, measured from the true pose; headings are
 /// noise-free).
@@ -361,7 +354,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
                 p.seed,
             ))
         },
-        senses: WITH_RECOGNITION,
+        senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "bug2-original",
@@ -373,7 +366,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
                 p.seed,
             ))
         },
-        senses: WITH_RECOGNITION,
+        senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "distbug",
@@ -385,7 +378,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
                 p.seed,
             ))
         },
-        senses: WITH_RECOGNITION,
+        senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "rev1",
@@ -398,7 +391,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
                 p.seed,
             ))
         },
-        senses: WITH_RECOGNITION,
+        senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "rev2",
@@ -411,7 +404,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
                 p.seed,
             ))
         },
-        senses: WITH_RECOGNITION,
+        senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "pledge",
@@ -493,7 +486,10 @@ mod state_size_tests {
             assert_eq!(ALGORITHMS.iter().filter(|b| b.name == a.name).count(), 1);
         }
         for (n, _) in STATE_BYTES {
-            assert!(ALGORITHMS.iter().any(|a| a.name == *n), "{n} is not registered");
+            assert!(
+                ALGORITHMS.iter().any(|a| a.name == *n),
+                "{n} is not registered"
+            );
         }
     }
 }

@@ -19,16 +19,33 @@ fn tolerance(bound: f64, run: &Run) -> f64 {
 /// (jittered regular angles), centred near the M-line.
 #[derive(Clone, Debug)]
 enum Shape {
-    Rect { size: [f64; 2], angle: f64 },
-    Poly { radius: f64, jitter: Vec<f64>, phase: f64 },
+    Rect {
+        size: [f64; 2],
+        angle: f64,
+    },
+    Poly {
+        radius: f64,
+        jitter: Vec<f64>,
+        phase: f64,
+    },
 }
 
 fn arb_shape() -> impl Strategy<Value = Shape> {
     prop_oneof![
-        ((0.8..3.0f64, 0.8..3.0f64), -3.2..3.2f64)
-            .prop_map(|((w, h), angle)| Shape::Rect { size: [w, h], angle }),
-        (0.7..2.0f64, prop::collection::vec(-0.3..0.3f64, 3..9), -3.2..3.2f64)
-            .prop_map(|(radius, jitter, phase)| Shape::Poly { radius, jitter, phase }),
+        ((0.8..3.0f64, 0.8..3.0f64), -3.2..3.2f64).prop_map(|((w, h), angle)| Shape::Rect {
+            size: [w, h],
+            angle
+        }),
+        (
+            0.7..2.0f64,
+            prop::collection::vec(-0.3..0.3f64, 3..9),
+            -3.2..3.2f64
+        )
+            .prop_map(|(radius, jitter, phase)| Shape::Poly {
+                radius,
+                jitter,
+                phase
+            }),
     ]
 }
 
@@ -39,7 +56,11 @@ fn build(shape: &Shape, center: Vec2, d_ref: f64) -> (Obstacle, f64) {
             Obstacle::rectangle(center, *size, *angle, d_ref),
             0.5 * (size[0].hypot(size[1])),
         ),
-        Shape::Poly { radius, jitter, phase } => {
+        Shape::Poly {
+            radius,
+            jitter,
+            phase,
+        } => {
             let n = jitter.len() as f64;
             let v = jitter
                 .iter()
@@ -62,7 +83,9 @@ fn width(o: &Obstacle) -> f64 {
     (0..n)
         .map(|i| {
             let (a, e) = (v[i], v[(i + 1) % n] - v[i]);
-            v.iter().map(|p| e.cross(*p - a).abs() / e.norm()).fold(0.0, f64::max)
+            v.iter()
+                .map(|p| e.cross(*p - a).abs() / e.norm())
+                .fold(0.0, f64::max)
         })
         .fold(f64::INFINITY, f64::min)
         + 2.0 * o.d_ref()
@@ -104,7 +127,9 @@ fn arb_scene(for_bug2: bool) -> impl Strategy<Value = Scene> {
                 let r = r + d_ref;
                 let clear = (s - c).norm() > r + 0.2
                     && (t - c).norm() > r + 0.2
-                    && kept.iter().all(|(_, c2, r2)| (c - *c2).norm() > r + r2 + 0.2);
+                    && kept
+                        .iter()
+                        .all(|(_, c2, r2)| (c - *c2).norm() > r + r2 + 0.2);
                 if clear && latch_can_arm(&o) && (!for_bug2 || match_is_unambiguous(&o, s, t)) {
                     kept.push((o, c, r));
                 }
@@ -161,14 +186,30 @@ fn never_inside(scene: &Scene, run: &Run) -> Result<(), TestCaseError> {
     for (j, &(a, b)) in run.legs.iter().enumerate() {
         for (i, o) in scene.obstacles.iter().enumerate() {
             let depth = deepest(o, a, b);
-            prop_assert!(depth >= -1e-9, "leg {} ({:?} -> {:?}) goes {} m into obstacle {}", j, a, b, -depth, i);
+            prop_assert!(
+                depth >= -1e-9,
+                "leg {} ({:?} -> {:?}) goes {} m into obstacle {}",
+                j,
+                a,
+                b,
+                -depth,
+                i
+            );
         }
     }
     for &(i, h) in &run.hits {
-        prop_assert!(scene.obstacles[i].signed_distance(h).abs() <= 1e-9, "hit {:?} off curve {}", h, i);
+        prop_assert!(
+            scene.obstacles[i].signed_distance(h).abs() <= 1e-9,
+            "hit {:?} off curve {}",
+            h,
+            i
+        );
     }
     for &l in &run.leaves {
-        let on = scene.obstacles.iter().any(|o| o.signed_distance(l).abs() <= 1e-9);
+        let on = scene
+            .obstacles
+            .iter()
+            .any(|o| o.signed_distance(l).abs() <= 1e-9);
         prop_assert!(on, "leave point {:?} on no curve", l);
     }
     Ok(())
@@ -246,7 +287,11 @@ fn check_bug2(scene: &Scene) -> Result<(), TestCaseError> {
     }
     let mut last = d;
     for (hit, leave) in run.hits.iter().zip(&run.leaves) {
-        prop_assert!(off_m_line(*leave) <= 1e-9, "leave {:?} off the M-line", leave);
+        prop_assert!(
+            off_m_line(*leave) <= 1e-9,
+            "leave {:?} off the M-line",
+            leave
+        );
         prop_assert!(dist(hit.1) < last + 1e-9 && dist(*leave) < dist(hit.1));
         last = dist(*leave);
     }
@@ -293,11 +338,22 @@ fn one_box_on_the_m_line() {
             let p = scene.obstacles[0].curve_length();
             let d = distance(&scene);
             let (r1, r2) = (bug1(&scene, DS), bug2(&scene, DS));
-            assert_eq!((r1.outcome, r2.outcome), (Outcome::Reached, Outcome::Reached));
+            assert_eq!(
+                (r1.outcome, r2.outcome),
+                (Outcome::Reached, Outcome::Reached)
+            );
             assert_eq!((r1.hits.len(), r2.hits.len()), (1, 1));
-            assert!(r1.path_length <= d + 1.5 * p + tolerance(d + 1.5 * p, &r1), "{}", r1.path_length);
+            assert!(
+                r1.path_length <= d + 1.5 * p + tolerance(d + 1.5 * p, &r1),
+                "{}",
+                r1.path_length
+            );
             assert!(r1.path_length >= d + p - 2.0 * DS);
-            assert!(r2.path_length <= d + p + tolerance(d + p, &r2), "{}", r2.path_length);
+            assert!(
+                r2.path_length <= d + p + tolerance(d + p, &r2),
+                "{}",
+                r2.path_length
+            );
         }
     }
 }
@@ -314,7 +370,11 @@ fn target_inside_a_box_is_unreachable_for_both() {
     let p = scene.obstacles[0].curve_length();
     let r1 = bug1(&scene, DS);
     assert_eq!(r1.outcome, Outcome::Unreachable);
-    assert!(r1.followed[0] >= p - 2.0 * DS && r1.followed[0] <= 1.5 * p + 4.0 * DS, "{}", r1.followed[0]);
+    assert!(
+        r1.followed[0] >= p - 2.0 * DS && r1.followed[0] <= 1.5 * p + 4.0 * DS,
+        "{}",
+        r1.followed[0]
+    );
     assert_eq!(bug2(&scene, DS).outcome, Outcome::Unreachable);
 }
 
@@ -327,11 +387,20 @@ fn bug2_short_chord_is_a_false_unreachable() {
     let scene = Scene {
         start: Vec2::new(-6.0, 0.0),
         target: Vec2::new(6.0, 0.0),
-        obstacles: vec![Obstacle::rectangle(Vec2::new(0.0, -1.27), [2.0, 2.0], 0.785, 0.0)],
+        obstacles: vec![Obstacle::rectangle(
+            Vec2::new(0.0, -1.27),
+            [2.0, 2.0],
+            0.785,
+            0.0,
+        )],
     };
     let chord = scene.obstacles[0].chord(scene.start, scene.target);
     assert!(chord > 0.0 && chord < MATCH_RADIUS, "chord {chord}");
-    assert!(!match_is_unambiguous(&scene.obstacles[0], scene.start, scene.target));
+    assert!(!match_is_unambiguous(
+        &scene.obstacles[0],
+        scene.start,
+        scene.target
+    ));
     assert_eq!(bug2(&scene, DS).outcome, Outcome::Unreachable);
     assert_eq!(bug1(&scene, DS).outcome, Outcome::Reached);
 }

@@ -48,7 +48,12 @@ fn alg2_reaches_the_goal_in_room_box_at_5_10_and_20_hz_in_about_the_same_time() 
     assert_eq!(at10.outcome, Outcome::ReachedGoal, "{}", at10.reason);
     for rate in RATES {
         let res = run_at(&w, "alg2", rate);
-        assert_eq!(res.outcome, Outcome::ReachedGoal, "{rate} Hz: {}", res.reason);
+        assert_eq!(
+            res.outcome,
+            Outcome::ReachedGoal,
+            "{rate} Hz: {}",
+            res.reason
+        );
         // The same manoeuvres, sampled more or less finely: within 5 % of the 10 Hz time
         // (before the fix, 20 Hz timed out with 44 leaves).
         assert!(
@@ -85,7 +90,10 @@ fn every_bug_reaches_the_goal_in_room_box_at_5_10_and_20_hz() {
 fn mean_var(xs: &[f64]) -> (f64, f64) {
     let n = xs.len() as f64;
     let m = xs.iter().sum::<f64>() / n;
-    (m, xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0))
+    (
+        m,
+        xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0),
+    )
 }
 
 #[test]

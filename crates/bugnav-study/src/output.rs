@@ -232,12 +232,10 @@ pub fn record_batch(rows: &[Row], schema: &Arc<Schema>) -> RecordBatch {
                     Value::Str(s) => s.as_str(),
                     _ => unreachable!("column types follow Row::columns"),
                 }))),
-                DataType::Int64 => {
-                    Arc::new(Int64Array::from_iter_values(cells.map(|v| match v {
-                        Value::I64(x) => *x,
-                        _ => unreachable!("column types follow Row::columns"),
-                    })))
-                }
+                DataType::Int64 => Arc::new(Int64Array::from_iter_values(cells.map(|v| match v {
+                    Value::I64(x) => *x,
+                    _ => unreachable!("column types follow Row::columns"),
+                }))),
                 DataType::Float64 => {
                     Arc::new(Float64Array::from_iter_values(cells.map(|v| match v {
                         Value::F64(x) => *x,
@@ -486,7 +484,9 @@ fn trajectory_batch(samples: &[Sample], schema: &Arc<Schema>) -> RecordBatch {
         Arc::new(Float64Array::from_iter_values(samples.iter().map(f)))
     };
     let columns: Vec<ArrayRef> = vec![
-        Arc::new(Int64Array::from_iter_values(samples.iter().map(|p| i64::from(p.tick)))),
+        Arc::new(Int64Array::from_iter_values(
+            samples.iter().map(|p| i64::from(p.tick)),
+        )),
         float(|p| p.time),
         float(|p| p.pose.position.x),
         float(|p| p.pose.position.y),
@@ -494,11 +494,17 @@ fn trajectory_batch(samples: &[Sample], schema: &Arc<Schema>) -> RecordBatch {
         float(|p| p.estimate.x),
         float(|p| p.estimate.y),
         float(|p| p.range),
-        Arc::new(StringArray::from_iter_values(samples.iter().map(|p| p.state))),
-        Arc::new(StringArray::from_iter_values(samples.iter().map(events_text))),
+        Arc::new(StringArray::from_iter_values(
+            samples.iter().map(|p| p.state),
+        )),
+        Arc::new(StringArray::from_iter_values(
+            samples.iter().map(events_text),
+        )),
         float(|p| p.cmd.v),
         float(|p| p.cmd.w),
-        Arc::new(Int64Array::from_iter_values(samples.iter().map(|p| i64::from(p.blocked)))),
+        Arc::new(Int64Array::from_iter_values(
+            samples.iter().map(|p| i64::from(p.blocked)),
+        )),
     ];
     RecordBatch::try_new(schema.clone(), columns).expect("columns match the schema")
 }

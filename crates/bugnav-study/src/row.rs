@@ -166,8 +166,9 @@ impl Row {
             other => Err(RowError(format!("expected text, found {other:?}"))),
         };
         let u = |v: Value| match v {
-            Value::I64(x) => u64::try_from(x)
-                .map_err(|_| RowError(format!("expected a count, found {x}"))),
+            Value::I64(x) => {
+                u64::try_from(x).map_err(|_| RowError(format!("expected a count, found {x}")))
+            }
             other => Err(RowError(format!("expected an integer, found {other:?}"))),
         };
         let seed = |v: Value| match v {

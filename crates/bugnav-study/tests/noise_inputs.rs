@@ -11,7 +11,9 @@
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
 use bugnav_env::generator::{GeneratorParams, generate};
 use bugnav_sim::episode::{EpisodeConfig, run_episode};
-use bugnav_sim::registry::{ALGORITHMS, AlgorithmInfo, ControllerParams, NOISE_SETTINGS, NoiseInput};
+use bugnav_sim::registry::{
+    ALGORITHMS, AlgorithmInfo, ControllerParams, NOISE_SETTINGS, NoiseInput,
+};
 use bugnav_sim::{Map, World};
 use bugnav_study::study::{AXES, NoiseLevels};
 
@@ -90,7 +92,10 @@ fn behaviour(world: &World, algo: &AlgorithmInfo, levels: &NoiseLevels) -> Behav
 #[test]
 fn every_setting_of_the_studies_is_in_the_registry_s_table() {
     let keys: Vec<&str> = NOISE_SETTINGS.iter().map(|s| s.key).collect();
-    assert_eq!(keys, AXES, "the registry's NOISE_SETTINGS and the study's AXES");
+    assert_eq!(
+        keys, AXES,
+        "the registry's NOISE_SETTINGS and the study's AXES"
+    );
 }
 
 #[test]
@@ -106,8 +111,7 @@ fn the_registry_s_senses_table_matches_what_the_runs_show() {
             let mut differing = 0;
             for setting in NOISE_SETTINGS.iter().filter(|s| s.input == input) {
                 let mut values = [0.0; 8];
-                values[AXES.iter().position(|k| *k == setting.key).unwrap()] =
-                    strong(setting.key);
+                values[AXES.iter().position(|k| *k == setting.key).unwrap()] = strong(setting.key);
                 let levels = NoiseLevels::from_values(values);
                 let d = worlds
                     .iter()

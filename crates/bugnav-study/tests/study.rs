@@ -208,7 +208,10 @@ fn a_stopped_sweep_leaves_valid_files_holding_a_prefix() {
     let lines = |rows: &[bugnav_study::row::Row]| -> Vec<String> {
         rows.iter().map(bugnav_study::output::csv_line).collect()
     };
-    assert_eq!(lines(&stopped.rows), lines(&all.rows[..stopped.written as usize]));
+    assert_eq!(
+        lines(&stopped.rows),
+        lines(&all.rows[..stopped.written as usize])
+    );
     let csv = std::fs::read_to_string(part.join("runs.csv")).unwrap();
     let full_csv = std::fs::read_to_string(full.join("runs.csv")).unwrap();
     assert!(full_csv.starts_with(&csv));
@@ -335,7 +338,10 @@ fn map_sets_add_disjoint_seed_sets_and_leave_the_first_set_as_it_was() {
         names,
         [0, 1, 2, 1000, 1001, 1002, 2000, 2001, 2002].map(|s| format!("generated:{s}"))
     );
-    assert_eq!((0..9).map(|i| e.map_set(i)).collect::<Vec<_>>(), [0, 0, 0, 1, 1, 1, 2, 2, 2]);
+    assert_eq!(
+        (0..9).map(|i| e.map_set(i)).collect::<Vec<_>>(),
+        [0, 0, 0, 1, 1, 1, 2, 2, 2]
+    );
     // Set 0 of the scaled study is the unscaled study, row for row (same seeds, same
     // environments); sets 1 and 2 run other maps.
     let (a, b) = (tmp("sets-one"), tmp("sets-three"));
@@ -358,13 +364,22 @@ fn map_sets_add_disjoint_seed_sets_and_leave_the_first_set_as_it_was() {
     assert_eq!(first, base);
     assert!(rb.rows.iter().any(|r| r.environment == "generated:2002"));
     for (text, message) in [
-        (format!("map_sets = 0\n{SMALL}"), "map_sets: must be 1 to 1000, found 0"),
         (
-            format!("map_sets = 2\n{}", SMALL.replace("{ generated = 3 }", "{ folder = \".\" }")),
+            format!("map_sets = 0\n{SMALL}"),
+            "map_sets: must be 1 to 1000, found 0",
+        ),
+        (
+            format!(
+                "map_sets = 2\n{}",
+                SMALL.replace("{ generated = 3 }", "{ folder = \".\" }")
+            ),
             "map_sets = 2 needs generated environments",
         ),
         (
-            format!("map_sets = 2\n{}", SMALL.replace("generated = 3", "generated = 1001")),
+            format!(
+                "map_sets = 2\n{}",
+                SMALL.replace("generated = 3", "generated = 1001")
+            ),
             "at most 1000 environments per set",
         ),
     ] {

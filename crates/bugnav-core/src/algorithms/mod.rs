@@ -87,7 +87,10 @@ pub const STATE_BYTES: &[(&str, usize)] = {
 
 /// The state size of a registered behaviour, bytes (see [`STATE_BYTES`]).
 pub fn state_bytes(name: &str) -> Option<usize> {
-    STATE_BYTES.iter().find(|(n, _)| *n == name).map(|(_, b)| *b)
+    STATE_BYTES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, b)| *b)
 }
 
 #[cfg(test)]

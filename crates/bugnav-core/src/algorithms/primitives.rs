@@ -12,7 +12,9 @@ use super::common::REVERSAL_ANGLE;
 use crate::controller::Twist;
 use crate::geometry::{Vec2, wrap_angle};
 use crate::sensors::Side;
-use crate::sensors::{MAX_RANGE, RAY_ANGLES, Range, Scan, WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START};
+use crate::sensors::{
+    MAX_RANGE, RAY_ANGLES, Range, Scan, WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START,
+};
 use crate::wall_follower::WallFollowerParams;
 
 /// Default tolerance of [`MLineCrossing`] around the line itself, m.
@@ -183,7 +185,11 @@ pub fn free_range(scan: &Scan, bearing: f64) -> Option<f64> {
     };
     if bearing.abs() <= WEDGE_HALF_ANGLE {
         let mut free = MAX_RANGE;
-        let wedge = RAY_ANGLES.iter().enumerate().skip(WEDGE_START).take(WEDGE_LEN);
+        let wedge = RAY_ANGLES
+            .iter()
+            .enumerate()
+            .skip(WEDGE_START)
+            .take(WEDGE_LEN);
         for (i, angle) in wedge {
             let r = reading(i);
             let half = libm::asin((CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0));

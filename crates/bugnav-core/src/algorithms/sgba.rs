@@ -317,7 +317,11 @@ mod tests {
             (None, None, Right, true, Left),
         ];
         for (l, r, prev, flag, want) in cases {
-            assert_eq!(choose_side(l, r, prev, flag), want, "{l:?} {r:?} {prev:?} {flag}");
+            assert_eq!(
+                choose_side(l, r, prev, flag),
+                want,
+                "{l:?} {r:?} {prev:?} {flag}"
+            );
         }
     }
 
