@@ -276,6 +276,19 @@ const RANGES_ONLY: &[NoiseInput] = &[NoiseInput::RangeSensors];
 const RANGES_AND_INTENSITY: &[NoiseInput] =
     &[NoiseInput::RangeSensors, NoiseInput::DistanceToTarget];
 
+/// A bug that matches stored points, built the one way they all are: the bugs' follower
+/// constants, the recognition failures per tick, the run's seed.
+fn matching_bug<C: Controller + Send + 'static>(
+    p: &ControllerParams,
+    new: fn(WallFollowerParams, RecognitionFailures, u64) -> C,
+) -> BoxedController {
+    Box::new(new(
+        p.follower(WallFollowerParams::BUGS),
+        p.recognition_per_tick(),
+        p.seed,
+    ))
+}
+
 /// Every registered behaviour, in the order `bugnav algos` lists them.
 pub const ALGORITHMS: &[AlgorithmInfo] = &[
     AlgorithmInfo {
@@ -323,61 +336,31 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
     AlgorithmInfo {
         name: "alg1",
         summary: "Alg1: Bug2 that reverses its wall-following direction at a stored hit point",
-        build: |p| {
-            Box::new(Alg1::new(
-                p.follower(WallFollowerParams::BUGS),
-                p.recognition_per_tick(),
-                p.seed,
-            ))
-        },
+        build: |p| matching_bug(p, Alg1::new),
         senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "alg2",
         summary: "Alg2: Com1 that reverses its wall-following direction at a stored hit point",
-        build: |p| {
-            Box::new(Alg2::new(
-                p.follower(WallFollowerParams::BUGS),
-                p.recognition_per_tick(),
-                p.seed,
-            ))
-        },
+        build: |p| matching_bug(p, Alg2::new),
         senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "bug1",
         summary: "Bug1: go round the whole obstacle, return the shorter way to its point closest to the target, leave there; unreachable if blocked there (docs/survey.md) [adaptation: hit at d_ref + 0.1, loop closed by a 0.5 m match (recognition failures act on it), arrival at Q by arclength and range]",
-        build: |p| {
-            Box::new(Bug1::new(
-                p.follower(WallFollowerParams::BUGS),
-                p.recognition_per_tick(),
-                p.seed,
-            ))
-        },
+        build: |p| matching_bug(p, Bug1::new),
         senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "bug2-original",
         summary: "Bug2 as Lumelsky defined it: leave on the M-line closer than H only if the way to the target is free; unreachable back at H (docs/survey.md) [adaptation: sign-change M-line, free = no hit after turning to the target]",
-        build: |p| {
-            Box::new(Bug2Original::new(
-                p.follower(WallFollowerParams::BUGS),
-                p.recognition_per_tick(),
-                p.seed,
-            ))
-        },
+        build: |p| matching_bug(p, Bug2Original::new),
         senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "distbug",
         summary: "DistBug (basic): leave when the free range towards the target promises a point STEP closer than any on this boundary; side from the wall's slope; unreachable back at H (docs/survey.md) [adaptation: free range only in the wedge or side rays, counted from the hit distance; reconstruction: STEP = 0.5 m]",
-        build: |p| {
-            Box::new(DistBug::new(
-                p.follower(WallFollowerParams::BUGS),
-                p.recognition_per_tick(),
-                p.seed,
-            ))
-        },
+        build: |p| matching_bug(p, DistBug::new),
         senses: EVERYTHING,
     },
     AlgorithmInfo {
