@@ -143,9 +143,11 @@ fn pledge_escapes_the_spiral_room_where_the_plain_wall_follower_circles() {
 }
 
 #[test]
-fn rev1_and_rev2_cross_the_comb() {
+fn distbug_rev1_and_rev2_cross_the_comb() {
+    // The comb is this project's scene of the paper's Fig. 6 kind, the one it draws
+    // for DistBug, Rev1 and Rev2: a long wall with pockets across the M-line.
     let w = world("reversal");
-    for algo in ["rev1", "rev2"] {
+    for algo in ["distbug", "rev1", "rev2"] {
         let res = run(&w, algo);
         println!(
             "{algo}: {:?} in {:.1} s, path {:.2} m, {} hits, {} reversals",
