@@ -241,14 +241,9 @@ impl NoiseStreams {
         }
     }
 
-    /// The perceived range to the target.
-    pub fn distance(&mut self, range: f64) -> f64 {
-        range + self.distance_error()
-    }
-
     /// This tick's distance-to-target error, m (0 without that noise): one draw, so that
-    /// the estimated range and the beacon's range of a tick can carry the same error.
-    /// `range + distance_error()` is bit for bit [`NoiseStreams::distance`].
+    /// the estimated range and the beacon's range of a tick carry the same error. The
+    /// perceived range is `range + distance_error()`.
     pub fn distance_error(&mut self) -> f64 {
         if self.model.distance_sigma > 0.0 {
             self.model.distance_sigma * self.distance.next_normal()
@@ -364,7 +359,7 @@ mod tests {
             ..Default::default()
         };
         let mut s = NoiseStreams::new(model, 3);
-        let xs: Vec<f64> = (0..100_000).map(|_| s.distance(5.0)).collect();
+        let xs: Vec<f64> = (0..100_000).map(|_| 5.0 + s.distance_error()).collect();
         let (m, sd) = mean_sd(&xs);
         assert!(
             (m - 5.0).abs() < 0.03 && (sd - 2.0).abs() < 0.03,

@@ -366,27 +366,15 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
     AlgorithmInfo {
         name: "rev1",
         summary: "Rev1: Alg1 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test, a false-positive revisit keeps the last side]",
-        build: |p| {
-            Box::new(Rev1::new(
-                p.follower(WallFollowerParams::BUGS),
-                Side::Left,
-                p.recognition_per_tick(),
-                p.seed,
-            ))
-        },
+        // The first hit point is followed with the wall on the left.
+        build: |p| matching_bug(p, |f, r, seed| Rev1::new(f, Side::Left, r, seed)),
         senses: EVERYTHING,
     },
     AlgorithmInfo {
         name: "rev2",
         summary: "Rev2: Alg2 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test, a false-positive revisit keeps the last side; adaptation: free = the free range towards the target, not the wall-side ray]",
-        build: |p| {
-            Box::new(Rev2::new(
-                p.follower(WallFollowerParams::BUGS),
-                Side::Left,
-                p.recognition_per_tick(),
-                p.seed,
-            ))
-        },
+        // The first hit point is followed with the wall on the left.
+        build: |p| matching_bug(p, |f, r, seed| Rev2::new(f, Side::Left, r, seed)),
         senses: EVERYTHING,
     },
     AlgorithmInfo {
