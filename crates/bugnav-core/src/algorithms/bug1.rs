@@ -38,11 +38,9 @@
 //! The false-negative draw is held from the hit, as Alg1's per-segment model has it.
 
 use super::BEARING_TOLERANCE;
-use super::com::HIT_MARGIN;
-use super::common::{
-    Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards, wall_distance,
-};
+use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
 use super::primitives::{Arclength, StoredPoint, Turnaround};
+use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
@@ -194,7 +192,7 @@ impl Controller for Bug1 {
     /// latest [`RETURN_LATE`] after it.
     fn step(&mut self, obs: &Observation) -> Twist {
         let p = *self.follower.params();
-        let d_hit = p.d_ref + HIT_MARGIN;
+        let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {
             return Twist::STOP;
@@ -204,8 +202,7 @@ impl Controller for Bug1 {
             State::RotateToGoal => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     // The reachability test, right after turning towards the target at Q.
-                    if self.leaving.is_some() && wall_distance(&obs.scan, &mut self.ransac) < d_hit
-                    {
+                    if self.leaving.is_some() && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                         self.give_up();
                         return Twist::STOP;
                     }
@@ -218,7 +215,7 @@ impl Controller for Bug1 {
                 {
                     self.leaving = None;
                 }
-                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     if self.leaving.is_some() {
                         self.give_up();
                         return Twist::STOP;

@@ -35,11 +35,9 @@
 //! the hit, as Alg1's per-segment model has it.
 
 use super::BEARING_TOLERANCE;
-use super::com::HIT_MARGIN;
-use super::common::{
-    Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards, wall_distance,
-};
+use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint};
+use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
@@ -132,7 +130,7 @@ impl Controller for Bug2Original {
     fn step(&mut self, obs: &Observation) -> Twist {
         const SIDE: Side = Side::Left;
         let p = *self.follower.params();
-        let d_hit = p.d_ref + HIT_MARGIN;
+        let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {
             return Twist::STOP;
@@ -148,7 +146,7 @@ impl Controller for Bug2Original {
                 }
             }
             State::Forward => {
-                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.hit = StoredPoint::new(x);
                     self.hit_range = obs.target.range;
                     self.recognition.start_segment();
@@ -177,7 +175,7 @@ impl Controller for Bug2Original {
             State::CheckLeave => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.follower.restart();
-                    if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                    if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                         // The line towards the target enters the obstacle here: keep
                         // following, with the same H.
                         self.blocked_at = Some(x);

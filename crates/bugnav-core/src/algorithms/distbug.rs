@@ -37,8 +37,8 @@
 //! the hit, as Alg1's per-segment model has it.
 
 use super::BEARING_TOLERANCE;
-use super::com::HIT_MARGIN;
 use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
+use super::primitives::hit_distance;
 use super::primitives::{StoredPoint, free_range};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
@@ -140,7 +140,7 @@ impl DistBug {
 impl Controller for DistBug {
     fn step(&mut self, obs: &Observation) -> Twist {
         let p = *self.follower.params();
-        let d_hit = p.d_ref + HIT_MARGIN;
+        let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {
             return Twist::STOP;

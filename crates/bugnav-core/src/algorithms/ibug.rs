@@ -27,8 +27,8 @@
 //! left-handed, always.
 
 use super::BEARING_TOLERANCE;
-use super::com::HIT_MARGIN;
-use super::common::{Phase, stream_seeds, wall_distance};
+use super::common::{Phase, stream_seeds};
+use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::rng::Pcg32;
 use crate::sensors::Side;
@@ -125,17 +125,17 @@ impl Controller for IBug {
         let p = *self.follower.params();
         self.events = Events::NONE;
         let i = obs.beacon.intensity;
-        let d_hit = p.d_ref + HIT_MARGIN;
+        let d_hit = hit_distance(&p);
         match self.phase.state {
             State::FaceBeacon => {
                 if libm::fabs(obs.beacon.bearing) < BEARING_TOLERANCE {
                     self.phase.enter(State::Go, obs.tick);
-                } else if obs.tick > 0 && wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                } else if obs.tick > 0 && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.hit(i, obs.tick);
                 }
             }
             State::Go => {
-                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.hit(i, obs.tick);
                 }
             }

@@ -28,9 +28,9 @@
 //! heading at the hit, so the spiral and G traps are escaped as before.
 
 use super::BEARING_TOLERANCE;
-use super::com::HIT_MARGIN;
-use super::common::{Phase, stream_seeds, wall_distance};
+use super::common::{Phase, stream_seeds};
 use super::primitives::free_range;
+use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::wrap_angle;
 use crate::rng::Pcg32;
@@ -115,7 +115,7 @@ impl Controller for Pledge {
             self.preferred = wrap_angle(obs.heading + obs.beacon.bearing);
         }
         let off = wrap_angle(self.preferred - obs.heading); // theta_p relative to the heading
-        let d_hit = p.d_ref + HIT_MARGIN;
+        let d_hit = hit_distance(&p);
         match self.phase.state {
             State::TurnToHeading => {
                 if libm::fabs(off) < BEARING_TOLERANCE {
@@ -123,7 +123,7 @@ impl Controller for Pledge {
                 }
             }
             State::Go => {
-                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.turned = 0.0;
                     self.last_heading = obs.heading;
                     self.events.hit = true;

@@ -8,9 +8,11 @@
 //! follow their original papers, adapted to the robot as documented in each file.
 //! Heap-free and `no_std`, like the rest of the core.
 
-use super::common::REVERSAL_ANGLE;
+use super::com::HIT_MARGIN;
+use super::common::{REVERSAL_ANGLE, wall_distance};
 use crate::controller::Twist;
 use crate::geometry::{Vec2, wrap_angle};
+use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::sensors::{
     MAX_RANGE, RAY_ANGLES, Range, Scan, WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START,
@@ -245,4 +247,26 @@ impl Turnaround {
     pub fn twist(&self, p: &WallFollowerParams) -> Twist {
         Twist::new(0.0, p.turn_rate * self.side.sign())
     }
+}
+
+/// The hit threshold of the survey's bugs, m: one for all of them, the paper bugs' d_ref
+/// plus their 0.1 m margin (docs/survey.md, "Hit").
+pub fn hit_distance(params: &WallFollowerParams) -> f64 {
+    params.d_ref + HIT_MARGIN
+}
+
+/// The hit test (docs/survey.md, "Hit"): the RANSAC distance of the wall ahead is below
+/// `d_hit`. Right after turning towards the target at a leave point it is the
+/// blocked-after-rotation check ("Blocked after rotation"): the straight way to the
+/// target enters the obstacle here.
+///
+/// ```
+/// use bugnav_core::{rng::Pcg32, sensors::{Scan, Range}, algorithms::primitives::wall_ahead};
+/// let mut scan = Scan::open();
+/// assert!(!wall_ahead(&scan, &mut Pcg32::new(1), 0.5));
+/// for r in &mut scan.rays[4..24] { *r = Range::Hit(0.3); }
+/// assert!(wall_ahead(&scan, &mut Pcg32::new(1), 0.5));
+/// ```
+pub fn wall_ahead(scan: &Scan, rng: &mut Pcg32, d_hit: f64) -> bool {
+    wall_distance(scan, rng) < d_hit
 }

@@ -21,8 +21,8 @@
 //! [`Pcg32`] seeded from the controller's seed.
 
 use super::BEARING_TOLERANCE;
-use super::com::HIT_MARGIN;
 use super::common::{Phase, stream_seeds};
+use super::primitives::hit_distance;
 use crate::controller::{Controller, Observation, Twist};
 use crate::geometry::wrap_angle;
 use crate::rng::Pcg32;
@@ -95,7 +95,7 @@ impl RandomWalk {
 impl Controller for RandomWalk {
     fn step(&mut self, obs: &Observation) -> Twist {
         let p = self.params;
-        let d_hit = p.d_ref + HIT_MARGIN;
+        let d_hit = hit_distance(&p);
         let nearest = obs.scan.closest_in_wedge();
         match self.phase.state {
             State::Forward => {

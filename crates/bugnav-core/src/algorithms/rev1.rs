@@ -36,13 +36,13 @@
 
 use super::BEARING_TOLERANCE;
 use super::alg1::LEAVE_MARGIN;
-use super::com::HIT_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
     HitPoint, Phase, Recognition, RecognitionFailures, away_from, start_as_hit_point, stream_seeds,
-    turn_towards, wall_distance,
+    turn_towards,
 };
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint, Turnaround};
+use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
@@ -297,7 +297,7 @@ impl Controller for Rev1 {
             self.m_line = MLineCrossing::new(obs.position, target, M_LINE_EPSILON);
             self.hit = start_as_hit_point(obs.position, obs.target.range);
         }
-        let d_hit = p.d_ref + HIT_MARGIN;
+        let d_hit = hit_distance(&p);
         match self.phase.state {
             State::RotateToGoal => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
@@ -305,7 +305,7 @@ impl Controller for Rev1 {
                 }
             }
             State::Forward => {
-                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     let blocked = self
                         .leave_point
                         .is_some_and(|l| (obs.position - l).norm() < MATCH_RADIUS);

@@ -31,13 +31,13 @@
 //! until the time limit (docs/survey.md, "Rev1 and Rev2").
 
 use super::BEARING_TOLERANCE;
-use super::com::{HIT_MARGIN, LEAVE_MARGIN};
+use super::com::LEAVE_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
     CornerTurn, HitPoint, Phase, RecognitionFailures, away_from, start_as_hit_point, stream_seeds,
-    wall_distance,
 };
 use super::primitives::free_range;
+use super::primitives::{hit_distance, wall_ahead};
 use super::rev1::RevCore;
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -124,19 +124,18 @@ impl Controller for Rev2 {
         if obs.tick == 0 {
             self.hit = start_as_hit_point(obs.position, obs.target.range);
         }
-        let d_hit = p.d_ref + HIT_MARGIN;
+        let d_hit = hit_distance(&p);
         match self.phase.state {
             State::RotateToGoal => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.first_rotation = false;
                     self.phase.enter(State::Forward, obs.tick);
-                } else if !self.first_rotation && wall_distance(&obs.scan, &mut self.ransac) < d_hit
-                {
+                } else if !self.first_rotation && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.phase.enter(State::WallFollowing, obs.tick);
                 }
             }
             State::Forward => {
-                if wall_distance(&obs.scan, &mut self.ransac) < d_hit {
+                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.hit = HitPoint {
                         position: obs.position,
                         range: obs.target.range,
