@@ -114,6 +114,70 @@ fn every_example_run_s_trajectory_and_picture_are_unchanged() {
     let _ = std::fs::remove_dir_all(&root);
 }
 
+/// The wedge-robot runs of every behaviour registered before the omnidirectional sensor
+/// (issue 13) on every example map, except those [`PINNED_ALGOS`] x [`PINNED_MAPS`]
+/// already pins: the survey's first bugs everywhere, the paper's six on the maps added
+/// since. Taken from a release build of the commit before the sensor work.
+const PINNED_SURVEY_ALGOS: [&str; 15] = [
+    "wf",
+    "com",
+    "com1",
+    "bug2",
+    "alg1",
+    "alg2",
+    "bug1",
+    "bug2-original",
+    "distbug",
+    "rev1",
+    "rev2",
+    "pledge",
+    "random-walk",
+    "ibug",
+    "sgba",
+];
+
+#[test]
+fn every_other_wedge_robot_run_is_unchanged() {
+    let root = tmp("pinned-wedge");
+    let mut maps: Vec<_> = sorted_files(Path::new(&repo("examples/maps")));
+    maps.retain(|m| m.extension().is_some_and(|e| e == "toml"));
+    assert_eq!(maps.len(), 9, "the example maps changed: {maps:?}");
+    let mut files = Vec::new();
+    for map in &maps {
+        let stem = map.file_name().unwrap().to_string_lossy().to_string();
+        for algo in PINNED_SURVEY_ALGOS {
+            if PINNED_ALGOS.contains(&algo) && PINNED_MAPS.contains(&stem.as_str()) {
+                continue;
+            }
+            let out = root.join(format!("{stem}-{algo}"));
+            ok(&bugnav(&[
+                "run",
+                "--map",
+                map.to_str().unwrap(),
+                "--algo",
+                algo,
+                "--seed",
+                "7",
+                "--out",
+                out.to_str().unwrap(),
+            ]));
+            files.push(out.join("trajectory.csv"));
+            files.push(out.join("run.svg"));
+        }
+    }
+    assert_eq!(files.len(), 2 * (9 * 15 - 30));
+    let got = hash_files(&files);
+    assert_eq!(
+        got, PINNED_WEDGE_RUNS,
+        "a wedge-robot trajectory or picture of `bugnav run` changed: {got:#018x}"
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// trajectory.csv and run.svg of `run --map M --algo A --seed 7` over the pairs of
+/// [`every_other_wedge_robot_run_is_unchanged`].
+const PINNED_WEDGE_RUNS: u64 = 0xb8f8_1e2f_d3b0_3cef;
+
 /// runs.csv, runs.parquet, trajectories of `sweep examples/studies/smoke.toml --trajectories`.
 const PINNED_SMOKE: [u64; 3] = [
     0x0f7a_8ab7_f8aa_f310,

@@ -1,7 +1,7 @@
 //! The one interface every behaviour implements and the simulator drives.
 
 use crate::geometry::Vec2;
-use crate::sensors::Scan;
+use crate::sensors::{Range, Scan};
 
 /// A motion command in the authors' "twist units" (docs/as-run.md section 1.1).
 ///
@@ -68,12 +68,21 @@ impl BeaconReading {
 }
 
 /// Everything a controller sees in one control tick.
+///
+/// Two robots exist (docs/survey.md, "The two sensors"): the paper's, whose 24 rays are
+/// [`Observation::scan`] and whose `ring` is empty; and the omnidirectional one, whose N
+/// rays evenly over 360 degrees are `ring` (ray `j` at
+/// [`crate::sensors::ring_angle`]`(j, N)`) and whose `scan` is that ring seen at the
+/// layout's angles ([`Scan::from_ring`]), so that the wall follower runs on both.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Observation {
+pub struct Observation<'a> {
     /// Control tick counter, starting at 0 for the first tick of a run.
     pub tick: u32,
-    /// The 24 range readings.
+    /// The 24 range readings of the paper's layout.
     pub scan: Scan,
+    /// The omnidirectional ring's readings, ray 0 straight ahead, anticlockwise; empty
+    /// on the paper's robot.
+    pub ring: &'a [Range],
     /// Heading, rad, in (-pi, pi]. The authors read it from ARGoS's positioning
     /// sensor, i.e. noise-free.
     pub heading: f64,
@@ -85,13 +94,14 @@ pub struct Observation {
     pub beacon: BeaconReading,
 }
 
-impl Observation {
-    /// An observation in open space, heading 0, target 10 m straight ahead: handy for
-    /// examples and tests.
+impl Observation<'static> {
+    /// An observation in open space, heading 0, target 10 m straight ahead, on the
+    /// paper's robot: handy for examples and tests.
     pub const fn empty() -> Self {
         Self {
             tick: 0,
             scan: Scan::open(),
+            ring: &[],
             heading: 0.0,
             position: Vec2::ZERO,
             target: TargetReading {

@@ -70,6 +70,32 @@ pub const RAY_ANGLES: [f64; NUM_RAYS] = {
     a
 };
 
+/// Body radius of the FootBot the layouts are written for, m: every ray starts on the
+/// body's surface, so a point seen at range `r` along a ray of world angle `a` lies at
+/// `position + (BODY_RADIUS + r) * (cos a, sin a)`.
+pub const BODY_RADIUS: f64 = 0.085;
+
+/// Rays of the omnidirectional ring unless the run says otherwise: 120, a 3 degree step,
+/// about the wedge's 3.14 (docs/survey.md, "The two sensors").
+pub const OMNI_DEFAULT_RAYS: usize = 120;
+/// Fewest rays an omnidirectional ring may have: six, one every 60 degrees.
+pub const OMNI_MIN_RAYS: usize = 6;
+/// Most rays an omnidirectional ring may have: 3600, a tenth of a degree.
+pub const OMNI_MAX_RAYS: usize = 3600;
+
+/// Angle of ray `j` of an omnidirectional ring of `n` rays relative to the heading, rad
+/// in (-pi, pi]: ray 0 straight ahead, the others evenly anticlockwise.
+///
+/// ```
+/// use bugnav_core::sensors::ring_angle;
+/// assert_eq!(ring_angle(0, 120), 0.0);
+/// assert!((ring_angle(30, 120) - core::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// assert!((ring_angle(90, 120) + core::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// ```
+pub fn ring_angle(j: usize, n: usize) -> f64 {
+    crate::geometry::wrap_angle(core::f64::consts::TAU * j as f64 / n as f64)
+}
+
 /// One range reading: a distance from the robot's surface to the first wall along the
 /// ray, or explicitly nothing within [`MAX_RANGE`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -173,5 +199,48 @@ impl Scan {
     /// Front (+/-30 degree) ray reading (as-run value) for the given wall side.
     pub fn front(&self, side: Side) -> f64 {
         self.rays[side.front_ray()].as_run()
+    }
+
+    /// The layout's 24 readings as an omnidirectional ring (rays at [`ring_angle`]) sees
+    /// them, so that the wall follower and the hit test, written for the layout, run on
+    /// the ring robot too (docs/survey.md, "The two sensors"). Each layout ray between
+    /// ring rays `j` and `j + 1` reads the two interpolated by angle when both see a wall
+    /// (within a few centimetres of the true range for a wall at the ring's 3 degree
+    /// step), else the nearer ray's reading; a layout angle on a ring ray reads that ray.
+    /// An empty ring gives the open scan.
+    ///
+    /// ```
+    /// use bugnav_core::sensors::{Scan, Range, LEFT};
+    /// let mut ring = [Range::OutOfRange; 120];
+    /// ring[30] = Range::Hit(0.3); // straight to the left
+    /// let scan = Scan::from_ring(&ring);
+    /// assert_eq!(scan.rays[LEFT], Range::Hit(0.3));
+    /// assert_eq!(scan.rays[0], Range::OutOfRange);
+    /// ```
+    pub fn from_ring(ring: &[Range]) -> Scan {
+        let mut scan = Scan::open();
+        let n = ring.len();
+        if n == 0 {
+            return scan;
+        }
+        let step = core::f64::consts::TAU / n as f64;
+        for (r, angle) in scan.rays.iter_mut().zip(RAY_ANGLES) {
+            let a = if angle < 0.0 {
+                angle + core::f64::consts::TAU
+            } else {
+                angle
+            };
+            let u = a / step;
+            let j0 = (libm::floor(u) as usize) % n;
+            let j1 = (j0 + 1) % n;
+            let f = u - libm::floor(u);
+            *r = match (ring[j0], ring[j1]) {
+                _ if f < 1e-9 => ring[j0],
+                (Range::Hit(a), Range::Hit(b)) => Range::Hit(a + f * (b - a)),
+                _ if f < 0.5 => ring[j0],
+                _ => ring[j1],
+            };
+        }
+        scan
     }
 }

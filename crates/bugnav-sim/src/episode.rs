@@ -7,7 +7,8 @@
 //!    occlusion-checked and went stale (never reset between runs); the paper's success
 //!    metric used the true distance, and so does bugnav (as-run 1.3, 10.18);
 //! 2. odometry integrates the previous command (see [`crate::odometry`]), with its noise;
-//! 3. the sensors scan from the true pose (with range noise, if any);
+//! 3. the sensors scan from the true pose (with range noise, if any): the paper's
+//!    24 rays, or the omnidirectional ring ([`EpisodeConfig::sensor`]);
 //! 4. the controller gets an [`Observation`] whose target range and bearing come from
 //!    the *estimated* position (the range with distance-to-target noise, if any), plus
 //!    a beacon reading (IBug's intensity and bearing) from the *true* pose, whose range
@@ -21,7 +22,7 @@ use crate::geometry::Vec2;
 use crate::noise::{NoiseModel, NoiseStreams};
 use crate::odometry::DeadReckoning;
 use crate::robot::{Pose, RobotParams};
-use crate::sensors::RangeSensors;
+use crate::sensors::{RangeSensors, RingSensors, SensorConfig};
 use crate::world::{QueryScratch, World};
 
 /// Most control ticks one episode may run (time limit x tick rate): 10^7, a simulated
@@ -57,6 +58,10 @@ pub struct EpisodeConfig {
     pub noise: NoiseModel,
     /// Seed of the noise streams.
     pub noise_seed: u64,
+    /// The range sensor: the paper's wedge layout (default) or an omnidirectional ring.
+    /// On the ring robot the controller also gets the ring seen at the layout's angles
+    /// ([`bugnav_core::Scan::from_ring`]); range noise and dropouts act on the ring.
+    pub sensor: SensorConfig,
 }
 
 impl Default for EpisodeConfig {
@@ -70,6 +75,7 @@ impl Default for EpisodeConfig {
             record_trajectory: true,
             noise: NoiseModel::default(),
             noise_seed: 0,
+            sensor: SensorConfig::Wedge,
         }
     }
 }
@@ -208,6 +214,11 @@ fn episode<C: Controller + ?Sized>(
     let dt = 1.0 / cfg.tick_rate;
     let max_ticks = (cfg.time_limit * cfg.tick_rate).round() as u32;
     let sensors = RangeSensors::footbot(cfg.robot.radius);
+    let mut ring_sensors = match cfg.sensor {
+        SensorConfig::Wedge => None,
+        SensorConfig::Omni { rays } => Some(RingSensors::new(usize::from(rays), cfg.robot.radius)),
+    };
+    let mut ring = Vec::new();
     let target = world.map.target_position();
     let mut scratch = QueryScratch::default();
     let mut noise = NoiseStreams::new(cfg.noise, cfg.noise_seed);
@@ -254,7 +265,14 @@ fn episode<C: Controller + ?Sized>(
         odo.update(prev_cmd, pose.heading, &mut noise, dt);
         let rel = target - odo.position;
         let local = rel.rotated(-pose.heading);
-        let scan = noise.scan(sensors.scan(world, &pose, &mut scratch), sensors.max_range);
+        let scan = match ring_sensors.as_mut() {
+            None => noise.scan(sensors.scan(world, &pose, &mut scratch), sensors.max_range),
+            Some(r) => {
+                r.scan(world, &pose, &mut scratch, &mut ring);
+                noise.apply_to_ranges(&mut ring, r.max_range);
+                bugnav_core::Scan::from_ring(&ring)
+            }
+        };
         let distance_error = noise.distance_error();
         // The beacon (IBug's signal) is measured from the true pose: odometry never
         // reaches it; the distance error of this tick does, as it does the range.
@@ -262,6 +280,7 @@ fn episode<C: Controller + ?Sized>(
         let obs = Observation {
             tick,
             scan,
+            ring: &ring,
             heading: pose.heading,
             position: odo.position,
             target: TargetReading {

@@ -254,11 +254,18 @@ impl NoiseStreams {
 
     /// Applies range noise and dropouts to a scan (`max_range`: beyond it, out of range).
     pub fn scan(&mut self, mut scan: Scan, max_range: f64) -> Scan {
+        self.apply_to_ranges(&mut scan.rays, max_range);
+        scan
+    }
+
+    /// Applies range noise and dropouts to `rays` in order, as [`NoiseStreams::scan`]
+    /// does to a scan's (the omnidirectional ring's readings, say).
+    pub fn apply_to_ranges(&mut self, rays: &mut [Range], max_range: f64) {
         let (sigma, dropout) = (self.model.range_sigma, self.model.range_dropout);
         if sigma <= 0.0 && dropout <= 0.0 {
-            return scan;
+            return;
         }
-        for r in scan.rays.iter_mut() {
+        for r in rays.iter_mut() {
             if dropout > 0.0 && self.ranges.next_f64() < dropout {
                 *r = Range::OutOfRange;
             } else if let (Range::Hit(d), true) = (*r, sigma > 0.0) {
@@ -270,7 +277,6 @@ impl NoiseStreams {
                 };
             }
         }
-        scan
     }
 }
 

@@ -20,8 +20,13 @@
 //! | [`random_walk`] | the random walker | section 2.1; docs/survey.md |
 //! | [`ibug`] | IBug, the intensity bug (Taylor and LaValle) | section 2.4; docs/survey.md |
 //! | [`sgba`] | SGBA, single robot, bearing mode | docs/survey.md, "SGBA" |
+//! | [`tangentbug`] | TangentBug (Kamon, Rivlin and Rimon), omnidirectional | docs/survey.md, "TangentBug" |
+//! | [`tangentbug_look`] | TangentBug on the wedge robot, with look-around | docs/survey.md, "TangentBug" |
+//! | [`wedgebug`] | WedgeBug (Laubach and Burdick) [R] | docs/survey.md, "WedgeBug" |
+//! | [`insertbug`] | InsertBug (Xu and Tang) [R] | docs/survey.md, "InsertBug" |
 //!
-//! [`common`] holds what they share, written once.
+//! [`common`] holds what they share, written once; [`primitives`] and [`range`] the
+//! survey's building blocks.
 
 pub mod alg1;
 pub mod alg2;
@@ -33,12 +38,17 @@ pub mod com1;
 pub mod common;
 pub mod distbug;
 pub mod ibug;
+pub mod insertbug;
 pub mod pledge;
 pub mod primitives;
 pub mod random_walk;
+pub mod range;
 pub mod rev1;
 pub mod rev2;
 pub mod sgba;
+pub mod tangentbug;
+pub mod tangentbug_look;
+pub mod wedgebug;
 pub mod wf;
 
 /// Rotation towards the goal ends when the bearing is within this, rad (as-run 3.1).
@@ -82,6 +92,10 @@ pub const STATE_BYTES: &[(&str, usize)] = {
         ("random-walk", size_of::<random_walk::RandomWalk>()),
         ("ibug", size_of::<ibug::IBug>()),
         ("sgba", size_of::<sgba::Sgba>()),
+        ("tangentbug", size_of::<tangentbug::TangentBug>()),
+        ("tangentbug-look", size_of::<wedgebug::WedgeBug>()),
+        ("wedgebug", size_of::<wedgebug::WedgeBug>()),
+        ("insertbug", size_of::<tangentbug::TangentBug>()),
     ]
 };
 

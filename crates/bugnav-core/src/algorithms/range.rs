@@ -1,0 +1,482 @@
+//! The range bugs' building blocks (docs/survey.md, "Range primitives"): a ring of
+//! readings around a point, its endpoints and discontinuities with field-of-view-edge
+//! pseudo-endpoints (P9), the free range towards a bearing for a robot-wide corridor
+//! (P4 on a ring), the look-around that turns the wedge robot's readings into a ring
+//! (P10), and TangentBug's choice of node (`h = d(x, O) + d(O, T)`).
+//!
+//! A ring is read in the world frame: ray `j` has a world angle and a reading that is a
+//! wall at a range (from the body's surface), open space to the sensor's range, or, for
+//! a look-around still in progress, not seen yet. The omnidirectional robot's ring is
+//! [`LiveRing`], read afresh every tick; the wedge robot builds a [`DecisionScan`] by
+//! turning in place. Heap-free and `no_std`.
+
+use crate::controller::{Observation, Twist};
+use crate::geometry::{Vec2, wrap_angle};
+use crate::sensors::{
+    BODY_RADIUS, MAX_RANGE, RAY_ANGLES, Range, Scan, Side, WEDGE_HALF_ANGLE, WEDGE_LEN,
+    WEDGE_START, ring_angle,
+};
+use crate::wall_follower::WallFollowerParams;
+
+use super::primitives::CORRIDOR_HALF_WIDTH;
+
+/// Two neighbouring rays whose ranges differ by more than this are a discontinuity, m
+/// (P9's delta_d: more than a robot's diameter).
+pub const DISCONTINUITY: f64 = 0.5;
+
+/// What one ray of a ring shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Reading {
+    /// Not seen (outside the part of a look-around done so far).
+    Unseen,
+    /// Nothing within the sensor's range.
+    Open,
+    /// A wall at this range from the body's surface, m.
+    Hit(f64),
+}
+
+impl Reading {
+    /// The reading of a [`Range`].
+    pub fn of(r: Range) -> Reading {
+        match r {
+            Range::Hit(d) => Reading::Hit(d),
+            Range::OutOfRange => Reading::Open,
+        }
+    }
+}
+
+/// Readings around one point, evenly spaced over 360 degrees, in the world frame.
+pub trait Ring {
+    /// Number of rays.
+    fn len(&self) -> usize;
+    /// True if it has no rays.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The reading of ray `j`.
+    fn reading(&self, j: usize) -> Reading;
+    /// World angle of ray `j`, rad.
+    fn angle(&self, j: usize) -> f64;
+    /// Where the rays start from (the robot's centre), world frame.
+    fn origin(&self) -> Vec2;
+    /// The world point seen by ray `j` at range `r` (from the body's surface).
+    fn point(&self, j: usize, r: f64) -> Vec2 {
+        self.origin() + Vec2::from_angle(self.angle(j)) * (BODY_RADIUS + r)
+    }
+}
+
+/// The omnidirectional robot's ring of this tick, placed at the estimated position.
+#[derive(Clone, Copy, Debug)]
+pub struct LiveRing<'a> {
+    ranges: &'a [Range],
+    heading: f64,
+    origin: Vec2,
+}
+
+impl<'a> LiveRing<'a> {
+    /// The ring of `obs` (empty on the paper's robot).
+    ///
+    /// ```
+    /// use bugnav_core::{Observation, algorithms::range::{LiveRing, Ring}};
+    /// assert!(LiveRing::of(&Observation::empty()).is_empty());
+    /// ```
+    pub fn of(obs: &Observation<'a>) -> Self {
+        LiveRing {
+            ranges: obs.ring,
+            heading: obs.heading,
+            origin: obs.position,
+        }
+    }
+}
+
+impl Ring for LiveRing<'_> {
+    fn len(&self) -> usize {
+        self.ranges.len()
+    }
+    fn reading(&self, j: usize) -> Reading {
+        Reading::of(self.ranges[j])
+    }
+    fn angle(&self, j: usize) -> f64 {
+        self.heading + ring_angle(j, self.ranges.len())
+    }
+    fn origin(&self) -> Vec2 {
+        self.origin
+    }
+}
+
+/// What kind of endpoint (P9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EndpointKind {
+    /// A true discontinuity of the range function: a jump of more than
+    /// [`DISCONTINUITY`], or a wall next to open space.
+    Discontinuity,
+    /// A wall at the edge of what has been seen: it may go on out of view (the case
+    /// WedgeBug turns to look at).
+    FovEdge,
+}
+
+/// One endpoint `O_i` of a continuity interval of the range function (P9).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Endpoint {
+    /// The ray it was seen by.
+    pub ray: usize,
+    /// The wall point, world frame.
+    pub point: Vec2,
+    /// Discontinuity or field-of-view edge.
+    pub kind: EndpointKind,
+    /// Which way round the free side lies: `Left` if it is the anticlockwise
+    /// neighbour (the robot then passes the wall keeping it on its right).
+    pub free_side: Side,
+}
+
+impl Endpoint {
+    /// The point `d` metres from the endpoint, square to its ray, on the free side: where
+    /// to aim so as to pass the wall's end with clearance (TangentBug's clearance point,
+    /// InsertBug's inserted waypoint).
+    pub fn beside(&self, ring: &impl Ring, d: f64) -> Vec2 {
+        let across = Vec2::from_angle(ring.angle(self.ray)).perp();
+        self.point + across * (d * self.free_side.sign())
+    }
+
+    /// The side of the robot the wall is on when it goes round this endpoint.
+    pub fn wall_side(&self) -> Side {
+        self.free_side.flipped()
+    }
+}
+
+/// Calls `f` with every endpoint of `ring` (P9), in ray order. Between neighbours `j`
+/// and `j + 1` (the last and the first are neighbours): two walls more than
+/// [`DISCONTINUITY`] apart give the nearer as a discontinuity; a wall beside open space
+/// gives the wall; a wall beside an unseen ray gives the wall as a field-of-view edge.
+///
+/// ```
+/// use bugnav_core::{Vec2, algorithms::range::{Ring, Reading, EndpointKind, for_each_endpoint}};
+/// struct Four([Reading; 4]);
+/// impl Ring for Four {
+///     fn len(&self) -> usize { 4 }
+///     fn reading(&self, j: usize) -> Reading { self.0[j] }
+///     fn angle(&self, j: usize) -> f64 { j as f64 * core::f64::consts::FRAC_PI_2 }
+///     fn origin(&self) -> Vec2 { Vec2::ZERO }
+/// }
+/// let ring = Four([Reading::Hit(1.0), Reading::Open, Reading::Hit(1.2), Reading::Hit(1.3)]);
+/// let mut kinds = Vec::new();
+/// for_each_endpoint(&ring, |e| kinds.push((e.ray, e.kind)));
+/// assert_eq!(kinds, [(0, EndpointKind::Discontinuity), (2, EndpointKind::Discontinuity)]);
+/// ```
+pub fn for_each_endpoint(ring: &impl Ring, mut f: impl FnMut(Endpoint)) {
+    let n = ring.len();
+    if n < 2 {
+        return;
+    }
+    let mut emit = |j: usize, r: f64, kind, free_side| {
+        f(Endpoint {
+            ray: j,
+            point: ring.point(j, r),
+            kind,
+            free_side,
+        })
+    };
+    for j in 0..n {
+        let k = (j + 1) % n;
+        match (ring.reading(j), ring.reading(k)) {
+            (Reading::Hit(a), Reading::Hit(b)) if libm::fabs(a - b) > DISCONTINUITY => {
+                if a < b {
+                    emit(j, a, EndpointKind::Discontinuity, Side::Left);
+                } else {
+                    emit(k, b, EndpointKind::Discontinuity, Side::Right);
+                }
+            }
+            (Reading::Hit(a), Reading::Open) => emit(j, a, EndpointKind::Discontinuity, Side::Left),
+            (Reading::Open, Reading::Hit(b)) => emit(k, b, EndpointKind::Discontinuity, Side::Right),
+            (Reading::Hit(a), Reading::Unseen) => emit(j, a, EndpointKind::FovEdge, Side::Left),
+            (Reading::Unseen, Reading::Hit(b)) => emit(k, b, EndpointKind::FovEdge, Side::Right),
+            _ => {}
+        }
+    }
+}
+
+/// The free distance from the body's surface towards the world bearing `bearing` for a
+/// corridor as wide as the robot (P4 on a ring): the smallest reading among the rays
+/// that a wall at their range would put inside the corridor, open rays counting as the
+/// sensor's range. `None` if a ray near the bearing has not been seen.
+///
+/// ```
+/// use bugnav_core::{Observation, sensors::Range, algorithms::range::{LiveRing, ring_free_range}};
+/// let mut ring = [Range::OutOfRange; 120];
+/// let obs = Observation { ring: &ring, ..Observation::empty() };
+/// assert_eq!(ring_free_range(&LiveRing::of(&obs), 0.0), Some(2.0));
+/// ring[1] = Range::Hit(0.6); // 3 degrees to the left: inside the corridor at 0.6 m
+/// let obs = Observation { ring: &ring, ..Observation::empty() };
+/// assert_eq!(ring_free_range(&LiveRing::of(&obs), 0.0), Some(0.6));
+/// ```
+pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
+    let n = ring.len();
+    if n == 0 {
+        return None;
+    }
+    let step = core::f64::consts::TAU / n as f64;
+    let unseen_within = libm::asin(CORRIDOR_HALF_WIDTH / MAX_RANGE) + step;
+    let mut free = MAX_RANGE;
+    for j in 0..n {
+        let off = libm::fabs(wrap_angle(ring.angle(j) - bearing));
+        if off > core::f64::consts::FRAC_PI_2 {
+            continue;
+        }
+        let r = match ring.reading(j) {
+            Reading::Hit(r) => r,
+            Reading::Open => MAX_RANGE,
+            Reading::Unseen => {
+                if off <= unseen_within {
+                    return None;
+                }
+                continue;
+            }
+        };
+        if r < free && off <= libm::asin((CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0)) {
+            free = r;
+        }
+    }
+    Some(free)
+}
+
+/// TangentBug's motion-to-goal decision on one ring (docs/survey.md, "TangentBug").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Decision {
+    /// The way to the target is free up to `min(R, d(x, T))`: go straight at it.
+    Goal,
+    /// Head for this node of the local tangent graph.
+    Node {
+        /// Where to steer: the endpoint's clearance point (or inserted waypoint).
+        aim: Vec2,
+        /// Its heuristic distance `d(x, O) + d(O, T)`, m.
+        h: f64,
+        /// The side the wall will be on when the robot goes round it.
+        wall_side: Side,
+        /// The endpoint is a field-of-view edge (the wall may go on out of view).
+        fov_edge: bool,
+    },
+    /// No endpoint and no free way: the ring is a wall all round.
+    Blocked,
+}
+
+/// How TangentBug and its relatives place the point they steer to beside an endpoint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Waypoints {
+    /// TangentBug: `h` is taken at the endpoint itself; the robot steers to a point
+    /// `clearance` metres beside it, square to the ray, on the free side [ADAPT].
+    Tangent {
+        /// Metres beside the endpoint.
+        clearance: f64,
+    },
+    /// InsertBug: the node is replaced by a waypoint `margin` metres beside the
+    /// endpoint; `h` is taken at the waypoint and the robot steers to it [R].
+    Inserted {
+        /// The safety margin `d_s`, m.
+        margin: f64,
+    },
+}
+
+/// The decision from `ring` for the target at `target` (world frame): [`Decision::Goal`]
+/// if the corridor towards the target is free up to `min(R, d)`, else the node of least
+/// `h = d(x, O) + d(O, T)` over the ring's endpoints.
+///
+/// ```
+/// use bugnav_core::{Observation, Vec2, sensors::Range};
+/// use bugnav_core::algorithms::range::{LiveRing, Decision, Waypoints, decide};
+/// let mut ring = [Range::OutOfRange; 120];
+/// let obs = Observation { ring: &ring, ..Observation::empty() };
+/// let tangent = Waypoints::Tangent { clearance: 0.5 };
+/// assert_eq!(decide(&LiveRing::of(&obs), Vec2::new(10.0, 0.0), tangent), Decision::Goal);
+/// for j in (0..8).chain(113..120) { ring[j] = Range::Hit(1.0); } // a wall ahead
+/// let obs = Observation { ring: &ring, ..Observation::empty() };
+/// assert!(matches!(decide(&LiveRing::of(&obs), Vec2::new(10.0, 0.0), tangent), Decision::Node { .. }));
+/// ```
+pub fn decide(ring: &impl Ring, target: Vec2, waypoints: Waypoints) -> Decision {
+    let x = ring.origin();
+    let to_target = target - x;
+    let d = to_target.norm();
+    let bearing = libm::atan2(to_target.y, to_target.x);
+    if let Some(free) = ring_free_range(ring, bearing)
+        && free >= MAX_RANGE.min(d)
+    {
+        return Decision::Goal;
+    }
+    let mut best = Decision::Blocked;
+    let mut best_h = f64::INFINITY;
+    for_each_endpoint(ring, |e| {
+        let (node, aim) = match waypoints {
+            Waypoints::Tangent { clearance } => (e.point, e.beside(ring, clearance)),
+            Waypoints::Inserted { margin } => {
+                let w = e.beside(ring, margin);
+                (w, w)
+            }
+        };
+        let h = (node - x).norm() + (target - node).norm();
+        if h < best_h {
+            best_h = h;
+            best = Decision::Node {
+                aim,
+                h,
+                wall_side: e.wall_side(),
+                fov_edge: e.kind == EndpointKind::FovEdge,
+            };
+        }
+    });
+    best
+}
+
+/// Every wall point the robot senses this tick within `within` metres of its surface
+/// (the ring's on the omnidirectional robot, the layout's 24 rays on the paper's),
+/// world frame, from the estimated pose: for TangentBug's `d_followed`.
+pub fn for_each_sensed_point(obs: &Observation, within: f64, mut f: impl FnMut(Vec2)) {
+    let mut visit = |angle: f64, r: Range| {
+        if let Range::Hit(d) = r
+            && d <= within
+        {
+            f(obs.position + Vec2::from_angle(obs.heading + angle) * (BODY_RADIUS + d));
+        }
+    };
+    if obs.ring.is_empty() {
+        for (angle, r) in RAY_ANGLES.iter().zip(obs.scan.rays) {
+            visit(*angle, r);
+        }
+    } else {
+        let n = obs.ring.len();
+        for (j, r) in obs.ring.iter().enumerate() {
+            visit(ring_angle(j, n), *r);
+        }
+    }
+}
+
+/// The free range towards the target from what the robot sees this tick: the ring's on
+/// the omnidirectional robot; on the paper's robot the wedge's or a side ray's
+/// ([`super::primitives::free_range`]), `None` where it cannot see.
+pub fn free_towards_target(obs: &Observation) -> Option<f64> {
+    if obs.ring.is_empty() {
+        super::primitives::free_range(&obs.scan, obs.target.bearing)
+    } else {
+        ring_free_range(
+            &LiveRing::of(obs),
+            obs.heading + obs.target.bearing,
+        )
+    }
+}
+
+/// Bins of a [`DecisionScan`]: 120, a 3 degree step, like the default ring.
+pub const LOOK_BINS: usize = 120;
+/// A bin not seen yet.
+const UNSEEN: u16 = u16::MAX;
+/// A bin seen open.
+const OPEN: u16 = u16::MAX - 1;
+
+/// The wedge robot's ring, built by turning in place (P10): bin `k` looks along the world
+/// angle `2 pi k / 120` from where the turn began; each tick's wedge fills the bins it
+/// spans, read from its rays by angle. Ranges are kept in millimetres (240 bytes for
+/// the whole ring), far finer than the sensor's noise.
+///
+/// ```
+/// use bugnav_core::{Observation, sensors::{Range, Scan}};
+/// use bugnav_core::algorithms::range::{DecisionScan, Ring, Reading};
+/// let mut look = DecisionScan::new(bugnav_core::Vec2::ZERO);
+/// assert_eq!(look.reading(0), Reading::Unseen);
+/// let mut scan = Scan::open();
+/// for r in &mut scan.rays[4..24] { *r = Range::Hit(1.5); }
+/// look.add(&Observation { scan, ..Observation::empty() });
+/// assert_eq!(look.reading(0), Reading::Hit(1.5));
+/// assert_eq!(look.reading(60), Reading::Unseen); // behind: not seen
+/// assert!(!look.complete());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DecisionScan {
+    origin: Vec2,
+    bins: [u16; LOOK_BINS],
+}
+
+impl DecisionScan {
+    /// An empty scan from `origin`.
+    pub fn new(origin: Vec2) -> Self {
+        DecisionScan {
+            origin,
+            bins: [UNSEEN; LOOK_BINS],
+        }
+    }
+
+    /// Merges this tick's wedge, seen at the observation's heading.
+    pub fn add(&mut self, obs: &Observation) {
+        let step = core::f64::consts::TAU / LOOK_BINS as f64;
+        for (k, bin) in self.bins.iter_mut().enumerate() {
+            let rel = wrap_angle(k as f64 * step - obs.heading);
+            if let Some(r) = wedge_reading_at(&obs.scan, rel) {
+                *bin = match r {
+                    Range::Hit(d) => libm::round(d * 1000.0).clamp(0.0, (OPEN - 1) as f64) as u16,
+                    Range::OutOfRange => OPEN,
+                };
+            }
+        }
+    }
+
+    /// True once every bin has been seen.
+    pub fn complete(&self) -> bool {
+        self.bins.iter().all(|&b| b != UNSEEN)
+    }
+}
+
+impl Ring for DecisionScan {
+    fn len(&self) -> usize {
+        LOOK_BINS
+    }
+    fn reading(&self, j: usize) -> Reading {
+        match self.bins[j] {
+            UNSEEN => Reading::Unseen,
+            OPEN => Reading::Open,
+            mm => Reading::Hit(f64::from(mm) / 1000.0),
+        }
+    }
+    fn angle(&self, j: usize) -> f64 {
+        ring_angle(j, LOOK_BINS)
+    }
+    fn origin(&self) -> Vec2 {
+        self.origin
+    }
+}
+
+/// The wedge's reading at `rel` rad from the heading, if the wedge spans it: the two
+/// neighbouring wedge rays interpolated by angle when both see a wall, else the nearer.
+fn wedge_reading_at(scan: &Scan, rel: f64) -> Option<Range> {
+    if libm::fabs(rel) > WEDGE_HALF_ANGLE {
+        return None;
+    }
+    let spacing = 2.0 * WEDGE_HALF_ANGLE / (WEDGE_LEN as f64 - 1.0);
+    let u = ((rel + WEDGE_HALF_ANGLE) / spacing).clamp(0.0, (WEDGE_LEN - 1) as f64);
+    let k0 = (libm::floor(u) as usize).min(WEDGE_LEN - 2);
+    let f = u - k0 as f64;
+    let (a, b) = (scan.rays[WEDGE_START + k0], scan.rays[WEDGE_START + k0 + 1]);
+    Some(match (a, b) {
+        (Range::Hit(ra), Range::Hit(rb)) => Range::Hit(ra + f * (rb - ra)),
+        _ if f < 0.5 => a,
+        _ => b,
+    })
+}
+
+/// Steering to a world bearing, `bearing` relative to the heading: turn in place while
+/// it is more than 0.35 rad off, else drive at full speed turning towards it.
+///
+/// ```
+/// use bugnav_core::{algorithms::range::steer, wall_follower::WallFollowerParams};
+/// let p = WallFollowerParams::BUGS;
+/// assert_eq!(steer(&p, 0.0).w, 0.0);
+/// assert_eq!(steer(&p, 1.0).v, 0.0);
+/// ```
+pub fn steer(p: &WallFollowerParams, bearing: f64) -> Twist {
+    if libm::fabs(bearing) > 0.35 {
+        Twist::new(0.0, p.turn_rate * libm::copysign(1.0, bearing))
+    } else {
+        Twist::new(p.forward_speed, (2.0 * bearing).clamp(-p.turn_rate, p.turn_rate))
+    }
+}
+
+/// The bearing of world point `p` relative to the robot's estimated pose, rad.
+pub fn bearing_to(obs: &Observation, p: Vec2) -> f64 {
+    let rel = p - obs.position;
+    wrap_angle(libm::atan2(rel.y, rel.x) - obs.heading)
+}

@@ -1,0 +1,313 @@
+//! WedgeBug of Laubach and Burdick (1999): TangentBug for a robot that sees only a wedge
+//! and must turn to see more (docs/survey.md, "WedgeBug"), and the engine of
+//! [`super::tangentbug_look`], TangentBug on the paper's robot with a full look-around
+//! at each decision.
+//!
+//! The paper's robot sees 2 m ahead within +/-0.52 rad. Decisions are taken standing
+//! still, on a [`DecisionScan`] built from the wedges seen while turning in place:
+//!
+//! ```text
+//!            face T, take the wedge                best node a field-of-view edge:
+//! Decide <------------------------------+   +---- turn 60 deg towards it, merge, re-decide
+//!   |  T free in view: ToGoal           |   |     (until a true endpoint, T free, or 360 deg)
+//!   |  best node O: GoTo(O + 0.5 m)     +---+
+//!   |  h stopped decreasing: ToWall
+//!   v
+//! ToGoal / GoTo --- something within 2 m towards T, or at the waypoint ---> Decide
+//!   |  wall within d_hit ahead
+//!   v
+//! BoundaryFollowing --- d_reach < d_followed ---> Decide;   back at its start ---> UNREACHABLE
+//! ```
+//!
+//! [R] The algorithm's steps are not published in what we could read (only its idea:
+//! sense only the data the decision needs). This is the survey's reconstruction: the
+//! scan-extension rule above, with TangentBug's node choice and boundary following
+//! ([`super::tangentbug`]). [ADAPT] In boundary following, the leave test reads the free
+//! range towards T where the wedge or a side ray sees it (no look-around while
+//! following); h is compared between decisions (two in a row without a new minimum
+//! means it stopped decreasing); a waypoint is abandoned for a new decision after 15 s.
+
+use super::common::stream_seeds;
+use super::primitives::{free_range, hit_distance, wall_ahead};
+use super::range::{Decision, DecisionScan, Waypoints, bearing_to, decide, steer};
+use super::tangentbug::{Boundary, BoundaryStep, HTracker};
+use super::BEARING_TOLERANCE;
+use crate::controller::{Controller, Events, Observation, Twist};
+use crate::geometry::{Vec2, wrap_angle};
+use crate::rng::Pcg32;
+use crate::sensors::{MAX_RANGE, Side};
+use crate::wall_follower::{WallFollower, WallFollowerParams};
+
+/// How much the robot looks before a decision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Looking {
+    /// WedgeBug: face T, then turn one wedge (60 degrees) at a time towards the best
+    /// node while it is a field-of-view edge.
+    OnDemand,
+    /// TangentBug with look-around (P10): a whole turn before every decision.
+    Full,
+}
+
+/// One wedge's width, the scan-extension turn, rad.
+pub const EXTENSION_TURN: f64 = core::f64::consts::FRAC_PI_3;
+/// A waypoint is reached within this, m.
+pub const ARRIVED: f64 = 0.25;
+/// Seconds (at the authors' 10 Hz: ticks / 10) after which a waypoint not reached is
+/// given up for a new decision.
+pub const GOTO_TICKS: u32 = 150;
+/// Decisions without a new minimum of h after which it has stopped decreasing.
+pub const H_STALL_DECISIONS: f64 = 2.0;
+/// Clearance of the point steered to beside a node, m.
+pub const CLEARANCE: f64 = 0.5;
+
+/// The states.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum State {
+    /// Turning in place to face the target (WedgeBug, before its first wedge).
+    FaceTarget,
+    /// Turning in place by `remaining` rad (sign: direction), merging each wedge.
+    Scanning {
+        /// Turn still to make, rad (anticlockwise positive).
+        remaining: f64,
+    },
+    /// Straight at T.
+    ToGoal,
+    /// At a waypoint beside a node.
+    GoTo {
+        /// The waypoint, world frame (estimated).
+        aim: Vec2,
+        /// Tick the leg began.
+        since: u32,
+    },
+    /// Trapped: at T until the wall is close enough to follow.
+    ToWall,
+    /// Following the blocking obstacle.
+    BoundaryFollowing,
+}
+
+/// WedgeBug (or TangentBug with look-around).
+///
+/// ```
+/// use bugnav_core::{Controller, Observation, algorithms::wedgebug::WedgeBug};
+/// let mut b = WedgeBug::with_defaults(1);
+/// b.step(&Observation::empty()); // facing the target already: takes its wedge
+/// let cmd = b.step(&Observation::empty());
+/// assert!(cmd.v > 0.0); // nothing in view: straight at the target
+/// ```
+#[derive(Clone, Debug)]
+pub struct WedgeBug {
+    state: State,
+    looking: Looking,
+    scan: DecisionScan,
+    turned: f64,
+    last_heading: f64,
+    follower: WallFollower,
+    ransac: Pcg32,
+    side: Side,
+    h: HTracker,
+    boundary: Boundary,
+    unreachable: bool,
+    events: Events,
+}
+
+impl WedgeBug {
+    /// WedgeBug with the bugs' follower constants.
+    pub fn with_defaults(seed: u64) -> Self {
+        Self::new(WallFollowerParams::BUGS, Looking::OnDemand, seed)
+    }
+
+    /// The engine with the given follower constants and way of looking; `seed` seeds the
+    /// RANSAC hit test.
+    pub fn new(params: WallFollowerParams, looking: Looking, seed: u64) -> Self {
+        WedgeBug {
+            state: State::FaceTarget,
+            looking,
+            scan: DecisionScan::new(Vec2::ZERO),
+            turned: 0.0,
+            last_heading: 0.0,
+            follower: WallFollower::new(params),
+            ransac: Pcg32::new(stream_seeds(seed).0),
+            side: Side::Left,
+            h: HTracker::new(),
+            boundary: Boundary::start(Vec2::ZERO),
+            unreachable: false,
+            events: Events::NONE,
+        }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// Begins a decision here.
+    fn look(&mut self, obs: &Observation) {
+        self.scan = DecisionScan::new(obs.position);
+        self.turned = 0.0;
+        self.last_heading = obs.heading;
+        self.state = match self.looking {
+            Looking::OnDemand => State::FaceTarget,
+            Looking::Full => {
+                self.scan.add(obs);
+                State::Scanning {
+                    remaining: core::f64::consts::TAU,
+                }
+            }
+        };
+    }
+
+    /// The decision on what has been seen, or a further turn to see more.
+    fn decide(&mut self, obs: &Observation, stall: f64) {
+        let target = obs.position + obs.target.rel;
+        let decision = decide(
+            &self.scan,
+            target,
+            Waypoints::Tangent {
+                clearance: CLEARANCE,
+            },
+        );
+        if let Decision::Node {
+            fov_edge: true,
+            wall_side,
+            ..
+        } = decision
+            && self.turned < core::f64::consts::TAU - 1e-9
+            && !self.scan.complete()
+        {
+            // The obstacle may go on out of view: look that way (its free side).
+            let sense = wall_side.flipped().sign();
+            let turn = EXTENSION_TURN.min(core::f64::consts::TAU - self.turned);
+            self.state = State::Scanning {
+                remaining: sense * turn,
+            };
+            return;
+        }
+        self.state = match decision {
+            Decision::Goal => State::ToGoal,
+            Decision::Node {
+                aim, h, wall_side, ..
+            } => {
+                self.side = wall_side;
+                if self.h.trapped(h, stall) {
+                    State::ToWall
+                } else {
+                    State::GoTo {
+                        aim,
+                        since: obs.tick,
+                    }
+                }
+            }
+            Decision::Blocked => State::ToWall,
+        };
+    }
+
+    fn follow(&mut self, obs: &Observation) {
+        self.boundary = Boundary::start(obs.position);
+        self.follower.restart();
+        self.events.hit = true;
+        self.state = State::BoundaryFollowing;
+    }
+}
+
+impl Controller for WedgeBug {
+    fn step(&mut self, obs: &Observation) -> Twist {
+        let p = *self.follower.params();
+        let d_hit = hit_distance(&p);
+        self.events = Events::NONE;
+        if self.unreachable {
+            return Twist::STOP;
+        }
+        if obs.tick == 0 {
+            self.look(obs);
+        }
+        match self.state {
+            State::FaceTarget => {
+                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                    self.scan.add(obs);
+                    self.decide(obs, H_STALL_DECISIONS);
+                }
+            }
+            State::Scanning { remaining } => {
+                let step = wrap_angle(obs.heading - self.last_heading);
+                self.last_heading = obs.heading;
+                self.turned += libm::fabs(step);
+                let left = if remaining > 0.0 {
+                    (remaining - step).max(0.0)
+                } else {
+                    (remaining - step).min(0.0)
+                };
+                self.scan.add(obs);
+                self.state = State::Scanning { remaining: left };
+                if left == 0.0 || (self.scan.complete() && self.looking == Looking::Full) {
+                    self.decide(obs, H_STALL_DECISIONS);
+                }
+            }
+            State::ToGoal => {
+                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
+                    self.follow(obs);
+                } else if free_range(&obs.scan, obs.target.bearing)
+                    .is_some_and(|f| f < MAX_RANGE.min(obs.target.range))
+                {
+                    self.look(obs);
+                }
+            }
+            State::GoTo { aim, since } => {
+                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
+                    self.follow(obs);
+                } else if (aim - obs.position).norm() < ARRIVED
+                    || f64::from(obs.tick - since) > p.as_run_ticks(GOTO_TICKS)
+                {
+                    self.look(obs);
+                }
+            }
+            State::ToWall => {
+                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
+                    self.follow(obs);
+                }
+            }
+            State::BoundaryFollowing => match self.boundary.update(obs, d_hit) {
+                BoundaryStep::Follow => {}
+                BoundaryStep::Leave => {
+                    self.events.leave = true;
+                    self.h = HTracker::new();
+                    self.look(obs);
+                }
+                BoundaryStep::Looped => {
+                    self.unreachable = true;
+                    return Twist::STOP;
+                }
+            },
+        }
+        match self.state {
+            State::FaceTarget => steer(&p, obs.target.bearing * 10.0),
+            State::Scanning { remaining } => {
+                Twist::new(0.0, p.turn_rate * libm::copysign(1.0, remaining))
+            }
+            State::ToGoal | State::ToWall => steer(&p, obs.target.bearing),
+            State::GoTo { aim, .. } => steer(&p, bearing_to(obs, aim)),
+            State::BoundaryFollowing => self.follower.follow(self.side, obs),
+        }
+    }
+
+    fn state_label(&self) -> &'static str {
+        if self.unreachable {
+            return "unreachable";
+        }
+        match self.state {
+            State::FaceTarget => "face_target",
+            State::Scanning { .. } => "scanning",
+            State::ToGoal => "to_goal",
+            State::GoTo { .. } => "to_node",
+            State::ToWall => "to_wall",
+            State::BoundaryFollowing => self.follower.state().label(),
+        }
+    }
+
+    fn events(&self) -> Events {
+        self.events
+    }
+
+    fn unreachable(&self) -> bool {
+        self.unreachable
+    }
+}
