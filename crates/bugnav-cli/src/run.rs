@@ -11,6 +11,7 @@ use bugnav_core::{Events, Vec2};
 use bugnav_sim::episode::{EpisodeConfig, MAX_TICKS_PER_EPISODE, Sample, run_episode_with};
 use bugnav_sim::registry::{self, AlgorithmInfo, ControllerParams};
 use bugnav_sim::seeds::{Purpose, derive};
+use bugnav_sim::sensors::SensorConfig;
 use bugnav_sim::{Map, World};
 use bugnav_viz::{Marker, Picture, Track};
 
@@ -22,6 +23,10 @@ use crate::sweep::TrajectoryFormatArg;
 
 fn parse_algo(name: &str) -> Result<&'static AlgorithmInfo, String> {
     registry::find(name).map_err(|e| e.to_string())
+}
+
+fn parse_sensor(name: &str) -> Result<SensorConfig, String> {
+    SensorConfig::parse(name).map_err(|e| e.to_string())
 }
 
 /// How false negatives are drawn (see the Alg1/Alg2 docs).
@@ -52,6 +57,11 @@ pub struct RunArgs {
     /// The episode id (the `episode` column of runs.csv), with --from.
     #[arg(long, value_name = "ID", requires = "from")]
     episode: Option<u64>,
+    /// The range sensor: wedge (the paper's robot: two side rays and a +/-30 degree wedge
+    /// of 20), omni (a ring of 120 rays all round) or omni:N. Default: the robot the
+    /// behaviour was written for (`bugnav algos` says which).
+    #[arg(long, value_name = "SENSOR", value_parser = parse_sensor)]
+    sensor: Option<SensorConfig>,
     /// Seed of the run's random streams: the same seed gives the same run, byte for byte.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -93,6 +103,7 @@ struct Summary<'a> {
     map: String,
     map_name: &'a str,
     algorithm: &'static str,
+    sensor: String,
     seed: u64,
     controller_seed: u64,
     time_limit_s: f64,
@@ -274,10 +285,12 @@ pub fn run(args: &RunArgs) -> Result<()> {
             registry::why_ignored(key)
         );
     }
+    let sensor = registry::sensor_for(algo, args.sensor).map_err(|e| anyhow::anyhow!("--sensor: {e}"))?;
     let map = args.map_args.load(map_path)?;
     let world = World::new(map);
     // The samples go to disk and to the picture as they come, not into memory.
     let cfg = EpisodeConfig {
+        sensor,
         tick_rate: args.tick_rate,
         time_limit: args.time_limit,
         goal_radius: args.goal_radius,
@@ -323,6 +336,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         map: map_path.display().to_string(),
         map_name: &world.map.name,
         algorithm: algo.name,
+        sensor: sensor.to_string(),
         seed: args.seed,
         controller_seed,
         time_limit_s: cfg.time_limit,

@@ -22,17 +22,22 @@ use bugnav_core::algorithms::{
     com::{Com, Variant},
     distbug::DistBug,
     ibug::IBug,
+    insertbug,
     pledge::Pledge,
     random_walk::RandomWalk,
     rev1::Rev1,
     rev2::Rev2,
     sgba::Sgba,
+    tangentbug::TangentBug,
+    tangentbug_look,
+    wedgebug::{Looking, WedgeBug},
     wf::{StartState, WallFollowOnly},
 };
 use bugnav_core::wall_follower::WallFollowerParams;
 use thiserror::Error;
 
 use crate::noise::{AS_RUN_TICK_RATE, miss_per_tick, rate_per_tick};
+use crate::sensors::SensorConfig;
 
 /// A controller for one run, ready to be stepped by the simulator.
 pub type BoxedController = Box<dyn Controller + Send>;
@@ -112,6 +117,81 @@ pub struct AlgorithmInfo {
     /// The noise inputs it reads (docs/as-run.md section 4.2). A setting on any other
     /// input leaves its runs exactly as without it.
     pub senses: &'static [NoiseInput],
+    /// The robot it runs on (docs/survey.md, "The two sensors").
+    pub robot: Robot,
+}
+
+/// Which range sensors a behaviour runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Robot {
+    /// Written for the paper's wedge robot (the default); on the omnidirectional robot it
+    /// reads the ring at the wedge layout's angles.
+    Wedge,
+    /// Written for the wedge robot's limited view: the wedge robot only.
+    WedgeOnly,
+    /// Needs the omnidirectional ring: that robot only (default 120 rays).
+    Omni,
+}
+
+impl Robot {
+    /// The sensor a run gets when none is asked for.
+    pub fn default_sensor(self) -> SensorConfig {
+        match self {
+            Robot::Wedge | Robot::WedgeOnly => SensorConfig::Wedge,
+            Robot::Omni => SensorConfig::OMNI,
+        }
+    }
+
+    /// True if the behaviour can run with `sensor`.
+    pub fn accepts(self, sensor: SensorConfig) -> bool {
+        match self {
+            Robot::Wedge => true,
+            Robot::WedgeOnly => !sensor.is_omni(),
+            Robot::Omni => sensor.is_omni(),
+        }
+    }
+}
+
+/// A sensor asked for a behaviour that cannot run with it.
+#[derive(Debug, Error, PartialEq, Eq)]
+#[error("{algorithm} cannot run with the sensor '{sensor}': {why}")]
+pub struct SensorMismatch {
+    /// The behaviour.
+    pub algorithm: &'static str,
+    /// The sensor asked for.
+    pub sensor: String,
+    /// Which it runs on.
+    pub why: &'static str,
+}
+
+/// The sensor `algorithm` runs with: `asked` if it can use it, its default if nothing
+/// was asked.
+///
+/// ```
+/// use bugnav_sim::{registry::{find, sensor_for}, sensors::SensorConfig};
+/// assert_eq!(sensor_for(find("tangentbug").unwrap(), None), Ok(SensorConfig::OMNI));
+/// assert_eq!(sensor_for(find("alg2").unwrap(), None), Ok(SensorConfig::Wedge));
+/// assert!(sensor_for(find("tangentbug").unwrap(), Some(SensorConfig::Wedge)).is_err());
+/// ```
+pub fn sensor_for(
+    algorithm: &AlgorithmInfo,
+    asked: Option<SensorConfig>,
+) -> Result<SensorConfig, SensorMismatch> {
+    let Some(sensor) = asked else {
+        return Ok(algorithm.robot.default_sensor());
+    };
+    if algorithm.robot.accepts(sensor) {
+        Ok(sensor)
+    } else {
+        Err(SensorMismatch {
+            algorithm: algorithm.name,
+            sensor: sensor.to_string(),
+            why: match algorithm.robot {
+                Robot::Omni => "it needs the omnidirectional ring (omni or omni:N)",
+                _ => "it is written for the wedge robot's limited view (wedge)",
+            },
+        })
+    }
 }
 
 /// A noise input a behaviour may read (docs/as-run.md section 4.2).
@@ -302,6 +382,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
             ))
         },
         senses: ODOMETRY_AND_RANGES,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "com",
@@ -314,6 +395,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
             ))
         },
         senses: ODOMETRY_AND_RANGES,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "com1",
@@ -326,42 +408,49 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
             ))
         },
         senses: WITH_DISTANCE,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "bug2",
         summary: "Bug2: follow a wall until back on the start-target M-line, closer than at the hit point",
         build: |p| Box::new(Bug2::new(p.follower(WallFollowerParams::BUGS), p.seed)),
         senses: WITH_DISTANCE,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "alg1",
         summary: "Alg1: Bug2 that reverses its wall-following direction at a stored hit point",
         build: |p| matching_bug(p, Alg1::new),
         senses: EVERYTHING,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "alg2",
         summary: "Alg2: Com1 that reverses its wall-following direction at a stored hit point",
         build: |p| matching_bug(p, Alg2::new),
         senses: EVERYTHING,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "bug1",
         summary: "Bug1: go round the whole obstacle, return the shorter way to its point closest to the target, leave there; unreachable if blocked there (docs/survey.md) [adaptation: hit at d_ref + 0.1, loop closed by a 0.5 m match (recognition failures act on it), arrival at Q by arclength and range]",
         build: |p| matching_bug(p, Bug1::new),
         senses: EVERYTHING,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "bug2-original",
         summary: "Bug2 as Lumelsky defined it: leave on the M-line closer than H only if the way to the target is free; unreachable back at H (docs/survey.md) [adaptation: sign-change M-line, free = no hit after turning to the target]",
         build: |p| matching_bug(p, Bug2Original::new),
         senses: EVERYTHING,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "distbug",
         summary: "DistBug (basic): leave when the free range towards the target promises a point STEP closer than any on this boundary; side from the wall's slope; unreachable back at H (docs/survey.md) [adaptation: free range only in the wedge or side rays, counted from the hit distance; reconstruction: STEP = 0.5 m]",
         build: |p| matching_bug(p, DistBug::new),
         senses: EVERYTHING,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "rev1",
@@ -369,6 +458,7 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         // The first hit point is followed with the wall on the left.
         build: |p| matching_bug(p, |f, r, seed| Rev1::new(f, Side::Left, r, seed)),
         senses: EVERYTHING,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "rev2",
@@ -376,12 +466,14 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         // The first hit point is followed with the wall on the left.
         build: |p| matching_bug(p, |f, r, seed| Rev2::new(f, Side::Left, r, seed)),
         senses: EVERYTHING,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "pledge",
         summary: "Pledge: keep a preferred heading; follow a wall until the unwrapped turn count is back at 0 [adaptation: heading = bearing to the target at the start and again at each leave (a fixed heading misses a point goal), leave also needs a clear front]",
         build: |p| Box::new(Pledge::new(p.follower(WallFollowerParams::BUGS), p.seed)),
         senses: RANGES_ONLY,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "random-walk",
@@ -393,18 +485,55 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
             ))
         },
         senses: RANGES_ONLY,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "ibug",
         summary: "IBug: face the beacon and go; follow a wall until the intensity peaks above its value at the hit; no odometry [adaptation: intensity 1/(1+d^2) of the true range]",
         build: |p| Box::new(IBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
         senses: RANGES_AND_INTENSITY,
+        robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "sgba",
         summary: "SGBA (one robot, bearing mode): head for the target; at a wall pick the side by the side rays; leave at an outer corner with the target on the open side; reverse the next side when found behind the hit point [adaptation: front = wedge rays within 5 deg, bugnav's wall follower, no lateral nudges, 1 m gate on the loop test]",
         build: |p| Box::new(Sgba::new(p.follower(WallFollowerParams::BUGS))),
         senses: ODOMETRY_AND_RANGES,
+        robot: Robot::Wedge,
+    },
+    AlgorithmInfo {
+        name: "tangentbug",
+        summary: "TangentBug (omnidirectional robot): straight at the target when free in view, else at the range discontinuity of least d(x,O)+d(O,T); follow the wall once that stops decreasing, leave when a reachable point is closer than any of the followed wall; unreachable after a loop (docs/survey.md) [adaptation: 0.5 m clearance beside nodes, h hysteresis 0.05 m over 3 ticks or 3 s]",
+        build: |p| Box::new(TangentBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
+        robot: Robot::Omni,
+    },
+    AlgorithmInfo {
+        name: "tangentbug-look",
+        summary: "TangentBug on the wedge robot: a 360 degree look-around in place before each decision, the wedge alone in between and while following (docs/survey.md) [adaptation]",
+        build: |p| Box::new(tangentbug_look::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
+        robot: Robot::WedgeOnly,
+    },
+    AlgorithmInfo {
+        name: "wedgebug",
+        summary: "WedgeBug: TangentBug on the wedge, turning 60 degrees at a time only while the best node is at the edge of the view (docs/survey.md) [reconstruction: the steps are not published]",
+        build: |p| {
+            Box::new(WedgeBug::new(
+                p.follower(WallFollowerParams::BUGS),
+                Looking::OnDemand,
+                p.seed,
+            ))
+        },
+        senses: WITH_DISTANCE,
+        robot: Robot::WedgeOnly,
+    },
+    AlgorithmInfo {
+        name: "insertbug",
+        summary: "InsertBug (omnidirectional robot): TangentBug steering at waypoints inserted 0.4 m beside the obstacle ends it sees (docs/survey.md) [reconstruction]",
+        build: |p| Box::new(insertbug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
+        robot: Robot::Omni,
     },
 ];
 

@@ -325,6 +325,7 @@ pub fn run_one_observed(
         record_trajectory: record,
         noise: e.cells[key.cell].model(),
         noise_seed,
+        sensor: e.sensors[key.algorithm],
         ..EpisodeConfig::default()
     };
     let mut controller = (algo.build)(&ControllerParams {

@@ -49,6 +49,7 @@ use bugnav_sim::map::toml_error_line;
 use bugnav_sim::noise::{NoiseModel, OdometryNoise};
 use bugnav_sim::registry::{self, AlgorithmInfo};
 use bugnav_sim::seeds::fnv1a;
+use bugnav_sim::sensors::SensorConfig;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -177,6 +178,11 @@ pub struct ExperimentFile {
     /// How false negatives are drawn: "per-segment" (default) or "per-tick".
     #[serde(default = "default_fn_model")]
     pub fn_model: String,
+    /// The range sensor of every algorithm of the experiment: "wedge", "omni" or
+    /// "omni:N" (docs/study-file.md). Without it, each algorithm runs on its own robot
+    /// (`bugnav algos`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<String>,
 }
 
 fn default_fn_model() -> String {
@@ -492,6 +498,8 @@ pub struct Experiment {
     pub name: String,
     /// The algorithms.
     pub algorithms: Vec<&'static AlgorithmInfo>,
+    /// The sensor each algorithm runs with, in the order of `algorithms`.
+    pub sensors: Vec<SensorConfig>,
     /// The environments.
     pub environments: EnvironmentSource,
     /// The noise cells, in sweep order.
@@ -858,6 +866,14 @@ fn resolve_experiment(
         }
         algorithms.push(a);
     }
+    let asked = match &e.sensor {
+        None => None,
+        Some(s) => Some(SensorConfig::parse(s).map_err(|err| format!("{key}.sensor: {err}"))?),
+    };
+    let mut sensors = Vec::new();
+    for a in &algorithms {
+        sensors.push(registry::sensor_for(a, asked).map_err(|err| format!("{key}.sensor: {err}"))?);
+    }
     if e.trials == 0 {
         return Err(format!("{key}.trials: must be at least 1"));
     }
@@ -909,6 +925,7 @@ fn resolve_experiment(
     Ok(Experiment {
         name: e.name.clone(),
         algorithms,
+        sensors,
         environments,
         cells,
         trials: e.trials,
