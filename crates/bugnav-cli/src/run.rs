@@ -285,7 +285,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
             registry::why_ignored(key)
         );
     }
-    let sensor = registry::sensor_for(algo, args.sensor).map_err(|e| anyhow::anyhow!("--sensor: {e}"))?;
+    let sensor =
+        registry::sensor_for(algo, args.sensor).map_err(|e| anyhow::anyhow!("--sensor: {e}"))?;
     let map = args.map_args.load(map_path)?;
     let world = World::new(map);
     // The samples go to disk and to the picture as they come, not into memory.

@@ -19,17 +19,21 @@ use bugnav_core::algorithms::{
     bug1::Bug1,
     bug2::Bug2,
     bug2_original::Bug2Original,
+    cautiousbug::CautiousBug,
     com::{Com, Variant},
     distbug::DistBug,
+    fuzzybug::FuzzyBug,
     ibug::IBug,
     insertbug,
     pledge::Pledge,
     random_walk::RandomWalk,
+    randombug::RandomBug,
     rev1::Rev1,
     rev2::Rev2,
     sgba::Sgba,
     tangentbug::TangentBug,
     tangentbug_look,
+    visbug21::VisBug21,
     wedgebug::{Looking, WedgeBug},
     wf::{StartState, WallFollowOnly},
 };
@@ -504,14 +508,24 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
     AlgorithmInfo {
         name: "tangentbug",
         summary: "TangentBug (omnidirectional robot): straight at the target when free in view, else at the range discontinuity of least d(x,O)+d(O,T); follow the wall once that stops decreasing, leave when a reachable point is closer than any of the followed wall; unreachable after a loop (docs/survey.md) [adaptation: 0.5 m clearance beside nodes, h hysteresis 0.05 m over 3 ticks or 3 s]",
-        build: |p| Box::new(TangentBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        build: |p| {
+            Box::new(TangentBug::new(
+                p.follower(WallFollowerParams::BUGS),
+                p.seed,
+            ))
+        },
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
     },
     AlgorithmInfo {
         name: "tangentbug-look",
         summary: "TangentBug on the wedge robot: a 360 degree look-around in place before each decision, the wedge alone in between and while following (docs/survey.md) [adaptation]",
-        build: |p| Box::new(tangentbug_look::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        build: |p| {
+            Box::new(tangentbug_look::new(
+                p.follower(WallFollowerParams::BUGS),
+                p.seed,
+            ))
+        },
         senses: WITH_DISTANCE,
         robot: Robot::WedgeOnly,
     },
@@ -534,6 +548,39 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         build: |p| Box::new(insertbug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
+    },
+    AlgorithmInfo {
+        name: "visbug21",
+        summary: "VisBug-21 (omnidirectional robot): Bug2 that, while following, takes a straight shortcut to the visible, reachable M-line point closest to the target and closer than H; unreachable back at H (docs/survey.md) [adaptation: Bug2 plus the shortcut rules, no main-semiplane test]",
+        build: |p| Box::new(VisBug21::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
+        robot: Robot::Omni,
+    },
+    AlgorithmInfo {
+        name: "randombug",
+        summary: "RandomBug (omnidirectional robot): with something on the way, steer every 0.5 s at the best of 50 random reachable points in view (closest to the target); Com1's wall following when that makes no progress (docs/survey.md) [reconstruction: region, budgets, fall-back]",
+        build: |p| Box::new(RandomBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
+        robot: Robot::Omni,
+    },
+    AlgorithmInfo {
+        name: "cautiousbug",
+        summary: "CautiousBug: at a hit, search both ways along the wall with budgets 1, 2, 4, ... m, turning about at each; leave by DistBug's range condition; unreachable after a loop (docs/survey.md) [reconstruction: the search's budgets]",
+        build: |p| {
+            Box::new(CautiousBug::new(
+                p.follower(WallFollowerParams::BUGS),
+                p.seed,
+            ))
+        },
+        senses: WITH_DISTANCE,
+        robot: Robot::Wedge,
+    },
+    AlgorithmInfo {
+        name: "fuzzybug",
+        summary: "FuzzyBug: Com whose side at a hit is chosen by fuzzy rules on the two +/-30 degree rays (the nearer wall kept on its side) (docs/survey.md) [reconstruction: the rule base]",
+        build: |p| Box::new(FuzzyBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        senses: WITH_DISTANCE,
+        robot: Robot::Wedge,
     },
 ];
 

@@ -270,8 +270,9 @@ impl RingSensors {
         let cs = (pose.heading.cos(), pose.heading.sin());
         out.clear();
         out.extend(
-            (0..self.dirs.len())
-                .map(|j| self.reading(world.cast_ray_brute(&self.ray_cs(pose, cs, j), f64::INFINITY))),
+            (0..self.dirs.len()).map(|j| {
+                self.reading(world.cast_ray_brute(&self.ray_cs(pose, cs, j), f64::INFINITY))
+            }),
         );
     }
 }

@@ -24,6 +24,10 @@
 //! | [`tangentbug_look`] | TangentBug on the wedge robot, with look-around | docs/survey.md, "TangentBug" |
 //! | [`wedgebug`] | WedgeBug (Laubach and Burdick) [R] | docs/survey.md, "WedgeBug" |
 //! | [`insertbug`] | InsertBug (Xu and Tang) [R] | docs/survey.md, "InsertBug" |
+//! | [`visbug21`] | VisBug-21 (Lumelsky and Skewis), omnidirectional | docs/survey.md, "VisBug-21" |
+//! | [`randombug`] | RandomBug (Xu) [R], omnidirectional | docs/survey.md, "RandomBug" |
+//! | [`cautiousbug`] | CautiousBug (Magid and Rivlin) [R] | docs/survey.md, "CautiousBug" |
+//! | [`fuzzybug`] | FuzzyBug (Lee, Adams and Ryoo) [R] | docs/survey.md, "FuzzyBug" |
 //!
 //! [`common`] holds what they share, written once; [`primitives`] and [`range`] the
 //! survey's building blocks.
@@ -44,12 +48,14 @@ pub mod insertbug;
 pub mod pledge;
 pub mod primitives;
 pub mod random_walk;
+pub mod randombug;
 pub mod range;
 pub mod rev1;
 pub mod rev2;
 pub mod sgba;
 pub mod tangentbug;
 pub mod tangentbug_look;
+pub mod visbug21;
 pub mod wedgebug;
 pub mod wf;
 
@@ -98,6 +104,10 @@ pub const STATE_BYTES: &[(&str, usize)] = {
         ("tangentbug-look", size_of::<wedgebug::WedgeBug>()),
         ("wedgebug", size_of::<wedgebug::WedgeBug>()),
         ("insertbug", size_of::<tangentbug::TangentBug>()),
+        ("visbug21", size_of::<visbug21::VisBug21>()),
+        ("randombug", size_of::<randombug::RandomBug>()),
+        ("cautiousbug", size_of::<cautiousbug::CautiousBug>()),
+        ("fuzzybug", size_of::<fuzzybug::FuzzyBug>()),
     ]
 };
 

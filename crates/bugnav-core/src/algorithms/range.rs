@@ -187,7 +187,9 @@ pub fn for_each_endpoint(ring: &impl Ring, mut f: impl FnMut(Endpoint)) {
                 }
             }
             (Reading::Hit(a), Reading::Open) => emit(j, a, EndpointKind::Discontinuity, Side::Left),
-            (Reading::Open, Reading::Hit(b)) => emit(k, b, EndpointKind::Discontinuity, Side::Right),
+            (Reading::Open, Reading::Hit(b)) => {
+                emit(k, b, EndpointKind::Discontinuity, Side::Right)
+            }
             (Reading::Hit(a), Reading::Unseen) => emit(j, a, EndpointKind::FovEdge, Side::Left),
             (Reading::Unseen, Reading::Hit(b)) => emit(k, b, EndpointKind::FovEdge, Side::Right),
             _ => {}
@@ -355,10 +357,7 @@ pub fn free_towards_target(obs: &Observation) -> Option<f64> {
     if obs.ring.is_empty() {
         super::primitives::free_range(&obs.scan, obs.target.bearing)
     } else {
-        ring_free_range(
-            &LiveRing::of(obs),
-            obs.heading + obs.target.bearing,
-        )
+        ring_free_range(&LiveRing::of(obs), obs.heading + obs.target.bearing)
     }
 }
 
@@ -458,8 +457,18 @@ fn wedge_reading_at(scan: &Scan, rel: f64) -> Option<Range> {
     })
 }
 
+/// [`steer`] turns in place while the bearing is more than this off, rad.
+pub const TURN_IN_PLACE: f64 = 0.35;
+
+/// True if [`steer`] drives (rather than turns in place) towards `bearing`: the range
+/// bugs apply their hit test only then, so that a robot turning away from the wall it
+/// has just left does not "hit" it again.
+pub fn driving(bearing: f64) -> bool {
+    libm::fabs(bearing) <= TURN_IN_PLACE
+}
+
 /// Steering to a world bearing, `bearing` relative to the heading: turn in place while
-/// it is more than 0.35 rad off, else drive at full speed turning towards it.
+/// it is more than [`TURN_IN_PLACE`] off, else drive at full speed turning towards it.
 ///
 /// ```
 /// use bugnav_core::{algorithms::range::steer, wall_follower::WallFollowerParams};
@@ -468,10 +477,13 @@ fn wedge_reading_at(scan: &Scan, rel: f64) -> Option<Range> {
 /// assert_eq!(steer(&p, 1.0).v, 0.0);
 /// ```
 pub fn steer(p: &WallFollowerParams, bearing: f64) -> Twist {
-    if libm::fabs(bearing) > 0.35 {
+    if !driving(bearing) {
         Twist::new(0.0, p.turn_rate * libm::copysign(1.0, bearing))
     } else {
-        Twist::new(p.forward_speed, (2.0 * bearing).clamp(-p.turn_rate, p.turn_rate))
+        Twist::new(
+            p.forward_speed,
+            (2.0 * bearing).clamp(-p.turn_rate, p.turn_rate),
+        )
     }
 }
 

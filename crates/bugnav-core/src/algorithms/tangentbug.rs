@@ -33,7 +33,7 @@
 
 use super::primitives::{StoredPoint, hit_distance, wall_ahead};
 use super::range::{
-    Decision, LiveRing, Waypoints, bearing_to, decide, for_each_sensed_point,
+    Decision, LiveRing, Waypoints, bearing_to, decide, driving, for_each_sensed_point,
     free_towards_target, steer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
@@ -252,7 +252,9 @@ impl Controller for TangentBug {
                     let decision = decide(&LiveRing::of(obs), target, self.waypoints);
                     let (h, bearing) = match decision {
                         Decision::Goal => (obs.target.range, obs.target.bearing),
-                        Decision::Node { aim, h, wall_side, .. } => {
+                        Decision::Node {
+                            aim, h, wall_side, ..
+                        } => {
                             self.side = wall_side;
                             (h, bearing_to(obs, aim))
                         }
@@ -266,7 +268,7 @@ impl Controller for TangentBug {
                 }
             }
             State::ToWall => {
-                if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
+                if driving(obs.target.bearing) && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.follow(obs);
                 }
             }
