@@ -16,7 +16,8 @@
 //! at most `ds` (1 cm in the tests): straight towards the target, stopping exactly where
 //! the step meets a followed curve ([`Obstacle::entry`]), or along a curve by arclength.
 //!
-//! **What is under test.** [`bug1`] and [`bug2`] drive the *procedures* of Lumelsky and
+//! **What is under test.** [`tangentbug`] drives TangentBug with the core's range
+//! primitives (endpoints, node choice, h tracker, boundary half). [`bug1`] and [`bug2`] drive the *procedures* of Lumelsky and
 //! Stepanov's Bug1 and Bug2 (original semantics) with the core's shared primitives,
 //! [`MLineCrossing`], [`StoredPoint`] and [`Arclength`], doing the bookkeeping, so that a
 //! wrong primitive breaks a bound. They are self-contained procedures, not the robot
@@ -35,8 +36,13 @@
 //! [`MATCH_RADIUS`]: bugnav_core::algorithms::primitives::MATCH_RADIUS
 //! [`ARM_RADIUS`]: bugnav_core::algorithms::primitives::ARM_RADIUS
 
-use bugnav_core::Vec2;
 use bugnav_core::algorithms::primitives::{Arclength, MLineCrossing, StoredPoint};
+use bugnav_core::algorithms::range::{Decision, LiveRing, Waypoints, decide};
+use bugnav_core::algorithms::tangentbug::{Boundary, BoundaryStep, HTracker};
+use bugnav_core::sensors::{BODY_RADIUS, MAX_RANGE, ring_angle};
+use bugnav_core::{Observation, Range, Side, TargetReading, Vec2};
+
+use crate::geometry::{Ray, Segment, ray_segment};
 
 /// A point within this distance of a followed curve is on it, m (the harness's points
 /// are on it to rounding, about 1e-15 m).
@@ -618,6 +624,205 @@ pub fn bug2(scene: &Scene, ds: f64) -> Run {
             }
         }
         return run; // StepLimit
+    }
+    run
+}
+
+/// Where TangentBug's motion to goal heads from `x`: T, or the best node's clearance
+/// point (`d_ref + 0.1` beside it), with the h tracker fed.
+fn mtg_aim(
+    scene: &Scene,
+    x: Vec2,
+    step: u32,
+    d_ref: f64,
+    h: &mut HTracker,
+    trapped: &mut bool,
+    side: &mut Side,
+) -> Vec2 {
+    if *trapped {
+        return scene.target;
+    }
+    let ring = ring_at(scene, x);
+    let obs = observe(scene, x, &ring, step);
+    let clearance = d_ref + 0.1;
+    match decide(
+        &LiveRing::of(&obs),
+        scene.target,
+        Waypoints::Tangent { clearance },
+    ) {
+        Decision::Goal => {
+            h.trapped(obs.target.range, H_STALL_STEPS);
+            scene.target
+        }
+        Decision::Node {
+            aim,
+            h: hv,
+            wall_side,
+            ..
+        } => {
+            *side = wall_side;
+            if h.trapped(hv, H_STALL_STEPS) {
+                *trapped = true;
+                scene.target
+            } else {
+                aim
+            }
+        }
+        Decision::Blocked => {
+            *trapped = true;
+            scene.target
+        }
+    }
+}
+
+/// Steps without a new minimum of h after which it has stopped decreasing.
+const H_STALL_STEPS: f64 = 30.0;
+
+/// Rays of the idealised TangentBug's ring: 360, a degree apart.
+pub const TANGENT_RAYS: usize = 360;
+
+/// What the range sensor of the idealised robot sees from `x`: [`TANGENT_RAYS`] exact
+/// casts against the obstacles' walls (the polygons, not their followed curves), to the
+/// core's [`MAX_RANGE`] counted, as on the robot, from a body surface
+/// [`BODY_RADIUS`] out (so that the core's endpoints land on the walls exactly).
+fn ring_at(scene: &Scene, x: Vec2) -> Vec<Range> {
+    (0..TANGENT_RAYS)
+        .map(|j| {
+            let dir = Vec2::from_angle(ring_angle(j, TANGENT_RAYS));
+            let ray = Ray { origin: x, dir };
+            let t = scene
+                .obstacles
+                .iter()
+                .flat_map(|o| {
+                    let v = o.vertices();
+                    (0..v.len()).map(move |i| Segment::new(v[i], v[(i + 1) % v.len()]))
+                })
+                .filter_map(|seg| ray_segment(&ray, &seg))
+                .fold(f64::INFINITY, f64::min);
+            let r = t - BODY_RADIUS;
+            if r <= MAX_RANGE {
+                Range::Hit(r.max(0.0))
+            } else {
+                Range::OutOfRange
+            }
+        })
+        .collect()
+}
+
+/// The observation the core's range primitives read at `x` (heading 0, exact pose).
+fn observe<'a>(scene: &Scene, x: Vec2, ring: &'a [Range], step: u32) -> Observation<'a> {
+    let rel = scene.target - x;
+    Observation {
+        tick: step,
+        ring,
+        position: x,
+        heading: 0.0,
+        target: TargetReading {
+            rel,
+            range: rel.norm(),
+            bearing: rel.y.atan2(rel.x),
+        },
+        ..Observation::empty()
+    }
+}
+
+/// TangentBug (Kamon, Rivlin and Rimon) on the idealised robot, driven by the core's
+/// own range primitives: the endpoints and the node choice ([`decide`]), the h tracker
+/// ([`HTracker`], one step counting as one tick) and the boundary half ([`Boundary`]: the
+/// leave test `d_reach < d_followed` and the loop test). Motion to goal moves in steps
+/// of `ds` straight at T or at the chosen node's clearance point (`d_ref + 0.1` beside it,
+/// so on the followed curve of a vertex), stopping exactly where a step enters a
+/// followed region; there, or once h stops decreasing (then straight at T until the
+/// curve), it follows the curve with the wall on the node's side.
+///
+/// ```
+/// use bugnav_sim::idealised::{Obstacle, Outcome, Scene, tangentbug};
+/// use bugnav_core::Vec2;
+/// let scene = Scene { start: Vec2::new(-5.0, 0.0), target: Vec2::new(5.0, 0.0),
+///     obstacles: vec![Obstacle::rectangle(Vec2::new(0.0, 0.3), [1.0, 2.0], 0.0, 0.4)] };
+/// let run = tangentbug(&scene, 0.01);
+/// assert_eq!(run.outcome, Outcome::Reached);
+/// assert!(run.path_length < 10.0 + 2.0 * scene.obstacles[0].curve_length());
+/// ```
+pub fn tangentbug(scene: &Scene, ds: f64) -> Run {
+    let mut run = new_run(scene);
+    let mut x = scene.start;
+    let d_ref = scene.obstacles.first().map_or(0.4, Obstacle::d_ref);
+    let d_hit = d_ref + 0.1;
+    let mut h = HTracker::new();
+    let mut trapped = false;
+    let mut side = Side::Left;
+    let budget = 200_000u32;
+    for step in 0..budget {
+        if (scene.target - x).norm() <= ds {
+            run.path_length += (scene.target - x).norm();
+            run.outcome = Outcome::Reached;
+            return run;
+        }
+        let aim = mtg_aim(scene, x, step, d_ref, &mut h, &mut trapped, &mut side);
+        let rest = (aim - x).norm();
+        let next = if rest <= ds {
+            aim
+        } else {
+            x + (aim - x) * (ds / rest)
+        };
+        let hit = scene
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter_map(|(i, o)| o.entry(x, next).map(|(f, s)| (f, i, s)))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let Some((f, k, mut s)) = hit else {
+            run.path_length += (next - x).norm();
+            x = next;
+            continue;
+        };
+        let at = x + (next - x) * f;
+        run.path_length += (at - x).norm();
+        x = at;
+        run.hits.push((k, x));
+        if run.hits.len() > MAX_HITS {
+            return run;
+        }
+        // Boundary following, wall on `side`: anticlockwise with the wall on the left.
+        let o = &scene.obstacles[k];
+        let sense = side.sign();
+        let mut boundary = Boundary::start(x);
+        let cap = 3.0 * o.curve_length() + 10.0;
+        let mut along = 0.0;
+        loop {
+            let ring = ring_at(scene, x);
+            match boundary.update(&observe(scene, x, &ring, step), d_hit) {
+                BoundaryStep::Follow => {}
+                BoundaryStep::Leave => {
+                    // Leave only where motion to goal does not head straight back into
+                    // this obstacle's followed region.
+                    let (mut h2, mut trapped2, mut side2) = (HTracker::new(), false, side);
+                    let aim = mtg_aim(scene, x, step, d_ref, &mut h2, &mut trapped2, &mut side2);
+                    let next = x + (aim - x) * (ds / (aim - x).norm().max(ds));
+                    if o.entry(x, next).is_none() {
+                        run.leaves.push(x);
+                        h = HTracker::new();
+                        trapped = false;
+                        break;
+                    }
+                }
+                BoundaryStep::Looped => {
+                    run.outcome = Outcome::Unreachable;
+                    return run;
+                }
+            }
+            if along > cap {
+                return run; // StepLimit
+            }
+            let prev = x;
+            s = o.advance(s, sense, ds);
+            x = o.point_at(s);
+            let moved = (x - prev).norm();
+            along += moved;
+            run.path_length += moved;
+            run.followed[k] += moved;
+        }
     }
     run
 }
