@@ -49,11 +49,13 @@ fn main() {
         Command::Merge(args) => sweep::merge_shards(&args),
         Command::Report(args) => sweep::report(&args),
         Command::Algos => {
-            // Name, the state's size (the memory it needs on a robot), summary.
+            // Name, the state's size (the memory it needs on a robot), its default
+            // sensor (docs/survey.md, "The two sensors"), summary.
             for a in bugnav_sim::registry::ALGORITHMS {
                 let bytes = bugnav_core::algorithms::state_bytes(a.name)
                     .map_or("-".to_string(), |b| format!("{b} B"));
-                println!("{:<14} {:>6}  {}", a.name, bytes, a.summary);
+                let sensor = a.robot.default_sensor().to_string();
+                println!("{:<16} {:>6}  {:<9} {}", a.name, bytes, sensor, a.summary);
             }
             Ok(())
         }

@@ -112,7 +112,7 @@ noise = { false_positive = [0.0, 0.001, 0.002], distance_sigma = [0.0, 1.0] }
         [
             "warning: experiment 'fp': bug2 ignores false_positive (only alg1, alg2, bug1, bug2-original, distbug, rev1, rev2 use hit-point recognition)",
             "warning: experiment 'fp': com ignores false_positive (only alg1, alg2, bug1, bug2-original, distbug, rev1, rev2 use hit-point recognition)",
-            "warning: experiment 'fp': com ignores distance_sigma (only com1, bug2, alg1, alg2, bug1, bug2-original, distbug, rev1, rev2, ibug use the distance to the target)",
+            "warning: experiment 'fp': com ignores distance_sigma (only com1, bug2, alg1, alg2, bug1, bug2-original, distbug, rev1, rev2, ibug, tangentbug, tangentbug-look, wedgebug, insertbug, visbug21, randombug, cautiousbug, fuzzybug use the distance to the target)",
         ],
         "{stderr}"
     );
