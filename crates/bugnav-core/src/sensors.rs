@@ -181,6 +181,25 @@ impl Scan {
             rays: [Range::OutOfRange; NUM_RAYS],
         }
     }
+    /// A straight wall square to the heading, `d` metres ahead of the body's centre, as
+    /// the 20 wedge rays see it (every other ray out of range): handy for examples and
+    /// tests of the hit test.
+    ///
+    /// ```
+    /// use bugnav_core::sensors::{Scan, Range, WEDGE_START};
+    /// let scan = Scan::straight_wall(0.4);
+    /// assert_eq!(scan.rays[WEDGE_START + 10], Range::Hit(0.4 / libm::cos(0.52 / 19.0) - 0.085));
+    /// assert_eq!(scan.rays[0], Range::OutOfRange);
+    /// ```
+    pub fn straight_wall(d: f64) -> Scan {
+        let mut scan = Scan::open();
+        let wedge = WEDGE_START..WEDGE_START + WEDGE_LEN;
+        for (r, angle) in scan.rays[wedge.clone()].iter_mut().zip(&RAY_ANGLES[wedge]) {
+            *r = Range::Hit(d / libm::cos(*angle) - BODY_RADIUS);
+        }
+        scan
+    }
+
     /// The 20 wedge readings, right (-0.52) to left (+0.52).
     pub fn wedge(&self) -> &[Range] {
         &self.rays[WEDGE_START..WEDGE_START + WEDGE_LEN]

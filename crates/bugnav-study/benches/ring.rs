@@ -51,7 +51,7 @@ fn main() {
                     worlds.len(),
                     Pose {
                         position: p,
-                        heading: rng.next_f64() * 6.28 - 3.14,
+                        heading: -std::f64::consts::PI + std::f64::consts::TAU * rng.next_f64(),
                     },
                 ));
                 n += 1;

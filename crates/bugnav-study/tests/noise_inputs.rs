@@ -68,6 +68,8 @@ fn behaviour(world: &World, algo: &AlgorithmInfo, levels: &NoiseLevels) -> Behav
         time_limit: 200.0,
         noise: levels.model(),
         noise_seed: 5,
+        // Each behaviour on its own robot (the ring's bugs see nothing on the wedge's).
+        sensor: algo.robot.default_sensor(),
         ..EpisodeConfig::default()
     };
     run_episode(world, c.as_mut(), &cfg)

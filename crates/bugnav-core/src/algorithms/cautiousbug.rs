@@ -299,15 +299,11 @@ impl Controller for CautiousBug {
 mod tests {
     use super::*;
     use crate::controller::TargetReading;
-    use crate::sensors::{RAY_ANGLES, Range, Scan};
+    use crate::sensors::Scan;
 
     /// A straight wall 0.4 m ahead across the wedge.
     fn wall() -> Scan {
-        let mut scan = Scan::open();
-        for i in 4..24 {
-            scan.rays[i] = Range::Hit(0.4 / libm::cos(RAY_ANGLES[i]) - 0.085);
-        }
-        scan
+        Scan::straight_wall(0.4)
     }
 
     /// The wall ahead, the target 10 m away behind it (never closer: no leave).

@@ -245,7 +245,7 @@ impl Controller for FuzzyBug {
 mod tests {
     use super::*;
     use crate::controller::TargetReading;
-    use crate::sensors::{RAY_ANGLES, Scan};
+    use crate::sensors::Scan;
 
     const FAR: Range = Range::OutOfRange;
 
@@ -323,10 +323,7 @@ mod tests {
 
     #[test]
     fn a_square_wall_is_hit_and_followed_on_the_target_side() {
-        let mut scan = Scan::open();
-        for i in 4..24 {
-            scan.rays[i] = Range::Hit(0.4 / libm::cos(RAY_ANGLES[i]) - 0.085);
-        }
+        let scan = Scan::straight_wall(0.4);
         for (bearing, side) in [(0.0, Side::Left), (0.04, Side::Right)] {
             let mut b = FuzzyBug::with_defaults(3);
             let obs = Observation {
@@ -349,10 +346,7 @@ mod tests {
 
     #[test]
     fn leaves_only_away_from_the_hit_point_when_the_way_is_free() {
-        let mut wall = Scan::open();
-        for i in 4..24 {
-            wall.rays[i] = Range::Hit(0.4 / libm::cos(RAY_ANGLES[i]) - 0.085);
-        }
+        let wall = Scan::straight_wall(0.4);
         let mut b = FuzzyBug::with_defaults(5);
         let obs = Observation {
             scan: wall,

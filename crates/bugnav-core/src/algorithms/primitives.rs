@@ -261,12 +261,10 @@ pub fn hit_distance(params: &WallFollowerParams) -> f64 {
 /// target enters the obstacle here.
 ///
 /// ```
-/// use bugnav_core::{rng::Pcg32, sensors::{Scan, Range, RAY_ANGLES}, algorithms::primitives::wall_ahead};
-/// let mut scan = Scan::open();
-/// assert!(!wall_ahead(&scan, &mut Pcg32::new(1), 0.5));
-/// // A straight wall 0.4 m ahead of the body's centre (radius 0.085 m), across the wedge.
-/// for i in 4..24 { scan.rays[i] = Range::Hit(0.4 / libm::cos(RAY_ANGLES[i]) - 0.085); }
-/// assert!(wall_ahead(&scan, &mut Pcg32::new(1), 0.5));
+/// use bugnav_core::{rng::Pcg32, sensors::Scan, algorithms::primitives::wall_ahead};
+/// assert!(!wall_ahead(&Scan::open(), &mut Pcg32::new(1), 0.5));
+/// // A straight wall 0.4 m ahead of the body's centre, across the wedge.
+/// assert!(wall_ahead(&Scan::straight_wall(0.4), &mut Pcg32::new(1), 0.5));
 /// ```
 pub fn wall_ahead(scan: &Scan, rng: &mut Pcg32, d_hit: f64) -> bool {
     wall_distance(scan, rng) < d_hit
