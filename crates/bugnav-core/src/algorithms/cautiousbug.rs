@@ -39,8 +39,8 @@
 
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds, turn_towards};
-use super::distbug::STEP;
-use super::primitives::{Arclength, StoredPoint, Turnaround, free_range, hit_distance, wall_ahead};
+use super::distbug::range_leave;
+use super::primitives::{Arclength, StoredPoint, Turnaround, hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
@@ -240,9 +240,7 @@ impl Controller for CautiousBug {
                     self.unreachable = true;
                     return Twist::STOP;
                 }
-                let free =
-                    free_range(&obs.scan, obs.target.bearing).map_or(0.0, |f| (f - d_hit).max(0.0));
-                let leave = d - free <= 0.0 || d - free <= s.d_min - STEP;
+                let leave = range_leave(obs, d_hit, s.d_min);
                 s.d_min = s.d_min.min(d);
                 if leave {
                     self.last_bearing = obs.target.bearing;

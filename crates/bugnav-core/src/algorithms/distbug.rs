@@ -79,6 +79,24 @@ pub fn choose_side(alpha: f64, bearing: f64) -> Side {
     }
 }
 
+/// DistBug's leave test (its "range condition"): with F the free range towards the
+/// target beyond the hit threshold `d_hit` ([`free_range`]; 0 where the robot cannot see
+/// that way), leave if the target is within free range, `d(x) - F <= 0`, or going
+/// straight promises a point [`STEP`] closer than `d_min`, the best of this boundary:
+/// `d(x) - F <= d_min - STEP`. Shared with CautiousBug.
+///
+/// ```
+/// use bugnav_core::{Observation, algorithms::distbug::range_leave};
+/// let obs = Observation::empty(); // open space, target 10 m straight ahead
+/// assert!(range_leave(&obs, 0.5, 12.0)); // d - F = 10 - 1.5 <= 12 - 0.5
+/// assert!(!range_leave(&obs, 0.5, 8.0)); // 8.5 > 8 - 0.5
+/// ```
+pub fn range_leave(obs: &Observation, d_hit: f64, d_min: f64) -> bool {
+    let d = obs.target.range;
+    let free = free_range(&obs.scan, obs.target.bearing).map_or(0.0, |f| (f - d_hit).max(0.0));
+    d - free <= 0.0 || d - free <= d_min - STEP
+}
+
 /// DistBug (basic).
 ///
 /// ```
@@ -170,9 +188,7 @@ impl Controller for DistBug {
                     self.unreachable = true;
                     return Twist::STOP;
                 }
-                let free =
-                    free_range(&obs.scan, obs.target.bearing).map_or(0.0, |f| (f - d_hit).max(0.0));
-                if d - free <= 0.0 || d - free <= self.d_min - STEP {
+                if range_leave(obs, d_hit, self.d_min) {
                     self.last_bearing = obs.target.bearing;
                     self.follower.restart();
                     self.events.leave = true;

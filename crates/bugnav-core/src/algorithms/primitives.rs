@@ -77,6 +77,11 @@ impl MLineCrossing {
         (crossed || e.abs() < self.epsilon) && t > 0.0 && t < 1.0
     }
 
+    /// The line's start S and target T.
+    pub fn endpoints(&self) -> (Vec2, Vec2) {
+        (self.start, self.target)
+    }
+
     /// Forgets the last offset (after a jump, so that no crossing is invented).
     pub fn reset(&mut self) {
         self.last_offset = None;

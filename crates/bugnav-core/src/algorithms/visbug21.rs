@@ -78,8 +78,7 @@ pub struct VisBug21 {
     state: State,
     follower: WallFollower,
     ransac: Pcg32,
-    start: Option<(Vec2, Vec2)>,
-    m_line: MLineCrossing,
+    m_line: Option<MLineCrossing>,
     hit: StoredPoint,
     hit_range: f64,
     unreachable: bool,
@@ -98,8 +97,7 @@ impl VisBug21 {
             state: State::ToTarget,
             follower: WallFollower::new(params),
             ransac: Pcg32::new(stream_seeds(seed).0),
-            start: None,
-            m_line: MLineCrossing::new(Vec2::ZERO, Vec2::ZERO, M_LINE_EPSILON),
+            m_line: None,
             hit: StoredPoint::new(Vec2::ZERO),
             hit_range: f64::INFINITY,
             unreachable: false,
@@ -117,7 +115,7 @@ impl VisBug21 {
     /// it, and the M-line seen free from it towards T for `d_hit` + 0.1 m (so that it
     /// lies past the obstacle, not in front of it).
     pub fn shortcut(&self, obs: &Observation, d_hit: f64) -> Option<Vec2> {
-        let (s, t) = self.start?;
+        let (s, t) = self.m_line?.endpoints();
         let ring = LiveRing::of(obs);
         let x = obs.position;
         let line = t - s;
@@ -170,11 +168,10 @@ impl Controller for VisBug21 {
         }
         let x = obs.position;
         // The M-line: from where the run began to the target.
-        if self.start.is_none() {
-            self.start = Some((x, x + obs.target.rel));
-            self.m_line = MLineCrossing::new(x, x + obs.target.rel, M_LINE_EPSILON);
-        }
-        let on_m_line = self.m_line.update(x);
+        let on_m_line = self
+            .m_line
+            .get_or_insert_with(|| MLineCrossing::new(x, x + obs.target.rel, M_LINE_EPSILON))
+            .update(x);
         match self.state {
             State::ToTarget | State::ToPoint { .. } => {
                 let bearing = match self.state {

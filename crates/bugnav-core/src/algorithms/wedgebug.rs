@@ -157,7 +157,7 @@ impl WedgeBug {
     }
 
     /// The decision on what has been seen, or a further turn to see more.
-    fn decide(&mut self, obs: &Observation, stall: f64) {
+    fn decide(&mut self, obs: &Observation) {
         let target = obs.position + obs.target.rel;
         let decision = decide(
             &self.scan,
@@ -188,7 +188,7 @@ impl WedgeBug {
                 aim, h, wall_side, ..
             } => {
                 self.side = wall_side;
-                if self.h.trapped(h, stall) {
+                if self.h.trapped(h, H_STALL_DECISIONS) {
                     State::ToWall
                 } else {
                     State::GoTo {
@@ -224,7 +224,7 @@ impl Controller for WedgeBug {
             State::FaceTarget => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.scan.add(obs);
-                    self.decide(obs, H_STALL_DECISIONS);
+                    self.decide(obs);
                 }
             }
             State::Scanning { remaining } => {
@@ -239,7 +239,7 @@ impl Controller for WedgeBug {
                 self.scan.add(obs);
                 self.state = State::Scanning { remaining: left };
                 if left == 0.0 || (self.scan.complete() && self.looking == Looking::Full) {
-                    self.decide(obs, H_STALL_DECISIONS);
+                    self.decide(obs);
                 }
             }
             State::ToGoal => {
@@ -279,6 +279,8 @@ impl Controller for WedgeBug {
             },
         }
         match self.state {
+            // Turns in place while the bearing is over 0.035 rad; within it (a decision
+            // begun this tick while already facing T) it creeps on towards T.
             State::FaceTarget => steer(&p, obs.target.bearing * 10.0),
             State::Scanning { remaining } => {
                 Twist::new(0.0, p.turn_rate * libm::copysign(1.0, remaining))
