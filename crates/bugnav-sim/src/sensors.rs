@@ -79,6 +79,51 @@ impl RangeSensors {
     }
 }
 
+/// Most error of [`coarse_atan2`], rad, with room to spare (the approximation's is
+/// under 0.0039; a test checks 0.005 over the circle).
+const COARSE_ATAN2_ERROR: f64 = 0.005;
+
+/// `atan2(y, x)` to within [`COARSE_ATAN2_ERROR`], for choosing which rays to cast
+/// (never for a reading): `atan z ~ z pi/4 + 0.273 z (1 - |z|)` on the octant, a
+/// tenth of the cost of the exact function.
+fn coarse_atan2(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    let (ax, ay) = (x.abs(), y.abs());
+    if ax == 0.0 && ay == 0.0 {
+        return 0.0;
+    }
+    let atan = |z: f64| z * FRAC_PI_4 + 0.273 * z * (1.0 - z.abs());
+    let a = if ax >= ay {
+        atan(ay / ax)
+    } else {
+        FRAC_PI_2 - atan(ax / ay)
+    };
+    match (x < 0.0, y < 0.0) {
+        (false, false) => a,
+        (true, false) => PI - a,
+        (true, true) => a - PI,
+        (false, true) => -a,
+    }
+}
+
+/// Casts rays `lo..lo + count` (round the ring) with `hit`, keeping each ray's nearest.
+fn cast_arc(
+    rays: &[Ray],
+    best: &mut [f64],
+    lo: usize,
+    count: usize,
+    hit: impl Fn(&Ray) -> Option<f64>,
+) {
+    let n = rays.len();
+    // Two plain runs round the ring (lo.., then from 0), not a modulo per ray.
+    let end = (lo + count).min(n);
+    for j in (lo..end).chain(0..lo + count - end) {
+        if let Some(t) = hit(&rays[j]) {
+            best[j] = best[j].min(t);
+        }
+    }
+}
+
 /// Which range sensor a robot carries (docs/survey.md, "The two sensors").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum SensorConfig {
@@ -152,9 +197,12 @@ impl std::fmt::Display for SensorConfig {
 /// The omnidirectional ring: `n` radial rays from the body's surface, ray `j` at
 /// [`ring_angle`]`(j, n)` from the heading.
 ///
-/// A scan casts each ray only against the walls whose angular extent, seen from the
-/// robot's centre, covers it (plus one ray each side for rounding): the rays are radial,
-/// so no other wall can be hit first. The answer is the same, bit for bit, as casting
+/// A scan casts each ray only against the walls (and discs) within its reach whose
+/// angular extent, seen from the robot's centre, covers it (plus one ray each side for
+/// rounding): the rays are radial, so no other wall can be hit first. The far sides of
+/// boxes (and the arena's edges seen from outside) are cast only with the rays near a
+/// corner: a ray reaches a back face only through the box, after its front, except
+/// where rounding lets a ray aimed exactly at a corner slip past both faces there. The answer is the same, bit for bit, as casting
 /// every ray against every wall ([`RingSensors::scan_brute`]).
 #[derive(Clone, Debug)]
 pub struct RingSensors {
@@ -163,7 +211,12 @@ pub struct RingSensors {
     /// Maximum range, m.
     pub max_range: f64,
     dirs: Vec<Vec2>,
+    rays: Vec<Ray>,
     best: Vec<f64>,
+    /// Rays near a front face's end, in the current scan.
+    corner: Vec<bool>,
+    /// The back faces of the current scan: (segment, first ray, rays).
+    backs: Vec<(u32, usize, usize)>,
 }
 
 impl RingSensors {
@@ -173,7 +226,10 @@ impl RingSensors {
             radius,
             max_range: MAX_RANGE,
             dirs: (0..n).map(|j| Vec2::from_angle(ring_angle(j, n))).collect(),
+            rays: Vec::with_capacity(n),
             best: vec![f64::INFINITY; n],
+            corner: vec![false; n],
+            backs: Vec::new(),
         }
     }
 
@@ -227,42 +283,104 @@ impl RingSensors {
     ) {
         let n = self.dirs.len();
         let cs = (pose.heading.cos(), pose.heading.sin());
-        world.query_near(pose.position, self.radius + self.max_range, scratch);
-        let mut best = std::mem::take(&mut self.best);
+        let reach = self.radius + self.max_range;
+        world.query_near(pose.position, reach, scratch);
+        // The rays of this pose, once; each is then cast against the walls that can
+        // cover it, exactly as `scan_brute` casts it against every wall.
+        let (mut rays, mut best) = (
+            std::mem::take(&mut self.rays),
+            std::mem::take(&mut self.best),
+        );
+        rays.clear();
+        rays.extend((0..n).map(|j| self.ray_cs(pose, cs, j)));
         best.clear();
         best.resize(n, f64::INFINITY);
-        let step = std::f64::consts::TAU / n as f64;
         let p = pose.position;
+        // Front faces first, marking the rays near their ends; then the back faces.
+        let edge = self.edge_rays();
+        let (mut corner, mut backs) = (
+            std::mem::take(&mut self.corner),
+            std::mem::take(&mut self.backs),
+        );
+        corner.clear();
+        corner.resize(n, false);
+        backs.clear();
         for &i in &scratch.candidates {
             let seg = &world.segments()[i as usize];
-            let (a, b) = (seg.a - p, seg.b - p);
-            let (lo, count) = if seg.distance(p) <= self.radius * 1.01 {
+            let near = seg.distance(p);
+            if near > reach {
+                continue; // in the grid cells, but out of range of every ray
+            }
+            let (lo, count) = if near <= self.radius * 1.01 {
                 (0, n)
             } else {
-                let (aa, ab) = (a.y.atan2(a.x), b.y.atan2(b.x));
+                let (a, b) = (seg.a - p, seg.b - p);
+                let (aa, ab) = (coarse_atan2(a.y, a.x), coarse_atan2(b.y, b.x));
                 let span = bugnav_core::geometry::wrap_angle(ab - aa);
-                let start = if span >= 0.0 { aa } else { ab } - pose.heading;
-                let first = (start / step).floor() as i64 - 1;
-                let count = ((span.abs() / step).ceil() as usize + 3).min(n);
-                (first.rem_euclid(n as i64) as usize, count)
+                self.arc(if span >= 0.0 { aa } else { ab }, span.abs(), pose.heading)
             };
+            if count > 2 * edge && world.solid_side(i as usize).faces_away(seg, p) {
+                backs.push((i, lo, count));
+                continue;
+            }
+            cast_arc(&rays, &mut best, lo, count, |r| ray_segment(r, seg));
+            for k in (0..edge.min(count)).chain(count.saturating_sub(edge)..count) {
+                corner[(lo + k) % n] = true;
+            }
+        }
+        for &(i, lo, count) in &backs {
+            // A back face: a ray from here meets it only through the solid, after its
+            // front, unless it slips past a corner (rounding can let a ray aimed exactly
+            // at one miss both faces there): so only the rays near a front face's end or
+            // near its own ends are cast.
+            let seg = &world.segments()[i as usize];
             for k in 0..count {
                 let j = (lo + k) % n;
-                if let Some(t) = ray_segment(&self.ray_cs(pose, cs, j), seg) {
+                if (corner[j] || k < edge || k >= count - edge)
+                    && let Some(t) = ray_segment(&rays[j], seg)
+                {
                     best[j] = best[j].min(t);
                 }
             }
         }
+        (self.corner, self.backs) = (corner, backs);
         for c in world.circles() {
-            for (j, b) in best.iter_mut().enumerate() {
-                if let Some(t) = ray_circle(&self.ray_cs(pose, cs, j), c) {
-                    *b = b.min(t);
-                }
+            let rel = c.center - p;
+            let dist = rel.norm();
+            if dist - c.radius > reach {
+                continue;
             }
+            let (lo, count) = if dist <= c.radius + self.radius * 1.01 {
+                (0, n)
+            } else {
+                let half = (c.radius / dist).asin();
+                self.arc(coarse_atan2(rel.y, rel.x) - half, 2.0 * half, pose.heading)
+            };
+            cast_arc(&rays, &mut best, lo, count, |r| ray_circle(r, c));
         }
         out.clear();
         out.extend(best.iter().map(|&t| self.reading(t)));
-        self.best = best;
+        (self.rays, self.best) = (rays, best);
+    }
+
+    /// Rays at each end of an arc that may pass near the end itself: those within twice
+    /// the [`coarse_atan2`] error, and a spare each side.
+    fn edge_rays(&self) -> usize {
+        let step = std::f64::consts::TAU / self.dirs.len() as f64;
+        (2.0 * COARSE_ATAN2_ERROR / step).ceil() as usize + 2
+    }
+
+    /// The rays that may meet something spanning `span` rad anticlockwise from the world
+    /// angle `from` (both from [`coarse_atan2`]): those within its error of the span, and
+    /// so a ray at least past each end: (first ray, how many).
+    fn arc(&self, from: f64, span: f64, heading: f64) -> (usize, usize) {
+        let n = self.dirs.len();
+        let step = std::f64::consts::TAU / n as f64;
+        let lo = from - COARSE_ATAN2_ERROR - heading;
+        let first = (lo / step).floor();
+        let last = ((lo + span + 2.0 * COARSE_ATAN2_ERROR) / step).floor() + 1.0;
+        let count = ((last - first) as usize + 1).min(n);
+        ((first as i64).rem_euclid(n as i64) as usize, count)
     }
 
     /// The reference for [`RingSensors::scan`]: every ray against every wall.
@@ -274,5 +392,25 @@ impl RingSensors {
                 self.reading(world.cast_ray_brute(&self.ray_cs(pose, cs, j), f64::INFINITY))
             }),
         );
+    }
+}
+
+#[cfg(test)]
+mod coarse_atan2_tests {
+    use super::{COARSE_ATAN2_ERROR, coarse_atan2};
+
+    #[test]
+    fn coarse_atan2_is_within_its_error_all_round() {
+        let mut worst: f64 = 0.0;
+        for k in 0..100_000 {
+            let a = -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 100_000.0;
+            for r in [1e-3, 1.0, 7.5] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                let d = bugnav_core::geometry::wrap_angle(coarse_atan2(y, x) - y.atan2(x));
+                worst = worst.max(d.abs());
+            }
+        }
+        assert!(worst < 0.0039, "worst error {worst}");
+        assert!(worst < COARSE_ATAN2_ERROR);
     }
 }

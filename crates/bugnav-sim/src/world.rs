@@ -8,7 +8,7 @@
 //! loop over all walls.
 
 use crate::geometry::{Circle, Ray, Segment, Vec2, ray_circle, ray_segment};
-use crate::map::Map;
+use crate::map::{Map, Wall};
 
 /// Side of a grid cell, m, in every world that fits [`MAX_GRID_CELLS`] and
 /// [`MAX_GRID_ITEMS`] with it (every indoor map: up to about 1 km across).
@@ -69,10 +69,36 @@ fn x_range_in_band(s: &Segment, y0: f64, y1: f64) -> Option<(f64, f64)> {
     Some((xa.min(xb), xa.max(xb)))
 }
 
+/// The solid side of a wall segment, seen from its first end towards its second.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Solid {
+    /// Solid on the left (an anticlockwise box edge).
+    Left,
+    /// Solid on the right (the arena's edges, a clockwise box edge).
+    Right,
+    /// A thin wall: both sides are its faces.
+    Both,
+}
+
+impl Solid {
+    /// True if a point `p` off the line sees the segment's back: `p` is on its solid
+    /// side, so that a ray from `p` can reach the segment only through the solid.
+    pub fn faces_away(self, seg: &Segment, p: Vec2) -> bool {
+        let side = (seg.b - seg.a).cross(p - seg.a);
+        match self {
+            Solid::Left => side > 0.0,
+            Solid::Right => side < 0.0,
+            Solid::Both => false,
+        }
+    }
+}
+
 /// A map prepared for simulation.
 #[derive(Clone, Debug)]
 pub struct World {
     segments: Vec<Segment>,
+    /// Which side of each segment (from `a` to `b`) is solid.
+    solid: Vec<Solid>,
     circles: Vec<Circle>,
     origin: Vec2,
     cell: f64,
@@ -110,10 +136,30 @@ impl World {
             Vec2::new(map.arena.min[0], map.arena.min[1]),
             Vec2::new(map.arena.max[0], map.arena.max[1]),
         );
-        let mut segments: Vec<Segment> = map.walls.iter().flat_map(|w| w.segments()).collect();
+        let mut segments: Vec<Segment> = Vec::new();
+        let mut solid = Vec::new();
+        for w in &map.walls {
+            let outline = w.segments();
+            // A box is solid inside: on the left of its edges if they run anticlockwise.
+            let side = match w {
+                Wall::Segment { .. } => Solid::Both,
+                Wall::Box { .. } => {
+                    let area: f64 = outline.iter().map(|s| s.a.cross(s.b)).sum();
+                    if area > 0.0 {
+                        Solid::Left
+                    } else {
+                        Solid::Right
+                    }
+                }
+            };
+            solid.extend(outline.iter().map(|_| side));
+            segments.extend(outline);
+        }
+        // The arena's edges run anticlockwise; outside them is solid.
         let corners = [min, Vec2::new(max.x, min.y), max, Vec2::new(min.x, max.y)];
         for i in 0..4 {
             segments.push(Segment::new(corners[i], corners[(i + 1) % 4]));
+            solid.push(Solid::Right);
         }
         let mut circles = Vec::new();
         if map.target.radius > 0.0 {
@@ -135,6 +181,7 @@ impl World {
         let (cell, origin, cols, rows) = shape.unwrap_or((f64::INFINITY, Vec2::ZERO, 1, 1));
         let mut w = World {
             segments,
+            solid,
             circles,
             origin,
             cell,
@@ -198,6 +245,12 @@ impl World {
     /// Every wall segment (the map's walls, then the arena's four edges).
     pub fn segments(&self) -> &[Segment] {
         &self.segments
+    }
+
+    /// Which side of segment `i` (seen from its `a` towards its `b`) is solid: a box's
+    /// inside, the arena's outside, both for a thin wall.
+    pub fn solid_side(&self, i: usize) -> Solid {
+        self.solid[i]
     }
 
     /// The disc obstacles (the target tower, if it has a radius).

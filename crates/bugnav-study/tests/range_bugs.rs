@@ -141,6 +141,39 @@ fn endpoints_match_brute_force_on_random_generated_maps() {
     assert!(checked > 200, "only {checked} endpoints checked");
 }
 
+/// The culled scan's corner cases: poses on a grid, headings on the axes, so that rays
+/// pass exactly through box corners (where rounding can let one slip past both faces
+/// and meet a back face: culling must then cast that back face too).
+#[test]
+fn the_ring_scan_equals_brute_force_where_rays_meet_corners_exactly() {
+    let mut ring = RingSensors::new(120, BODY_RADIUS);
+    let (mut fast, mut brute) = (Vec::new(), Vec::new());
+    let mut scratch = QueryScratch::default();
+    let mut scans = 0;
+    for seed in [1u64, 18] {
+        let world = World::new(generate(&GeneratorParams::default(), seed).expect("generated map"));
+        for ix in -13..=13 {
+            for iy in -13..=13 {
+                let p = Vec2::new(f64::from(ix) * 0.5, f64::from(iy) * 0.5);
+                if world.clearance(p) <= 0.1 || world.inside_wall(p) {
+                    continue;
+                }
+                for heading in [0.0, std::f64::consts::PI, std::f64::consts::TAU / 120.0] {
+                    let pose = Pose {
+                        position: p,
+                        heading,
+                    };
+                    ring.scan(&world, &pose, &mut scratch, &mut fast);
+                    ring.scan_brute(&world, &pose, &mut brute);
+                    assert_eq!(fast, brute, "seed {seed}, {pose:?}");
+                    scans += 1;
+                }
+            }
+        }
+    }
+    assert!(scans > 1000, "only {scans} scans");
+}
+
 fn run(map: &Map, algo: &str, sensor: SensorConfig) -> bugnav_sim::episode::EpisodeResult {
     let world = World::new(map.clone());
     let mut c = (find(algo).unwrap().build)(&ControllerParams::default());
