@@ -274,3 +274,49 @@ fn recognition_flags_reach_alg2_and_bad_probabilities_are_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn a_sensor_the_behaviour_cannot_use_is_a_one_line_error() {
+    let map = repo("examples/maps/one_wall.toml");
+    let o = bugnav(&[
+        "run",
+        "--map",
+        &map,
+        "--algo",
+        "tangentbug",
+        "--sensor",
+        "wedge",
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--sensor") && err.contains("omnidirectional") && err.lines().count() == 1,
+        "{err}"
+    );
+    let o = bugnav(&["run", "--map", &map, "--algo", "alg2", "--sensor", "omni:3"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown sensor 'omni:3'"));
+}
+
+#[test]
+fn a_study_names_the_experiment_whose_sensor_an_algorithm_cannot_use() {
+    let dir = tmp("sensor-study");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("s.toml");
+    std::fs::write(
+        &path,
+        "name = \"s\"\n[[experiment]]\nname = \"e\"\nalgorithms = [\"alg2\", \"wedgebug\"]\n\
+         sensor = \"omni\"\nenvironments = { generated = 1 }\n",
+    )
+    .unwrap();
+    let o = bugnav(&[
+        "sweep",
+        path.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("sensor") && err.contains("wedgebug"), "{err}");
+    assert!(!dir.join("out").join("runs.csv").exists());
+}
