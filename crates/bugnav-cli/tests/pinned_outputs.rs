@@ -174,6 +174,35 @@ fn every_other_wedge_robot_run_is_unchanged() {
     let _ = std::fs::remove_dir_all(&root);
 }
 
+#[test]
+fn the_range_bugs_runs_are_unchanged() {
+    let out = tmp("pinned-omni");
+    ok(&bugnav(&[
+        "sweep",
+        &repo("crates/bugnav-cli/tests/data/omni_pin.toml"),
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--trajectories",
+    ]));
+    let trajectories = sorted_files(&out.join("trajectories"));
+    assert_eq!(trajectories.len(), (10 + 4) * 6 * 3 + 2 * 4);
+    let got = [
+        hash_files(&[out.join("runs.csv")]),
+        hash_files(&trajectories),
+    ];
+    assert_eq!(
+        got, PINNED_OMNI,
+        "a range bug's result or trajectory changed: {got:#018x?}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// runs.csv and trajectories of `sweep tests/data/omni_pin.toml --trajectories`, taken
+/// from a release build of the commit before the batched ring scan (issue 13).
+const PINNED_OMNI: [u64; 2] = [0x9197_37bf_374e_034a, 0xab89_d214_3eef_6594];
+
 /// trajectory.csv and run.svg of `run --map M --algo A --seed 7` over the pairs of
 /// [`every_other_wedge_robot_run_is_unchanged`].
 const PINNED_WEDGE_RUNS: u64 = 0xb8f8_1e2f_d3b0_3cef;

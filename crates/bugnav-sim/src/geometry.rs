@@ -72,6 +72,72 @@ pub fn ray_segment(ray: &Ray, seg: &Segment) -> Option<f64> {
     (t >= 0.0 && (0.0..=1.0).contains(&u)).then_some(t)
 }
 
+/// A run of rays as lanes (a structure of arrays): origins `(ox, oy)` and unit
+/// directions `(dx, dy)`, one element per ray, all of one length.
+#[derive(Clone, Copy, Debug)]
+pub struct RayLanes<'a> {
+    /// Origins' x.
+    pub ox: &'a [f64],
+    /// Origins' y.
+    pub oy: &'a [f64],
+    /// Directions' x.
+    pub dx: &'a [f64],
+    /// Directions' y.
+    pub dy: &'a [f64],
+}
+
+impl RayLanes<'_> {
+    /// Number of rays.
+    pub fn len(&self) -> usize {
+        self.ox.len()
+    }
+
+    /// True if there are no rays.
+    pub fn is_empty(&self) -> bool {
+        self.ox.is_empty()
+    }
+
+    /// Ray `j` of the run.
+    pub fn ray(&self, j: usize) -> Ray {
+        Ray {
+            origin: Vec2::new(self.ox[j], self.oy[j]),
+            dir: Vec2::new(self.dx[j], self.dy[j]),
+        }
+    }
+}
+
+/// [`ray_segment`] for every ray of `rays`, keeping each ray's nearest hit in `best`
+/// (`best[j] = best[j].min(t)`). The arithmetic is `ray_segment`'s, operation for
+/// operation, with the misses masked rather than branched on: the same bits, and a
+/// loop the compiler turns into SIMD over rays (a ring scan casts a run of consecutive
+/// rays against each wall).
+///
+/// ```
+/// use bugnav_sim::geometry::*;
+/// let seg = Segment::new(Vec2::new(1.0, -1.0), Vec2::new(1.0, 1.0));
+/// let lanes = RayLanes { ox: &[0.0, 0.0], oy: &[0.0, 0.0], dx: &[1.0, 0.0], dy: &[0.0, 1.0] };
+/// let mut best = [f64::INFINITY; 2];
+/// ray_segment_lanes(lanes, &seg, &mut best);
+/// assert_eq!(best, [1.0, f64::INFINITY]);
+/// ```
+#[inline]
+pub fn ray_segment_lanes(rays: RayLanes<'_>, seg: &Segment, best: &mut [f64]) {
+    let e = seg.b - seg.a;
+    let n = best.len();
+    let (ox, oy, dx, dy) = (&rays.ox[..n], &rays.oy[..n], &rays.dx[..n], &rays.dy[..n]);
+    for j in 0..n {
+        let denom = dx[j] * e.y - dy[j] * e.x;
+        let (aox, aoy) = (seg.a.x - ox[j], seg.a.y - oy[j]);
+        let t = (aox * e.y - aoy * e.x) / denom;
+        let u = (aox * dy[j] - aoy * dx[j]) / denom;
+        // `ray_segment`'s test written out: `RangeInclusive::contains` here compiles to
+        // 7 % more instructions per ring scan (bench/ring_instructions.sh).
+        #[allow(clippy::manual_range_contains)]
+        let hit = denom != 0.0 && t >= 0.0 && u >= 0.0 && u <= 1.0;
+        best[j] = if hit { best[j].min(t) } else { best[j] };
+    }
+}
+
 /// Distance along `ray` to the circle's boundary, if hit from outside (t >= 0).
 pub fn ray_circle(ray: &Ray, c: &Circle) -> Option<f64> {
     let m = ray.origin - c.center;
@@ -178,4 +244,65 @@ pub fn sweep_disc_circle(p0: Vec2, delta: Vec2, r: f64, c: &Circle) -> Option<(f
     let t = sweep_point_circle(p0, delta, c.center, rr)?;
     let n = (p0 + delta * t) - c.center;
     Some((t, n * (1.0 / n.norm())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bugnav_core::rng::Pcg32;
+
+    /// The batched cast gives `ray_segment`'s bits on every ray, including rays parallel
+    /// to the wall, rays through its ends and rays starting on it.
+    #[test]
+    fn lanes_equal_the_scalar_cast() {
+        let mut rng = Pcg32::new(11);
+        let coord = |rng: &mut Pcg32| rng.next_f64() * 8.0 - 4.0;
+        for case in 0..2000 {
+            let a = Vec2::new(coord(&mut rng), coord(&mut rng));
+            // Every other wall axis-aligned, as in the paper's maps, so that ray 4 (along
+            // the x axis) is exactly parallel to some.
+            let b = match case % 2 {
+                0 => Vec2::new(coord(&mut rng), a.y),
+                _ => Vec2::new(coord(&mut rng), coord(&mut rng)),
+            };
+            let seg = Segment::new(a, b);
+            let rays: Vec<Ray> = (0..9)
+                .map(|k| {
+                    let origin = match k {
+                        0 => seg.a,
+                        1 => (seg.a + seg.b) * 0.5,
+                        _ => Vec2::new(coord(&mut rng), coord(&mut rng)),
+                    };
+                    let dir = match k {
+                        2 => (seg.b - seg.a) * (1.0 / (seg.b - seg.a).norm()),
+                        3 => {
+                            let to = seg.b - origin;
+                            to * (1.0 / to.norm())
+                        }
+                        4 => Vec2::new(1.0, 0.0),
+                        _ => Vec2::from_angle(rng.next_f64() * std::f64::consts::TAU),
+                    };
+                    Ray { origin, dir }
+                })
+                .collect();
+            let lane = |f: fn(&Ray) -> f64| rays.iter().map(f).collect::<Vec<f64>>();
+            let (ox, oy) = (lane(|r| r.origin.x), lane(|r| r.origin.y));
+            let (dx, dy) = (lane(|r| r.dir.x), lane(|r| r.dir.y));
+            let start: Vec<f64> = (0..rays.len())
+                .map(|k| [f64::INFINITY, 1.0, 0.5][k % 3])
+                .collect();
+            let mut best = start.clone();
+            let lanes = RayLanes {
+                ox: &ox,
+                oy: &oy,
+                dx: &dx,
+                dy: &dy,
+            };
+            ray_segment_lanes(lanes, &seg, &mut best);
+            for (k, ray) in rays.iter().enumerate() {
+                let want = ray_segment(ray, &seg).map_or(start[k], |t| start[k].min(t));
+                assert_eq!(best[k].to_bits(), want.to_bits(), "case {case}, ray {k}");
+            }
+        }
+    }
 }

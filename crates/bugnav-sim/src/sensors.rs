@@ -7,7 +7,7 @@ use bugnav_core::sensors::{
 };
 use bugnav_core::{Range, Scan};
 
-use crate::geometry::{Ray, Vec2, ray_circle, ray_segment};
+use crate::geometry::{Ray, RayLanes, Vec2, ray_circle, ray_segment_lanes};
 use crate::robot::Pose;
 use crate::world::{QueryScratch, World};
 
@@ -41,14 +41,6 @@ impl RangeSensors {
         }
     }
 
-    fn reading(&self, t: f64) -> Range {
-        if t <= self.max_range {
-            Range::Hit(t)
-        } else {
-            Range::OutOfRange
-        }
-    }
-
     /// One scan from `pose`: every wall within range of the ring is gathered once from
     /// the grid, then the 24 rays are cast against those.
     ///
@@ -64,7 +56,10 @@ impl RangeSensors {
         world.query_near(pose.position, self.radius + self.max_range, scratch);
         let mut scan = Scan::open();
         for (i, r) in scan.rays.iter_mut().enumerate() {
-            *r = self.reading(world.cast_among(&self.ray(pose, i), &scratch.candidates));
+            *r = reading(
+                world.cast_among(&self.ray(pose, i), &scratch.candidates),
+                self.max_range,
+            );
         }
         scan
     }
@@ -73,7 +68,10 @@ impl RangeSensors {
     pub fn scan_brute(&self, world: &World, pose: &Pose) -> Scan {
         let mut scan = Scan::open();
         for (i, r) in scan.rays.iter_mut().enumerate() {
-            *r = self.reading(world.cast_ray_brute(&self.ray(pose, i), f64::INFINITY));
+            *r = reading(
+                world.cast_ray_brute(&self.ray(pose, i), f64::INFINITY),
+                self.max_range,
+            );
         }
         scan
     }
@@ -106,22 +104,27 @@ fn coarse_atan2(y: f64, x: f64) -> f64 {
     }
 }
 
-/// Casts rays `lo..lo + count` (round the ring) with `hit`, keeping each ray's nearest.
-fn cast_arc(
-    rays: &[Ray],
-    best: &mut [f64],
-    lo: usize,
-    count: usize,
-    hit: impl Fn(&Ray) -> Option<f64>,
-) {
-    let n = rays.len();
-    // Two plain runs round the ring (lo.., then from 0), not a modulo per ray.
+/// The ring indices `lo..lo + count` (round the ring) as at most two plain runs, `lo..`
+/// and then from 0: a slice each rather than a modulo per ray.
+fn runs(lo: usize, count: usize, n: usize) -> [std::ops::Range<usize>; 2] {
     let end = (lo + count).min(n);
-    for j in (lo..end).chain(0..lo + count - end) {
-        if let Some(t) = hit(&rays[j]) {
-            best[j] = best[j].min(t);
-        }
+    [lo..end, 0..lo + count - end]
+}
+
+/// The reading of a ray whose nearest hit is at `t` (infinity if none).
+fn reading(t: f64, max_range: f64) -> Range {
+    if t <= max_range {
+        Range::Hit(t)
+    } else {
+        Range::OutOfRange
     }
+}
+
+/// `floor(x)` as an integer, without the library call that `f64::floor` is on baseline
+/// x86-64 (no SSE4.1): exact for `|x| < 2^53`.
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x { t - 1 } else { t }
 }
 
 /// Which range sensor a robot carries (docs/survey.md, "The two sensors").
@@ -211,7 +214,8 @@ pub struct RingSensors {
     /// Maximum range, m.
     pub max_range: f64,
     dirs: Vec<Vec2>,
-    rays: Vec<Ray>,
+    /// The current scan's rays, as lanes: origins and directions.
+    lanes: [Vec<f64>; 4],
     best: Vec<f64>,
     /// Rays near a front face's end, in the current scan.
     corner: Vec<bool>,
@@ -226,7 +230,7 @@ impl RingSensors {
             radius,
             max_range: MAX_RANGE,
             dirs: (0..n).map(|j| Vec2::from_angle(ring_angle(j, n))).collect(),
-            rays: Vec::with_capacity(n),
+            lanes: std::array::from_fn(|_| vec![0.0; n]),
             best: vec![f64::INFINITY; n],
             corner: vec![false; n],
             backs: Vec::new(),
@@ -253,14 +257,6 @@ impl RingSensors {
         }
     }
 
-    fn reading(&self, t: f64) -> Range {
-        if t <= self.max_range {
-            Range::Hit(t)
-        } else {
-            Range::OutOfRange
-        }
-    }
-
     /// One scan from `pose` into `out` (resized to the ring's rays).
     ///
     /// ```
@@ -282,29 +278,38 @@ impl RingSensors {
         out: &mut Vec<Range>,
     ) {
         let n = self.dirs.len();
-        let cs = (pose.heading.cos(), pose.heading.sin());
+        let (c, s) = (pose.heading.cos(), pose.heading.sin());
         let reach = self.radius + self.max_range;
         world.query_near(pose.position, reach, scratch);
-        // The rays of this pose, once; each is then cast against the walls that can
-        // cover it, exactly as `scan_brute` casts it against every wall.
-        let (mut rays, mut best) = (
-            std::mem::take(&mut self.rays),
-            std::mem::take(&mut self.best),
-        );
-        rays.clear();
-        rays.extend((0..n).map(|j| self.ray_cs(pose, cs, j)));
+        let p = pose.position;
+        let edge = self.edge_rays();
+        // The rays of this pose, once, as `ray_cs` builds them; each is then cast against
+        // the walls that can cover it, exactly as `scan_brute` casts it against every wall.
+        let [ox, oy, dx, dy] = &mut self.lanes;
+        let lanes_mut = ox
+            .iter_mut()
+            .zip(oy.iter_mut())
+            .zip(dx.iter_mut().zip(dy.iter_mut()));
+        for (((ox, oy), (dx, dy)), d) in lanes_mut.zip(&self.dirs) {
+            let dir = Vec2::new(c * d.x - s * d.y, s * d.x + c * d.y);
+            let origin = p + dir * self.radius;
+            (*ox, *oy, *dx, *dy) = (origin.x, origin.y, dir.x, dir.y);
+        }
+        let lanes = |r: std::ops::Range<usize>| RayLanes {
+            ox: &ox[r.clone()],
+            oy: &oy[r.clone()],
+            dx: &dx[r.clone()],
+            dy: &dy[r],
+        };
+        let best = &mut self.best;
         best.clear();
         best.resize(n, f64::INFINITY);
-        let p = pose.position;
         // Front faces first, marking the rays near their ends; then the back faces.
-        let edge = self.edge_rays();
-        let (mut corner, mut backs) = (
-            std::mem::take(&mut self.corner),
-            std::mem::take(&mut self.backs),
-        );
+        let (corner, backs) = (&mut self.corner, &mut self.backs);
         corner.clear();
         corner.resize(n, false);
         backs.clear();
+        let wrap = |j: usize| if j >= n { j - n } else { j };
         for &i in &scratch.candidates {
             let seg = &world.segments()[i as usize];
             let near = seg.distance(p);
@@ -317,50 +322,75 @@ impl RingSensors {
                 let (a, b) = (seg.a - p, seg.b - p);
                 let (aa, ab) = (coarse_atan2(a.y, a.x), coarse_atan2(b.y, b.x));
                 let span = bugnav_core::geometry::wrap_angle(ab - aa);
-                self.arc(if span >= 0.0 { aa } else { ab }, span.abs(), pose.heading)
+                Self::arc(
+                    n,
+                    if span >= 0.0 { aa } else { ab },
+                    span.abs(),
+                    pose.heading,
+                )
             };
             if count > 2 * edge && world.solid_side(i as usize).faces_away(seg, p) {
                 backs.push((i, lo, count));
                 continue;
             }
-            cast_arc(&rays, &mut best, lo, count, |r| ray_segment(r, seg));
-            for k in (0..edge.min(count)).chain(count.saturating_sub(edge)..count) {
-                corner[(lo + k) % n] = true;
+            for r in runs(lo, count, n) {
+                ray_segment_lanes(lanes(r.clone()), seg, &mut best[r]);
+            }
+            let ends = edge.min(count);
+            for r in runs(lo, ends, n)
+                .into_iter()
+                .chain(runs(wrap(lo + count - ends), ends, n))
+            {
+                corner[r].fill(true);
             }
         }
-        for &(i, lo, count) in &backs {
+        for &(i, lo, count) in backs.iter() {
             // A back face: a ray from here meets it only through the solid, after its
             // front, unless it slips past a corner (rounding can let a ray aimed exactly
-            // at one miss both faces there): so only the rays near a front face's end or
-            // near its own ends are cast.
+            // at one miss both faces there): so only the rays near its own ends, or near a
+            // front face's end, are cast.
             let seg = &world.segments()[i as usize];
-            for k in 0..count {
-                let j = (lo + k) % n;
-                if (corner[j] || k < edge || k >= count - edge)
-                    && let Some(t) = ray_segment(&rays[j], seg)
-                {
-                    best[j] = best[j].min(t);
+            for r in runs(lo, edge, n)
+                .into_iter()
+                .chain(runs(wrap(lo + count - edge), edge, n))
+            {
+                ray_segment_lanes(lanes(r.clone()), seg, &mut best[r]);
+            }
+            for r in runs(wrap(lo + edge), count - 2 * edge, n) {
+                for j in r.filter(|&j| corner[j]) {
+                    ray_segment_lanes(lanes(j..j + 1), seg, &mut best[j..j + 1]);
                 }
             }
         }
-        (self.corner, self.backs) = (corner, backs);
-        for c in world.circles() {
-            let rel = c.center - p;
+        for circle in world.circles() {
+            let rel = circle.center - p;
             let dist = rel.norm();
-            if dist - c.radius > reach {
+            if dist - circle.radius > reach {
                 continue;
             }
-            let (lo, count) = if dist <= c.radius + self.radius * 1.01 {
+            let (lo, count) = if dist <= circle.radius + self.radius * 1.01 {
                 (0, n)
             } else {
-                let half = (c.radius / dist).asin();
-                self.arc(coarse_atan2(rel.y, rel.x) - half, 2.0 * half, pose.heading)
+                let half = (circle.radius / dist).asin();
+                Self::arc(
+                    n,
+                    coarse_atan2(rel.y, rel.x) - half,
+                    2.0 * half,
+                    pose.heading,
+                )
             };
-            cast_arc(&rays, &mut best, lo, count, |r| ray_circle(r, c));
+            for r in runs(lo, count, n) {
+                let run = lanes(r.clone());
+                for (k, b) in best[r].iter_mut().enumerate() {
+                    if let Some(t) = ray_circle(&run.ray(k), circle) {
+                        *b = b.min(t);
+                    }
+                }
+            }
         }
         out.clear();
-        out.extend(best.iter().map(|&t| self.reading(t)));
-        (self.rays, self.best) = (rays, best);
+        let max_range = self.max_range;
+        out.extend(best.iter().map(|&t| reading(t, max_range)));
     }
 
     /// Rays at each end of an arc that may pass near the end itself: those within twice
@@ -373,25 +403,25 @@ impl RingSensors {
     /// The rays that may meet something spanning `span` rad anticlockwise from the world
     /// angle `from` (both from [`coarse_atan2`]): those within its error of the span, and
     /// so a ray at least past each end: (first ray, how many).
-    fn arc(&self, from: f64, span: f64, heading: f64) -> (usize, usize) {
-        let n = self.dirs.len();
+    fn arc(n: usize, from: f64, span: f64, heading: f64) -> (usize, usize) {
         let step = std::f64::consts::TAU / n as f64;
         let lo = from - COARSE_ATAN2_ERROR - heading;
-        let first = (lo / step).floor();
-        let last = ((lo + span + 2.0 * COARSE_ATAN2_ERROR) / step).floor() + 1.0;
+        let first = floor_i64(lo / step);
+        let last = floor_i64((lo + span + 2.0 * COARSE_ATAN2_ERROR) / step) + 1;
         let count = ((last - first) as usize + 1).min(n);
-        ((first as i64).rem_euclid(n as i64) as usize, count)
+        (first.rem_euclid(n as i64) as usize, count)
     }
 
     /// The reference for [`RingSensors::scan`]: every ray against every wall.
     pub fn scan_brute(&self, world: &World, pose: &Pose, out: &mut Vec<Range>) {
         let cs = (pose.heading.cos(), pose.heading.sin());
         out.clear();
-        out.extend(
-            (0..self.dirs.len()).map(|j| {
-                self.reading(world.cast_ray_brute(&self.ray_cs(pose, cs, j), f64::INFINITY))
-            }),
-        );
+        out.extend((0..self.dirs.len()).map(|j| {
+            reading(
+                world.cast_ray_brute(&self.ray_cs(pose, cs, j), f64::INFINITY),
+                self.max_range,
+            )
+        }));
     }
 }
 

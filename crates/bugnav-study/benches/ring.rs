@@ -8,6 +8,9 @@
 //!
 //! Plain `std::time::Instant` timing, best of several repetitions, one thread. No
 //! assertions: the figures go in the README.
+//!
+//! With `--scans-once` it casts the scans once each and stops, untimed: the run that
+//! `bench/ring_instructions.sh` counts instructions of under callgrind.
 
 use std::time::{Duration, Instant};
 
@@ -62,6 +65,13 @@ fn main() {
     let mut ring = RingSensors::new(120, 0.085);
     let mut scratch = QueryScratch::default();
     let mut out = Vec::new();
+    if std::env::args().any(|a| a == "--scans-once") {
+        for (w, pose) in &poses {
+            ring.scan(&worlds[*w], pose, &mut scratch, &mut out);
+        }
+        println!("{} scans", poses.len());
+        return;
+    }
     let t = best_time(budget, || {
         for (w, pose) in &poses {
             ring.scan(&worlds[*w], pose, &mut scratch, &mut out);
