@@ -130,18 +130,41 @@ pub fn write_map(
     )?)
 }
 
+impl GenerateArgs {
+    /// The generator's parameters these flags set.
+    fn params(&self) -> GeneratorParams {
+        GeneratorParams {
+            p_straight: self.p_straight,
+            corridor_density: self.corridor_density,
+            door_probability: self.door_probability,
+            room_split: self.room_split,
+            wall_thickness: self.wall_thickness,
+            ..GeneratorParams::default()
+        }
+    }
+}
+
+/// The generator's flags alone, for [`generate_with_flags`].
+#[derive(Debug, clap::Parser)]
+#[command(name = "generate_map", no_binary_name = true)]
+struct GenerateOnly {
+    #[command(flatten)]
+    args: GenerateArgs,
+}
+
+/// The map `bugnav env generate` makes with `flags` (`--seed 3 --p-straight 0.6`, say):
+/// the Python package's `generate_map`, with the command's checks and messages.
+pub fn generate_with_flags(flags: &[String]) -> Result<bugnav_sim::Map> {
+    let g = <GenerateOnly as clap::Parser>::try_parse_from(flags)
+        .map_err(|e| anyhow::anyhow!("{}", crate::first_line(&e.to_string())))?;
+    Ok(generate(&g.args.params(), g.args.seed)?)
+}
+
 /// Runs `bugnav env ...`.
 pub fn run(cmd: &EnvCommand) -> Result<()> {
     match cmd {
         EnvCommand::Generate(a) => {
-            let params = GeneratorParams {
-                p_straight: a.p_straight,
-                corridor_density: a.corridor_density,
-                door_probability: a.door_probability,
-                room_split: a.room_split,
-                wall_thickness: a.wall_thickness,
-                ..GeneratorParams::default()
-            };
+            let params = a.params();
             let map = generate(&params, a.seed)?;
             let astar = shortest_path(&map, &AStarOptions::AS_RUN);
             for (path, kind) in [(&a.out, "map"), (&a.png, "PNG"), (&a.svg, "SVG")] {

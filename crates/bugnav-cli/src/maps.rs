@@ -105,3 +105,20 @@ impl MapArgs {
         Ok(load_map(path, &self.import_options())?)
     }
 }
+
+/// The map-reading flags alone, for [`load_with_flags`].
+#[derive(Debug, clap::Parser)]
+#[command(name = "load_map", no_binary_name = true)]
+struct MapOnly {
+    #[command(flatten)]
+    args: MapArgs,
+}
+
+/// The map at `path` read as `bugnav run --map` reads it with `flags` (`--resolution
+/// 0.05 --walls white`, say): the Python package's `load_map`, with the command's checks
+/// and messages.
+pub fn load_with_flags(path: &Path, flags: &[String]) -> Result<Map> {
+    let m = <MapOnly as clap::Parser>::try_parse_from(flags)
+        .map_err(|e| anyhow::anyhow!("{}", crate::first_line(&e.to_string())))?;
+    m.args.load(path)
+}

@@ -8,7 +8,10 @@ use serde::Serialize;
 
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
 use bugnav_core::{Events, Vec2};
-use bugnav_sim::episode::{EpisodeConfig, MAX_TICKS_PER_EPISODE, Sample, run_episode_with};
+use bugnav_sim::episode::{
+    EpisodeConfig, EpisodeResult, MAX_TICKS_PER_EPISODE, Sample, run_episode_with,
+};
+use bugnav_sim::noise::NoiseModel;
 use bugnav_sim::registry::{self, AlgorithmInfo, ControllerParams};
 use bugnav_sim::seeds::{Purpose, derive};
 use bugnav_sim::sensors::SensorConfig;
@@ -123,6 +126,114 @@ struct Summary<'a> {
     false_negative: f64,
     final_distance_m: f64,
     min_distance_m: f64,
+    /// The other noise levels, where a caller set them (the Python package's `run`);
+    /// `bugnav run` sets none, and writes no such field.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    noise: Option<&'a serde_json::Map<String, serde_json::Value>>,
+}
+
+/// One episode as `bugnav run` runs it: the same seeds, configuration and summary, for
+/// the command and for the Python package's `bugnav.run`.
+#[derive(Debug)]
+pub struct RunSpec<'a> {
+    /// The map as the user named it (summary.json's `map`).
+    pub map: String,
+    /// The world to run in.
+    pub world: &'a World,
+    /// The behaviour.
+    pub algo: &'static AlgorithmInfo,
+    /// Its sensor (already checked with [`registry::sensor_for`]).
+    pub sensor: SensorConfig,
+    /// The run's seed: every stream derives from it.
+    pub seed: u64,
+    /// Simulated seconds.
+    pub time_limit: f64,
+    /// Success radius, m.
+    pub goal_radius: f64,
+    /// Control ticks per second.
+    pub tick_rate: f64,
+    /// Odometry, distance and range-sensor noise (`bugnav run` has none).
+    pub noise: NoiseModel,
+    /// Hit-point recognition failures.
+    pub recognition: RecognitionFailures,
+    /// The noise levels beyond `recognition`, as written to the summary's `noise`.
+    pub extra_noise: Option<serde_json::Map<String, serde_json::Value>>,
+}
+
+impl RunSpec<'_> {
+    /// The controller's seed, derived from the run's.
+    pub fn controller_seed(&self) -> u64 {
+        derive(self.seed, Purpose::Controller, &[])
+    }
+
+    /// The episode's configuration.
+    pub fn config(&self, record_trajectory: bool) -> EpisodeConfig {
+        EpisodeConfig {
+            sensor: self.sensor,
+            tick_rate: self.tick_rate,
+            time_limit: self.time_limit,
+            goal_radius: self.goal_radius,
+            noise: self.noise,
+            record_trajectory,
+            ..EpisodeConfig::default()
+        }
+    }
+
+    /// Runs the episode, handing every sample to `observer`.
+    pub fn run(&self, record_trajectory: bool, observer: &mut dyn FnMut(&Sample)) -> EpisodeResult {
+        let cfg = self.config(record_trajectory);
+        let mut controller = self.algo.build(&ControllerParams {
+            seed: self.controller_seed(),
+            recognition: self.recognition,
+            tick_rate: cfg.tick_rate,
+        });
+        run_episode_with(self.world, controller.as_mut(), &cfg, observer)
+    }
+
+    /// The title of run.svg for the result `res` of this run.
+    pub fn title(&self, res: &EpisodeResult) -> String {
+        format!(
+            "{} in {}: {} ({:.1} s)",
+            self.algo.name,
+            self.world.map.name,
+            res.outcome.as_str(),
+            res.time
+        )
+    }
+
+    /// summary.json's text for the result `res` of this run.
+    pub fn summary_json(&self, res: &EpisodeResult) -> String {
+        let summary = Summary {
+            bugnav_version: env!("CARGO_PKG_VERSION"),
+            map: self.map.clone(),
+            map_name: &self.world.map.name,
+            algorithm: self.algo.name,
+            sensor: self.sensor.to_string(),
+            seed: self.seed,
+            controller_seed: self.controller_seed(),
+            time_limit_s: self.time_limit,
+            goal_radius_m: self.goal_radius,
+            tick_rate_hz: self.tick_rate,
+            outcome: res.outcome.as_str(),
+            reason: &res.reason,
+            ticks: res.ticks,
+            time_s: res.time,
+            path_length_m: res.path_length,
+            contacts: res.contacts,
+            contact_ticks: res.contact_ticks,
+            hits: res.hits,
+            leaves: res.leaves,
+            reversals: res.reversals,
+            false_positive: self.recognition.false_positive,
+            false_negative: self.recognition.false_negative,
+            final_distance_m: res.final_distance,
+            min_distance_m: res.min_distance,
+            noise: self.extra_noise.as_ref(),
+        };
+        let mut json = serde_json::to_string_pretty(&summary).expect("a summary serialises");
+        json.push('\n');
+        json
+    }
 }
 
 /// Most points a track of `run.svg` holds: longer runs are drawn from every k-th sample
@@ -135,7 +246,7 @@ const MAX_PICTURE_MARKERS: usize = 10_000;
 
 /// The samples a picture of a run needs, gathered as they come: the tracks (every
 /// `stride`-th sample and the last) and the marked events.
-pub(crate) struct PictureData {
+pub struct PictureData {
     stride: u64,
     seen: u64,
     estimate: Vec<Vec2>,
@@ -147,7 +258,7 @@ pub(crate) struct PictureData {
 
 impl PictureData {
     /// For a run of at most `samples` samples.
-    pub(crate) fn new(samples: u64) -> Self {
+    pub fn new(samples: u64) -> Self {
         let stride = samples.div_ceil(MAX_PICTURE_POINTS).max(1);
         let reserve = samples.min(MAX_PICTURE_POINTS) as usize + 1;
         PictureData {
@@ -160,7 +271,8 @@ impl PictureData {
         }
     }
 
-    pub(crate) fn add(&mut self, p: &Sample) {
+    /// Adds the next sample.
+    pub fn add(&mut self, p: &Sample) {
         if self.seen.is_multiple_of(self.stride) {
             self.estimate.push(p.estimate);
             self.truth.push(p.pose.position);
@@ -174,7 +286,8 @@ impl PictureData {
         }
     }
 
-    pub(crate) fn render(mut self, map: &Map, title: &str) -> String {
+    /// The picture: `map`, the tracks and the markers, titled `title`.
+    pub fn render(mut self, map: &Map, title: &str) -> String {
         if let Some((e, t)) = self.last.take() {
             self.estimate.push(e);
             self.truth.push(t);
@@ -289,78 +402,44 @@ pub fn run(args: &RunArgs) -> Result<()> {
         registry::sensor_for(algo, args.sensor).map_err(|e| anyhow::anyhow!("--sensor: {e}"))?;
     let map = args.map_args.load(map_path)?;
     let world = World::new(map);
-    // The samples go to disk and to the picture as they come, not into memory.
-    let cfg = EpisodeConfig {
-        sensor,
-        tick_rate: args.tick_rate,
-        time_limit: args.time_limit,
-        goal_radius: args.goal_radius,
-        record_trajectory: false,
-        ..EpisodeConfig::default()
-    };
-    let controller_seed = derive(args.seed, Purpose::Controller, &[]);
     let model = match args.fn_model {
         FnModel::PerSegment => FalseNegativeModel::PerSegment,
         FnModel::PerTick => FalseNegativeModel::PerTick,
     };
-    let recognition = RecognitionFailures {
-        false_positive: args.false_positive,
-        false_negative: args.false_negative,
-        model,
+    let spec = RunSpec {
+        map: map_path.display().to_string(),
+        world: &world,
+        algo,
+        sensor,
+        seed: args.seed,
+        time_limit: args.time_limit,
+        goal_radius: args.goal_radius,
+        tick_rate: args.tick_rate,
+        noise: NoiseModel::default(),
+        recognition: RecognitionFailures {
+            false_positive: args.false_positive,
+            false_negative: args.false_negative,
+            model,
+        },
+        extra_noise: None,
     };
-    let mut controller = (algo.build)(&ControllerParams {
-        seed: controller_seed,
-        recognition,
-        tick_rate: cfg.tick_rate,
-    });
 
     prepare_out(&args.out, args.force, format)?;
     let out = |name: &str| -> PathBuf { Path::new(&args.out).join(name) };
     let mut pic = PictureData::new(max_ticks + 1);
+    // The samples go to disk and to the picture as they come, not into memory.
     let (res, written) = stream_trajectory(
         &out(&trajectory_file(format)),
         format,
-        |observer| run_episode_with(&world, controller.as_mut(), &cfg, observer),
+        |observer| spec.run(false, observer),
         |p| pic.add(p),
     );
     written?;
-    let title = format!(
-        "{} in {}: {} ({:.1} s)",
-        algo.name,
-        world.map.name,
-        res.outcome.as_str(),
-        res.time
-    );
-    write_atomic(&out("run.svg"), pic.render(&world.map, &title).as_bytes())?;
-    let summary = Summary {
-        bugnav_version: env!("CARGO_PKG_VERSION"),
-        map: map_path.display().to_string(),
-        map_name: &world.map.name,
-        algorithm: algo.name,
-        sensor: sensor.to_string(),
-        seed: args.seed,
-        controller_seed,
-        time_limit_s: cfg.time_limit,
-        goal_radius_m: cfg.goal_radius,
-        tick_rate_hz: cfg.tick_rate,
-        outcome: res.outcome.as_str(),
-        reason: &res.reason,
-        ticks: res.ticks,
-        time_s: res.time,
-        path_length_m: res.path_length,
-        contacts: res.contacts,
-        contact_ticks: res.contact_ticks,
-        hits: res.hits,
-        leaves: res.leaves,
-        reversals: res.reversals,
-        false_positive: args.false_positive,
-        false_negative: args.false_negative,
-        final_distance_m: res.final_distance,
-        min_distance_m: res.min_distance,
-    };
-    let mut json = serde_json::to_string_pretty(&summary)?;
-    json.push('\n');
-    write_atomic(&out("summary.json"), json.as_bytes())?;
+    write_atomic(
+        &out("run.svg"),
+        pic.render(&world.map, &spec.title(&res)).as_bytes(),
+    )?;
+    write_atomic(&out("summary.json"), spec.summary_json(&res).as_bytes())?;
     println!(
         "{} in {}: {} after {:.1} s, path {:.2} m, {} hits, {} leaves, {} reversals, {} contacts ({}); wrote {}",
         algo.name,
@@ -429,12 +508,12 @@ mod tests {
                     },
                     ..ControllerParams::default()
                 };
-                let recorded = run_episode(&world, (a.build)(&params).as_mut(), &cfg);
+                let recorded = run_episode(&world, a.build(&params).as_mut(), &cfg);
                 let mut csv = TRAJECTORY_HEADER.as_bytes().to_vec();
                 let mut pic = PictureData::new(1201);
                 let streamed = run_episode_with(
                     &world,
-                    (a.build)(&params).as_mut(),
+                    a.build(&params).as_mut(),
                     &EpisodeConfig {
                         record_trajectory: false,
                         ..cfg
@@ -477,7 +556,7 @@ mod tests {
         let wf = registry::find("wf").unwrap();
         let res = run_episode(
             &world,
-            (wf.build)(&ControllerParams::default()).as_mut(),
+            wf.build(&ControllerParams::default()).as_mut(),
             &cfg,
         );
         let n = 10 * MAX_PICTURE_POINTS + 7;

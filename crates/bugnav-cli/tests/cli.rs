@@ -71,6 +71,27 @@ fn unknown_algo_lists_the_valid_names() {
     );
 }
 
+/// The Rust binary runs no Python: a Python controller's name says where it runs.
+#[test]
+fn a_python_controller_name_points_to_the_python_package() {
+    let o = bugnav(&[
+        "run",
+        "--map",
+        &repo("examples/maps/room_box.toml"),
+        "--algo",
+        "py:mybugs:Bug0",
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let first = err.lines().next().unwrap_or_default();
+    assert!(
+        first.contains("unknown algorithm 'py:mybugs:Bug0'")
+            && first.contains("Python package")
+            && first.contains("docs/python.md"),
+        "{err}"
+    );
+}
+
 /// Writes `text` as a map file and runs `bugnav run` on it; returns stderr.
 fn run_bad_map(name: &str, text: &str) -> String {
     let dir = tmp(name);

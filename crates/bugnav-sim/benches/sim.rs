@@ -91,7 +91,7 @@ fn main() {
             };
             let mut ticks = 0;
             let rate = best_rate(1, budget, || {
-                let mut c = (algo.build)(&registry::ControllerParams {
+                let mut c = algo.build(&registry::ControllerParams {
                     seed: 7,
                     ..Default::default()
                 });

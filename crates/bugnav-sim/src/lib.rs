@@ -21,7 +21,7 @@
 //! use bugnav_sim::{Map, World, episode::{run_episode, EpisodeConfig}, registry};
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
 //! let world = World::new(Map::load(path).unwrap());
-//! let mut wf = (registry::find("wf").unwrap().build)(&registry::ControllerParams::default());
+//! let mut wf = registry::find("wf").unwrap().build(&registry::ControllerParams::default());
 //! let result = run_episode(&world, wf.as_mut(), &EpisodeConfig { time_limit: 5.0, ..Default::default() });
 //! assert_eq!(result.ticks, 50);
 //! ```

@@ -116,13 +116,45 @@ pub struct AlgorithmInfo {
     pub name: &'static str,
     /// A one-line description.
     pub summary: &'static str,
-    /// Builds a fresh controller for one run.
-    pub build: fn(&ControllerParams) -> BoxedController,
+    /// Builds a fresh controller for one run ([`AlgorithmInfo::build`]).
+    pub builder: Builder,
     /// The noise inputs it reads (docs/as-run.md section 4.2). A setting on any other
     /// input leaves its runs exactly as without it.
     pub senses: &'static [NoiseInput],
     /// The robot it runs on (docs/survey.md, "The two sensors").
     pub robot: Robot,
+}
+
+/// How an [`AlgorithmInfo`] makes its controllers.
+#[derive(Clone, Copy, Debug)]
+pub enum Builder {
+    /// A behaviour of this crate's table: a plain function.
+    Native(fn(&ControllerParams) -> BoxedController),
+    /// A behaviour defined outside Rust (a Python class, through the Python package),
+    /// found by [`find`] through the [`Resolver`] set with [`set_resolver`].
+    External(&'static dyn ExternalBuilder),
+}
+
+/// Makes the controllers of a behaviour defined outside this crate.
+pub trait ExternalBuilder: Send + Sync + std::fmt::Debug {
+    /// A fresh controller for one run, seeded from `params.seed` like the built-in ones.
+    fn build(&self, params: &ControllerParams) -> BoxedController;
+}
+
+impl AlgorithmInfo {
+    /// A fresh controller for one run.
+    ///
+    /// ```
+    /// use bugnav_sim::registry::{find, ControllerParams};
+    /// let mut wf = find("wf").unwrap().build(&ControllerParams::default());
+    /// assert_eq!(wf.state_label(), "rotate_to_goal");
+    /// ```
+    pub fn build(&self, params: &ControllerParams) -> BoxedController {
+        match self.builder {
+            Builder::Native(f) => f(params),
+            Builder::External(b) => b.build(params),
+        }
+    }
 }
 
 /// Which range sensors a behaviour runs on.
@@ -378,81 +410,83 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
     AlgorithmInfo {
         name: "wf",
         summary: "wall following only: turn to the target, drive to the first wall, follow it (left-hand) forever",
-        build: |p| {
+        builder: Builder::Native(|p| {
             Box::new(WallFollowOnly::new(
                 Side::Left,
                 StartState::RotateToGoal,
                 p.follower(WallFollowerParams::WF_ONLY),
             ))
-        },
+        }),
         senses: ODOMETRY_AND_RANGES,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "com",
         summary: "Com: head for the target; follow a wall until the way towards the target is free; no memory",
-        build: |p| {
+        builder: Builder::Native(|p| {
             Box::new(Com::new(
                 Variant::Com,
                 p.follower(WallFollowerParams::BUGS),
                 p.seed,
             ))
-        },
+        }),
         senses: ODOMETRY_AND_RANGES,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "com1",
         summary: "Com1 (Class1): as Com, but leave only closer to the target than at the last hit point",
-        build: |p| {
+        builder: Builder::Native(|p| {
             Box::new(Com::new(
                 Variant::Com1,
                 p.follower(WallFollowerParams::BUGS),
                 p.seed,
             ))
-        },
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "bug2",
         summary: "Bug2: follow a wall until back on the start-target M-line, closer than at the hit point",
-        build: |p| Box::new(Bug2::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        builder: Builder::Native(|p| {
+            Box::new(Bug2::new(p.follower(WallFollowerParams::BUGS), p.seed))
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "alg1",
         summary: "Alg1: Bug2 that reverses its wall-following direction at a stored hit point",
-        build: |p| matching_bug(p, Alg1::new),
+        builder: Builder::Native(|p| matching_bug(p, Alg1::new)),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "alg2",
         summary: "Alg2: Com1 that reverses its wall-following direction at a stored hit point",
-        build: |p| matching_bug(p, Alg2::new),
+        builder: Builder::Native(|p| matching_bug(p, Alg2::new)),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "bug1",
         summary: "Bug1: go round the whole obstacle, return the shorter way to its point closest to the target, leave there; unreachable if blocked there (docs/survey.md) [adaptation: hit at d_ref + 0.1, loop closed by a 0.5 m match (recognition failures act on it), arrival at Q by arclength and range]",
-        build: |p| matching_bug(p, Bug1::new),
+        builder: Builder::Native(|p| matching_bug(p, Bug1::new)),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "bug2-original",
         summary: "Bug2 as Lumelsky defined it: leave on the M-line closer than H only if the way to the target is free; unreachable back at H (docs/survey.md) [adaptation: sign-change M-line, free = no hit after turning to the target]",
-        build: |p| matching_bug(p, Bug2Original::new),
+        builder: Builder::Native(|p| matching_bug(p, Bug2Original::new)),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "distbug",
         summary: "DistBug (basic): leave when the free range towards the target promises a point STEP closer than any on this boundary; side from the wall's slope; unreachable back at H (docs/survey.md) [adaptation: free range only in the wedge or side rays, counted from the hit distance; reconstruction: STEP = 0.5 m]",
-        build: |p| matching_bug(p, DistBug::new),
+        builder: Builder::Native(|p| matching_bug(p, DistBug::new)),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
@@ -460,7 +494,9 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         name: "rev1",
         summary: "Rev1: Alg1 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test, a false-positive revisit keeps the last side]",
         // The first hit point is followed with the wall on the left.
-        build: |p| matching_bug(p, |f, r, seed| Rev1::new(f, Side::Left, r, seed)),
+        builder: Builder::Native(|p| {
+            matching_bug(p, |f, r, seed| Rev1::new(f, Side::Left, r, seed))
+        }),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
@@ -468,117 +504,131 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         name: "rev2",
         summary: "Rev2: Alg2 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test, a false-positive revisit keeps the last side; adaptation: free = the free range towards the target, not the wall-side ray]",
         // The first hit point is followed with the wall on the left.
-        build: |p| matching_bug(p, |f, r, seed| Rev2::new(f, Side::Left, r, seed)),
+        builder: Builder::Native(|p| {
+            matching_bug(p, |f, r, seed| Rev2::new(f, Side::Left, r, seed))
+        }),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "pledge",
         summary: "Pledge: keep a preferred heading; follow a wall until the unwrapped turn count is back at 0 [adaptation: heading = bearing to the target at the start and again at each leave (a fixed heading misses a point goal), leave also needs a clear front]",
-        build: |p| Box::new(Pledge::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        builder: Builder::Native(|p| {
+            Box::new(Pledge::new(p.follower(WallFollowerParams::BUGS), p.seed))
+        }),
         senses: RANGES_ONLY,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "random-walk",
         summary: "random walker: straight on; at an obstacle turn by a random oblique angle; no target knowledge [reconstruction: turn uniform in [pi/4, 7pi/4], clear-front redraws]",
-        build: |p| {
+        builder: Builder::Native(|p| {
             Box::new(RandomWalk::new(
                 p.follower(WallFollowerParams::BUGS),
                 p.seed,
             ))
-        },
+        }),
         senses: RANGES_ONLY,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "ibug",
         summary: "IBug: face the beacon and go; follow a wall until the intensity peaks above its value at the hit; no odometry [adaptation: intensity 1/(1+d^2) of the true range]",
-        build: |p| Box::new(IBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        builder: Builder::Native(|p| {
+            Box::new(IBug::new(p.follower(WallFollowerParams::BUGS), p.seed))
+        }),
         senses: RANGES_AND_INTENSITY,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "sgba",
         summary: "SGBA (one robot, bearing mode): head for the target; at a wall pick the side by the side rays; leave at an outer corner with the target on the open side; reverse the next side when found behind the hit point [adaptation: front = wedge rays within 5 deg, bugnav's wall follower, no lateral nudges, 1 m gate on the loop test]",
-        build: |p| Box::new(Sgba::new(p.follower(WallFollowerParams::BUGS))),
+        builder: Builder::Native(|p| Box::new(Sgba::new(p.follower(WallFollowerParams::BUGS)))),
         senses: ODOMETRY_AND_RANGES,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "tangentbug",
         summary: "TangentBug (omnidirectional robot): straight at the target when free in view, else at the range discontinuity of least d(x,O)+d(O,T); follow the wall once that stops decreasing, leave when a reachable point is closer than any of the followed wall; unreachable after a loop (docs/survey.md) [adaptation: 0.5 m clearance beside nodes, h hysteresis 0.05 m over 3 ticks or 3 s]",
-        build: |p| {
+        builder: Builder::Native(|p| {
             Box::new(TangentBug::new(
                 p.follower(WallFollowerParams::BUGS),
                 p.seed,
             ))
-        },
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
     },
     AlgorithmInfo {
         name: "tangentbug-look",
         summary: "TangentBug on the wedge robot: a 360 degree look-around in place before each decision, the wedge alone in between and while following (docs/survey.md) [adaptation]",
-        build: |p| {
+        builder: Builder::Native(|p| {
             Box::new(tangentbug_look::new(
                 p.follower(WallFollowerParams::BUGS),
                 p.seed,
             ))
-        },
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::WedgeOnly,
     },
     AlgorithmInfo {
         name: "wedgebug",
         summary: "WedgeBug: TangentBug on the wedge, turning 60 degrees at a time only while the best node is at the edge of the view (docs/survey.md) [reconstruction: the steps are not published]",
-        build: |p| {
+        builder: Builder::Native(|p| {
             Box::new(WedgeBug::new(
                 p.follower(WallFollowerParams::BUGS),
                 Looking::OnDemand,
                 p.seed,
             ))
-        },
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::WedgeOnly,
     },
     AlgorithmInfo {
         name: "insertbug",
         summary: "InsertBug (omnidirectional robot): TangentBug steering at waypoints inserted 0.4 m beside the obstacle ends it sees (docs/survey.md) [reconstruction]",
-        build: |p| Box::new(insertbug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        builder: Builder::Native(|p| {
+            Box::new(insertbug::new(p.follower(WallFollowerParams::BUGS), p.seed))
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
     },
     AlgorithmInfo {
         name: "visbug21",
         summary: "VisBug-21 (omnidirectional robot): Bug2 that, while following, takes a straight shortcut to the visible, reachable M-line point closest to the target and closer than H; unreachable back at H (docs/survey.md) [adaptation: Bug2 plus the shortcut rules, no main-semiplane test]",
-        build: |p| Box::new(VisBug21::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        builder: Builder::Native(|p| {
+            Box::new(VisBug21::new(p.follower(WallFollowerParams::BUGS), p.seed))
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
     },
     AlgorithmInfo {
         name: "randombug",
         summary: "RandomBug (omnidirectional robot): with something on the way, steer every 0.5 s at the best of 50 random reachable points in view (closest to the target); Com1's wall following when that makes no progress (docs/survey.md) [reconstruction: region, budgets, fall-back]",
-        build: |p| Box::new(RandomBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        builder: Builder::Native(|p| {
+            Box::new(RandomBug::new(p.follower(WallFollowerParams::BUGS), p.seed))
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
     },
     AlgorithmInfo {
         name: "cautiousbug",
         summary: "CautiousBug: at a hit, search both ways along the wall with budgets 1, 2, 4, ... m, turning about at each; leave by DistBug's range condition; unreachable after a loop (docs/survey.md) [reconstruction: the search's budgets]",
-        build: |p| {
+        builder: Builder::Native(|p| {
             Box::new(CautiousBug::new(
                 p.follower(WallFollowerParams::BUGS),
                 p.seed,
             ))
-        },
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "fuzzybug",
         summary: "FuzzyBug: Com whose side at a hit is chosen by fuzzy rules on the two +/-30 degree rays (the nearer wall kept on its side) (docs/survey.md) [reconstruction: the rule base]",
-        build: |p| Box::new(FuzzyBug::new(p.follower(WallFollowerParams::BUGS), p.seed)),
+        builder: Builder::Native(|p| {
+            Box::new(FuzzyBug::new(p.follower(WallFollowerParams::BUGS), p.seed))
+        }),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
     },
@@ -586,10 +636,45 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
 
 /// An `--algo` name that is not registered.
 #[derive(Debug, Error)]
-#[error("unknown algorithm '{name}'; valid names: {}", valid_names().join(", "))]
-pub struct UnknownAlgorithm {
-    /// The name asked for.
-    pub name: String,
+pub enum UnknownAlgorithm {
+    /// Neither built in nor an external behaviour's name.
+    #[error("unknown algorithm '{name}'; valid names: {}{}", valid_names().join(", "), external_hint(name))]
+    Unknown {
+        /// The name asked for.
+        name: String,
+    },
+    /// An external behaviour's name whose definition could not be loaded.
+    #[error("algorithm '{name}': {why}")]
+    Unloadable {
+        /// The name asked for.
+        name: String,
+        /// What went wrong (the Python exception, say).
+        why: String,
+    },
+}
+
+/// The prefix of external (Python) behaviours' names: `py:module.path:ClassName`.
+pub const EXTERNAL_PREFIX: &str = "py:";
+
+fn external_hint(name: &str) -> &'static str {
+    if name.starts_with(EXTERNAL_PREFIX) && RESOLVER.get().is_none() {
+        "; a py:module:Class name is a Python controller, which runs from the Python package (its `bugnav` command, `python -m bugnav`, or bugnav.sweep; see docs/python.md)"
+    } else {
+        ""
+    }
+}
+
+/// Finds an external behaviour by its full name (`py:...`): `None` if the name is not
+/// its kind, else the behaviour or why it could not be loaded. Each name should resolve
+/// to one `&'static` entry for the life of the process.
+pub type Resolver = fn(&str) -> Option<Result<&'static AlgorithmInfo, String>>;
+
+static RESOLVER: std::sync::OnceLock<Resolver> = std::sync::OnceLock::new();
+
+/// Installs the resolver [`find`] asks about names of the `py:` kind (done once, by the
+/// Python package when it is imported). Returns false if one was installed already.
+pub fn set_resolver(resolver: Resolver) -> bool {
+    RESOLVER.set(resolver).is_ok()
 }
 
 /// The registered names.
@@ -597,22 +682,32 @@ pub fn valid_names() -> Vec<&'static str> {
     ALGORITHMS.iter().map(|a| a.name).collect()
 }
 
-/// Looks a behaviour up by name.
+/// Looks a behaviour up by name: the built-in table, then (for `py:` names) the
+/// [`Resolver`] if one is installed.
 ///
 /// ```
 /// use bugnav_sim::registry::{find, ControllerParams};
 /// let wf = find("wf").unwrap();
-/// let _controller = (wf.build)(&ControllerParams::default());
+/// let _controller = wf.build(&ControllerParams::default());
 /// let err = find("bug9").unwrap_err();
 /// assert!(err.to_string().contains("wf"));
+/// let err = find("py:mybugs:Bug0").unwrap_err();
+/// assert!(err.to_string().contains("Python package"));
 /// ```
 pub fn find(name: &str) -> Result<&'static AlgorithmInfo, UnknownAlgorithm> {
-    ALGORITHMS
-        .iter()
-        .find(|a| a.name == name)
-        .ok_or_else(|| UnknownAlgorithm {
+    if let Some(a) = ALGORITHMS.iter().find(|a| a.name == name) {
+        return Ok(a);
+    }
+    match RESOLVER.get().and_then(|r| r(name)) {
+        Some(Ok(a)) => Ok(a),
+        Some(Err(why)) => Err(UnknownAlgorithm::Unloadable {
             name: name.to_string(),
-        })
+            why,
+        }),
+        None => Err(UnknownAlgorithm::Unknown {
+            name: name.to_string(),
+        }),
+    }
 }
 
 #[cfg(test)]

@@ -20,7 +20,7 @@ fn world(name: &str) -> World {
 }
 
 fn run_with(world: &World, algo: &str, recognition: RecognitionFailures) -> EpisodeResult {
-    let mut c = (find(algo).unwrap().build)(&ControllerParams {
+    let mut c = find(algo).unwrap().build(&ControllerParams {
         seed: 42,
         recognition,
         ..ControllerParams::default()

@@ -13,7 +13,7 @@ fn run(name: &str) -> EpisodeResult {
         ))
         .unwrap(),
     );
-    let mut c = (find("sgba").unwrap().build)(&ControllerParams {
+    let mut c = find("sgba").unwrap().build(&ControllerParams {
         seed: 42,
         ..ControllerParams::default()
     });

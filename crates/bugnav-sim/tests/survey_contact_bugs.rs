@@ -23,7 +23,7 @@ fn world(name: &str) -> World {
 }
 
 fn run(world: &World, algo: &str) -> EpisodeResult {
-    let mut c = (find(algo).unwrap().build)(&ControllerParams {
+    let mut c = find(algo).unwrap().build(&ControllerParams {
         seed: 42,
         ..ControllerParams::default()
     });

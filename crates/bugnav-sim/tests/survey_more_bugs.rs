@@ -18,7 +18,7 @@ fn world(name: &str) -> World {
 }
 
 fn run_cfg(world: &World, algo: &str, seed: u64, cfg: &EpisodeConfig) -> EpisodeResult {
-    let mut c = (find(algo).unwrap().build)(&ControllerParams {
+    let mut c = find(algo).unwrap().build(&ControllerParams {
         seed,
         ..ControllerParams::default()
     });

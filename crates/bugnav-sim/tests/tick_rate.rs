@@ -26,7 +26,7 @@ fn room_box() -> World {
 }
 
 fn run_at(world: &World, algo: &str, tick_rate: f64) -> EpisodeResult {
-    let mut c = (find(algo).unwrap().build)(&ControllerParams {
+    let mut c = find(algo).unwrap().build(&ControllerParams {
         seed: 42,
         tick_rate,
         ..ControllerParams::default()

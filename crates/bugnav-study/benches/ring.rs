@@ -102,7 +102,7 @@ fn main() {
         };
         let mut ticks = 0;
         let t = best_time(budget, || {
-            let mut c = (a.build)(&ControllerParams::default());
+            let mut c = a.build(&ControllerParams::default());
             ticks = run_episode(world, c.as_mut(), &cfg).ticks;
         });
         println!(

@@ -468,7 +468,8 @@ pub fn trajectory_schema() -> Arc<Schema> {
     ]))
 }
 
-fn events_text(p: &Sample) -> String {
+/// The `events` field of a trajectory row: `hit`, `leave`, `reversal` joined by `+`, or empty.
+pub fn events_text(p: &Sample) -> String {
     let e = p.events;
     let names: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
         .iter()

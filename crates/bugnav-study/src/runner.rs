@@ -328,7 +328,7 @@ pub fn run_one_observed(
         sensor: e.sensors[key.algorithm],
         ..EpisodeConfig::default()
     };
-    let mut controller = (algo.build)(&ControllerParams {
+    let mut controller = algo.build(&ControllerParams {
         seed: controller_seed,
         recognition: study.recognition(key),
         tick_rate: cfg.tick_rate,

@@ -55,7 +55,7 @@ fn worlds() -> Vec<World> {
 type Behaviour = Vec<(f64, f64, f64, f64, f64, &'static str, bool, bool, bool)>;
 
 fn behaviour(world: &World, algo: &AlgorithmInfo, levels: &NoiseLevels) -> Behaviour {
-    let mut c = (algo.build)(&ControllerParams {
+    let mut c = algo.build(&ControllerParams {
         seed: 42,
         recognition: RecognitionFailures {
             false_positive: levels.false_positive,

@@ -176,7 +176,7 @@ fn the_ring_scan_equals_brute_force_where_rays_meet_corners_exactly() {
 
 fn run(map: &Map, algo: &str, sensor: SensorConfig) -> bugnav_sim::episode::EpisodeResult {
     let world = World::new(map.clone());
-    let mut c = (find(algo).unwrap().build)(&ControllerParams::default());
+    let mut c = find(algo).unwrap().build(&ControllerParams::default());
     run_episode(
         &world,
         c.as_mut(),

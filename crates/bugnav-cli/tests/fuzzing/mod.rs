@@ -572,7 +572,7 @@ pub fn safe_episode(world: &bugnav_sim::World, index: u64) -> Verdict {
     use bugnav_sim::episode::{EpisodeConfig, run_episode_with};
     use bugnav_sim::registry::{ALGORITHMS, ControllerParams};
     let algo = &ALGORITHMS[(index % ALGORITHMS.len() as u64) as usize];
-    let mut controller = (algo.build)(&ControllerParams {
+    let mut controller = algo.build(&ControllerParams {
         seed: index,
         ..ControllerParams::default()
     });
