@@ -61,17 +61,8 @@ GENERATOR_OPTIONS = (
     "wall_thickness",
 )
 
-#: The keys of run()'s noise dict (the study file's noise axes, docs/study-file.md).
-NOISE_KEYS = (
-    "odometry_sigma",
-    "velocity_sigma",
-    "heading_rate_sigma",
-    "false_positive",
-    "false_negative",
-    "distance_sigma",
-    "range_sigma",
-    "range_dropout",
-)
+#: The keys of run()'s noise dict: the study file's noise axes (docs/study-file.md).
+NOISE_KEYS: "tuple[str, ...]" = tuple(_native.NOISE_AXES)
 
 
 def _flags(what: str, options: Mapping[str, Any], allowed: "tuple[str, ...]") -> List[str]:

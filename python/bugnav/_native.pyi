@@ -7,6 +7,8 @@ from typing import Dict, List, Optional, Tuple, Union
 import numpy
 
 __version__: str
+NOISE_AXES: List[str]
+"""The noise axes of studies and of run()'s noise dict, in column order."""
 
 class BugnavError(ValueError):
     """A bad input (a map, an algorithm name, a parameter, a study) or a failed run, with

@@ -96,6 +96,11 @@ def test_run_gives_the_commands_summary_for_the_same_seed(maps, tmp_path):
 
 
 def test_run_takes_every_noise_axis_and_says_so(maps):
+    assert bugnav.NOISE_KEYS[:2] == ("odometry_sigma", "velocity_sigma")
+    assert len(bugnav.NOISE_KEYS) == 8
+    for key in bugnav.NOISE_KEYS:
+        ep = bugnav.run(maps / "room_box.toml", "alg2", noise={key: 0.01}, time_limit=20)
+        assert ep.summary["ticks"] == 200 or ep.summary["outcome"] == "reached_goal"
     quiet = bugnav.run(maps / "mirrored_g.toml", "com1", seed=2)
     drift = bugnav.run(maps / "mirrored_g.toml", "com1", seed=2,
                        noise={"odometry_sigma": 0.1, "range_sigma": 0.02})

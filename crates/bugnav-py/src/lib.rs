@@ -399,6 +399,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     registry::set_resolver(controller::resolve);
     m.add("BugnavError", m.py().get_type::<BugnavError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("NOISE_AXES", bugnav_study::study::AXES.to_vec())?;
     m.add_class::<PyMap>()?;
     m.add("Observation", controller::observation_type(m.py()))?;
     m.add_function(wrap_pyfunction!(load_map, m)?)?;
