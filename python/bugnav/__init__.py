@@ -138,8 +138,9 @@ def _frame(columns: Dict[str, Any]) -> Any:
 
 class Episode:
     """One simulated run: :attr:`summary` (the fields of ``bugnav run``'s summary.json) and
-    :attr:`trajectory` (one row a control tick, the columns of trajectory.csv: a pandas
-    DataFrame, or a dict of numpy arrays without pandas)."""
+    :attr:`trajectory` (one row a control tick, the columns of trajectory.csv, the rays
+    ``ray_0``... included, NaN where nothing was read: a pandas DataFrame, or a dict of
+    numpy arrays without pandas)."""
 
     def __init__(self, summary: Dict[str, Any], trajectory: Any, map: Map, svg: str) -> None:
         self.summary = summary

@@ -92,6 +92,10 @@ def test_run_gives_the_commands_summary_for_the_same_seed(maps, tmp_path):
         assert np.allclose(csv["x"], ep.trajectory["x"], rtol=0, atol=1e-12)
         assert list(csv["state"]) == list(ep.trajectory["state"])
         assert list(csv["events"]) == list(ep.trajectory["events"])
+        rays = [c for c in csv.columns if c.startswith("ray_")]
+        assert len(rays) == (120 if algo == "tangentbug" else 24)
+        readings = pd.read_csv(out / "trajectory.csv", usecols=rays)[rays].to_numpy(dtype=float)
+        assert np.array_equal(readings, ep.trajectory[rays].to_numpy(), equal_nan=True)
         assert ep.to_svg() == (out / "run.svg").read_text()
 
 
@@ -115,7 +119,9 @@ def test_run_takes_every_noise_axis_and_says_so(maps):
 def test_trajectory_has_the_trajectory_files_columns_and_types(maps):
     t = bugnav.run(maps / "one_wall.toml", "alg1").trajectory
     assert list(t.columns) == ["tick", "time_s", "x", "y", "heading", "est_x", "est_y", "range",
-                               "state", "events", "v_cmd", "w_cmd", "blocked"]
+                               "state", "events", "v_cmd", "w_cmd", "blocked",
+                               *[f"ray_{j}" for j in range(24)]]
+    assert t["ray_0"].isna().iloc[-1] and t["ray_0"].dtype == np.float64
     assert t["tick"].dtype == np.int64 and t["blocked"].dtype == np.int64
     assert t["x"].dtype == np.float64
     assert t["state"].iloc[-1] == "reached_goal"

@@ -6,21 +6,25 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde::Serialize;
 
+use bugnav_core::Range;
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
+use bugnav_core::sensors::{RAY_ANGLES, ring_angle};
 use bugnav_core::{Events, Vec2};
 use bugnav_sim::episode::{
-    EpisodeConfig, EpisodeResult, MAX_TICKS_PER_EPISODE, Sample, run_episode_with,
+    EpisodeConfig, EpisodeResult, MAX_TICKS_PER_EPISODE, Sample, run_episode_seen,
 };
 use bugnav_sim::noise::NoiseModel;
 use bugnav_sim::registry::{self, AlgorithmInfo, ControllerParams};
+use bugnav_sim::robot::RobotParams;
 use bugnav_sim::seeds::{Purpose, derive};
 use bugnav_sim::sensors::SensorConfig;
 use bugnav_sim::{Map, World};
+use bugnav_viz::replay::Replay;
 use bugnav_viz::{Marker, Picture, Track};
 
 use bugnav_mapio::error::compact;
 use bugnav_mapio::write_atomic;
-use bugnav_study::output::{TrajectoryFormat, stream_trajectory};
+use bugnav_study::output::{TrajectoryFormat, stream_trajectory_with_rays};
 
 use crate::sweep::TrajectoryFormatArg;
 
@@ -97,6 +101,10 @@ pub struct RunArgs {
     /// Alg1/Alg2: how false negatives are drawn.
     #[arg(long, value_enum, default_value_t = FnModel::PerSegment)]
     fn_model: FnModel,
+    /// Leave the range readings out of the trajectory (its ray_0, ray_1, ... columns,
+    /// each ray's range as the controller saw it); replay.html still shows them.
+    #[arg(long)]
+    no_rays: bool,
 }
 
 /// What summary.json holds.
@@ -179,15 +187,31 @@ impl RunSpec<'_> {
         }
     }
 
-    /// Runs the episode, handing every sample to `observer`.
-    pub fn run(&self, record_trajectory: bool, observer: &mut dyn FnMut(&Sample)) -> EpisodeResult {
+    /// Runs the episode, handing every sample to `observer` with the range readings the
+    /// controller saw in that tick.
+    pub fn run(
+        &self,
+        record_trajectory: bool,
+        observer: &mut dyn FnMut(&Sample, &[Range]),
+    ) -> EpisodeResult {
         let cfg = self.config(record_trajectory);
         let mut controller = self.algo.build(&ControllerParams {
             seed: self.controller_seed(),
             recognition: self.recognition,
             tick_rate: cfg.tick_rate,
         });
-        run_episode_with(self.world, controller.as_mut(), &cfg, observer)
+        run_episode_seen(self.world, controller.as_mut(), &cfg, observer)
+    }
+
+    /// The directions of the sensor's rays in the robot's frame, rad, in reading order.
+    pub fn ray_angles(&self) -> Vec<f64> {
+        match self.sensor {
+            SensorConfig::Wedge => RAY_ANGLES.to_vec(),
+            SensorConfig::Omni { rays } => {
+                let n = usize::from(rays);
+                (0..n).map(|j| ring_angle(j, n)).collect()
+            }
+        }
     }
 
     /// The title of run.svg for the result `res` of this run.
@@ -427,14 +451,30 @@ pub fn run(args: &RunArgs) -> Result<()> {
     prepare_out(&args.out, args.force, format)?;
     let out = |name: &str| -> PathBuf { Path::new(&args.out).join(name) };
     let mut pic = PictureData::new(max_ticks + 1);
-    // The samples go to disk and to the picture as they come, not into memory.
-    let (res, written) = stream_trajectory(
+    let angles = spec.ray_angles();
+    let mut replay = Replay::new(
+        &angles,
+        RobotParams::default().radius,
+        args.tick_rate,
+        max_ticks + 1,
+    );
+    let rays = if args.no_rays { 0 } else { angles.len() };
+    // The samples go to disk, to the picture and to the replay as they come.
+    let (res, written) = stream_trajectory_with_rays(
         &out(&trajectory_file(format)),
         format,
+        rays,
         |observer| spec.run(false, observer),
-        |p| pic.add(p),
+        |p, seen| {
+            pic.add(p);
+            replay.add(p, seen);
+        },
     );
     written?;
+    write_atomic(
+        &out("replay.html"),
+        replay.render(&world.map, &spec.title(&res)).as_bytes(),
+    )?;
     write_atomic(
         &out("run.svg"),
         pic.render(&world.map, &spec.title(&res)).as_bytes(),
@@ -472,7 +512,7 @@ mod tests {
         }
         data.render(map, title)
     }
-    use bugnav_sim::episode::run_episode;
+    use bugnav_sim::episode::{run_episode, run_episode_with};
     use bugnav_sim::noise::NoiseModel;
 
     fn world(name: &str) -> World {

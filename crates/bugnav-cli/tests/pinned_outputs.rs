@@ -101,6 +101,9 @@ fn every_example_run_s_trajectory_and_picture_are_unchanged() {
                 algo,
                 "--out",
                 out.to_str().unwrap(),
+                // The columns pinned before the ray columns existed (a test in cli.rs
+                // shows the default file is this one with the ray columns added).
+                "--no-rays",
             ]));
             files.push(out.join("trajectory.csv"));
             files.push(out.join("run.svg"));
@@ -160,6 +163,9 @@ fn every_other_wedge_robot_run_is_unchanged() {
                 "7",
                 "--out",
                 out.to_str().unwrap(),
+                // The columns pinned before the ray columns existed (a test in cli.rs
+                // shows the default file is this one with the ray columns added).
+                "--no-rays",
             ]));
             files.push(out.join("trajectory.csv"));
             files.push(out.join("run.svg"));

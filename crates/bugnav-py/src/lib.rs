@@ -248,7 +248,16 @@ fn run<'py>(
         },
         extra_noise: any_extra.then_some(extra),
     };
-    let res = released(py, || spec.run(true, &mut |_| {}))?;
+    let angles = spec.ray_angles();
+    let rays = angles.len();
+    let mut readings: Vec<f64> = Vec::new();
+    let res = released(py, || {
+        spec.run(true, &mut |_, seen| {
+            readings.extend(
+                (0..rays).map(|j| seen.get(j).and_then(|r| r.distance()).unwrap_or(f64::NAN)),
+            )
+        })
+    })?;
     let summary = spec.summary_json(&res);
     let mut pic = bugnav_cli::run::PictureData::new(res.trajectory.len() as u64);
     for p in &res.trajectory {
@@ -283,6 +292,13 @@ fn run<'py>(
         "blocked",
         PyBytes::new(py, &ints(&|p| i64::from(p.blocked))),
     )?;
+    // The ray columns of `bugnav run`'s trajectory: NaN where nothing was read.
+    for j in 0..rays {
+        let col: Vec<u8> = (0..t.len())
+            .flat_map(|i| readings[i * rays + j].to_le_bytes())
+            .collect();
+        cols.set_item(format!("ray_{j}"), PyBytes::new(py, &col))?;
+    }
     Ok((summary, cols, svg))
 }
 

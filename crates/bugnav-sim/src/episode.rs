@@ -16,7 +16,7 @@
 //! 5. the robot moves for one tick, blocked by walls.
 
 use bugnav_core::geometry::wrap_angle;
-use bugnav_core::{BeaconReading, Controller, Events, Observation, TargetReading, Twist};
+use bugnav_core::{BeaconReading, Controller, Events, Observation, Range, TargetReading, Twist};
 
 use crate::geometry::Vec2;
 use crate::noise::{NoiseModel, NoiseStreams};
@@ -202,14 +202,42 @@ pub fn run_episode_with<C: Controller + ?Sized>(
     cfg: &EpisodeConfig,
     observer: &mut dyn FnMut(&Sample),
 ) -> EpisodeResult {
+    episode(world, controller, cfg, Some(&mut |s, _| observer(s)))
+}
+
+/// [`run_episode_with`], handing `observer` each sample with the range readings the
+/// controller saw in that tick, noise and dropouts included: the 24 of the paper's robot
+/// (the layout of [`bugnav_core::sensors`]) or the ring's N; none with the final row.
+/// For replays, which draw the rays.
+///
+/// ```
+/// use bugnav_sim::{Map, World, episode::{run_episode, run_episode_seen, EpisodeConfig}};
+/// use bugnav_core::algorithms::wf::WallFollowOnly;
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
+/// let world = World::new(Map::load(path).unwrap());
+/// let cfg = EpisodeConfig { time_limit: 10.0, ..EpisodeConfig::default() };
+/// let mut rays = Vec::new();
+/// let res = run_episode_seen(&world, &mut WallFollowOnly::as_run(0), &cfg, &mut |_, r| rays.push(r.len()));
+/// assert_eq!(rays.len(), res.trajectory.len());
+/// assert_eq!((rays[0], *rays.last().unwrap()), (24, 0));
+/// ```
+pub fn run_episode_seen<C: Controller + ?Sized>(
+    world: &World,
+    controller: &mut C,
+    cfg: &EpisodeConfig,
+    observer: &mut dyn FnMut(&Sample, &[Range]),
+) -> EpisodeResult {
     episode(world, controller, cfg, Some(observer))
 }
+
+/// What an observer of [`episode`] gets: a sample and that tick's readings.
+type Observer<'a> = &'a mut dyn FnMut(&Sample, &[Range]);
 
 fn episode<C: Controller + ?Sized>(
     world: &World,
     controller: &mut C,
     cfg: &EpisodeConfig,
-    mut observer: Option<&mut dyn FnMut(&Sample)>,
+    mut observer: Option<Observer<'_>>,
 ) -> EpisodeResult {
     let dt = 1.0 / cfg.tick_rate;
     let max_ticks = (cfg.time_limit * cfg.tick_rate).round() as u32;
@@ -236,9 +264,9 @@ fn episode<C: Controller + ?Sized>(
     } else {
         0
     });
-    let mut keep = |sample: Sample, observer: &mut Option<&mut dyn FnMut(&Sample)>| {
+    let mut keep = |sample: Sample, readings: &[Range], observer: &mut Option<Observer<'_>>| {
         if let Some(f) = observer {
-            f(&sample);
+            f(&sample, readings);
         }
         if cfg.record_trajectory {
             trajectory.push(sample);
@@ -313,7 +341,12 @@ fn episode<C: Controller + ?Sized>(
                 cmd,
                 blocked: motion.blocked,
             };
-            keep(sample, &mut observer);
+            let readings: &[Range] = if ring.is_empty() {
+                &obs.scan.rays
+            } else {
+                &ring
+            };
+            keep(sample, readings, &mut observer);
         }
         if motion.blocked {
             contact_ticks += 1;
@@ -341,7 +374,7 @@ fn episode<C: Controller + ?Sized>(
             cmd: Twist::STOP,
             blocked: false,
         };
-        keep(sample, &mut observer);
+        keep(sample, &[], &mut observer);
     }
     let reason = match outcome {
         Outcome::ReachedGoal => format!(

@@ -16,6 +16,7 @@ use std::sync::Arc;
 
 use arrow_array::{ArrayRef, BooleanArray, Float64Array, Int64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
+use bugnav_core::Range;
 use bugnav_mapio::fileio::AtomicWriter;
 use bugnav_sim::episode::{EpisodeResult, Sample};
 use parquet::arrow::ArrowWriter;
@@ -479,8 +480,45 @@ pub fn events_text(p: &Sample) -> String {
     names.join("+")
 }
 
-/// Samples as one record batch of [`trajectory_schema`].
-fn trajectory_batch(samples: &[Sample], schema: &Arc<Schema>) -> RecordBatch {
+/// The names of the optional ray columns of a trajectory with `n` readings a tick:
+/// `ray_0` .. `ray_{n-1}`, each ray's range in m as the controller saw it (empty, or null
+/// in Parquet, where it read nothing; all empty on the final row).
+pub fn ray_column_names(n: usize) -> impl Iterator<Item = String> {
+    (0..n).map(|j| format!("ray_{j}"))
+}
+
+/// [`trajectory_schema`] with `n` ray columns after the others (docs/results.md).
+pub fn trajectory_schema_with_rays(n: usize) -> Arc<Schema> {
+    let mut fields: Vec<Field> = trajectory_schema()
+        .fields()
+        .iter()
+        .map(|f| f.as_ref().clone())
+        .collect();
+    fields.extend(ray_column_names(n).map(|name| Field::new(name, DataType::Float64, true)));
+    Arc::new(Schema::new(fields))
+}
+
+/// The ray fields of a CSV row: `,r` each, `r` empty where nothing was read (and for
+/// every ray of the final row, which has no readings).
+fn ray_fields(n: usize, readings: &[Range]) -> String {
+    let mut s = String::with_capacity(8 * n);
+    for j in 0..n {
+        s.push(',');
+        if let Some(Range::Hit(d)) = readings.get(j) {
+            s.push_str(&float_field(*d));
+        }
+    }
+    s
+}
+
+/// Samples as one record batch of [`trajectory_schema`] (or, with `rays` ray columns,
+/// [`trajectory_schema_with_rays`]: `readings` holds `rays` values a sample).
+fn trajectory_batch(
+    samples: &[Sample],
+    readings: &[Option<f64>],
+    rays: usize,
+    schema: &Arc<Schema>,
+) -> RecordBatch {
     let float = |f: fn(&Sample) -> f64| -> ArrayRef {
         Arc::new(Float64Array::from_iter_values(samples.iter().map(f)))
     };
@@ -507,22 +545,37 @@ fn trajectory_batch(samples: &[Sample], schema: &Arc<Schema>) -> RecordBatch {
             samples.iter().map(|p| i64::from(p.blocked)),
         )),
     ];
+    let mut columns = columns;
+    for j in 0..rays {
+        columns.push(Arc::new(Float64Array::from_iter(
+            (0..samples.len()).map(|i| readings[i * rays + j]),
+        )));
+    }
     RecordBatch::try_new(schema.clone(), columns).expect("columns match the schema")
 }
 
 /// Where a streamed trajectory goes.
 enum TrajectorySink {
-    Csv(AtomicWriter),
+    Csv {
+        file: AtomicWriter,
+        rays: usize,
+    },
     Parquet {
         // Boxed: the writer is large beside the CSV variant's file.
         writer: Box<ArrowWriter<AtomicWriter>>,
         schema: Arc<Schema>,
         pending: Vec<Sample>,
+        readings: Vec<Option<f64>>,
+        rays: usize,
     },
 }
 
 impl TrajectorySink {
-    fn create(path: &Path, format: TrajectoryFormat) -> Result<TrajectorySink, OutputError> {
+    fn create(
+        path: &Path,
+        format: TrajectoryFormat,
+        rays: usize,
+    ) -> Result<TrajectorySink, OutputError> {
         let file = AtomicWriter::create(path).map_err(|e| OutputError {
             path: e.origin,
             message: e.message,
@@ -530,39 +583,63 @@ impl TrajectorySink {
         Ok(match format {
             TrajectoryFormat::Csv => {
                 let mut file = file;
-                file.write_all(TRAJECTORY_HEADER.as_bytes())
+                let mut header = TRAJECTORY_HEADER.trim_end().to_string();
+                for name in ray_column_names(rays) {
+                    header.push(',');
+                    header.push_str(&name);
+                }
+                header.push('\n');
+                file.write_all(header.as_bytes())
                     .map_err(|e| out_err(path, e))?;
-                TrajectorySink::Csv(file)
+                TrajectorySink::Csv { file, rays }
             }
             TrajectoryFormat::Parquet => {
-                let schema = trajectory_schema();
+                let schema = if rays == 0 {
+                    trajectory_schema()
+                } else {
+                    trajectory_schema_with_rays(rays)
+                };
                 let writer = ArrowWriter::try_new(file, schema.clone(), Some(parquet_properties()))
                     .map_err(|e| out_err(path, e))?;
                 TrajectorySink::Parquet {
                     writer: Box::new(writer),
                     schema,
                     pending: Vec::with_capacity(BATCH),
+                    readings: Vec::with_capacity(BATCH * rays),
+                    rays,
                 }
             }
         })
     }
 
-    fn push(&mut self, path: &Path, sample: &Sample) -> Result<(), OutputError> {
+    fn push(&mut self, path: &Path, sample: &Sample, seen: &[Range]) -> Result<(), OutputError> {
         match self {
-            TrajectorySink::Csv(f) => f
+            TrajectorySink::Csv { file, rays: 0 } => file
                 .write_all(trajectory_line(sample).as_bytes())
                 .map_err(|e| out_err(path, e)),
+            TrajectorySink::Csv { file, rays } => {
+                let mut line = trajectory_line(sample);
+                line.pop(); // the newline, after the ray fields
+                line.push_str(&ray_fields(*rays, seen));
+                line.push('\n');
+                file.write_all(line.as_bytes())
+                    .map_err(|e| out_err(path, e))
+            }
             TrajectorySink::Parquet {
                 writer,
                 schema,
                 pending,
+                readings,
+                rays,
             } => {
                 pending.push(*sample);
+                readings.extend((0..*rays).map(|j| seen.get(j).and_then(|r| r.distance())));
                 if pending.len() == BATCH {
                     writer
-                        .write(&trajectory_batch(pending, schema))
+                        .write(&trajectory_batch(pending, readings, *rays, schema))
                         .map_err(|e| out_err(path, e))?;
                     pending.clear();
+                    readings.clear();
                 }
                 Ok(())
             }
@@ -571,15 +648,17 @@ impl TrajectorySink {
 
     fn commit(self, path: &Path) -> Result<(), OutputError> {
         let file = match self {
-            TrajectorySink::Csv(f) => f,
+            TrajectorySink::Csv { file, .. } => file,
             TrajectorySink::Parquet {
                 mut writer,
                 schema,
                 pending,
+                readings,
+                rays,
             } => {
                 if !pending.is_empty() {
                     writer
-                        .write(&trajectory_batch(&pending, &schema))
+                        .write(&trajectory_batch(&pending, &readings, rays, &schema))
                         .map_err(|e| out_err(path, e))?;
                 }
                 writer.into_inner().map_err(|e| out_err(path, e))?
@@ -624,12 +703,32 @@ pub fn stream_trajectory<T>(
     run: impl FnOnce(&mut dyn FnMut(&Sample)) -> T,
     mut also: impl FnMut(&Sample),
 ) -> (T, Result<(), OutputError>) {
-    let mut sink = TrajectorySink::create(path, format);
+    stream_trajectory_with_rays(
+        path,
+        format,
+        0,
+        |observer| run(&mut |s| observer(s, &[])),
+        |s, _| also(s),
+    )
+}
+
+/// [`stream_trajectory`] with `rays` ray columns ([`ray_column_names`]) after the
+/// others, filled from the readings `run` hands its observer with each sample (as
+/// [`bugnav_sim::episode::run_episode_seen`] does); with `rays` 0, exactly
+/// [`stream_trajectory`]'s file.
+pub fn stream_trajectory_with_rays<T>(
+    path: &Path,
+    format: TrajectoryFormat,
+    rays: usize,
+    run: impl FnOnce(&mut dyn FnMut(&Sample, &[Range])) -> T,
+    mut also: impl FnMut(&Sample, &[Range]),
+) -> (T, Result<(), OutputError>) {
+    let mut sink = TrajectorySink::create(path, format, rays);
     let mut error: Option<OutputError> = None;
-    let result = run(&mut |sample: &Sample| {
-        also(sample);
+    let result = run(&mut |sample: &Sample, seen: &[Range]| {
+        also(sample, seen);
         if let (Ok(s), None) = (&mut sink, &error)
-            && let Err(e) = s.push(path, sample)
+            && let Err(e) = s.push(path, sample, seen)
         {
             error = Some(e);
         }

@@ -17,6 +17,7 @@
 
 pub mod panels;
 pub mod pdf;
+pub mod replay;
 
 use std::fmt::Write;
 
@@ -27,6 +28,8 @@ use bugnav_sim::map::{Map, Wall};
 const SCALE: f64 = 40.0;
 /// Margin around the arena, m.
 const MARGIN: f64 = 0.5;
+/// Height of the title band above the arena, px.
+const TITLE_HEIGHT: f64 = 30.0;
 
 /// A marked point on the trajectory (hit point, leave point, reversal, ...).
 #[derive(Clone, Debug, PartialEq)]
@@ -164,7 +167,7 @@ impl<'a> Picture<'a> {
         let a = &self.map.arena;
         (
             (p.x - a.min[0] + MARGIN) * SCALE,
-            (a.max[1] - p.y + MARGIN) * SCALE + 30.0,
+            (a.max[1] - p.y + MARGIN) * SCALE + TITLE_HEIGHT,
         )
     }
 

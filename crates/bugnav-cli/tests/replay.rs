@@ -1,0 +1,161 @@
+//! `bugnav run` writes the range readings of every tick into the trajectory (the ray
+//! columns) and a self-contained replay.html; neither changes anything else it writes.
+
+mod common;
+
+use std::path::Path;
+
+use bugnav_core::Range;
+use bugnav_sim::robot::Pose;
+use bugnav_sim::sensors::RangeSensors;
+use bugnav_sim::world::QueryScratch;
+use bugnav_sim::{Map, World};
+use bugnav_study::output::float_field;
+use common::*;
+
+fn run(map: &str, algo: &str, out: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "run",
+        "--map",
+        map,
+        "--algo",
+        algo,
+        "--seed",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    ok(&bugnav(&args));
+}
+
+/// The data array `name` of a replay page (`"name":[...]`).
+fn replay_array(html: &str, name: &str) -> Vec<String> {
+    let key = format!("\"{name}\":[");
+    let start = html
+        .find(&key)
+        .unwrap_or_else(|| panic!("no {name} in the replay"))
+        + key.len();
+    let end = start + html[start..].find(']').unwrap();
+    html[start..end].split(',').map(str::to_string).collect()
+}
+
+#[test]
+fn the_ray_columns_are_added_after_the_others_and_change_nothing_else() {
+    let root = tmp("rays");
+    for (map, algo, rays) in [
+        ("reversal.toml", "alg2", 24),
+        ("room_box.toml", "bug2", 24),
+        ("room_box.toml", "tangentbug", 120),
+    ] {
+        let map = repo(&format!("examples/maps/{map}"));
+        let (with, without) = (root.join(format!("{algo}-rays")), root.join(algo));
+        run(&map, algo, &with, &[]);
+        run(&map, algo, &without, &["--no-rays"]);
+        let a = std::fs::read_to_string(with.join("trajectory.csv")).unwrap();
+        let b = std::fs::read_to_string(without.join("trajectory.csv")).unwrap();
+        let (a, b): (Vec<&str>, Vec<&str>) = (a.lines().collect(), b.lines().collect());
+        assert_eq!(a.len(), b.len());
+        for (k, (la, lb)) in a.iter().zip(&b).enumerate() {
+            let rest = la
+                .strip_prefix(lb)
+                .unwrap_or_else(|| panic!("{algo} line {k}: {la} does not extend {lb}"));
+            let fields: Vec<&str> = rest.split(',').skip(1).collect();
+            assert_eq!(fields.len(), rays, "{algo} line {k}");
+            if k == 0 {
+                assert_eq!(fields[0], "ray_0");
+            } else if k == a.len() - 1 {
+                assert!(
+                    fields.iter().all(|f| f.is_empty()),
+                    "the final row has no readings"
+                );
+            } else {
+                assert!(
+                    fields
+                        .iter()
+                        .all(|f| f.is_empty() || f.parse::<f64>().is_ok())
+                );
+            }
+        }
+        for f in ["run.svg", "summary.json"] {
+            assert_eq!(
+                std::fs::read(with.join(f)).unwrap(),
+                std::fs::read(without.join(f)).unwrap(),
+                "{algo}: {f}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn the_first_ticks_rays_are_the_scan_from_the_start() {
+    let out = tmp("rays-start");
+    let map = repo("examples/maps/room_box.toml");
+    run(&map, "alg2", &out, &[]);
+    let world = World::new(Map::load(&map).unwrap());
+    let pose = Pose {
+        position: world.map.start_position(),
+        heading: world.map.start.heading,
+    };
+    let radius = bugnav_sim::robot::RobotParams::default().radius;
+    let scan = RangeSensors::footbot(radius).scan(&world, &pose, &mut QueryScratch::default());
+    let text = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let first: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    let rays = &first[first.len() - 24..];
+    for (j, r) in scan.rays.iter().enumerate() {
+        let want = match r {
+            Range::Hit(d) => float_field(*d),
+            Range::OutOfRange => String::new(),
+        };
+        assert_eq!(rays[j], want, "ray {j}");
+    }
+    assert!(rays.iter().any(|r| !r.is_empty()), "the start sees a wall");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn run_writes_a_self_contained_replay_of_every_tick() {
+    let out = tmp("replay");
+    run(&repo("examples/maps/reversal.toml"), "alg2", &out, &[]);
+    let html = std::fs::read_to_string(out.join("replay.html")).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    // Nothing fetched: no scripts, styles or images from elsewhere.
+    for bad in ["src=", "href=", "@import", "url(", "fetch("] {
+        assert!(!html.contains(bad), "replay.html refers out: {bad}");
+    }
+    assert_eq!(
+        html.matches("http").count(),
+        html.matches("http://www.w3.org/2000/svg").count()
+    );
+    let summary = summary(&out);
+    let ticks = summary["ticks"].as_u64().unwrap() as usize;
+    let t = replay_array(&html, "ticks");
+    assert_eq!(t.len(), ticks + 1);
+    assert_eq!(t.last().unwrap(), &ticks.to_string());
+    // The readings are the trajectory's, in millimetres.
+    let r = replay_array(&html, "r");
+    assert_eq!(r.len(), (ticks + 1) * 24);
+    let text = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    for (k, line) in text.lines().skip(1).enumerate().step_by(50) {
+        let fields: Vec<&str> = line.split(',').collect();
+        for (j, f) in fields[fields.len() - 24..].iter().enumerate() {
+            let mm = match f.parse::<f64>() {
+                Ok(d) => ((d * 1000.0).round() as i64).to_string(),
+                Err(_) => "-1".to_string(),
+            };
+            assert_eq!(r[k * 24 + j], mm, "tick {k} ray {j}");
+        }
+    }
+    // The events are all there: hits, leaves and the reversal of this run.
+    let e = replay_array(&html, "e");
+    let count = |bit: u32| {
+        e.iter()
+            .filter(|v| v.parse::<u32>().unwrap() & bit != 0)
+            .count()
+    };
+    assert_eq!(count(1) as u64, summary["hits"].as_u64().unwrap());
+    assert_eq!(count(2) as u64, summary["leaves"].as_u64().unwrap());
+    assert_eq!(count(4) as u64, summary["reversals"].as_u64().unwrap());
+    let _ = std::fs::remove_dir_all(&out);
+}
