@@ -105,6 +105,10 @@ pub struct RunArgs {
     /// each ray's range as the controller saw it); replay.html still shows them.
     #[arg(long)]
     no_rays: bool,
+    /// Also write an animated GIF of the run to FILE (for slides): the robot, its rays, its
+    /// estimate, the path and the events, at most 300 frames at the run's own pace.
+    #[arg(long, value_name = "FILE")]
+    gif: Option<PathBuf>,
 }
 
 /// What summary.json holds.
@@ -408,6 +412,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
         anyhow::bail!("--map and --algo are required (or --from DIR --episode ID)");
     };
     let max_ticks = check_ticks(args.time_limit, args.tick_rate)?;
+    if let Some(path) = &args.gif
+        && !path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("gif"))
+    {
+        bail!("--gif {}: the file name must end in .gif", path.display());
+    }
     // A setting the behaviour cannot sense changes nothing: say so, and carry on
     // (docs/as-run.md section 4.2).
     let levels = [
@@ -475,6 +486,12 @@ pub fn run(args: &RunArgs) -> Result<()> {
         &out("replay.html"),
         replay.render(&world.map, &spec.title(&res)).as_bytes(),
     )?;
+    if let Some(path) = &args.gif {
+        let bytes = replay
+            .gif(&world.map)
+            .with_context(|| format!("--gif {}: cannot encode the animation", path.display()))?;
+        write_atomic(path, &bytes)?;
+    }
     write_atomic(
         &out("run.svg"),
         pic.render(&world.map, &spec.title(&res)).as_bytes(),

@@ -159,3 +159,67 @@ fn run_writes_a_self_contained_replay_of_every_tick() {
     assert_eq!(count(4) as u64, summary["reversals"].as_u64().unwrap());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn gif_writes_a_looping_animation_of_the_run() {
+    let out = tmp("gif");
+    let gif = out.with_extension("gif");
+    run(
+        &repo("examples/maps/reversal.toml"),
+        "alg2",
+        &out,
+        &["--gif", gif.to_str().unwrap()],
+    );
+    let bytes = std::fs::read(&gif).unwrap();
+    assert!(bytes.starts_with(b"GIF89a"));
+    assert!(
+        bytes.windows(11).any(|w| w == b"NETSCAPE2.0"),
+        "the animation loops"
+    );
+    let mut decoder = gif::DecodeOptions::new()
+        .read_info(std::io::Cursor::new(&bytes))
+        .unwrap();
+    let mut frames = Vec::new();
+    while let Some(f) = decoder.read_next_frame().unwrap() {
+        frames.push((f.buffer.to_vec(), f.delay));
+    }
+    let ticks = summary(&out)["ticks"].as_u64().unwrap() as usize;
+    // At most 300 frames at the run's pace (every third tick of 610 here, 0.3 s apart).
+    assert!(
+        frames.len() > 100 && frames.len() <= 301,
+        "{} frames",
+        frames.len()
+    );
+    assert_eq!(
+        frames.len(),
+        (ticks + 1).div_ceil(3) + 1,
+        "every third sample, and the last"
+    );
+    assert_eq!(frames[1].1, 30);
+    assert_ne!(frames[0].0, frames[frames.len() / 2].0, "the robot moves");
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_file(&gif);
+}
+
+#[test]
+fn gif_must_name_a_gif_file() {
+    let out = tmp("gif-name");
+    let o = bugnav(&[
+        "run",
+        "--map",
+        &repo("examples/maps/reversal.toml"),
+        "--algo",
+        "alg2",
+        "--out",
+        out.to_str().unwrap(),
+        "--gif",
+        "anim.png",
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        err.trim(),
+        "error: --gif anim.png: the file name must end in .gif"
+    );
+    assert!(!out.exists(), "nothing written");
+}

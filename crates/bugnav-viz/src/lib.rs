@@ -15,6 +15,7 @@
 
 #![deny(missing_docs)]
 
+pub mod anim;
 pub mod panels;
 pub mod pdf;
 pub mod replay;

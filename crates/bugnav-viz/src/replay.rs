@@ -23,19 +23,19 @@ pub const MAX_REPLAY_FRAMES: u64 = 36_000;
 /// An episode's samples and readings, gathered as they come, for [`Replay::render`].
 #[derive(Clone, Debug, Default)]
 pub struct Replay {
-    stride: u64,
-    seen: u64,
-    ray_angles: Vec<f64>,
-    body_radius: f64,
-    tick_rate: f64,
-    states: Vec<&'static str>,
+    pub(crate) stride: u64,
+    pub(crate) seen: u64,
+    pub(crate) ray_angles: Vec<f64>,
+    pub(crate) body_radius: f64,
+    pub(crate) tick_rate: f64,
+    pub(crate) states: Vec<&'static str>,
     /// Per kept frame: tick, x, y, heading, est_x, est_y, perceived range, state index,
     /// events (bits: 1 hit, 2 leave, 4 reversal).
-    frames: Vec<(u32, [f64; 6], usize, u8)>,
+    pub(crate) frames: Vec<(u32, [f64; 6], usize, u8)>,
     /// The kept frames' readings, `ray_angles.len()` a frame, mm (-1: nothing read).
-    rays: Vec<i32>,
+    pub(crate) rays: Vec<i32>,
     /// The last sample and readings, if not kept (the end of the run is always shown).
-    last: Option<(Sample, Vec<i32>)>,
+    pub(crate) last: Option<(Sample, Vec<i32>)>,
 }
 
 impl Replay {
@@ -114,11 +114,16 @@ impl Replay {
         self.seen += 1;
     }
 
-    /// The page: the map, the data and the player.
-    pub fn render(mut self, map: &Map, title: &str) -> String {
+    /// Keeps the last sample if it was not kept: a replay always ends at the run's end.
+    pub(crate) fn flush(&mut self) {
         if let Some((s, readings)) = self.last.take() {
             self.keep(&s, readings);
         }
+    }
+
+    /// The page: the map, the data and the player.
+    pub fn render(&mut self, map: &Map, title: &str) -> String {
+        self.flush();
         let svg = Picture::new(map, title).render();
         let a = &map.arena;
         let target = map.target_position();
