@@ -114,6 +114,10 @@ def test_run_takes_every_noise_axis_and_says_so(maps):
     again = bugnav.run(maps / "mirrored_g.toml", "com1", seed=2,
                        noise={"odometry_sigma": 0.1, "range_sigma": 0.02})
     pd.testing.assert_frame_equal(drift.trajectory, again.trajectory)
+    # Another seed, other draws of the same noise.
+    other = bugnav.run(maps / "mirrored_g.toml", "com1", seed=3,
+                       noise={"odometry_sigma": 0.1, "range_sigma": 0.02})
+    assert not np.array_equal(other.trajectory["est_x"][:50], drift.trajectory["est_x"][:50])
 
 
 def test_trajectory_has_the_trajectory_files_columns_and_types(maps):

@@ -178,6 +178,13 @@ impl RunSpec<'_> {
         derive(self.seed, Purpose::Controller, &[])
     }
 
+    /// The seed of the run's noise streams, derived from the run's (they draw only where
+    /// a noise level is set: `bugnav run` sets none but the recognition failures, which
+    /// the controller draws from its own stream).
+    pub fn noise_seed(&self) -> u64 {
+        derive(self.seed, Purpose::Noise, &[])
+    }
+
     /// The episode's configuration.
     pub fn config(&self, record_trajectory: bool) -> EpisodeConfig {
         EpisodeConfig {
@@ -186,6 +193,7 @@ impl RunSpec<'_> {
             time_limit: self.time_limit,
             goal_radius: self.goal_radius,
             noise: self.noise,
+            noise_seed: self.noise_seed(),
             record_trajectory,
             ..EpisodeConfig::default()
         }
