@@ -10,6 +10,7 @@ mod parse;
 mod rerun;
 pub mod run;
 pub mod sweep;
+pub mod web;
 
 use clap::{Parser, Subcommand};
 
@@ -37,6 +38,8 @@ enum Command {
     Merge(sweep::MergeArgs),
     /// Write DIR/report/index.html: the statistics and figures of a results folder, beside the paper's.
     Report(sweep::ReportArgs),
+    /// Write the simulator in the browser: one page, opened from a file (docs/web.md).
+    Web(web::WebArgs),
     /// Environments: generate (the paper's Fig. 9 generator), convert between formats, A* optimum.
     #[command(subcommand)]
     Env(env::EnvCommand),
@@ -63,6 +66,7 @@ where
         Command::Study(args) => sweep::study(&args),
         Command::Merge(args) => sweep::merge_shards(&args),
         Command::Report(args) => sweep::report(&args),
+        Command::Web(args) => web::web(&args),
         Command::Algos => {
             // Name, the state's size (the memory it needs on a robot), its default
             // sensor (docs/survey.md, "The two sensors"), summary.

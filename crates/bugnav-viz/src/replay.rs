@@ -123,8 +123,19 @@ impl Replay {
 
     /// The page: the map, the data and the player.
     pub fn render(&mut self, map: &Map, title: &str) -> String {
-        self.flush();
+        let data = self.data_json(map, title);
         let svg = Picture::new(map, title).render();
+        PAGE.replace("{{TITLE}}", &escape(title))
+            .replace("{{SVG}}", &svg)
+            .replace("{{DATA}}", &data.replace("</", "<\\/"))
+    }
+
+    /// The episode as the player's JSON object: the arena, the picture's transform, the
+    /// ray directions, the state names and, per kept tick, the pose, the estimate, the
+    /// perceived range, the state, the events and the readings (mm, -1 for none). The
+    /// browser simulator hands the same object to the same drawing code.
+    pub fn data_json(&mut self, map: &Map, title: &str) -> String {
+        self.flush();
         let a = &map.arena;
         let target = map.target_position();
         let mut data = String::new();
@@ -173,9 +184,7 @@ impl Replay {
         data.push_str(",\"r\":");
         nums(&mut data, &mut self.rays.iter().map(|r| r.to_string()));
         data.push('}');
-        PAGE.replace("{{TITLE}}", &escape(title))
-            .replace("{{SVG}}", &svg)
-            .replace("{{DATA}}", &data.replace("</", "<\\/"))
+        data
     }
 }
 

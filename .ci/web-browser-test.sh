@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The browser simulator (docs/web.md) in headless Chromium: `bugnav web` writes one page
+# with the WebAssembly module inlined; opened from a file with reversal.toml and alg2, the
+# robot reaches the goal at the same tick as `bugnav run` for the same seed, with the
+# same hits, leaves and reversals; the page is under 1.5 MB, loads with no console errors,
+# and draws six robots a frame in well under 16 ms; a screenshot is checked not blank.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v chromium >/dev/null; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+fi
+cargo build --release --locked -p bugnav-wasm --target wasm32-unknown-unknown
+bugnav="$PWD/target/debug/bugnav"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$bugnav" web --out "$work/web"
+"$bugnav" run --map examples/maps/reversal.toml --algo alg2 --seed 0 --out "$work/run" > /dev/null
+page="file://$work/web/index.html"
+flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
+       --disable-component-update --disable-sync --user-data-dir="$work/profile" --enable-logging=stderr --v=0)
+timeout 120 chromium "${flags[@]}" --virtual-time-budget=30000 --dump-dom "$page#map=reversal.toml&algos=alg2&speed=64&seed=0" > "$work/alg2.html" 2> "$work/console.log"
+timeout 120 chromium "${flags[@]}" --virtual-time-budget=5000 --dump-dom "$page#map=mirrored_g.toml&algos=com,com1,bug2,alg1,alg2,distbug&measure" > "$work/six.html" 2>> "$work/console.log"
+timeout 120 chromium "${flags[@]}" --window-size=1150,820 --virtual-time-budget=4000 --screenshot="$work/shot.png" "$page#map=reversal.toml&speed=4" 2>> "$work/console.log" || true
+python3 - "$work" <<'PY'
+import html, json, os, re, struct, sys
+work = sys.argv[1]
+log = open(f"{work}/console.log", errors="replace").read()
+errors = [l for l in log.splitlines() if "CONSOLE" in l and ("ERROR" in l or "Uncaught" in l)]
+assert not errors, "console errors:\n" + "\n".join(errors)
+size = os.path.getsize(f"{work}/web/index.html")
+assert size < 1.5e6, f"the page is {size} bytes"
+dom = open(f"{work}/alg2.html", errors="replace").read()
+assert 'id="error"></p>' in dom, re.search(r'id="error">[^<]*', dom).group(0)
+done = re.search(r'data-done="([^"]+)"', dom)
+assert done, "the episode did not play to its end"
+web = json.loads(html.unescape(done.group(1)))[0]
+cli = json.load(open(f"{work}/run/summary.json"))
+for k in ["outcome", "ticks", "hits", "leaves", "reversals"]:
+    assert web[k] == cli[k], f"{k}: the browser says {web[k]}, bugnav run {cli[k]}"
+# The true poses of the command's trajectory, hashed as the page hashes them.
+h = 0xcbf29ce484222325
+for line in open(f"{work}/run/trajectory.csv").read().splitlines()[1:]:
+    for v in line.split(",")[2:5]:
+        for b in struct.pack("<d", float(v)):
+            h = ((h ^ b) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+same = web["pose_hash"] == f"{h:016x}"
+six = open(f"{work}/six.html", errors="replace").read()
+ms = re.search(r'data-draw-ms="([0-9.]+)"', six)
+assert ms, "the six-robot page did not draw"
+ms = float(ms.group(1))
+assert ms < 8.0, f"a frame of six robots takes {ms} ms to draw"
+shot = f"{work}/shot.png"
+assert os.path.exists(shot) and os.path.getsize(shot) > 20_000, "no screenshot, or a blank one"
+print(f"chromium: the browser's alg2 in reversal.toml reaches the goal at tick {web['ticks']} as bugnav run does "
+      f"({web['hits']} hits, {web['leaves']} leaves, {web['reversals']} reversal); poses bit for bit: "
+      f"{'yes' if same else 'no (the browser maths library rounds some sin/cos/atan2 differently: docs/web.md)'}; "
+      f"page {size // 1024} KB; six robots drawn in {ms:.2f} ms a frame")
+PY
