@@ -6,17 +6,12 @@
 # and checked not to be blank.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! command -v chromium >/dev/null; then
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
-fi
 bugnav="$PWD/target/debug/bugnav"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+source .ci/chromium.sh "$work"
 "$bugnav" run --map examples/maps/reversal.toml --algo alg2 --out "$work/run" > /dev/null
 page="file://$work/run/replay.html"
-flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
-       --disable-component-update --disable-sync --user-data-dir="$work/profile" --enable-logging=stderr --v=0)
 timeout 120 chromium "${flags[@]}" --virtual-time-budget=1000 --dump-dom "$page" > "$work/start.html" 2> "$work/console.log"
 timeout 120 chromium "${flags[@]}" --virtual-time-budget=30000 --dump-dom "$page#play=64" > "$work/end.html" 2>> "$work/console.log"
 timeout 120 chromium "${flags[@]}" --window-size=1000,900 --virtual-time-budget=3000 --screenshot="$work/shot.png" "$page#play=16" 2>> "$work/console.log" || true

@@ -3,18 +3,13 @@
 # loads with no console errors, every figure is a non-empty SVG, and a screenshot is made.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! command -v chromium >/dev/null; then
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
-fi
 bugnav="$PWD/target/debug/bugnav"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+source .ci/chromium.sh "$work"
 "$bugnav" sweep examples/studies/smoke.toml --out "$work/smoke" --jobs 2 > /dev/null
 "$bugnav" report "$work/smoke"
 page="file://$work/smoke/report/index.html"
-flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
-       --disable-component-update --disable-sync --user-data-dir="$work/profile" --enable-logging=stderr --v=0)
 timeout 120 chromium "${flags[@]}" --window-size=1200,2400 --screenshot="$work/shot.png" "$page" 2> "$work/console.log" || true
 timeout 120 chromium "${flags[@]}" --virtual-time-budget=2000 --dump-dom "$page" > "$work/dom.html" 2>> "$work/console.log"
 python3 - "$work" <<'PY'

@@ -6,19 +6,14 @@
 # and draws six robots a frame in well under 16 ms; a screenshot is checked not blank.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! command -v chromium >/dev/null; then
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
-fi
 cargo build --release --locked -p bugnav-wasm --target wasm32-unknown-unknown
 bugnav="$PWD/target/debug/bugnav"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+source .ci/chromium.sh "$work"
 "$bugnav" web --out "$work/web"
 "$bugnav" run --map examples/maps/reversal.toml --algo alg2 --seed 0 --out "$work/run" > /dev/null
 page="file://$work/web/index.html"
-flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
-       --disable-component-update --disable-sync --user-data-dir="$work/profile" --enable-logging=stderr --v=0)
 timeout 120 chromium "${flags[@]}" --virtual-time-budget=30000 --dump-dom "$page#map=reversal.toml&algos=alg2&speed=64&seed=0" > "$work/alg2.html" 2> "$work/console.log"
 timeout 120 chromium "${flags[@]}" --virtual-time-budget=5000 --dump-dom "$page#map=mirrored_g.toml&algos=com,com1,bug2,alg1,alg2,distbug&measure" > "$work/six.html" 2>> "$work/console.log"
 timeout 120 chromium "${flags[@]}" --window-size=1150,820 --virtual-time-budget=4000 --screenshot="$work/shot.png" "$page#map=reversal.toml&speed=4" 2>> "$work/console.log" || true

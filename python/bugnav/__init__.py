@@ -33,6 +33,7 @@ __all__ = [
     "controller_name",
     "generate_map",
     "load_map",
+    "read_results",
     "report",
     "run",
     "sweep",

@@ -2,6 +2,7 @@
 ``bugnav`` itself (``bugnav/__init__.py``, typed inline); these are what it calls."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Dict, List, Optional, Tuple, Union
 
 import numpy
@@ -34,7 +35,7 @@ class Map:
     def _repr_svg_(self) -> str: ...
     def to_toml(self) -> str:
         """The map in bugnav's TOML format."""
-    def save(self, path: Union[str, PathLike[str]], resolution: float = 0.1) -> List[str]:
+    def save(self, path: Union[str, PathLike[str]], resolution: float = 0.1) -> List[Path]:
         """Writes the map in the format its extension names; returns the files written."""
 
 class Observation:
@@ -79,6 +80,6 @@ def sweep(
     force: bool,
 ) -> Tuple[int, int]: ...
 def study_toml(json: str) -> str: ...
-def report(dir: str, resamples: Optional[int], trajectories: bool) -> str: ...
+def report(dir: str, resamples: Optional[int], trajectories: bool) -> Path: ...
 def algorithms() -> List[Tuple[str, str, str, Optional[int]]]: ...
 def cli(argv: List[str]) -> int: ...

@@ -311,3 +311,30 @@ def test_the_command_says_where_python_controllers_run(tmp_path):
     r = command(["sweep", str(study), "--out", str(tmp_path / "o")])
     assert r.returncode == 1
     assert r.stderr.count("\n") == 1 and "No module named 'no_such_module'" in r.stderr
+
+
+def test_a_python_controllers_exception_stops_the_commands_sweep(tmp_path, env_with_controllers):
+    study = tmp_path / "study.toml"
+    study.write_text(
+        'name = "raises"\nseed = 3\ntime_limit = 60.0\n'
+        '[[experiment]]\nname = "e"\n'
+        'algorithms = ["com", "py:controllers:Raises"]\n'
+        "environments = { generated = 20 }\n"
+    )
+    out = tmp_path / "res"
+    r = command(["sweep", str(study), "--out", str(out), "--jobs", "2"], env=env_with_controllers)
+    assert r.returncode == 1
+    errors = [l for l in r.stderr.splitlines() if l.strip()]
+    assert len(errors) == 1 and "ZeroDivisionError" in errors[0], r.stderr
+    provenance = json.loads((out / "provenance.json").read_text())
+    assert provenance["complete"] is False
+
+
+def test_events_must_be_a_collection(maps):
+    class Str:
+        def step(self, obs):
+            self.events = "hit"
+            return 0.0, 0.0
+
+    with pytest.raises(TypeError, match="not a str"):
+        bugnav.run(maps / "room_box.toml", Str)

@@ -471,12 +471,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let out = |name: &str| -> PathBuf { Path::new(&args.out).join(name) };
     let mut pic = PictureData::new(max_ticks + 1);
     let angles = spec.ray_angles();
-    let mut replay = Replay::new(
-        &angles,
-        RobotParams::default().radius,
-        args.tick_rate,
-        max_ticks + 1,
-    );
+    let mut replay = Replay::new(&angles, RobotParams::default().radius, args.tick_rate);
     let rays = if args.no_rays { 0 } else { angles.len() };
     // The samples go to disk, to the picture and to the replay as they come.
     let (res, written) = stream_trajectory_with_rays(

@@ -99,12 +99,12 @@ pub fn page(wasm: &[u8]) -> String {
         .iter()
         .map(|(name, text)| (name.to_string(), serde_json::Value::from(*text)))
         .collect();
-    PAGE.replace("{{WASM}}", &base64(wasm)).replace(
-        "{{MAPS}}",
-        &serde_json::Value::Object(maps)
-            .to_string()
-            .replace("</", "<\\/"),
-    )
+    // `<` only occurs inside JSON strings: written as \u003c, no map text can end the
+    // script.
+    let maps = serde_json::Value::Object(maps)
+        .to_string()
+        .replace('<', "\\u003c");
+    bugnav_viz::replay::fill(PAGE, &[("{{WASM}}", &base64(wasm)), ("{{MAPS}}", &maps)])
 }
 
 /// Runs `bugnav web`.

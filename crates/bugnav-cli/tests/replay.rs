@@ -196,6 +196,11 @@ fn gif_writes_a_looping_animation_of_the_run() {
         "every third sample, and the last"
     );
     assert_eq!(frames[1].1, 30);
+    assert_eq!(
+        frames.last().unwrap().1,
+        200,
+        "the last frame is held for 2 s"
+    );
     assert_ne!(frames[0].0, frames[frames.len() / 2].0, "the robot moves");
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(&gif);

@@ -157,6 +157,8 @@ struct PyController {
     state: Option<(Py<PyString>, &'static str)>,
     events: Events,
     unreachable: bool,
+    /// Last: dropped after the Python objects above.
+    _thread: Option<ThreadState>,
 }
 
 impl PyController {
@@ -287,6 +289,11 @@ impl PyController {
         if let Some(events) = self.attribute(obj, intern!(py, "events"), 1)?
             && !events.is_none()
         {
+            if events.is_instance_of::<PyString>() {
+                return Err(PyTypeError::new_err(
+                    "`events` must be a collection of strs, e.g. (\"hit\",), not a str",
+                ));
+            }
             for e in events.try_iter()? {
                 let e = e?;
                 let name: &str = e.extract().map_err(|_| {
@@ -311,17 +318,36 @@ impl PyController {
     }
 }
 
-/// Keeps a Python thread state for a worker thread of a sweep, released (not holding
-/// the interpreter) between calls. Without it every call from a thread Python did not
-/// start would create and destroy a thread state: several microseconds a tick.
+/// A Python thread state for a thread Python did not start (a sweep's worker), kept for
+/// one controller's episode and released (not holding the interpreter) between its
+/// calls. Without it every call from such a thread would create and destroy a thread
+/// state: several microseconds a tick. It goes with the controller, on the thread that
+/// made it, inside the sweep, while the interpreter is alive.
 struct ThreadState {
     gil: pyo3::ffi::PyGILState_STATE,
     saved: *mut pyo3::ffi::PyThreadState,
 }
 
+// The controller, and with it the thread state, is made, stepped and dropped by one
+// worker thread (the runner's and `bugnav.run`'s episodes never move between threads).
+unsafe impl Send for ThreadState {}
+
+impl ThreadState {
+    /// A lasting thread state if this thread has none; `None` on Python's own threads.
+    fn for_this_thread() -> Option<ThreadState> {
+        unsafe {
+            if !pyo3::ffi::PyGILState_GetThisThreadState().is_null() {
+                return None;
+            }
+            let gil = pyo3::ffi::PyGILState_Ensure();
+            let saved = pyo3::ffi::PyEval_SaveThread();
+            Some(ThreadState { gil, saved })
+        }
+    }
+}
+
 impl Drop for ThreadState {
     fn drop(&mut self) {
-        // At the worker thread's exit, inside the sweep: the interpreter is alive.
         unsafe {
             pyo3::ffi::PyEval_RestoreThread(self.saved);
             pyo3::ffi::PyGILState_Release(self.gil);
@@ -329,29 +355,8 @@ impl Drop for ThreadState {
     }
 }
 
-thread_local! {
-    static THREAD_STATE: std::cell::RefCell<Option<ThreadState>> =
-        const { std::cell::RefCell::new(None) };
-}
-
-/// Gives this thread a lasting Python thread state if it has none (a sweep's worker);
-/// Python's own threads have theirs already.
-fn keep_thread_state() {
-    THREAD_STATE.with(|t| {
-        let mut t = t.borrow_mut();
-        if t.is_none() && unsafe { pyo3::ffi::PyGILState_GetThisThreadState() }.is_null() {
-            unsafe {
-                let gil = pyo3::ffi::PyGILState_Ensure();
-                let saved = pyo3::ffi::PyEval_SaveThread();
-                *t = Some(ThreadState { gil, saved });
-            }
-        }
-    });
-}
-
 impl Controller for PyController {
     fn step(&mut self, obs: &Observation) -> Twist {
-        keep_thread_state();
         Python::attach(|py| match self.step_py(py, obs) {
             Ok(t) => t,
             Err(e) => fail(e, format!("{} at tick {}", self.name, obs.tick)),
@@ -379,7 +384,7 @@ struct PyBuilder {
 
 impl ExternalBuilder for PyBuilder {
     fn build(&self, params: &ControllerParams) -> BoxedController {
-        keep_thread_state();
+        let thread = ThreadState::for_this_thread();
         Python::attach(|py| {
             let made = py
                 .import(intern!(py, "bugnav._controllers"))
@@ -407,6 +412,7 @@ impl ExternalBuilder for PyBuilder {
                     state: None,
                     events: Events::NONE,
                     unreachable: false,
+                    _thread: thread,
                 }) as BoxedController,
                 Err(e) => fail(e, format!("{}: making the controller", self.name)),
             }

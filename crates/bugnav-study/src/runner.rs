@@ -657,10 +657,14 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
     let (tx, rx) = mpsc::sync_channel::<(u64, Row, Result<(), RunError>, u64)>(1024);
     let mut ticks = 0u64;
     let mut failure: Option<RunError> = None;
+    // A worker's panic (a Python controller's exception comes as one) stops the sweep as
+    // Ctrl-C does, and is raised again here once the rows so far are written.
+    let panicked: std::sync::Mutex<Option<Box<dyn std::any::Any + Send>>> =
+        std::sync::Mutex::new(None);
     std::thread::scope(|s| {
         for _ in 0..opts.jobs.max(1) {
             let tx = tx.clone();
-            let (next, worlds, slots) = (&next, &worlds, &slots);
+            let (next, worlds, slots, panicked) = (&next, &worlds, &slots, &panicked);
             let worker = move || {
                 while !opts.stop.load(Ordering::Relaxed) {
                     let j = next.fetch_add(1, Ordering::Relaxed);
@@ -671,34 +675,45 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
                         .episode(opts.shard.id(j))
                         .expect("shard ids lie in the study");
                     let env = &worlds[slots[key.experiment][key.environment]];
-                    let (row, res, traj) = if let Some(format) = opts.trajectories {
-                        // Streamed to its file as it runs, in place before its row.
-                        let path = out.join("trajectories").join(format!(
-                            "episode_{:06}.{}",
-                            key.index,
-                            format.extension()
-                        ));
-                        {
-                            let ((row, res), written) = stream_trajectory(
-                                &path,
-                                format,
-                                |observer| {
-                                    run_one_observed(
-                                        study,
-                                        &key,
-                                        &env.world,
-                                        env.astar,
-                                        false,
-                                        Some(observer),
-                                    )
-                                },
-                                |_| {},
-                            );
-                            (row, res, written.map_err(RunError::from))
+                    let episode = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        if let Some(format) = opts.trajectories {
+                            // Streamed to its file as it runs, in place before its row.
+                            let path = out.join("trajectories").join(format!(
+                                "episode_{:06}.{}",
+                                key.index,
+                                format.extension()
+                            ));
+                            {
+                                let ((row, res), written) = stream_trajectory(
+                                    &path,
+                                    format,
+                                    |observer| {
+                                        run_one_observed(
+                                            study,
+                                            &key,
+                                            &env.world,
+                                            env.astar,
+                                            false,
+                                            Some(observer),
+                                        )
+                                    },
+                                    |_| {},
+                                );
+                                (row, res, written.map_err(RunError::from))
+                            }
+                        } else {
+                            let (row, res) = run_one(study, &key, &env.world, env.astar, false);
+                            (row, res, Ok(()))
                         }
-                    } else {
-                        let (row, res) = run_one(study, &key, &env.world, env.astar, false);
-                        (row, res, Ok(()))
+                    }));
+                    let (row, res, traj) = match episode {
+                        Ok(done) => done,
+                        Err(payload) => {
+                            opts.stop.store(true, Ordering::SeqCst);
+                            let mut first = panicked.lock().unwrap_or_else(|p| p.into_inner());
+                            first.get_or_insert(payload);
+                            break;
+                        }
                     };
                     if tx.send((j, row, traj, res.ticks as u64)).is_err() {
                         break;
@@ -734,6 +749,9 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
             bookkeeping += clock.elapsed().as_secs_f64();
         }
     });
+    if let Some(payload) = panicked.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        std::panic::resume_unwind(payload);
+    }
     if let Some(e) = failure {
         return Err(e);
     }

@@ -7,7 +7,7 @@
 use bugnav_core::Vec2;
 use bugnav_sim::map::{Map, Wall};
 
-use crate::replay::Replay;
+use crate::replay::{NO_READING, NOTHING, Replay};
 
 /// Most frames of an animation: longer runs show every k-th tick.
 pub const MAX_GIF_FRAMES: usize = 300;
@@ -209,7 +209,7 @@ impl Replay {
     /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
     /// let world = World::new(Map::load(path).unwrap());
     /// let cfg = EpisodeConfig { time_limit: 5.0, record_trajectory: false, ..EpisodeConfig::default() };
-    /// let mut replay = Replay::new(&RAY_ANGLES, 0.085, 10.0, 51);
+    /// let mut replay = Replay::new(&RAY_ANGLES, 0.085, 10.0);
     /// run_episode_seen(&world, &mut WallFollowOnly::as_run(0), &cfg, &mut |s, r| replay.add(s, r));
     /// let gif = replay.gif(&world.map).unwrap();
     /// assert!(gif.starts_with(b"GIF89a"));
@@ -228,14 +228,14 @@ impl Replay {
             let nr = self.ray_angles.len();
             let radius = (self.body_radius * trail.scale).max(3.0);
             let mut drawn = 0; // frames whose path and events are on the trail
-            let shown: Vec<usize> = (0..n)
-                .step_by(every)
-                .chain(std::iter::once(n - 1))
-                .collect();
+            if n == 0 {
+                return Ok(Vec::new());
+            }
+            let mut shown: Vec<usize> = (0..n).step_by(every).collect();
+            if shown.last() != Some(&(n - 1)) {
+                shown.push(n - 1);
+            }
             for (k, &i) in shown.iter().enumerate() {
-                if k > 0 && i == shown[k - 1] {
-                    continue;
-                }
                 while drawn <= i {
                     let (_, f, _, events) = self.frames[drawn];
                     let p = Vec2::new(f[0], f[1]);
@@ -255,10 +255,13 @@ impl Replay {
                 let (p, h) = (Vec2::new(f[0], f[1]), f[2]);
                 for j in 0..nr {
                     let r = self.rays[i * nr + j];
+                    if r == NO_READING {
+                        continue; // the final row: no reading to draw
+                    }
                     let a = h + self.ray_angles[j];
                     let dir = Vec2::new(a.cos(), a.sin());
                     let o = p + dir * self.body_radius;
-                    let (len, ink) = if r < 0 {
+                    let (len, ink) = if r == NOTHING {
                         (2.0, Ink::RayFree)
                     } else {
                         (f64::from(r) / 1000.0, Ink::RayHit)

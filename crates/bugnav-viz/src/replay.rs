@@ -15,10 +15,18 @@ use bugnav_sim::map::Map;
 
 use crate::{MARGIN, Picture, SCALE, TITLE_HEIGHT, escape};
 
-/// Most ticks a replay holds: longer episodes keep every k-th tick (and the last), so that
-/// a replay of a 10^7-tick run stays a few MB. Runs up to this long (an hour at 10 Hz)
-/// keep every tick.
-pub const MAX_REPLAY_FRAMES: u64 = 36_000;
+/// Most frames a replay holds, and most readings (frames x rays): longer episodes keep
+/// every k-th tick (k doubling as the run goes on), and every tick with an event, so that
+/// a replay stays a few MB. Runs of up to an hour at 10 Hz on the paper's robot keep every
+/// tick; the 120-ray ring, twelve minutes.
+pub const MAX_REPLAY_FRAMES: usize = 36_001;
+/// See [`MAX_REPLAY_FRAMES`].
+pub const MAX_REPLAY_READINGS: usize = MAX_REPLAY_FRAMES * 24;
+
+/// A reading that is out of range (nothing within 2 m).
+pub(crate) const NOTHING: i32 = -1;
+/// No reading at all this tick (the final row, after the run).
+pub(crate) const NO_READING: i32 = -2;
 
 /// An episode's samples and readings, gathered as they come, for [`Replay::render`].
 #[derive(Clone, Debug, Default)]
@@ -32,15 +40,17 @@ pub struct Replay {
     /// Per kept frame: tick, x, y, heading, est_x, est_y, perceived range, state index,
     /// events (bits: 1 hit, 2 leave, 4 reversal).
     pub(crate) frames: Vec<(u32, [f64; 6], usize, u8)>,
-    /// The kept frames' readings, `ray_angles.len()` a frame, mm (-1: nothing read).
+    /// The kept frames' readings, `ray_angles.len()` a frame, mm ([`NOTHING`],
+    /// [`NO_READING`]).
     pub(crate) rays: Vec<i32>,
-    /// The last sample and readings, if not kept (the end of the run is always shown).
-    pub(crate) last: Option<(Sample, Vec<i32>)>,
+    /// The last sample and its readings, if not kept (a replay always ends at the end).
+    pub(crate) last: Option<Sample>,
+    pub(crate) last_rays: Vec<i32>,
 }
 
 impl Replay {
-    /// A replay of an episode of at most `samples` samples by a robot whose rays point at
-    /// `ray_angles` (rad, robot frame) from a body of `body_radius` m, at `tick_rate` Hz.
+    /// A replay of an episode by a robot whose rays point at `ray_angles` (rad, robot
+    /// frame) from a body of `body_radius` m, at `tick_rate` Hz.
     ///
     /// ```
     /// use bugnav_sim::{Map, World, episode::{run_episode_seen, EpisodeConfig}};
@@ -49,15 +59,14 @@ impl Replay {
     /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
     /// let world = World::new(Map::load(path).unwrap());
     /// let cfg = EpisodeConfig { time_limit: 5.0, record_trajectory: false, ..EpisodeConfig::default() };
-    /// let mut replay = Replay::new(&RAY_ANGLES, 0.085, 10.0, 51);
+    /// let mut replay = Replay::new(&RAY_ANGLES, 0.085, 10.0);
     /// run_episode_seen(&world, &mut WallFollowOnly::as_run(0), &cfg, &mut |s, r| replay.add(s, r));
     /// let html = replay.render(&world.map, "wf in room_box");
     /// assert!(html.starts_with("<!DOCTYPE html>") && html.contains("\"ticks\":[0,1,2"));
     /// ```
-    pub fn new(ray_angles: &[f64], body_radius: f64, tick_rate: f64, samples: u64) -> Self {
-        let stride = samples.div_ceil(MAX_REPLAY_FRAMES).max(1);
+    pub fn new(ray_angles: &[f64], body_radius: f64, tick_rate: f64) -> Self {
         Replay {
-            stride,
+            stride: 1,
             ray_angles: ray_angles.to_vec(),
             body_radius,
             tick_rate,
@@ -65,16 +74,20 @@ impl Replay {
         }
     }
 
-    fn readings(&self, seen: &[Range]) -> Vec<i32> {
-        (0..self.ray_angles.len())
-            .map(|j| match seen.get(j) {
-                Some(Range::Hit(d)) => (d * 1000.0).round() as i32,
-                _ => -1,
-            })
-            .collect()
+    /// Most frames for this robot's number of rays.
+    fn frame_limit(&self) -> usize {
+        (MAX_REPLAY_READINGS / self.ray_angles.len().max(1)).clamp(200, MAX_REPLAY_FRAMES)
     }
 
-    fn keep(&mut self, s: &Sample, readings: Vec<i32>) {
+    fn readings_into(out: &mut Vec<i32>, n: usize, seen: &[Range]) {
+        out.extend((0..n).map(|j| match seen.get(j) {
+            Some(Range::Hit(d)) => (d * 1000.0).round() as i32,
+            Some(Range::OutOfRange) => NOTHING,
+            None => NO_READING,
+        }));
+    }
+
+    fn keep(&mut self, s: &Sample) {
         let state = match self.states.iter().position(|x| *x == s.state) {
             Some(k) => k,
             None => {
@@ -98,26 +111,47 @@ impl Replay {
             state,
             events,
         ));
-        self.rays.extend(readings);
+    }
+
+    /// Halves the frames kept so far (every other one, and every one with an event), and
+    /// keeps every `2 stride`-th tick from now on.
+    fn thin_out(&mut self) {
+        let n = self.ray_angles.len();
+        let (mut frames, mut rays) = (Vec::new(), Vec::new());
+        for (k, f) in self.frames.iter().enumerate() {
+            if k % 2 == 0 || f.3 != 0 || k + 1 == self.frames.len() {
+                frames.push(*f);
+                rays.extend_from_slice(&self.rays[k * n..(k + 1) * n]);
+            }
+        }
+        (self.frames, self.rays) = (frames, rays);
+        self.stride *= 2;
     }
 
     /// Adds the next sample and the readings the controller saw with it.
     pub fn add(&mut self, s: &Sample, seen: &[Range]) {
-        let readings = self.readings(seen);
+        let n = self.ray_angles.len();
         // Events are never thinned out: a tick with one is kept whatever the stride.
         if self.seen.is_multiple_of(self.stride) || s.events.any() {
-            self.keep(s, readings);
+            self.keep(s);
+            Self::readings_into(&mut self.rays, n, seen);
             self.last = None;
+            if self.frames.len() > self.frame_limit() {
+                self.thin_out();
+            }
         } else {
-            self.last = Some((*s, readings));
+            self.last = Some(*s);
+            self.last_rays.clear();
+            Self::readings_into(&mut self.last_rays, n, seen);
         }
         self.seen += 1;
     }
 
     /// Keeps the last sample if it was not kept: a replay always ends at the run's end.
     pub(crate) fn flush(&mut self) {
-        if let Some((s, readings)) = self.last.take() {
-            self.keep(&s, readings);
+        if let Some(s) = self.last.take() {
+            self.keep(&s);
+            self.rays.extend_from_slice(&self.last_rays);
         }
     }
 
@@ -125,9 +159,14 @@ impl Replay {
     pub fn render(&mut self, map: &Map, title: &str) -> String {
         let data = self.data_json(map, title);
         let svg = Picture::new(map, title).render();
-        PAGE.replace("{{TITLE}}", &escape(title))
-            .replace("{{SVG}}", &svg)
-            .replace("{{DATA}}", &data.replace("</", "<\\/"))
+        fill(
+            PAGE,
+            &[
+                ("{{TITLE}}", &escape(title)),
+                ("{{SVG}}", &svg),
+                ("{{DATA}}", &data),
+            ],
+        )
     }
 
     /// The episode as the player's JSON object: the arena, the picture's transform, the
@@ -194,12 +233,36 @@ fn compact(x: f64, per: f64) -> String {
     if r == 0.0 { "0".into() } else { format!("{r}") }
 }
 
-fn json_string(s: &str) -> String {
+/// `template` with each placeholder replaced once, in one pass: what is put in is never
+/// searched again (a title holding `{{DATA}}` stays text).
+pub fn fill(template: &str, values: &[(&str, &str)]) -> String {
+    let mut out =
+        String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
+    let mut rest = template;
+    while let Some((at, key, value)) = values
+        .iter()
+        .filter_map(|(k, v)| rest.find(k).map(|at| (at, *k, *v)))
+        .min_by_key(|x| x.0)
+    {
+        out.push_str(&rest[..at]);
+        out.push_str(value);
+        rest = &rest[at + key.len()..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// A JSON string literal safe inside an HTML `<script>`: `<`, `>` and `&` are written
+/// as `\u003c`, `\u003e`, `\u0026`, so no text ends or comments the script.
+pub fn json_string(s: &str) -> String {
     let mut out = String::from("\"");
     for c in s.chars() {
         match c {
             '"' => out.push_str("\\\""),
             '\\' => out.push_str("\\\\"),
+            '<' | '>' | '&' => {
+                let _ = write!(out, "\\u{:04x}", c as u32);
+            }
             c if (c as u32) < 0x20 => {
                 let _ = write!(out, "\\u{:04x}", c as u32);
             }
@@ -211,3 +274,108 @@ fn json_string(s: &str) -> String {
 }
 
 const PAGE: &str = include_str!("replay.html");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bugnav_core::sensors::RAY_ANGLES;
+    use bugnav_core::{Events, Twist};
+    use bugnav_sim::robot::Pose;
+
+    fn sample(tick: u32, hit: bool) -> Sample {
+        Sample {
+            tick,
+            time: f64::from(tick) / 10.0,
+            pose: Pose {
+                position: Vec2::new(f64::from(tick) * 1e-4, 0.0),
+                heading: 0.0,
+            },
+            estimate: Vec2::ZERO,
+            range: 1.0,
+            events: Events {
+                hit,
+                ..Events::NONE
+            },
+            state: "forward",
+            cmd: Twist::STOP,
+            blocked: false,
+        }
+    }
+
+    use bugnav_core::Vec2;
+
+    /// A long run keeps at most the frame limit, every event and its last tick, whatever
+    /// its length; a short one keeps every tick.
+    #[test]
+    fn long_runs_are_thinned_and_keep_their_events_and_end() {
+        let rays = [Range::Hit(1.0); 24];
+        for ticks in [600u32, 36_000, 250_000] {
+            let mut r = Replay::new(&RAY_ANGLES, 0.085, 10.0);
+            for t in 0..=ticks {
+                r.add(
+                    &sample(t, t % 9_999 == 7),
+                    if t < ticks { &rays } else { &[] },
+                );
+            }
+            r.flush();
+            assert!(
+                r.frames.len() <= MAX_REPLAY_FRAMES + 1,
+                "{ticks}: {}",
+                r.frames.len()
+            );
+            assert_eq!(r.rays.len(), r.frames.len() * 24);
+            if ticks <= 36_000 {
+                assert_eq!(r.frames.len() as u32, ticks + 1, "every tick of {ticks}");
+            }
+            assert_eq!(r.frames.last().unwrap().0, ticks, "the last tick");
+            let events = r.frames.iter().filter(|f| f.3 != 0).count();
+            assert_eq!(
+                events as u32,
+                (0..=ticks).filter(|t| t % 9_999 == 7).count() as u32
+            );
+            assert!(
+                r.frames.windows(2).all(|w| w[0].0 < w[1].0),
+                "ticks in order"
+            );
+            // The final row has no readings; the others read 1 m.
+            assert!(r.rays[r.rays.len() - 24..].iter().all(|&v| v == NO_READING));
+            assert_eq!(r.rays[0], 1000);
+        }
+    }
+
+    #[test]
+    fn text_put_into_the_page_is_never_read_as_markup_or_a_placeholder() {
+        assert_eq!(
+            fill("a{{X}}b{{Y}}c", &[("{{X}}", "{{Y}}"), ("{{Y}}", "2")]),
+            "a{{Y}}b2c"
+        );
+        let s = json_string("</script><!--<script> & \"q\"\n");
+        assert!(
+            !s.contains('<') && !s.contains('>') && !s.contains('&'),
+            "{s}"
+        );
+        let back: String = serde_json_like(&s);
+        assert_eq!(back, "</script><!--<script> & \"q\"\n");
+    }
+
+    /// Reads back the JSON string literals `json_string` writes.
+    fn serde_json_like(s: &str) -> String {
+        let inner = &s[1..s.len() - 1];
+        let mut out = String::new();
+        let mut chars = inner.chars();
+        while let Some(c) = chars.next() {
+            if c != '\\' {
+                out.push(c);
+                continue;
+            }
+            match chars.next().unwrap() {
+                'u' => {
+                    let hex: String = (&mut chars).take(4).collect();
+                    out.push(char::from_u32(u32::from_str_radix(&hex, 16).unwrap()).unwrap());
+                }
+                c => out.push(c),
+            }
+        }
+        out
+    }
+}

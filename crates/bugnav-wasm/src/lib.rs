@@ -1,8 +1,9 @@
 //! bugnav in the browser (docs/web.md): the simulator, the noise models and every
-//! behaviour, compiled to `wasm32-unknown-unknown`, behind four C functions that pass
+//! behaviour, compiled to `wasm32-unknown-unknown`, behind six C functions that pass
 //! JSON text through the module's memory. No bindings generator: the page's script
-//! (`web/app.js`) writes a request with [`bugnav_alloc`], calls [`bugnav_run`], and reads
-//! the answer at [`bugnav_out_ptr`] / [`bugnav_out_len`].
+//! (inline in `web/index.html`) writes a request with [`bugnav_alloc`], calls
+//! [`bugnav_run`] (or [`bugnav_algorithms`]), reads the answer at [`bugnav_out_ptr`] /
+//! [`bugnav_out_len`], and frees the request with [`bugnav_free`].
 //!
 //! An episode here is `bugnav run`'s episode: the same seeds (the controller's and the
 //! noise's derived from the run's seed as the command derives them), the same
@@ -112,6 +113,22 @@ pub fn run(r: &Request) -> Result<String, String> {
         .transpose()
         .map_err(|e| e.to_string())?;
     let sensor = registry::sensor_for(algo, asked).map_err(|e| e.to_string())?;
+    if !(r.time_limit.is_finite() && r.time_limit > 0.0 && r.time_limit <= 36_000.0) {
+        return Err(format!(
+            "time_limit: {} is not in (0, 36000] s",
+            r.time_limit
+        ));
+    }
+    for (key, v, most) in [
+        ("odometry_sigma", r.odometry_sigma, f64::INFINITY),
+        ("distance_sigma", r.distance_sigma, f64::INFINITY),
+        ("false_positive", r.false_positive, 1.0),
+        ("false_negative", r.false_negative, 1.0),
+    ] {
+        if !(v.is_finite() && (0.0..=most).contains(&v)) {
+            return Err(format!("{key}: {v} is not in [0, {most}]"));
+        }
+    }
     let map = request_map(r)?;
     let world = World::new(map);
     let cfg = EpisodeConfig {
@@ -145,8 +162,7 @@ pub fn run(r: &Request) -> Result<String, String> {
             (0..n).map(|j| ring_angle(j, n)).collect()
         }
     };
-    let max_ticks = (cfg.time_limit * cfg.tick_rate).round() as u64;
-    let mut replay = Replay::new(&angles, cfg.robot.radius, cfg.tick_rate, max_ticks + 1);
+    let mut replay = Replay::new(&angles, cfg.robot.radius, cfg.tick_rate);
     // FNV-1a of every sample's true pose, as bits: the page's check that this episode
     // is the command's, tick for tick (docs/web.md).
     let mut hash = Fnv::default();
