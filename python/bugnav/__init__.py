@@ -265,6 +265,10 @@ def sweep(
     holding this study's complete results is refused unless ``force``; an interrupted one
     is resumed.
     """
+    if frame not in ("pandas", "polars"):
+        raise BugnavError(f"frame: '{frame}' is not pandas or polars")
+    # The frame's library is needed at the end: better to know before the sweep runs.
+    __import__(frame)
     if out is None:
         out = tempfile.mkdtemp(prefix="bugnav-sweep-")
     if isinstance(study, Mapping):

@@ -338,3 +338,27 @@ def test_events_must_be_a_collection(maps):
 
     with pytest.raises(TypeError, match="not a str"):
         bugnav.run(maps / "room_box.toml", Str)
+
+
+def test_a_redefined_class_is_described_anew(maps, tmp_path):
+    class Redo:
+        """First."""
+
+        def step(self, obs):
+            return 0.0, 0.0
+
+    bugnav.run(maps / "room_box.toml", Redo, time_limit=1)
+
+    class Redo:  # noqa: F811 - the notebook case: the same name, a new class
+        """Second."""
+
+        robot = "omni"
+
+        def step(self, obs):
+            return 0.0, 0.0
+
+    ep = bugnav.run(maps / "room_box.toml", Redo, time_limit=1)
+    assert ep.summary["sensor"] == "omni:120"
+    with pytest.raises(bugnav.BugnavError, match="frame"):
+        bugnav.sweep(small_study(["com"], maps=1), out=tmp_path / "never", frame="arrow")
+    assert not (tmp_path / "never").exists(), "checked before the sweep"

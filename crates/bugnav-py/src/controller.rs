@@ -421,18 +421,18 @@ impl ExternalBuilder for PyBuilder {
 }
 
 /// The registry's resolver for `py:` names: asks the package to describe the class
-/// (importing it if need be), and keeps one entry per name for the life of the process.
+/// (importing it if need be), and keeps its entry for the life of the process (a new one
+/// if the class's robot or summary changes).
 pub fn resolve(name: &str) -> Option<Result<&'static AlgorithmInfo, String>> {
     if !name.starts_with(EXTERNAL_PREFIX) {
         return None;
     }
     static SEEN: Mutex<Option<HashMap<String, &'static AlgorithmInfo>>> = Mutex::new(None);
     let seen = || SEEN.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some(a) = seen().get_or_insert_with(HashMap::new).get(name) {
-        return Some(Ok(a));
-    }
-    // Not under the lock: describing takes the interpreter, which another thread holding
-    // it may be waiting on this lock for.
+    // Described every time (a class redefined in a notebook may change its robot or its
+    // docstring); an entry is made anew only when that changed. Not under the lock:
+    // describing takes the interpreter, which another thread holding it may be waiting
+    // on this lock for.
     let described = Python::attach(|py| -> PyResult<(String, String)> {
         py.import(intern!(py, "bugnav._controllers"))?
             .call_method1(intern!(py, "describe"), (name,))?
@@ -449,7 +449,10 @@ pub fn resolve(name: &str) -> Option<Result<&'static AlgorithmInfo, String>> {
     };
     let mut seen = seen();
     let seen = seen.get_or_insert_with(HashMap::new);
-    if let Some(a) = seen.get(name) {
+    if let Some(a) = seen.get(name)
+        && a.summary == summary
+        && a.robot == robot
+    {
         return Some(Ok(a));
     }
     let name: &'static str = Box::leak(name.to_string().into_boxed_str());
