@@ -8,7 +8,6 @@ use serde::Serialize;
 
 use bugnav_core::Range;
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
-use bugnav_core::sensors::{RAY_ANGLES, ring_angle};
 use bugnav_core::{Events, Vec2};
 use bugnav_sim::episode::{
     EpisodeConfig, EpisodeResult, MAX_TICKS_PER_EPISODE, Sample, run_episode_seen,
@@ -217,13 +216,7 @@ impl RunSpec<'_> {
 
     /// The directions of the sensor's rays in the robot's frame, rad, in reading order.
     pub fn ray_angles(&self) -> Vec<f64> {
-        match self.sensor {
-            SensorConfig::Wedge => RAY_ANGLES.to_vec(),
-            SensorConfig::Omni { rays } => {
-                let n = usize::from(rays);
-                (0..n).map(|j| ring_angle(j, n)).collect()
-            }
-        }
+        self.sensor.ray_angles()
     }
 
     /// The title of run.svg for the result `res` of this run.
@@ -362,7 +355,7 @@ impl PictureData {
 }
 
 /// Checks the episode's length against [`MAX_TICKS_PER_EPISODE`] before anything runs.
-fn check_ticks(time_limit: f64, tick_rate: f64) -> Result<u64> {
+pub fn check_ticks(time_limit: f64, tick_rate: f64) -> Result<u64> {
     let ticks = (time_limit * tick_rate).round();
     if ticks.is_nan() || ticks > MAX_TICKS_PER_EPISODE as f64 {
         bail!(

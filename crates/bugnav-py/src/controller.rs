@@ -12,13 +12,13 @@ use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, OnceLock};
 
-use bugnav_core::sensors::{NUM_RAYS, RAY_ANGLES, ring_angle};
 use bugnav_core::{Controller, Events, Observation, Range, Twist};
 use bugnav_sim::registry::{
     AlgorithmInfo, BoxedController, Builder, ControllerParams, EXTERNAL_PREFIX, ExternalBuilder,
     NoiseInput, Robot,
 };
 use bugnav_sim::robot::TWIST_UNIT;
+use bugnav_sim::sensors::SensorConfig;
 use pyo3::buffer::PyBuffer;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
@@ -178,12 +178,14 @@ impl PyController {
         if self.obs.is_none() {
             let numpy = py.import(intern!(py, "numpy"))?;
             let ranges = numpy.call_method1(intern!(py, "zeros"), (self.values.len(),))?;
-            let angles: Vec<f64> = if o.ring.is_empty() {
-                debug_assert_eq!(rays.len(), NUM_RAYS);
-                RAY_ANGLES.to_vec()
+            let sensor = if o.ring.is_empty() {
+                SensorConfig::Wedge
             } else {
-                (0..rays.len()).map(|j| ring_angle(j, rays.len())).collect()
+                SensorConfig::Omni {
+                    rays: rays.len() as u16,
+                }
             };
+            let angles = sensor.ray_angles();
             let ray_angles = numpy.call_method1(intern!(py, "array"), (angles,))?;
             let buffer = PyBuffer::<f64>::get(&ranges)?;
             let obs = Py::new(

@@ -206,13 +206,7 @@ fn run<'py>(
             return Err(err(format!("{what}: must be finite and > 0, found {v}")));
         }
     }
-    let ticks = (time_limit * tick_rate).round();
-    if ticks > bugnav_sim::episode::MAX_TICKS_PER_EPISODE as f64 {
-        return Err(err(format!(
-            "time_limit {time_limit} s at tick_rate {tick_rate} Hz is more than {} ticks",
-            bugnav_sim::episode::MAX_TICKS_PER_EPISODE
-        )));
-    }
+    bugnav_cli::run::check_ticks(time_limit, tick_rate).map_err(anyhow_err)?;
     let model = match fn_model {
         "per-segment" => FalseNegativeModel::PerSegment,
         "per-tick" => FalseNegativeModel::PerTick,

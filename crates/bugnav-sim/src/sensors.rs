@@ -182,6 +182,24 @@ impl SensorConfig {
         }
     }
 
+    /// The directions of the sensor's rays in the robot's frame, rad, in reading order:
+    /// the layout of [`bugnav_core::sensors`], or ray `j` of N at [`ring_angle`]`(j, N)`.
+    ///
+    /// ```
+    /// use bugnav_sim::sensors::SensorConfig;
+    /// assert_eq!(SensorConfig::Wedge.ray_angles().len(), 24);
+    /// assert_eq!(SensorConfig::Omni { rays: 36 }.ray_angles()[0], 0.0);
+    /// ```
+    pub fn ray_angles(self) -> Vec<f64> {
+        match self {
+            SensorConfig::Wedge => RAY_ANGLES.to_vec(),
+            SensorConfig::Omni { rays } => {
+                let n = usize::from(rays);
+                (0..n).map(|j| ring_angle(j, n)).collect()
+            }
+        }
+    }
+
     /// True for the omnidirectional ring.
     pub fn is_omni(self) -> bool {
         matches!(self, SensorConfig::Omni { .. })

@@ -89,10 +89,8 @@ impl Canvas {
         }
     }
 
-    /// A disc of `r` px around the world point `c`.
-    fn disc(&mut self, c: Vec2, r: f64, ink: Ink) {
-        let (cx, cy) = self.to_px(c);
-        let r = r.max(0.7);
+    /// A disc of `r` px around the pixel point (`cx`, `cy`).
+    fn dot(&mut self, cx: f64, cy: f64, r: f64, ink: Ink) {
         for y in (cy - r).floor() as i64..=(cy + r).ceil() as i64 {
             for x in (cx - r).floor() as i64..=(cx + r).ceil() as i64 {
                 let (dx, dy) = (x as f64 + 0.5 - cx, y as f64 + 0.5 - cy);
@@ -101,6 +99,12 @@ impl Canvas {
                 }
             }
         }
+    }
+
+    /// A disc of `r` px around the world point `c`.
+    fn disc(&mut self, c: Vec2, r: f64, ink: Ink) {
+        let (cx, cy) = self.to_px(c);
+        self.dot(cx, cy, r.max(0.7), ink);
     }
 
     /// A ring of radius `r` px, `width` px wide.
@@ -129,14 +133,7 @@ impl Canvas {
             if r <= 0.5 {
                 self.set(x.floor() as i64, y.floor() as i64, ink);
             } else {
-                for yy in (y - r).floor() as i64..=(y + r).ceil() as i64 {
-                    for xx in (x - r).floor() as i64..=(x + r).ceil() as i64 {
-                        let (dx, dy) = (xx as f64 + 0.5 - x, yy as f64 + 0.5 - y);
-                        if dx * dx + dy * dy <= r * r {
-                            self.set(xx, yy, ink);
-                        }
-                    }
-                }
+                self.dot(x, y, r, ink);
             }
         }
     }

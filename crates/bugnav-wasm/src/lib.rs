@@ -13,12 +13,11 @@
 use std::cell::RefCell;
 
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
-use bugnav_core::sensors::{RAY_ANGLES, ring_angle};
 use bugnav_sim::episode::{EpisodeConfig, run_episode_seen};
 use bugnav_sim::map::Wall;
 use bugnav_sim::noise::{NoiseModel, OdometryNoise};
 use bugnav_sim::registry::{self, ControllerParams};
-use bugnav_sim::seeds::{Purpose, derive};
+use bugnav_sim::seeds::{Fnv1a, Purpose, derive};
 use bugnav_sim::sensors::SensorConfig;
 use bugnav_sim::{Map, World};
 use bugnav_viz::replay::Replay;
@@ -155,20 +154,14 @@ pub fn run(r: &Request) -> Result<String, String> {
         },
         tick_rate: cfg.tick_rate,
     });
-    let angles: Vec<f64> = match sensor {
-        SensorConfig::Wedge => RAY_ANGLES.to_vec(),
-        SensorConfig::Omni { rays } => {
-            let n = usize::from(rays);
-            (0..n).map(|j| ring_angle(j, n)).collect()
-        }
-    };
+    let angles = sensor.ray_angles();
     let mut replay = Replay::new(&angles, cfg.robot.radius, cfg.tick_rate);
     // FNV-1a of every sample's true pose, as bits: the page's check that this episode
     // is the command's, tick for tick (docs/web.md).
-    let mut hash = Fnv::default();
+    let mut hash = Fnv1a::default();
     let res = run_episode_seen(&world, controller.as_mut(), &cfg, &mut |s, seen| {
         for v in [s.pose.position.x, s.pose.position.y, s.pose.heading] {
-            hash.add(v);
+            hash.add_f64(v);
         }
         replay.add(s, seen)
     });
@@ -191,24 +184,6 @@ pub fn run(r: &Request) -> Result<String, String> {
         &data[..data.len() - 1],
         serde_json::Value::String(svg)
     ))
-}
-
-/// FNV-1a over the bits of a run of floats.
-pub struct Fnv(pub u64);
-
-impl Default for Fnv {
-    fn default() -> Self {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl Fnv {
-    /// Adds the float's eight bytes, little-endian.
-    pub fn add(&mut self, v: f64) {
-        for b in v.to_bits().to_le_bytes() {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
 }
 
 /// The registry as JSON: `[{"name", "summary", "sensor"}, ...]`.

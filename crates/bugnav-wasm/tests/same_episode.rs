@@ -6,8 +6,9 @@ use bugnav_cli::run::RunSpec;
 use bugnav_core::algorithms::common::RecognitionFailures;
 use bugnav_sim::noise::NoiseModel;
 use bugnav_sim::registry;
+use bugnav_sim::seeds::Fnv1a;
 use bugnav_sim::{Map, World};
-use bugnav_wasm::{Fnv, Request, run};
+use bugnav_wasm::{Request, run};
 
 fn repo(p: &str) -> String {
     format!("{}/../../{p}", env!("CARGO_MANIFEST_DIR"))
@@ -46,10 +47,10 @@ fn a_request_runs_bugnav_runs_episode() {
             recognition: RecognitionFailures::NONE,
             extra_noise: None,
         };
-        let mut hash = Fnv::default();
+        let mut hash = Fnv1a::default();
         let res = spec.run(false, &mut |p, _| {
             for v in [p.pose.position.x, p.pose.position.y, p.pose.heading] {
-                hash.add(v);
+                hash.add_f64(v);
             }
         });
         let s = &answer["summary"];
