@@ -138,6 +138,7 @@ def test_trajectory_has_the_trajectory_files_columns_and_types(maps):
         ({"algorithm": "bug9"}, "unknown algorithm 'bug9'"),
         ({"noise": {"odometry": 0.1}}, "unknown field `odometry`"),
         ({"noise": {"false_positive": 2.0}}, "a probability"),
+        ({"noise": {"odometry_sigma": 0.1, "velocity_sigma": 0.1}}, "exclude each other"),
         ({"time_limit": -1}, "time_limit"),
         ({"sensor": "lidar"}, "unknown sensor 'lidar'"),
         ({"algorithm": "tangentbug", "sensor": "wedge"}, "needs the omnidirectional ring"),

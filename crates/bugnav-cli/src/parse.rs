@@ -66,6 +66,37 @@ pub fn pair(s: &str) -> Result<[f64; 2], String> {
     }
 }
 
+/// `bugnav run --noise`: `KEY=VALUE` pairs, comma-separated, with the keys of a study's
+/// `noise` table except the recognition failures (which have flags of their own), checked
+/// as a study checks its levels.
+pub fn noise(s: &str) -> Result<bugnav_study::study::NoiseLevels, String> {
+    use bugnav_study::study::{AXES, NoiseLevels};
+    let mut values = [0.0; AXES.len()];
+    let mut seen = [false; AXES.len()];
+    for pair in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let Some((key, value)) = pair.split_once('=') else {
+            return Err(format!("expected KEY=VALUE, found '{pair}'"));
+        };
+        let key = key.trim();
+        let Some(k) = AXES.iter().position(|a| *a == key) else {
+            return Err(format!(
+                "unknown noise '{key}' (one of {})",
+                AXES.join(", ")
+            ));
+        };
+        if matches!(key, "false_positive" | "false_negative") {
+            return Err(format!("{key}: use --{}", key.replace('_', "-")));
+        }
+        if std::mem::replace(&mut seen[k], true) {
+            return Err(format!("{key} is given twice"));
+        }
+        values[k] = number(value).map_err(|e| format!("{key}: {e}"))?;
+    }
+    let levels = NoiseLevels::from_values(values);
+    levels.check("noise")?;
+    Ok(levels)
+}
+
 /// The report's figure formats (SVG is always written: the page embeds it).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Formats {

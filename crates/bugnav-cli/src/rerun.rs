@@ -6,9 +6,9 @@ use anyhow::{Result, bail};
 
 use bugnav_mapio::write_atomic;
 use bugnav_sim::episode::EpisodeConfig;
-use bugnav_study::output::{TrajectoryFormat, csv_field, csv_line, read_rows, stream_trajectory};
+use bugnav_study::output::{csv_field, csv_line, read_rows};
 
-use crate::run::PictureData;
+use crate::run::RunFiles;
 use bugnav_study::row::Value;
 use bugnav_study::runner::{episode_environment, run_one_observed};
 
@@ -28,15 +28,16 @@ fn row_json(columns: &[(&'static str, Value)]) -> String {
     serde_json::to_string_pretty(&serde_json::Value::Object(m)).expect("a map serialises") + "\n"
 }
 
-/// Re-runs episode `id` of the results in `dir`, writing to `out` (made ready by
-/// `prepare_out` once the episode is known to exist) with its trajectory in `format`.
-pub fn rerun(
+/// Re-runs episode `id` of the results in `dir`, writing `bugnav run`'s files (made
+/// ready by `prepare_out` once the episode is known to exist) and its row as
+/// `summary.json`.
+pub(crate) fn rerun(
     dir: &Path,
     id: u64,
-    out: &Path,
-    format: TrajectoryFormat,
+    files: &RunFiles,
     prepare_out: impl FnOnce() -> Result<()>,
 ) -> Result<()> {
+    let out = files.out;
     let (study, _) =
         bugnav_study::runner::results_study(dir).map_err(|e| anyhow::anyhow!("--from {e}"))?;
     let Some(key) = study.episode(id) else {
@@ -48,22 +49,21 @@ pub fn rerun(
     };
     let (world, astar) = episode_environment(&study, &key)?;
     prepare_out()?;
-    let ticks = (study.file.time_limit * EpisodeConfig::default().tick_rate).round() as u64;
-    let mut pic = PictureData::new(ticks + 1);
-    let ((row, _), written) = stream_trajectory(
-        &out.join(crate::run::trajectory_file(format)),
-        format,
+    let tick_rate = EpisodeConfig::default().tick_rate;
+    let ticks = (study.file.time_limit * tick_rate).round() as u64;
+    let sensor = study.experiments[key.experiment].sensors[key.algorithm];
+    let (row, _) = files.write(
+        &world.map,
+        &sensor.ray_angles(),
+        tick_rate,
+        ticks,
         |observer| run_one_observed(&study, &key, &world, astar, false, Some(observer)),
-        |p| pic.add(p),
-    );
-    written?;
-    let title = format!(
-        "episode {id}: {} in {} ({}), {}",
-        row.algorithm, row.environment, row.experiment, row.outcome
-    );
-    write_atomic(
-        &out.join("run.svg"),
-        pic.render(&world.map, &title).as_bytes(),
+        |(row, _)| {
+            format!(
+                "episode {id}: {} in {} ({}), {}",
+                row.algorithm, row.environment, row.experiment, row.outcome
+            )
+        },
     )?;
     write_atomic(
         &out.join("summary.json"),

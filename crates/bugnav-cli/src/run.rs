@@ -12,7 +12,6 @@ use bugnav_core::{Events, Vec2};
 use bugnav_sim::episode::{
     EpisodeConfig, EpisodeResult, MAX_TICKS_PER_EPISODE, Sample, run_episode_seen,
 };
-use bugnav_sim::noise::NoiseModel;
 use bugnav_sim::registry::{self, AlgorithmInfo, ControllerParams};
 use bugnav_sim::robot::RobotParams;
 use bugnav_sim::seeds::{Purpose, derive};
@@ -24,6 +23,7 @@ use bugnav_viz::{Marker, Picture, Track};
 use bugnav_mapio::error::compact;
 use bugnav_mapio::write_atomic;
 use bugnav_study::output::{TrajectoryFormat, stream_trajectory_with_rays};
+use bugnav_study::study::NoiseLevels;
 
 use crate::sweep::TrajectoryFormatArg;
 
@@ -100,6 +100,15 @@ pub struct RunArgs {
     /// Alg1/Alg2: how false negatives are drawn.
     #[arg(long, value_enum, default_value_t = FnModel::PerSegment)]
     fn_model: FnModel,
+    /// Other noise, with the keys and units of a study's `noise` table: KEY=VALUE pairs
+    /// separated by commas, from odometry_sigma (m per 0.1 s tick, as the authors coded
+    /// it), velocity_sigma (m/s) and heading_rate_sigma (rad/s) (the physical odometry
+    /// model, not with odometry_sigma), distance_sigma (m), range_sigma (m) and
+    /// range_dropout (a probability per ray and tick); e.g. `--noise
+    /// odometry_sigma=0.05,distance_sigma=1`. The draws come from streams seeded by
+    /// --seed (docs/study-file.md).
+    #[arg(long, value_name = "KEY=V,...", value_parser = crate::parse::noise)]
+    noise: Option<NoiseLevels>,
     /// Leave the range readings out of the trajectory (its ray_0, ray_1, ... columns,
     /// each ray's range as the controller saw it); replay.html still shows them.
     #[arg(long)]
@@ -163,15 +172,39 @@ pub struct RunSpec<'a> {
     pub goal_radius: f64,
     /// Control ticks per second.
     pub tick_rate: f64,
-    /// Odometry, distance and range-sensor noise (`bugnav run` has none).
-    pub noise: NoiseModel,
-    /// Hit-point recognition failures.
-    pub recognition: RecognitionFailures,
-    /// The noise levels beyond `recognition`, as written to the summary's `noise`.
-    pub extra_noise: Option<serde_json::Map<String, serde_json::Value>>,
+    /// The noise, level by level as a study's cell gives them (checked with
+    /// [`NoiseLevels::check`]).
+    pub levels: NoiseLevels,
+    /// How false negatives are drawn.
+    pub fn_model: FalseNegativeModel,
 }
 
 impl RunSpec<'_> {
+    /// The hit-point recognition failures the controller draws.
+    pub fn recognition(&self) -> RecognitionFailures {
+        RecognitionFailures {
+            false_positive: self.levels.false_positive,
+            false_negative: self.levels.false_negative,
+            model: self.fn_model,
+        }
+    }
+
+    /// The levels beyond the recognition failures, as summary.json's `noise` writes
+    /// them: none when all are 0 (as in every run before there were any).
+    fn extra_noise(&self) -> Option<serde_json::Map<String, serde_json::Value>> {
+        let extra: serde_json::Map<String, serde_json::Value> = self
+            .levels
+            .named()
+            .iter()
+            .filter(|(k, _)| !matches!(*k, "false_positive" | "false_negative"))
+            .map(|(k, v)| (k.to_string(), serde_json::Value::from(*v)))
+            .collect();
+        extra
+            .values()
+            .any(|v| v.as_f64() != Some(0.0))
+            .then_some(extra)
+    }
+
     /// The controller's seed, derived from the run's.
     pub fn controller_seed(&self) -> u64 {
         derive(self.seed, Purpose::Controller, &[])
@@ -191,7 +224,7 @@ impl RunSpec<'_> {
             tick_rate: self.tick_rate,
             time_limit: self.time_limit,
             goal_radius: self.goal_radius,
-            noise: self.noise,
+            noise: self.levels.model(),
             noise_seed: self.noise_seed(),
             record_trajectory,
             ..EpisodeConfig::default()
@@ -208,7 +241,7 @@ impl RunSpec<'_> {
         let cfg = self.config(record_trajectory);
         let mut controller = self.algo.build(&ControllerParams {
             seed: self.controller_seed(),
-            recognition: self.recognition,
+            recognition: self.recognition(),
             tick_rate: cfg.tick_rate,
         });
         run_episode_seen(self.world, controller.as_mut(), &cfg, observer)
@@ -232,6 +265,7 @@ impl RunSpec<'_> {
 
     /// summary.json's text for the result `res` of this run.
     pub fn summary_json(&self, res: &EpisodeResult) -> String {
+        let extra_noise = self.extra_noise();
         let summary = Summary {
             bugnav_version: env!("CARGO_PKG_VERSION"),
             map: self.map.clone(),
@@ -253,11 +287,11 @@ impl RunSpec<'_> {
             hits: res.hits,
             leaves: res.leaves,
             reversals: res.reversals,
-            false_positive: self.recognition.false_positive,
-            false_negative: self.recognition.false_negative,
+            false_positive: self.levels.false_positive,
+            false_negative: self.levels.false_negative,
             final_distance_m: res.final_distance,
             min_distance_m: res.min_distance,
-            noise: self.extra_noise.as_ref(),
+            noise: extra_noise.as_ref(),
         };
         let mut json = serde_json::to_string_pretty(&summary).expect("a summary serialises");
         json.push('\n');
@@ -401,11 +435,88 @@ pub(crate) fn trajectory_file(format: TrajectoryFormat) -> String {
     format!("trajectory.{}", format.extension())
 }
 
+/// The files of one episode in `out`, for `bugnav run` and `run --from`: the trajectory
+/// (with the ray columns unless `--no-rays`), `replay.html`, `run.svg` and, if asked, the
+/// GIF.
+pub(crate) struct RunFiles<'a> {
+    pub out: &'a Path,
+    pub format: TrajectoryFormat,
+    pub rays: bool,
+    pub gif: Option<&'a Path>,
+}
+
+impl RunFiles<'_> {
+    /// Refuses a GIF file name that does not end in `.gif`, before anything runs.
+    pub fn check(&self) -> Result<()> {
+        if let Some(path) = self.gif
+            && !path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("gif"))
+        {
+            bail!("--gif {}: the file name must end in .gif", path.display());
+        }
+        Ok(())
+    }
+
+    /// Runs the episode (`run` hands each sample and its readings to its observer) and
+    /// writes its files as the samples come: the trajectory to disk, the picture's and
+    /// the replay's data in memory; then the replay, the GIF and the picture, titled
+    /// `title` of the result. `angles` are the sensor's ray directions, `max_ticks` the
+    /// episode's most ticks.
+    pub fn write<T>(
+        &self,
+        map: &Map,
+        angles: &[f64],
+        tick_rate: f64,
+        max_ticks: u64,
+        run: impl FnOnce(&mut dyn FnMut(&Sample, &[Range])) -> T,
+        title: impl FnOnce(&T) -> String,
+    ) -> Result<T> {
+        let mut pic = PictureData::new(max_ticks + 1);
+        let mut replay = Replay::new(angles, RobotParams::default().radius, tick_rate);
+        let rays = if self.rays { angles.len() } else { 0 };
+        let (res, written) = stream_trajectory_with_rays(
+            &self.out.join(trajectory_file(self.format)),
+            self.format,
+            rays,
+            run,
+            |p, seen| {
+                pic.add(p);
+                replay.add(p, seen);
+            },
+        );
+        written?;
+        let title = title(&res);
+        write_atomic(
+            &self.out.join("replay.html"),
+            replay.render(map, &title).as_bytes(),
+        )?;
+        if let Some(path) = self.gif {
+            let bytes = replay.gif(map).with_context(|| {
+                format!("--gif {}: cannot encode the animation", path.display())
+            })?;
+            write_atomic(path, &bytes)?;
+        }
+        write_atomic(
+            &self.out.join("run.svg"),
+            pic.render(map, &title).as_bytes(),
+        )?;
+        Ok(res)
+    }
+}
+
 /// Runs `bugnav run`.
 pub fn run(args: &RunArgs) -> Result<()> {
     let format = TrajectoryFormat::from(args.trajectory_format);
+    let files = RunFiles {
+        out: &args.out,
+        format,
+        rays: !args.no_rays,
+        gif: args.gif.as_deref(),
+    };
+    files.check()?;
     if let (Some(dir), Some(id)) = (&args.from, args.episode) {
-        return crate::rerun::rerun(dir, id, &args.out, format, || {
+        return crate::rerun::rerun(dir, id, &files, || {
             prepare_out(&args.out, args.force, format)
         });
     }
@@ -413,24 +524,21 @@ pub fn run(args: &RunArgs) -> Result<()> {
         anyhow::bail!("--map and --algo are required (or --from DIR --episode ID)");
     };
     let max_ticks = check_ticks(args.time_limit, args.tick_rate)?;
-    if let Some(path) = &args.gif
-        && !path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("gif"))
-    {
-        bail!("--gif {}: the file name must end in .gif", path.display());
-    }
     // A setting the behaviour cannot sense changes nothing: say so, and carry on
     // (docs/as-run.md section 4.2).
-    let levels = [
-        ("false_positive", args.false_positive),
-        ("false_negative", args.false_negative),
-    ];
-    for key in registry::ignored_noise(algo, &levels) {
+    let levels = NoiseLevels {
+        false_positive: args.false_positive,
+        false_negative: args.false_negative,
+        ..args.noise.unwrap_or_default()
+    };
+    for key in registry::ignored_noise(algo, &levels.named()) {
+        let flag = match key {
+            "false_positive" | "false_negative" => format!("--{}", key.replace('_', "-")),
+            _ => format!("--noise {key}"),
+        };
         eprintln!(
-            "warning: {} ignores --{} ({})",
+            "warning: {} ignores {flag} ({})",
             algo.name,
-            key.replace('_', "-"),
             registry::why_ignored(key)
         );
     }
@@ -438,7 +546,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         registry::sensor_for(algo, args.sensor).map_err(|e| anyhow::anyhow!("--sensor: {e}"))?;
     let map = args.map_args.load(map_path)?;
     let world = World::new(map);
-    let model = match args.fn_model {
+    let fn_model = match args.fn_model {
         FnModel::PerSegment => FalseNegativeModel::PerSegment,
         FnModel::PerTick => FalseNegativeModel::PerTick,
     };
@@ -451,48 +559,23 @@ pub fn run(args: &RunArgs) -> Result<()> {
         time_limit: args.time_limit,
         goal_radius: args.goal_radius,
         tick_rate: args.tick_rate,
-        noise: NoiseModel::default(),
-        recognition: RecognitionFailures {
-            false_positive: args.false_positive,
-            false_negative: args.false_negative,
-            model,
-        },
-        extra_noise: None,
+        levels,
+        fn_model,
     };
 
     prepare_out(&args.out, args.force, format)?;
-    let out = |name: &str| -> PathBuf { Path::new(&args.out).join(name) };
-    let mut pic = PictureData::new(max_ticks + 1);
-    let angles = spec.ray_angles();
-    let mut replay = Replay::new(&angles, RobotParams::default().radius, args.tick_rate);
-    let rays = if args.no_rays { 0 } else { angles.len() };
-    // The samples go to disk, to the picture and to the replay as they come.
-    let (res, written) = stream_trajectory_with_rays(
-        &out(&trajectory_file(format)),
-        format,
-        rays,
+    let res = files.write(
+        &world.map,
+        &spec.ray_angles(),
+        args.tick_rate,
+        max_ticks,
         |observer| spec.run(false, observer),
-        |p, seen| {
-            pic.add(p);
-            replay.add(p, seen);
-        },
-    );
-    written?;
-    write_atomic(
-        &out("replay.html"),
-        replay.render(&world.map, &spec.title(&res)).as_bytes(),
+        |res| spec.title(res),
     )?;
-    if let Some(path) = &args.gif {
-        let bytes = replay
-            .gif(&world.map)
-            .with_context(|| format!("--gif {}: cannot encode the animation", path.display()))?;
-        write_atomic(path, &bytes)?;
-    }
     write_atomic(
-        &out("run.svg"),
-        pic.render(&world.map, &spec.title(&res)).as_bytes(),
+        &args.out.join("summary.json"),
+        spec.summary_json(&res).as_bytes(),
     )?;
-    write_atomic(&out("summary.json"), spec.summary_json(&res).as_bytes())?;
     println!(
         "{} in {}: {} after {:.1} s, path {:.2} m, {} hits, {} leaves, {} reversals, {} contacts ({}); wrote {}",
         algo.name,

@@ -10,6 +10,12 @@
 //! and seeds in Parquet, the `noise_axis` and `noise_level` columns). That change was
 //! checked to alter no simulated value: every number of the smoke study's 300 rows and
 //! 300 trajectories read back equal (time_s within 1e-9 s, seeds equal as bits).
+//! Changed a second time on purpose by issue 15: the simulator's sine, cosine, arc sine,
+//! arc tangent and power come from the `libm` crate instead of the platform's maths
+//! library, so that the browser's WebAssembly build computes the same episodes bit for
+//! bit (docs/web.md, "The same episode"). That moves some poses in their last bits; no outcome or
+//! tick count of the smoke study changed, and the paper's five experiments on five map
+//! sets gave the same published tables to the printed digit.
 
 mod common;
 
@@ -120,7 +126,8 @@ fn every_example_run_s_trajectory_and_picture_are_unchanged() {
 /// The wedge-robot runs of every behaviour registered before the omnidirectional sensor
 /// (issue 13) on every example map, except those [`PINNED_ALGOS`] x [`PINNED_MAPS`]
 /// already pins: the survey's first bugs everywhere, the paper's six on the maps added
-/// since. Taken from a release build of the commit before the sensor work.
+/// since. Taken from a release build of the commit before the sensor work, and again for
+/// the move to `libm` (issue 15).
 const PINNED_SURVEY_ALGOS: [&str; 15] = [
     "wf",
     "com",
@@ -206,18 +213,19 @@ fn the_range_bugs_runs_are_unchanged() {
 }
 
 /// runs.csv and trajectories of `sweep tests/data/omni_pin.toml --trajectories`, taken
-/// from a release build of the commit before the batched ring scan (issue 13).
-const PINNED_OMNI: [u64; 2] = [0x9197_37bf_374e_034a, 0xab89_d214_3eef_6594];
+/// from a release build of the commit before the batched ring scan (issue 13), and
+/// taken again for the move to `libm` (issue 15).
+const PINNED_OMNI: [u64; 2] = [0xcf29_a0d7_532b_12a3, 0x2ac0_eac7_4fed_8074];
 
 /// trajectory.csv and run.svg of `run --map M --algo A --seed 7` over the pairs of
 /// [`every_other_wedge_robot_run_is_unchanged`].
-const PINNED_WEDGE_RUNS: u64 = 0xb8f8_1e2f_d3b0_3cef;
+const PINNED_WEDGE_RUNS: u64 = 0x19b8_48f2_4bd5_69e6;
 
 /// runs.csv, runs.parquet, trajectories of `sweep examples/studies/smoke.toml --trajectories`.
 const PINNED_SMOKE: [u64; 3] = [
-    0x0f7a_8ab7_f8aa_f310,
-    0x724c_032a_0b50_aff5,
-    0xbd5e_d37d_8a3a_23c2,
+    0x208a_b414_edd3_a849,
+    0x2c39_a1d6_9ab6_aca4,
+    0xaba7_0588_0263_83e6,
 ];
 /// trajectory.csv and run.svg of `run --map M --algo A` over examples/maps x `bugnav algos`.
-const PINNED_RUNS: u64 = 0xe140_f042_5f41_d46c;
+const PINNED_RUNS: u64 = 0x9053_9ebe_697c_1912;

@@ -228,3 +228,112 @@ fn gif_must_name_a_gif_file() {
     );
     assert!(!out.exists(), "nothing written");
 }
+
+#[test]
+fn a_re_run_of_a_study_row_writes_its_replay_and_rays_and_the_sweep_s_trajectory() {
+    let (results, root) = (tmp("rerun-results"), tmp("rerun-replay"));
+    ok(&bugnav(&[
+        "sweep",
+        &repo("examples/studies/smoke.toml"),
+        "--out",
+        results.to_str().unwrap(),
+        "--trajectories",
+    ]));
+    for id in ["17", "250"] {
+        let (with, without) = (root.join(id), root.join(format!("{id}-no-rays")));
+        for (out, extra) in [(&with, None), (&without, Some("--no-rays"))] {
+            let mut args = vec![
+                "run",
+                "--from",
+                results.to_str().unwrap(),
+                "--episode",
+                id,
+                "--out",
+                out.to_str().unwrap(),
+            ];
+            args.extend(extra);
+            let text = ok(&bugnav(&args));
+            assert!(text.contains("reproduced exactly"), "{text}");
+        }
+        // Without the ray columns, the trajectory is the sweep's file byte for byte.
+        let swept = results.join(format!(
+            "trajectories/episode_{:06}.csv",
+            id.parse::<u32>().unwrap()
+        ));
+        assert_eq!(
+            std::fs::read(without.join("trajectory.csv")).unwrap(),
+            std::fs::read(&swept).unwrap()
+        );
+        // With them: the wedge robot's 24 columns, and a replay of every tick.
+        let text = std::fs::read_to_string(with.join("trajectory.csv")).unwrap();
+        assert!(text.lines().next().unwrap().ends_with(",ray_22,ray_23"));
+        let html = std::fs::read_to_string(with.join("replay.html")).unwrap();
+        assert_eq!(replay_array(&html, "ticks").len(), text.lines().count() - 1);
+        assert_eq!(
+            replay_array(&html, "r").len(),
+            (text.lines().count() - 1) * 24
+        );
+    }
+    let _ = std::fs::remove_dir_all(&results);
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn noise_runs_the_episode_with_a_study_s_noise_levels() {
+    let root = tmp("run-noise");
+    let map = repo("examples/maps/reversal.toml");
+    let drift = ["--noise", "odometry_sigma=0.05, distance_sigma=1"];
+    let (a, b, quiet) = (root.join("a"), root.join("b"), root.join("quiet"));
+    run(&map, "alg2", &a, &drift);
+    run(&map, "alg2", &b, &drift);
+    run(&map, "alg2", &quiet, &[]);
+    let read = |d: &Path| std::fs::read(d.join("trajectory.csv")).unwrap();
+    assert_eq!(read(&a), read(&b), "the same seed draws the same noise");
+    assert_ne!(read(&a), read(&quiet));
+    let s = summary(&a);
+    assert_eq!(s["noise"]["odometry_sigma"], 0.05);
+    assert_eq!(s["noise"]["distance_sigma"], 1.0);
+    assert_eq!(s["noise"]["range_sigma"], 0.0);
+    assert!(summary(&quiet).get("noise").is_none());
+    // Bad levels: one line naming the flag, and nothing written.
+    let bad = root.join("bad");
+    for (noise, says) in [
+        ("odometry=0.1", "unknown noise 'odometry'"),
+        (
+            "range_dropout=2",
+            "noise.range_dropout: must be a probability in [0, 1]",
+        ),
+        (
+            "odometry_sigma=0.1,velocity_sigma=0.1",
+            "exclude each other",
+        ),
+        ("false_positive=0.1", "false_positive: use --false-positive"),
+        ("distance_sigma", "expected KEY=VALUE"),
+        (
+            "distance_sigma=1,distance_sigma=2",
+            "distance_sigma is given twice",
+        ),
+        ("distance_sigma=nan", "distance_sigma: not a finite number"),
+    ] {
+        let o = bugnav(&[
+            "run",
+            "--map",
+            &map,
+            "--algo",
+            "alg2",
+            "--out",
+            bad.to_str().unwrap(),
+            "--noise",
+            noise,
+        ]);
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        let first = err.lines().next().unwrap();
+        assert!(
+            first.contains("--noise") && first.contains(says),
+            "{noise}: {err}"
+        );
+        assert!(!bad.exists(), "nothing written");
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}

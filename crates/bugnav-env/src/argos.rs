@@ -131,8 +131,8 @@ pub fn to_argos(map: &Map, opts: &ArgosOptions) -> String {
                     &mut s,
                     &format!("wall_{k}"),
                     c,
-                    [dx.hypot(dy), 0.02],
-                    dy.atan2(dx),
+                    [libm::hypot(dx, dy), 0.02],
+                    libm::atan2(dy, dx),
                     opts.wall_height,
                 );
             }

@@ -7,7 +7,7 @@ mod controller;
 use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
 
-use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
+use bugnav_core::algorithms::common::FalseNegativeModel;
 use bugnav_sim::registry;
 use bugnav_sim::sensors::SensorConfig;
 use bugnav_sim::{Map, World};
@@ -159,19 +159,7 @@ fn generate_map(seed: u64, flags: Vec<String>) -> PyResult<PyMap> {
 /// The noise levels of a `noise` dict (given as JSON), checked as a study checks them.
 fn noise_levels(json: &str) -> PyResult<NoiseLevels> {
     let levels: NoiseLevels = serde_json::from_str(json).map_err(|e| err(format!("noise: {e}")))?;
-    for (key, v) in levels.named() {
-        let probability = matches!(key, "false_positive" | "false_negative" | "range_dropout");
-        if !v.is_finite() || v < 0.0 || (probability && v > 1.0) {
-            return Err(err(format!(
-                "noise['{key}']: must be {}, found {v}",
-                if probability {
-                    "a probability in [0, 1]"
-                } else {
-                    "finite and >= 0"
-                }
-            )));
-        }
-    }
+    levels.check("noise").map_err(err)?;
     Ok(levels)
 }
 
@@ -207,7 +195,7 @@ fn run<'py>(
         }
     }
     bugnav_cli::run::check_ticks(time_limit, tick_rate).map_err(anyhow_err)?;
-    let model = match fn_model {
+    let fn_model = match fn_model {
         "per-segment" => FalseNegativeModel::PerSegment,
         "per-tick" => FalseNegativeModel::PerTick,
         other => {
@@ -217,13 +205,6 @@ fn run<'py>(
         }
     };
     let levels = noise_levels(noise_json)?;
-    let extra: serde_json::Map<String, serde_json::Value> = levels
-        .named()
-        .iter()
-        .filter(|(k, _)| !matches!(*k, "false_positive" | "false_negative"))
-        .map(|(k, v)| (k.to_string(), serde_json::Value::from(*v)))
-        .collect();
-    let any_extra = extra.values().any(|v| v.as_f64() != Some(0.0));
     let world = World::new(map.map.clone());
     let spec = bugnav_cli::run::RunSpec {
         map: map.source.clone(),
@@ -234,13 +215,8 @@ fn run<'py>(
         time_limit,
         goal_radius,
         tick_rate,
-        noise: levels.model(),
-        recognition: RecognitionFailures {
-            false_positive: levels.false_positive,
-            false_negative: levels.false_negative,
-            model,
-        },
-        extra_noise: any_extra.then_some(extra),
+        levels,
+        fn_model,
     };
     let angles = spec.ray_angles();
     let rays = angles.len();

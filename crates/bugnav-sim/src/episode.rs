@@ -230,8 +230,8 @@ pub fn run_episode_seen<C: Controller + ?Sized>(
     episode(world, controller, cfg, Some(observer))
 }
 
-/// What an observer of [`episode`] gets: a sample and that tick's readings.
-type Observer<'a> = &'a mut dyn FnMut(&Sample, &[Range]);
+/// What an observer of an episode gets: a sample and that tick's readings ([`run_episode_seen`]).
+pub type Observer<'a> = &'a mut dyn FnMut(&Sample, &[Range]);
 
 fn episode<C: Controller + ?Sized>(
     world: &World,
@@ -314,11 +314,11 @@ fn episode<C: Controller + ?Sized>(
             target: TargetReading {
                 rel,
                 range: rel.norm() + distance_error,
-                bearing: local.y.atan2(local.x),
+                bearing: libm::atan2(local.y, local.x),
             },
             beacon: BeaconReading {
                 intensity: BeaconReading::intensity_at(distance + distance_error),
-                bearing: true_local.y.atan2(true_local.x),
+                bearing: libm::atan2(true_local.y, true_local.x),
             },
         };
         let cmd = controller.step(&obs);

@@ -122,7 +122,7 @@ impl Obstacle {
     /// Exterior angle at vertex i+1 (between the normals of edges i and i+1), rad.
     fn turn(&self, i: usize) -> f64 {
         let (a, b) = (self.normal(i), self.normal(i + 1));
-        (a.cross(b)).atan2(a.dot(b))
+        libm::atan2(a.cross(b), a.dot(b))
     }
 
     /// The length of the followed curve, `p_i` of the bounds: perimeter + 2 pi d_ref.
@@ -228,7 +228,7 @@ impl Obstacle {
             if self.d_ref > 0.0 {
                 let c = self.v(i + 1);
                 let w = x - c;
-                let ang = n.cross(w).atan2(n.dot(w)).clamp(0.0, self.turn(i));
+                let ang = libm::atan2(n.cross(w), n.dot(w)).clamp(0.0, self.turn(i));
                 let radial = n.rotated(ang);
                 let dist = (x - (c + radial * self.d_ref)).norm();
                 offer(
@@ -325,7 +325,7 @@ impl Obstacle {
                     let t = (-qb - disc.sqrt()) / (2.0 * qa);
                     let w = (a + dir * t - c) * (1.0 / self.d_ref);
                     let from = self.normal(i);
-                    let ang = (from.cross(w)).atan2(from.dot(w));
+                    let ang = libm::atan2(from.cross(w), from.dot(w));
                     if ang >= 0.0 && ang <= self.turn(i) {
                         offer(t, self.edge_start[i] + e.norm() + ang * self.d_ref);
                     }
@@ -720,7 +720,7 @@ fn observe<'a>(scene: &Scene, x: Vec2, ring: &'a [Range], step: u32) -> Observat
         target: TargetReading {
             rel,
             range: rel.norm(),
-            bearing: rel.y.atan2(rel.x),
+            bearing: libm::atan2(rel.y, rel.x),
         },
         ..Observation::empty()
     }

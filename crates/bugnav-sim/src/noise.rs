@@ -165,7 +165,7 @@ pub fn rate_per_tick(p_10hz: f64, dt: f64) -> f64 {
     if dt == AS_RUN_TICK_PERIOD {
         p_10hz
     } else {
-        1.0 - (1.0 - p_10hz).powf(dt / AS_RUN_TICK_PERIOD)
+        1.0 - libm::pow(1.0 - p_10hz, dt / AS_RUN_TICK_PERIOD)
     }
 }
 
@@ -176,7 +176,7 @@ pub fn miss_per_tick(p_10hz: f64, dt: f64) -> f64 {
     if dt == AS_RUN_TICK_PERIOD {
         p_10hz
     } else {
-        p_10hz.powf(dt / AS_RUN_TICK_PERIOD)
+        libm::pow(p_10hz, dt / AS_RUN_TICK_PERIOD)
     }
 }
 

@@ -67,7 +67,10 @@ pub fn arc_displacement(psi: f64, v: f64, w: f64, dt: f64) -> Vec2 {
     }
     let r = v / w;
     let psi1 = psi + w * dt;
-    Vec2::new(r * (psi1.sin() - psi.sin()), r * (psi.cos() - psi1.cos()))
+    Vec2::new(
+        r * (libm::sin(psi1) - libm::sin(psi)),
+        r * (libm::cos(psi) - libm::cos(psi1)),
+    )
 }
 
 impl RobotParams {

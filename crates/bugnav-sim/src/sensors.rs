@@ -296,7 +296,7 @@ impl RingSensors {
         out: &mut Vec<Range>,
     ) {
         let n = self.dirs.len();
-        let (c, s) = (pose.heading.cos(), pose.heading.sin());
+        let (c, s) = (libm::cos(pose.heading), libm::sin(pose.heading));
         let reach = self.radius + self.max_range;
         world.query_near(pose.position, reach, scratch);
         let p = pose.position;
@@ -389,7 +389,7 @@ impl RingSensors {
             let (lo, count) = if dist <= circle.radius + self.radius * 1.01 {
                 (0, n)
             } else {
-                let half = (circle.radius / dist).asin();
+                let half = libm::asin(circle.radius / dist);
                 Self::arc(
                     n,
                     coarse_atan2(rel.y, rel.x) - half,
@@ -432,7 +432,7 @@ impl RingSensors {
 
     /// The reference for [`RingSensors::scan`]: every ray against every wall.
     pub fn scan_brute(&self, world: &World, pose: &Pose, out: &mut Vec<Range>) {
-        let cs = (pose.heading.cos(), pose.heading.sin());
+        let cs = (libm::cos(pose.heading), libm::sin(pose.heading));
         out.clear();
         out.extend((0..self.dirs.len()).map(|j| {
             reading(
@@ -453,8 +453,8 @@ mod coarse_atan2_tests {
         for k in 0..100_000 {
             let a = -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 100_000.0;
             for r in [1e-3, 1.0, 7.5] {
-                let (y, x) = (r * a.sin(), r * a.cos());
-                let d = bugnav_core::geometry::wrap_angle(coarse_atan2(y, x) - y.atan2(x));
+                let (y, x) = (r * libm::sin(a), r * libm::cos(a));
+                let d = bugnav_core::geometry::wrap_angle(coarse_atan2(y, x) - libm::atan2(y, x));
                 worst = worst.max(d.abs());
             }
         }

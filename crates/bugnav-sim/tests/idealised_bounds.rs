@@ -54,7 +54,7 @@ fn build(shape: &Shape, center: Vec2, d_ref: f64) -> (Obstacle, f64) {
     match shape {
         Shape::Rect { size, angle } => (
             Obstacle::rectangle(center, *size, *angle, d_ref),
-            0.5 * (size[0].hypot(size[1])),
+            0.5 * libm::hypot(size[0], size[1]),
         ),
         Shape::Poly {
             radius,
@@ -115,7 +115,7 @@ fn arb_scene(for_bug2: bool) -> impl Strategy<Value = Scene> {
         prop::collection::vec((arb_shape(), 0.1..0.9f64, -2.0..2.0f64), 0..6),
     )
         .prop_filter("S and T apart", |(s, t, _, _)| {
-            (s.0 - t.0).hypot(s.1 - t.1) > 2.0
+            libm::hypot(s.0 - t.0, s.1 - t.1) > 2.0
         })
         .prop_map(move |(s, t, d_ref, candidates)| {
             let (s, t) = (Vec2::new(s.0, s.1), Vec2::new(t.0, t.1));

@@ -96,7 +96,7 @@ fn pledge_past_one_wall_leaves_facing_its_preferred_heading_then_re_aims_at_the_
         .iter()
         .find(|s| s.state == "go")
         .expect("never drove again");
-    let to_target = (4.0 - go.pose.position.y).atan2(4.0 - go.pose.position.x);
+    let to_target = libm::atan2(4.0 - go.pose.position.y, 4.0 - go.pose.position.x);
     assert!(wrap_angle(go.pose.heading - to_target).abs() < 0.1);
     assert!(wrap_angle(go.pose.heading - preferred).abs() > 0.1);
 }
@@ -107,7 +107,7 @@ fn pledge_escapes_the_spiral_room_where_the_plain_wall_follower_circles() {
     let inside = |x: f64, y: f64| x.abs() < 3.0 && y.abs() < 3.0;
     let res = run(&w, "pledge");
     let t = &res.trajectory;
-    let preferred = (-2.5f64).atan2(7.0); // (0, -1) to (7, -3.5)
+    let preferred = libm::atan2(-2.5, 7.0); // (0, -1) to (7, -3.5)
     let first_hit = t.iter().position(|s| s.events.hit).unwrap();
     let leave = t.iter().position(|s| s.events.leave).expect("never left");
     // The turning from the hit to the leave, unwrapped as Pledge counts it: inside the

@@ -90,7 +90,7 @@ fn mirrored_map_and_opposite_side_give_the_mirrored_trajectory() {
     for (p, q) in a.trajectory.iter().zip(&b.trajectory) {
         let dy = p.pose.position.y + q.pose.position.y;
         let dx = p.pose.position.x - q.pose.position.x;
-        worst = worst.max(dx.hypot(dy));
+        worst = worst.max(libm::hypot(dx, dy));
     }
     assert!(
         worst < 0.01,

@@ -22,7 +22,7 @@ use bugnav_env::astar::{AStarError, AStarOptions, PADDED_INFLATION, shortest_pat
 use bugnav_env::generator::generate;
 use bugnav_env::load::{ImportOptions, load_map};
 use bugnav_sim::episode::{
-    EpisodeConfig, EpisodeResult, Outcome, Sample, run_episode, run_episode_with,
+    EpisodeConfig, EpisodeResult, Observer, Outcome, run_episode, run_episode_seen,
 };
 use bugnav_sim::registry::ControllerParams;
 use bugnav_sim::{Map, World};
@@ -305,16 +305,17 @@ pub fn run_one(
     run_one_observed(study, key, world, astar, record, None)
 }
 
-/// [`run_one`], handing every trajectory sample to `observer` as it is produced (so that
-/// a sweep's trajectories stream to disk instead of filling memory). The row and the
-/// result are those of [`run_one`].
+/// [`run_one`], handing every trajectory sample to `observer` as it is produced, with
+/// the range readings the controller saw in that tick (so that a sweep's trajectories
+/// stream to disk instead of filling memory, and a re-run can draw its rays). The row
+/// and the result are those of [`run_one`].
 pub fn run_one_observed(
     study: &Study,
     key: &EpisodeKey,
     world: &World,
     astar: f64,
     record: bool,
-    observer: Option<&mut dyn FnMut(&Sample)>,
+    observer: Option<Observer<'_>>,
 ) -> (Row, EpisodeResult) {
     let e = &study.experiments[key.experiment];
     let algo = e.algorithms[key.algorithm];
@@ -334,7 +335,7 @@ pub fn run_one_observed(
         tick_rate: cfg.tick_rate,
     });
     let res = match observer {
-        Some(o) => run_episode_with(world, controller.as_mut(), &cfg, o),
+        Some(o) => run_episode_seen(world, controller.as_mut(), &cfg, o),
         None => run_episode(world, controller.as_mut(), &cfg),
     };
     let length = res.path_length + res.min_distance;
@@ -694,7 +695,7 @@ pub fn run_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<RunSumm
                                             &env.world,
                                             env.astar,
                                             false,
-                                            Some(observer),
+                                            Some(&mut |s, _| observer(s)),
                                         )
                                     },
                                     |_| {},

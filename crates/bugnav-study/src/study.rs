@@ -401,7 +401,18 @@ impl NoiseLevels {
         }
     }
 
-    fn check(&self, key: &str) -> Result<(), String> {
+    /// Checks that every level is a finite number >= 0, the probabilities at most 1, and
+    /// that the as-coded and the physical odometry models are not both set; errors name
+    /// the level as `{key}.{name}`.
+    ///
+    /// ```
+    /// use bugnav_study::study::NoiseLevels;
+    /// let drift = NoiseLevels { odometry_sigma: 0.05, ..NoiseLevels::default() };
+    /// assert!(drift.check("noise").is_ok());
+    /// let both = NoiseLevels { velocity_sigma: 0.1, ..drift };
+    /// assert!(both.check("noise").unwrap_err().contains("exclude each other"));
+    /// ```
+    pub fn check(&self, key: &str) -> Result<(), String> {
         for (name, v) in self.named() {
             if !v.is_finite() || v < 0.0 {
                 return Err(format!(

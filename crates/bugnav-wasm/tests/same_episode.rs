@@ -1,13 +1,12 @@
-//! The browser's episode is `bugnav run`'s: the same request gives, on this machine, the
-//! same trajectory bit for bit as the command (in the browser the maths library may
-//! differ in the last bit: docs/web.md).
+//! The browser's episode is `bugnav run`'s: the same request gives the same trajectory
+//! bit for bit as the command, here natively and in CI's headless Chromium (docs/web.md).
 
 use bugnav_cli::run::RunSpec;
-use bugnav_core::algorithms::common::RecognitionFailures;
-use bugnav_sim::noise::NoiseModel;
+use bugnav_core::algorithms::common::FalseNegativeModel;
 use bugnav_sim::registry;
 use bugnav_sim::seeds::Fnv1a;
 use bugnav_sim::{Map, World};
+use bugnav_study::study::NoiseLevels;
 use bugnav_wasm::{Request, run};
 
 fn repo(p: &str) -> String {
@@ -25,13 +24,26 @@ fn request(map: &str, algorithm: &str, seed: u64) -> Request {
 
 #[test]
 fn a_request_runs_bugnav_runs_episode() {
-    for (map, algo, seed) in [
-        ("reversal.toml", "alg2", 0),
-        ("room_box.toml", "tangentbug", 4),
+    // The page's noise sliders: odometry drift, distance noise, false positives.
+    let noisy = NoiseLevels {
+        odometry_sigma: 0.05,
+        distance_sigma: 1.0,
+        false_positive: 0.001,
+        ..NoiseLevels::default()
+    };
+    for (map, algo, seed, levels) in [
+        ("reversal.toml", "alg2", 0, NoiseLevels::default()),
+        ("room_box.toml", "tangentbug", 4, NoiseLevels::default()),
+        ("reversal.toml", "alg2", 3, noisy),
+        ("mirrored_g.toml", "com1", 5, noisy),
     ] {
-        let answer: serde_json::Value =
-            serde_json::from_str(&run(&request(map, algo, seed)).unwrap()).unwrap();
-        // `bugnav run --map M --algo A --seed S`, as the command runs it.
+        let mut r = request(map, algo, seed);
+        r.odometry_sigma = levels.odometry_sigma;
+        r.distance_sigma = levels.distance_sigma;
+        r.false_positive = levels.false_positive;
+        let answer: serde_json::Value = serde_json::from_str(&run(&r).unwrap()).unwrap();
+        // `bugnav run --map M --algo A --seed S --noise ... --false-positive P`, as the
+        // command runs it.
         let world = World::new(Map::load(repo(&format!("examples/maps/{map}"))).unwrap());
         let algorithm = registry::find(algo).unwrap();
         let spec = RunSpec {
@@ -43,9 +55,8 @@ fn a_request_runs_bugnav_runs_episode() {
             time_limit: 300.0,
             goal_radius: 1.0,
             tick_rate: 10.0,
-            noise: NoiseModel::default(),
-            recognition: RecognitionFailures::NONE,
-            extra_noise: None,
+            levels,
+            fn_model: FalseNegativeModel::PerSegment,
         };
         let mut hash = Fnv1a::default();
         let res = spec.run(false, &mut |p, _| {
