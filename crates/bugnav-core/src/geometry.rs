@@ -46,7 +46,18 @@ impl Vec2 {
     }
     /// This vector rotated by `a` radians anticlockwise.
     pub fn rotated(self, a: f64) -> Self {
-        let (s, c) = (libm::sin(a), libm::cos(a));
+        self.rotated_sc(libm::sin(a), libm::cos(a))
+    }
+    /// The vector rotated by the angle whose sine and cosine are `s` and `c`:
+    /// [`Vec2::rotated`] for callers that turn several vectors by one angle and take its
+    /// sine and cosine once (`libm::sincos` gives the same bits as `sin` and `cos`).
+    ///
+    /// ```
+    /// use bugnav_core::geometry::Vec2;
+    /// let (s, c) = libm::sincos(0.3);
+    /// assert_eq!(Vec2::new(1.0, 2.0).rotated_sc(s, c), Vec2::new(1.0, 2.0).rotated(0.3));
+    /// ```
+    pub fn rotated_sc(self, s: f64, c: f64) -> Self {
         Self::new(c * self.x - s * self.y, s * self.x + c * self.y)
     }
     /// The vector turned 90 degrees anticlockwise.

@@ -292,7 +292,9 @@ fn episode<C: Controller + ?Sized>(
         }
         odo.update(prev_cmd, pose.heading, &mut noise, dt);
         let rel = target - odo.position;
-        let local = rel.rotated(-pose.heading);
+        // One sine and cosine of the heading for both turns into the robot's frame.
+        let (sin_h, cos_h) = libm::sincos(-pose.heading);
+        let local = rel.rotated_sc(sin_h, cos_h);
         let scan = match ring_sensors.as_mut() {
             None => noise.scan(sensors.scan(world, &pose, &mut scratch), sensors.max_range),
             Some(r) => {
@@ -304,7 +306,7 @@ fn episode<C: Controller + ?Sized>(
         let distance_error = noise.distance_error();
         // The beacon (IBug's signal) is measured from the true pose: odometry never
         // reaches it; the distance error of this tick does, as it does the range.
-        let true_local = (target - pose.position).rotated(-pose.heading);
+        let true_local = (target - pose.position).rotated_sc(sin_h, cos_h);
         let obs = Observation {
             tick,
             scan,

@@ -67,10 +67,9 @@ pub fn arc_displacement(psi: f64, v: f64, w: f64, dt: f64) -> Vec2 {
     }
     let r = v / w;
     let psi1 = psi + w * dt;
-    Vec2::new(
-        r * (libm::sin(psi1) - libm::sin(psi)),
-        r * (libm::cos(psi) - libm::cos(psi1)),
-    )
+    // `sincos` gives `sin`'s and `cos`'s bits from one argument reduction.
+    let ((s0, c0), (s1, c1)) = (libm::sincos(psi), libm::sincos(psi1));
+    Vec2::new(r * (s1 - s0), r * (c0 - c1))
 }
 
 impl RobotParams {

@@ -3,11 +3,12 @@
 //! (docs/survey.md, "The two sensors").
 
 use bugnav_core::sensors::{
-    MAX_RANGE, NUM_RAYS, OMNI_DEFAULT_RAYS, OMNI_MAX_RAYS, OMNI_MIN_RAYS, RAY_ANGLES, ring_angle,
+    MAX_RANGE, NUM_RAYS, OMNI_DEFAULT_RAYS, OMNI_MAX_RAYS, OMNI_MIN_RAYS, RAY_ANGLES,
+    WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START, ring_angle,
 };
 use bugnav_core::{Range, Scan};
 
-use crate::geometry::{Ray, RayLanes, Vec2, ray_circle, ray_segment_lanes};
+use crate::geometry::{Ray, RayLanes, Vec2, ray_circle, ray_segment, ray_segment_lanes};
 use crate::robot::Pose;
 use crate::world::{QueryScratch, World};
 
@@ -41,8 +42,33 @@ impl RangeSensors {
         }
     }
 
-    /// One scan from `pose`: every wall within range of the ring is gathered once from
-    /// the grid, then the 24 rays are cast against those.
+    /// The 24 rays from `pose`, as lanes: the heading's sine and cosine are taken once
+    /// (`sincos` gives `sin`'s and `cos`'s bits), and each direction is
+    /// [`Vec2::rotated`]'s arithmetic on them (so [`Self::ray`]'s bits).
+    fn lanes(&self, pose: &Pose) -> WedgeLanes {
+        let (s, c) = libm::sincos(pose.heading);
+        let mut l = WedgeLanes::default();
+        for (i, d) in self.dirs.iter().enumerate() {
+            let dir = d.rotated_sc(s, c);
+            let origin = pose.position + dir * self.radius;
+            (l.ox[i], l.oy[i], l.dx[i], l.dy[i]) = (origin.x, origin.y, dir.x, dir.y);
+        }
+        l
+    }
+
+    /// One scan from `pose`, the same readings bit for bit as casting every ray against
+    /// every wall ([`Self::scan_brute`]), from far fewer casts:
+    ///
+    /// - the walls near the robot come from the grid once every few ticks: the query
+    ///   takes the walls within [`SCAN_CACHE_SLACK`] more than the rays' reach, and
+    ///   serves while the robot stays within that slack of where it was made;
+    /// - of those, a wall whose bounding box misses the rays' box, or that lies beyond
+    ///   their reach, is skipped: it could be hit only beyond the range (with
+    ///   [`CULL_MARGIN`] to spare for rounding), where a reading is out of range anyway;
+    /// - the rays are radial, so a wall can meet only the rays within the angle it covers
+    ///   as seen from the robot's centre ([`coarse_atan2`], within its error): the
+    ///   wedge's rays are cast in runs against it ([`ray_segment_lanes`], SIMD over the
+    ///   rays), and the four single rays (ahead, the sides, behind) together.
     ///
     /// ```
     /// use bugnav_sim::{Map, World, sensors::RangeSensors, robot::Pose, world::QueryScratch};
@@ -53,13 +79,77 @@ impl RangeSensors {
     /// assert_eq!(s.scan(&world, &pose, &mut QueryScratch::default()), s.scan_brute(&world, &pose));
     /// ```
     pub fn scan(&self, world: &World, pose: &Pose, scratch: &mut QueryScratch) -> Scan {
-        world.query_near(pose.position, self.radius + self.max_range, scratch);
+        use std::f64::consts::{PI, TAU};
+        let l = self.lanes(pose);
+        let (mut lo, mut hi) = (l.ox[0], l.ox[0]);
+        let (mut ylo, mut yhi) = (l.oy[0], l.oy[0]);
+        for i in 0..NUM_RAYS {
+            let (x0, y0) = (l.ox[i], l.oy[i]);
+            let (x1, y1) = (x0 + l.dx[i] * self.max_range, y0 + l.dy[i] * self.max_range);
+            (lo, hi) = (lo.min(x0.min(x1)), hi.max(x0.max(x1)));
+            (ylo, yhi) = (ylo.min(y0.min(y1)), yhi.max(y0.max(y1)));
+        }
+        let (lo, hi) = (
+            Vec2::new(lo - CULL_MARGIN, ylo - CULL_MARGIN),
+            Vec2::new(hi + CULL_MARGIN, yhi + CULL_MARGIN),
+        );
+        let p = pose.position;
+        let reach = self.radius + self.max_range + CULL_MARGIN;
+        let candidates = world.query_near_cached(p, reach, SCAN_CACHE_SLACK, scratch);
+        let mut best = [f64::INFINITY; NUM_RAYS];
+        let rays = l.as_lanes();
+        let segments = world.segments();
+        for &i in candidates {
+            let (a, b) = world.segment_box(i as usize);
+            if a.x > hi.x || b.x < lo.x || a.y > hi.y || b.y < lo.y {
+                continue;
+            }
+            let seg = &segments[i as usize];
+            let near = seg.distance(p);
+            if near > reach {
+                continue;
+            }
+            let mut rays_to_cast = if near <= CAST_ALL_WITHIN {
+                ALL_RAYS
+            } else {
+                // The arc from one end to the other that is under half a turn, on the side
+                // the cross product says, relative to the heading, widened by the
+                // approximation's error each side.
+                let (ea, eb) = (seg.a - p, seg.b - p);
+                let (aa, ab) = (coarse_atan2(ea.y, ea.x), coarse_atan2(eb.y, eb.x));
+                let (from, to) = if ea.cross(eb) >= 0.0 {
+                    (aa, ab)
+                } else {
+                    (ab, aa)
+                };
+                let span = if to >= from {
+                    to - from
+                } else {
+                    to - from + TAU
+                };
+                let rel = from - pose.heading;
+                let rel = rel - TAU * floor_i64((rel + PI) / TAU) as f64;
+                let first = rel - COARSE_ATAN2_ERROR;
+                arc_rays(first, first + span + 2.0 * COARSE_ATAN2_ERROR)
+            };
+            while rays_to_cast != 0 {
+                let j = rays_to_cast.trailing_zeros() as usize;
+                rays_to_cast &= rays_to_cast - 1;
+                if let Some(t) = ray_segment(&rays.ray(j), seg) {
+                    best[j] = best[j].min(t);
+                }
+            }
+        }
+        for c in world.circles() {
+            for (j, b) in best.iter_mut().enumerate() {
+                if let Some(t) = ray_circle(&rays.ray(j), c) {
+                    *b = b.min(t);
+                }
+            }
+        }
         let mut scan = Scan::open();
-        for (i, r) in scan.rays.iter_mut().enumerate() {
-            *r = reading(
-                world.cast_among(&self.ray(pose, i), &scratch.candidates),
-                self.max_range,
-            );
+        for (r, t) in scan.rays.iter_mut().zip(best) {
+            *r = reading(t, self.max_range);
         }
         scan
     }
@@ -74,6 +164,81 @@ impl RangeSensors {
             );
         }
         scan
+    }
+}
+
+/// What the wedge scan's box of rays is widened by before culling walls with it, m: far
+/// more than the rounding of the rays' end points (about 1e-15 m).
+const CULL_MARGIN: f64 = 1e-6;
+
+/// Walls nearer the robot's centre than this are cast against all 24 rays, m: the arc
+/// a nearer wall covers can come within the [`coarse_atan2`] error of half a turn.
+const CAST_ALL_WITHIN: f64 = 0.25;
+
+/// How much farther than the rays reach the wedge scan's cached walls go, m: the cache
+/// serves while the robot is within this of where it was taken (a dozen ticks at the
+/// paper's speed).
+const SCAN_CACHE_SLACK: f64 = 0.5;
+
+/// Every ray of the paper's layout, as a set of ray indices (bit `j` for ray `j`).
+const ALL_RAYS: u32 = (1 << NUM_RAYS) - 1;
+
+/// The rays of the paper's layout that may point into the arc `lo..=hi` of angles
+/// relative to the heading, rad (`lo` in about [-pi, pi), `hi - lo` under a turn), as a
+/// set of ray indices: the four single rays that lie on it (a turn either way included),
+/// and the wedge's rays ([`WEDGE_START`]..) it overlaps with one more at each end,
+/// against rounding.
+fn arc_rays(lo: f64, hi: f64) -> u32 {
+    use std::f64::consts::TAU;
+    let mut set = 0;
+    for (j, &angle) in RAY_ANGLES[..WEDGE_START].iter().enumerate() {
+        // How far round from `lo` the ray points, in [0, 2 pi): on the arc if no farther
+        // than its end (`lo` and the angle are each within a turn of 0).
+        let mut past = angle - lo;
+        if past < 0.0 {
+            past += TAU;
+        }
+        if past >= TAU {
+            past -= TAU;
+        }
+        if past <= hi - lo {
+            set |= 1 << j;
+        }
+    }
+    // The wedge lies within +-0.52 rad: it can meet the arc as it is, or a turn lower
+    // (`lo` is at least -pi, so a turn higher starts beyond it).
+    let step = 2.0 * WEDGE_HALF_ANGLE / (WEDGE_LEN as f64 - 1.0);
+    for (lo, hi) in [(lo, hi), (lo - TAU, hi - TAU)] {
+        if hi < -WEDGE_HALF_ANGLE - step || lo > WEDGE_HALF_ANGLE + step {
+            continue;
+        }
+        let first = floor_i64((lo + WEDGE_HALF_ANGLE) / step).max(0);
+        let last = (floor_i64((hi + WEDGE_HALF_ANGLE) / step) + 1).min(WEDGE_LEN as i64 - 1);
+        if first <= last {
+            let run = ((1u32 << (last - first + 1)) - 1) << (WEDGE_START as i64 + first);
+            set |= run;
+        }
+    }
+    set
+}
+
+/// The paper's 24 rays from one pose, as lanes.
+#[derive(Default)]
+struct WedgeLanes {
+    ox: [f64; NUM_RAYS],
+    oy: [f64; NUM_RAYS],
+    dx: [f64; NUM_RAYS],
+    dy: [f64; NUM_RAYS],
+}
+
+impl WedgeLanes {
+    fn as_lanes(&self) -> RayLanes<'_> {
+        RayLanes {
+            ox: &self.ox,
+            oy: &self.oy,
+            dx: &self.dx,
+            dy: &self.dy,
+        }
     }
 }
 

@@ -96,7 +96,11 @@ impl Solid {
 /// A map prepared for simulation.
 #[derive(Clone, Debug)]
 pub struct World {
+    /// Tells worlds apart for [`QueryScratch`]'s cache (a clone keeps it: same walls).
+    id: u64,
     segments: Vec<Segment>,
+    /// Each segment's bounding box (lowest, highest corner), for culling.
+    boxes: Vec<(Vec2, Vec2)>,
     /// Which side of each segment (from `a` to `b`) is solid.
     solid: Vec<Solid>,
     circles: Vec<Circle>,
@@ -121,6 +125,10 @@ pub struct QueryScratch {
     epoch: u32,
     /// Candidate segment indices of the last query.
     pub candidates: Vec<u32>,
+    /// What [`World::query_near_cached`] holds: the world's id, the centre, the reach and
+    /// the slack it was made for.
+    cached_for: Option<(u64, Vec2, f64, f64)>,
+    cached: Vec<u32>,
 }
 
 impl World {
@@ -179,8 +187,20 @@ impl World {
         let total_len: f64 = segments.iter().map(|s| (s.b - s.a).norm()).sum();
         let shape = grid_shape(lo, hi, total_len);
         let (cell, origin, cols, rows) = shape.unwrap_or((f64::INFINITY, Vec2::ZERO, 1, 1));
+        let boxes = segments
+            .iter()
+            .map(|s| {
+                (
+                    Vec2::new(s.a.x.min(s.b.x), s.a.y.min(s.b.y)),
+                    Vec2::new(s.a.x.max(s.b.x), s.a.y.max(s.b.y)),
+                )
+            })
+            .collect();
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         let mut w = World {
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             segments,
+            boxes,
             solid,
             circles,
             origin,
@@ -247,6 +267,11 @@ impl World {
         &self.segments
     }
 
+    /// The bounding box of segment `i`: its lowest and highest corner.
+    pub fn segment_box(&self, i: usize) -> (Vec2, Vec2) {
+        self.boxes[i]
+    }
+
     /// Which side of segment `i` (seen from its `a` towards its `b`) is solid: a box's
     /// inside, the arena's outside, both for a thin wall.
     pub fn solid_side(&self, i: usize) -> Solid {
@@ -274,6 +299,36 @@ impl World {
     /// Collects into `scratch.candidates` every segment that may lie within `radius` of
     /// `center` (a superset; each segment once).
     pub fn query_near(&self, center: Vec2, radius: f64, scratch: &mut QueryScratch) {
+        let r = Vec2::new(radius, radius);
+        self.query_box(center - r, center + r, scratch);
+    }
+
+    /// Every segment that may lie within `reach` of `p` (a superset; each segment once),
+    /// from a query of `reach + slack` kept in `scratch` and served again while `p` stays
+    /// within `slack` of where it was made (a robot moves a few cm a tick): everything
+    /// within `reach` of `p` is then within `reach + slack` of that centre.
+    pub fn query_near_cached<'s>(
+        &self,
+        p: Vec2,
+        reach: f64,
+        slack: f64,
+        scratch: &'s mut QueryScratch,
+    ) -> &'s [u32] {
+        let fresh = scratch.cached_for.is_some_and(|(id, c, r, s)| {
+            id == self.id && r == reach && s == slack && (p - c).norm() <= slack * (1.0 - 1e-9)
+        });
+        if !fresh {
+            self.query_near(p, reach + slack, scratch);
+            std::mem::swap(&mut scratch.cached, &mut scratch.candidates);
+            scratch.cached_for = Some((self.id, p, reach, slack));
+        }
+        &scratch.cached
+    }
+
+    /// Collects into `scratch.candidates` every segment that may cross the box `lo..hi`:
+    /// those listed in the cells it overlaps (a superset; each segment once). A segment
+    /// crossing a cell is listed in it, so no other can meet the box.
+    pub fn query_box(&self, lo: Vec2, hi: Vec2, scratch: &mut QueryScratch) {
         if scratch.stamps.len() != self.segments.len() {
             scratch.stamps = vec![0; self.segments.len()];
             scratch.epoch = 0;
@@ -284,8 +339,8 @@ impl World {
             scratch.epoch = 1;
         }
         scratch.candidates.clear();
-        let (c0, r0) = self.cell_of(center - Vec2::new(radius, radius));
-        let (c1, r1) = self.cell_of(center + Vec2::new(radius, radius));
+        let (c0, r0) = self.cell_of(lo);
+        let (c1, r1) = self.cell_of(hi);
         for r in r0..=r1 {
             let row = r * self.cols;
             for c in c0..=c1 {

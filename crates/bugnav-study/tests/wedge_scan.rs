@@ -1,0 +1,114 @@
+//! The paper's 24-ray scan, culled (walls cached near the robot, skipped by box, reach and
+//! angle), reads exactly what casting every ray against every wall reads: along real
+//! trajectories (the cache serving tick after tick), from poses far apart with one
+//! scratch (the cache refreshed), across worlds with one scratch, and where rays meet
+//! box corners exactly.
+
+use bugnav_core::rng::Pcg32;
+use bugnav_core::sensors::BODY_RADIUS;
+use bugnav_env::generator::{GeneratorParams, generate};
+use bugnav_sim::episode::{EpisodeConfig, run_episode};
+use bugnav_sim::geometry::Vec2;
+use bugnav_sim::registry::{ControllerParams, find};
+use bugnav_sim::robot::Pose;
+use bugnav_sim::sensors::RangeSensors;
+use bugnav_sim::world::QueryScratch;
+use bugnav_sim::{Map, World};
+
+fn world(seed: u64) -> World {
+    World::new(generate(&GeneratorParams::default(), seed).expect("a generated map"))
+}
+
+#[test]
+fn along_real_trajectories_the_culled_scan_is_the_brute_force_scan() {
+    let sensors = RangeSensors::footbot(BODY_RADIUS);
+    let mut scans = 0;
+    for seed in 0..6 {
+        let world = world(seed);
+        for algo in ["wf", "com1", "alg2", "distbug"] {
+            let cfg = EpisodeConfig {
+                time_limit: 120.0,
+                ..EpisodeConfig::default()
+            };
+            let mut c = find(algo).unwrap().build(&ControllerParams::default());
+            let res = run_episode(&world, c.as_mut(), &cfg);
+            let mut scratch = QueryScratch::default();
+            for s in &res.trajectory {
+                assert_eq!(
+                    sensors.scan(&world, &s.pose, &mut scratch),
+                    sensors.scan_brute(&world, &s.pose),
+                    "{algo} in generated {seed}, tick {}",
+                    s.tick
+                );
+                scans += 1;
+            }
+        }
+    }
+    assert!(scans > 10_000, "only {scans} scans");
+}
+
+#[test]
+fn from_scattered_poses_and_across_worlds_one_scratch_serves() {
+    let sensors = RangeSensors::footbot(BODY_RADIUS);
+    let worlds: Vec<World> = (10..14).map(world).collect();
+    let mut rng = Pcg32::new(5);
+    let mut scratch = QueryScratch::default();
+    let mut scans = 0;
+    while scans < 20_000 {
+        let world = &worlds[rng.below(worlds.len() as u32) as usize];
+        let p = Vec2::new(-7.0 + 14.0 * rng.next_f64(), -7.0 + 14.0 * rng.next_f64());
+        if world.clearance(p) <= BODY_RADIUS || world.inside_wall(p) {
+            continue;
+        }
+        // Short hops (within the cache's slack) and long jumps, any heading, some far
+        // outside (-pi, pi].
+        for _ in 0..5 {
+            let hop = Vec2::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 0.4;
+            let pose = Pose {
+                position: p + hop,
+                heading: rng.next_f64() * 40.0 - 20.0,
+            };
+            assert_eq!(
+                sensors.scan(world, &pose, &mut scratch),
+                sensors.scan_brute(world, &pose),
+                "{pose:?}"
+            );
+            scans += 1;
+        }
+    }
+}
+
+#[test]
+fn where_rays_meet_corners_exactly_the_culled_scan_is_the_brute_force_scan() {
+    let sensors = RangeSensors::footbot(BODY_RADIUS);
+    let mut scratch = QueryScratch::default();
+    let mut scans = 0;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/maps/mirrored_g.toml"
+    );
+    let worlds = [world(1), world(18), World::new(Map::load(path).unwrap())];
+    for world in &worlds {
+        for ix in -28..=28 {
+            for iy in -28..=28 {
+                let p = Vec2::new(f64::from(ix) * 0.25, f64::from(iy) * 0.25);
+                if world.clearance(p) <= BODY_RADIUS || world.inside_wall(p) {
+                    continue;
+                }
+                for k in 0..8 {
+                    let pose = Pose {
+                        position: p,
+                        heading: f64::from(k) * std::f64::consts::FRAC_PI_4,
+                    };
+                    assert_eq!(
+                        sensors.scan(world, &pose, &mut scratch),
+                        sensors.scan_brute(world, &pose),
+                        "{pose:?}"
+                    );
+                    scans += 1;
+                }
+            }
+        }
+    }
+    assert!(scans > 10_000, "only {scans} scans");
+}
