@@ -109,18 +109,60 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
+/// `libm::log(1 - STOP_PROBABILITY)`, folded (a test checks the bits).
+const LOG_NOM: f64 = -4.60517018598809;
+
+/// `libm::sin` of each wedge ray's angle (`RAY_ANGLES[WEDGE_START + k]`), folded: the
+/// points' x of step 2 without 20 sines a call (a test checks the bits).
+const SIN_WEDGE: [f64; WEDGE_LEN] = [
+    -0.49688013784373675,
+    -0.44865800211728984,
+    -0.39909196792299434,
+    -0.3483305040658125,
+    -0.29652566010951326,
+    -0.24383261093137834,
+    -0.19040919191542535,
+    -0.13641542617641864,
+    -0.08201304523080863,
+    -0.027365004550369117,
+    0.027365004550369117,
+    0.08201304523080868,
+    0.13641542617641864,
+    0.19040919191542535,
+    0.2438326109313784,
+    0.29652566010951326,
+    0.3483305040658125,
+    0.3990919679229944,
+    0.4486580021172898,
+    0.49688013784373675,
+];
+
 /// scikit-learn's `_dynamic_max_trials` for 2-point samples.
 fn dynamic_max_trials(n_inliers: usize, n_samples: usize) -> f64 {
     let inlier_ratio = n_inliers as f64 / n_samples as f64;
-    let nom = 1.0 - STOP_PROBABILITY;
     let denom = 1.0 - inlier_ratio * inlier_ratio;
     if denom == 1.0 {
         f64::INFINITY
     } else if denom == 0.0 {
         1.0
     } else {
-        libm::ceil(libm::log(nom) / libm::log(denom)).abs()
+        libm::ceil(LOG_NOM / libm::log(denom)).abs()
     }
+}
+
+/// [`least_squares`] through the two points `i` and `j`, operation for operation (the
+/// sums start from 0 and run in index order), without the passes over every point: a
+/// RANSAC trial's line.
+fn line_through(xs: &[f64], ys: &[f64], i: usize, j: usize) -> (f64, f64) {
+    let (lo, hi) = (i.min(j), i.max(j));
+    let (xa, ya, xb, yb) = (xs[lo], ys[lo], xs[hi], ys[hi]);
+    let n = (0.0 + 1.0) + 1.0;
+    let (mx, my) = (((0.0 + xa) + xb) / n, ((0.0 + ya) + yb) / n);
+    let (dxa, dxb) = (xa - mx, xb - mx);
+    let sxx = (0.0 + dxa * dxa) + dxb * dxb;
+    let sxy = (0.0 + dxa * (ya - my)) + dxb * (yb - my);
+    let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    (slope, my - slope * mx)
 }
 
 /// Estimates the wall ahead from the wedge rays of `scan`, drawing from `rng`.
@@ -146,7 +188,7 @@ pub fn estimate_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallEstimate> {
     for (k, r) in scan.wedge().iter().enumerate() {
         if let Some(d) = r.distance().filter(|d| *d < MAX_RANGE) {
             let theta = RAY_ANGLES[WEDGE_START + k];
-            xs[n] = d * libm::sin(theta);
+            xs[n] = d * SIN_WEDGE[k];
             ys[n] = d;
             thetas[n] = theta;
             n += 1;
@@ -166,9 +208,13 @@ pub fn estimate_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallEstimate> {
     }
     let threshold = median(&mut tmp[..n]);
 
+    // The best trial so far: its inlier count, line, inliers (bit k for point k) and,
+    // once a tie needs it, its R^2 (computed only then: the same comparisons, fewer
+    // passes).
     let mut best_inliers = 0usize;
-    let mut best_score = f64::NEG_INFINITY;
-    let mut best_mask = [false; WEDGE_LEN];
+    let mut best_line = (0.0, 0.0);
+    let mut best_mask = 0u32;
+    let mut best_score: Option<f64> = None;
     let mut max_trials = MAX_TRIALS as f64;
     let mut trial = 0u32;
     while (trial as f64) < max_trials {
@@ -178,31 +224,39 @@ pub fn estimate_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallEstimate> {
         if j >= i {
             j += 1;
         }
-        let line = least_squares(xs, ys, |k| k == i || k == j);
-        let mut mask = [false; WEDGE_LEN];
-        let mut count = 0;
+        let line = line_through(xs, ys, i, j);
+        let mut mask = 0u32;
         for k in 0..n {
-            if libm::fabs(ys[k] - (line.0 * xs[k] + line.1)) < threshold {
-                mask[k] = true;
-                count += 1;
-            }
+            let inlier = libm::fabs(ys[k] - (line.0 * xs[k] + line.1)) < threshold;
+            mask |= u32::from(inlier) << k;
         }
+        let count = mask.count_ones() as usize;
         if count == 0 || count < best_inliers {
             continue;
         }
-        let score = r2(xs, ys, line, |k| mask[k]);
-        if count == best_inliers && score < best_score {
-            continue;
+        let score = if count == best_inliers {
+            let score = r2(xs, ys, line, |k| mask >> k & 1 == 1);
+            let best = *best_score
+                .get_or_insert_with(|| r2(xs, ys, best_line, |k| best_mask >> k & 1 == 1));
+            if score < best {
+                continue;
+            }
+            Some(score)
+        } else {
+            None
+        };
+        if count > best_inliers {
+            max_trials = max_trials.min(dynamic_max_trials(count, n));
         }
         best_inliers = count;
-        best_score = score;
+        best_line = line;
         best_mask = mask;
-        max_trials = max_trials.min(dynamic_max_trials(best_inliers, n));
+        best_score = score;
     }
     if best_inliers == 0 {
         return None;
     }
-    let (slope, _) = least_squares(xs, ys, |k| best_mask[k]);
+    let (slope, _) = least_squares(xs, ys, |k| best_mask >> k & 1 == 1);
     let angle = libm::atan(slope);
     let sum: f64 = (0..n).map(|k| ys[k] * libm::cos(angle + thetas[k])).sum();
     Some(WallEstimate {
@@ -227,6 +281,44 @@ mod tests {
             }
         }
         scan
+    }
+
+    #[test]
+    fn the_folded_constants_are_libm_s_bits() {
+        assert_eq!(
+            LOG_NOM.to_bits(),
+            libm::log(1.0 - STOP_PROBABILITY).to_bits()
+        );
+        for k in 0..WEDGE_LEN {
+            assert_eq!(
+                SIN_WEDGE[k].to_bits(),
+                libm::sin(RAY_ANGLES[WEDGE_START + k]).to_bits(),
+                "ray {k}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_trial_s_line_is_the_least_squares_line_through_its_two_points() {
+        let mut rng = Pcg32::new(8);
+        for _ in 0..10_000 {
+            let xs: [f64; 4] = core::array::from_fn(|_| rng.next_f64() * 2.0 - 1.0);
+            let mut ys: [f64; 4] = core::array::from_fn(|_| rng.next_f64() * 2.0);
+            let mut xs = xs;
+            if rng.below(4) == 0 {
+                // Signed zeros, and points one above the other.
+                (xs[0], ys[1], xs[2]) = (-0.0, -0.0, xs[3]);
+            }
+            // Two distinct points, as a trial draws them.
+            let i = rng.below(4) as usize;
+            let j = (i + 1 + rng.below(3) as usize) % 4;
+            let want = least_squares(&xs, &ys, |k| k == i || k == j);
+            let got = line_through(&xs, &ys, i, j);
+            assert_eq!(
+                (got.0.to_bits(), got.1.to_bits()),
+                (want.0.to_bits(), want.1.to_bits())
+            );
+        }
     }
 
     #[test]

@@ -115,7 +115,12 @@ fn close(a: f64, b: f64, m: f64) -> bool {
 
 /// The angle between the side ray and the front ray, as the code used it (60 degrees;
 /// the geometric angle of the layout is 60.2 degrees).
+#[cfg_attr(not(test), allow(dead_code))] // kept as the source of the two below
 const BETA: f64 = core::f64::consts::FRAC_PI_3;
+/// `libm::cos(BETA)` and `libm::sin(BETA)`, folded: the step needs them every tick
+/// (a test checks the bits).
+const COS_BETA: f64 = 0.4999999999999999;
+const SIN_BETA: f64 = 0.8660254037844387;
 /// "Front lost": the front ray reads more than this (i.e. out of range), m.
 const FRONT_LOST: f64 = 2.0;
 /// In distance mode, a front ray beyond this means "no wall ahead on that side", m.
@@ -281,7 +286,7 @@ impl WallFollower {
         let s = side.sign();
         let prev_side = self.prev_side.unwrap_or(inp.side);
         let prev_heading = self.prev_heading.unwrap_or(inp.heading);
-        let aligned_with_wall = close(inp.side, inp.front * libm::cos(BETA), p.align_tolerance);
+        let aligned_with_wall = close(inp.side, inp.front * COS_BETA, p.align_tolerance);
         let too_close = inp.closest < p.d_ref + p.obstacle_margin;
         let front_lost = inp.front > FRONT_LOST;
 
@@ -344,9 +349,8 @@ impl WallFollower {
         let p = self.params;
         let (rs, rf) = (inp.side, inp.front);
         // Paper eq. (1): perpendicular distance from the two rays.
-        let h = rs * rf * libm::sin(BETA)
-            / libm::sqrt(rs * rs + rf * rf - 2.0 * rs * rf * libm::cos(BETA));
-        let r_eq = rf * libm::cos(BETA);
+        let h = rs * rf * SIN_BETA / libm::sqrt(rs * rs + rf * rf - 2.0 * rs * rf * COS_BETA);
+        let r_eq = rf * COS_BETA;
         let c = p.correction_rate;
         let w = if libm::fabs(h - p.d_ref) < p.band {
             // Alignment mode: turned towards the wall means r_s > r_eq; turn away.
@@ -394,6 +398,12 @@ impl WallFollower {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_folded_constants_are_libm_s_bits() {
+        assert_eq!(COS_BETA.to_bits(), libm::cos(BETA).to_bits());
+        assert_eq!(SIN_BETA.to_bits(), libm::sin(BETA).to_bits());
+    }
 
     fn inputs(side: f64, front: f64, closest: f64, heading: f64, tick: u32) -> WfInputs {
         WfInputs {

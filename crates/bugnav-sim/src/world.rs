@@ -304,9 +304,9 @@ impl World {
     }
 
     /// Every segment that may lie within `reach` of `p` (a superset; each segment once),
-    /// from a query of `reach + slack` kept in `scratch` and served again while `p` stays
-    /// within `slack` of where it was made (a robot moves a few cm a tick): everything
-    /// within `reach` of `p` is then within `reach + slack` of that centre.
+    /// from the segments within `reach + slack` of a centre, kept in `scratch` and served
+    /// again while `p` stays within `slack` of that centre (a robot moves a few cm a
+    /// tick): everything within `reach` of `p` is then within `reach + slack` of it.
     pub fn query_near_cached<'s>(
         &self,
         p: Vec2,
@@ -318,8 +318,18 @@ impl World {
             id == self.id && r == reach && s == slack && (p - c).norm() <= slack * (1.0 - 1e-9)
         });
         if !fresh {
+            // The grid's cells give a box; only the walls within the disc are kept (with
+            // room for rounding), so each tick tests fewer.
+            let far = (reach + slack) * (1.0 + 1e-9) + 1e-9;
             self.query_near(p, reach + slack, scratch);
-            std::mem::swap(&mut scratch.cached, &mut scratch.candidates);
+            scratch.cached.clear();
+            let segments = &self.segments;
+            scratch.cached.extend(
+                scratch
+                    .candidates
+                    .iter()
+                    .filter(|&&i| segments[i as usize].distance(p) <= far),
+            );
             scratch.cached_for = Some((self.id, p, reach, slack));
         }
         &scratch.cached

@@ -9,7 +9,10 @@
 //!   `sim_g` / `sim_generated` (never inlined), and prints the ticks: callgrind counts the
 //!   instructions of that function, and of the controller's `step` inside it, so the
 //!   simulation's share per tick is the difference.
-//! - `--steps` runs every behaviour in the G and in generated environments 0-4, and
+//! - `--run-once NAME` runs one behaviour's episodes of `--steps`, untimed and uncounted
+//!   (for profiling it under callgrind).
+//! - `--steps [NAME...]` runs every behaviour (or those named) in the G and in generated
+//!   environments 0-4, and
 //!   around each controller step asks callgrind (by its client requests, which are no-ops
 //!   outside valgrind) to zero its counters before and to dump them after, named after the
 //!   behaviour: one count per step, so the script can give each behaviour's mean, p99 and
@@ -171,10 +174,19 @@ fn main() {
     match args.iter().map(String::as_str).collect::<Vec<_>>()[..] {
         ["--sim-once", "G"] => println!("{}", sim_g(&g)),
         ["--sim-once", "generated"] => println!("{}", sim_generated(&generated(0..20))),
-        ["--steps"] => {
+        ["--run-once", name] => {
             let mut worlds = g.to_vec();
             worlds.extend(generated(0..5));
-            for algo in registry::ALGORITHMS {
+            let algo = registry::find(name).expect("a registered behaviour");
+            println!("{}", episodes(&worlds, algo, false));
+        }
+        ["--steps", ref only @ ..] => {
+            let mut worlds = g.to_vec();
+            worlds.extend(generated(0..5));
+            let chosen = registry::ALGORITHMS
+                .iter()
+                .filter(|a| only.is_empty() || only.contains(&a.name));
+            for algo in chosen {
                 println!("{} {}", algo.name, episodes(&worlds, algo, true));
             }
         }
