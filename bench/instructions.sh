@@ -13,13 +13,9 @@
 # Usage: bash bench/instructions.sh [--no-steps]   (needs valgrind; part 2 takes ~2 min)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-command -v valgrind >/dev/null || { echo "bench/instructions.sh: valgrind is not installed" >&2; exit 1; }
-bin=$(cargo bench -p bugnav-study --bench ticks --locked --no-run --message-format=json 2>/dev/null |
-  python3 -c 'import json,sys
-for l in sys.stdin:
-    m = json.loads(l)
-    if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "ticks" and m.get("executable"):
-        print(m["executable"])')
+source bench/lib.sh
+need_valgrind bench/instructions.sh
+bin=$(bench_binary bugnav-study ticks)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "== simulation only: wf, 300 s episodes, no noise (callgrind)"

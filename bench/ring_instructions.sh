@@ -6,13 +6,9 @@
 # Usage: bash bench/ring_instructions.sh   (needs valgrind)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-command -v valgrind >/dev/null || { echo "bench/ring_instructions.sh: valgrind is not installed" >&2; exit 1; }
-bin=$(cargo bench -p bugnav-study --bench ring --locked --no-run --message-format=json 2>/dev/null |
-  python3 -c 'import json,sys
-for l in sys.stdin:
-    m = json.loads(l)
-    if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "ring" and m.get("executable"):
-        print(m["executable"])')
+source bench/lib.sh
+need_valgrind bench/ring_instructions.sh
+bin=$(bench_binary bugnav-study ring)
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 scans=$(valgrind --tool=callgrind --callgrind-out-file="$out" \

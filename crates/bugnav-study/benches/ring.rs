@@ -12,7 +12,11 @@
 //! With `--scans-once` it casts the scans once each and stops, untimed: the run that
 //! `bench/ring_instructions.sh` counts instructions of under callgrind.
 
-use std::time::{Duration, Instant};
+mod common;
+
+use std::time::Duration;
+
+use common::best_time;
 
 use bugnav_core::rng::Pcg32;
 use bugnav_env::generator::{GeneratorParams, generate};
@@ -23,17 +27,6 @@ use bugnav_sim::registry::{self, ControllerParams};
 use bugnav_sim::robot::Pose;
 use bugnav_sim::sensors::{RingSensors, SensorConfig};
 use bugnav_sim::world::QueryScratch;
-
-fn best_time(budget: Duration, mut f: impl FnMut()) -> f64 {
-    let start = Instant::now();
-    let mut best = f64::INFINITY;
-    while start.elapsed() < budget {
-        let t = Instant::now();
-        f();
-        best = best.min(t.elapsed().as_secs_f64());
-    }
-    best
-}
 
 fn main() {
     let budget = Duration::from_secs(2);

@@ -18,8 +18,12 @@
 //!   behaviour: one count per step, so the script can give each behaviour's mean, p99 and
 //!   worst step.
 
+mod common;
+
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use common::best_time;
 
 use bugnav_core::{Controller, Events, Observation, Twist};
 use bugnav_env::generator::{GeneratorParams, generate};
@@ -155,17 +159,6 @@ mod callgrind {
         debug_assert!(name.ends_with('\0'));
         request([DUMP_STATS_AT, name.as_ptr() as u64, 0, 0, 0, 0]);
     }
-}
-
-fn best_time(budget: Duration, mut f: impl FnMut()) -> f64 {
-    let start = Instant::now();
-    let mut best = f64::INFINITY;
-    while start.elapsed() < budget {
-        let t = Instant::now();
-        f();
-        best = best.min(t.elapsed().as_secs_f64());
-    }
-    best
 }
 
 fn main() {
