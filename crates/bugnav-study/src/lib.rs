@@ -5,6 +5,7 @@
 //! - [`runner`]: the parallel sweep, deterministic whatever the thread count, stoppable;
 //! - [`row`], [`output`]: one row per episode, written to `runs.csv` and `runs.parquet`;
 //! - [`merge`]: joining the shards of a sweep;
+//! - [`numtext`]: numbers as the results files write them, fast (`Display`'s text);
 //! - [`folder`]: the results folder: its lock, durable renames, `provenance.json`;
 //! - [`summary`]: success rates per experiment, algorithm and noise level, as text;
 //! - [`presets`]: the paper's five experiments and a small smoke study, built in.
@@ -15,6 +16,7 @@
 
 pub mod folder;
 pub mod merge;
+pub mod numtext;
 pub mod output;
 pub mod presets;
 pub mod row;

@@ -24,6 +24,7 @@ use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
 use thiserror::Error;
 
+use crate::numtext::{push_float_field, push_u64};
 use crate::row::{Row, Value};
 
 /// Rows per Parquet row group (also how many rows wait in memory for Parquet).
@@ -81,12 +82,13 @@ pub fn csv_field(v: &Value) -> String {
 /// assert_eq!(float_field(f64::NAN), "NaN");
 /// assert_eq!(float_field(1e-7), "0.0000001");
 /// ```
+///
+/// The text is `Display`'s, written by [`crate::numtext::push_float_field`] (which the
+/// trajectory writer calls directly, into its row buffer).
 pub fn float_field(x: f64) -> String {
-    let mut s = x.to_string();
-    if x.is_finite() && !s.contains('.') {
-        s.push_str(".0");
-    }
-    s
+    let mut b = Vec::with_capacity(24);
+    push_float_field(&mut b, x);
+    String::from_utf8(b).expect("a float's text is ASCII")
 }
 
 /// Splits one CSV line (without its newline) into fields, undoing [`csv_field`]'s quoting.
@@ -397,33 +399,50 @@ pub const TRAJECTORY_HEADER: &str =
 /// state, events and command (or the final row with the outcome). Written sample by
 /// sample, a long episode streams to disk in constant memory.
 pub fn trajectory_line(p: &Sample) -> String {
-    let f = float_field;
-    format!(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-        p.tick,
-        f(p.time),
-        f(p.pose.position.x),
-        f(p.pose.position.y),
-        f(p.pose.heading),
-        f(p.estimate.x),
-        f(p.estimate.y),
-        f(p.range),
-        p.state,
-        events_text(p),
-        f(p.cmd.v),
-        f(p.cmd.w),
-        u8::from(p.blocked)
-    )
+    let mut line = Vec::with_capacity(160);
+    push_trajectory_fields(&mut line, p);
+    line.push(b'\n');
+    String::from_utf8(line).expect("a trajectory row is UTF-8")
+}
+
+/// Appends the fields of [`trajectory_line`], without its newline: straight into the
+/// caller's buffer, with no text allocated per field (the streamed trajectory reuses one
+/// buffer for all its rows).
+fn push_trajectory_fields(out: &mut Vec<u8>, p: &Sample) {
+    push_u64(out, u64::from(p.tick));
+    for x in [
+        p.time,
+        p.pose.position.x,
+        p.pose.position.y,
+        p.pose.heading,
+        p.estimate.x,
+        p.estimate.y,
+        p.range,
+    ] {
+        out.push(b',');
+        push_float_field(out, x);
+    }
+    out.push(b',');
+    out.extend_from_slice(p.state.as_bytes());
+    out.push(b',');
+    push_events(out, p);
+    for x in [p.cmd.v, p.cmd.w] {
+        out.push(b',');
+        push_float_field(out, x);
+    }
+    out.extend_from_slice(if p.blocked { b",1" } else { b",0" });
 }
 
 /// A recorded trajectory as CSV: [`TRAJECTORY_HEADER`], then one [`trajectory_line`]
 /// per sample.
 pub fn trajectory_csv(res: &EpisodeResult) -> String {
-    let mut s = String::from(TRAJECTORY_HEADER);
+    let mut s = Vec::with_capacity(TRAJECTORY_HEADER.len() + 160 * res.trajectory.len());
+    s.extend_from_slice(TRAJECTORY_HEADER.as_bytes());
     for p in &res.trajectory {
-        s.push_str(&trajectory_line(p));
+        push_trajectory_fields(&mut s, p);
+        s.push(b'\n');
     }
-    s
+    String::from_utf8(s).expect("a trajectory is UTF-8")
 }
 
 /// How a trajectory is written: CSV ([`TRAJECTORY_HEADER`] and a [`trajectory_line`]
@@ -471,13 +490,24 @@ pub fn trajectory_schema() -> Arc<Schema> {
 
 /// The `events` field of a trajectory row: `hit`, `leave`, `reversal` joined by `+`, or empty.
 pub fn events_text(p: &Sample) -> String {
+    let mut b = Vec::new();
+    push_events(&mut b, p);
+    String::from_utf8(b).expect("event names are ASCII")
+}
+
+/// Appends [`events_text`].
+fn push_events(out: &mut Vec<u8>, p: &Sample) {
     let e = p.events;
-    let names: Vec<&str> = [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")]
-        .iter()
-        .filter(|(on, _)| *on)
-        .map(|(_, name)| *name)
-        .collect();
-    names.join("+")
+    let mut first = true;
+    for (on, name) in [(e.hit, "hit"), (e.leave, "leave"), (e.reversal, "reversal")] {
+        if on {
+            if !first {
+                out.push(b'+');
+            }
+            out.extend_from_slice(name.as_bytes());
+            first = false;
+        }
+    }
 }
 
 /// The names of the optional ray columns of a trajectory with `n` readings a tick:
@@ -498,18 +528,21 @@ pub fn trajectory_schema_with_rays(n: usize) -> Arc<Schema> {
     Arc::new(Schema::new(fields))
 }
 
-/// The ray fields of a CSV row: `,r` each, `r` empty where nothing was read (and for
-/// every ray of the final row, which has no readings).
-fn ray_fields(n: usize, readings: &[Range]) -> String {
-    let mut s = String::with_capacity(8 * n);
+/// Appends the ray fields of a CSV row: `,r` each, `r` empty where nothing was read (and
+/// for every ray of the final row, which has no readings).
+fn push_ray_fields(out: &mut Vec<u8>, n: usize, readings: &[Range]) {
     for j in 0..n {
-        s.push(',');
+        out.push(b',');
         if let Some(Range::Hit(d)) = readings.get(j) {
-            s.push_str(&float_field(*d));
+            push_float_field(out, *d);
         }
     }
-    s
 }
+
+/// How many bytes of CSV rows [`TrajectorySink`] gathers before it hands them to the
+/// file: a few dozen rows at a time, so that a 1 MB trajectory takes a dozen `write`
+/// calls rather than the hundred-odd of the file's own 8 KiB buffer.
+const CSV_CHUNK: usize = 64 * 1024;
 
 /// Samples as one record batch of [`trajectory_schema`] (or, with `rays` ray columns,
 /// [`trajectory_schema_with_rays`]: `readings` holds `rays` values a sample).
@@ -559,6 +592,9 @@ enum TrajectorySink {
     Csv {
         file: AtomicWriter,
         rays: usize,
+        /// Rows not yet handed to `file` (at most about [`CSV_CHUNK`] bytes), reused
+        /// for the whole file.
+        pending: Vec<u8>,
     },
     Parquet {
         // Boxed: the writer is large beside the CSV variant's file.
@@ -591,7 +627,11 @@ impl TrajectorySink {
                 header.push('\n');
                 file.write_all(header.as_bytes())
                     .map_err(|e| out_err(path, e))?;
-                TrajectorySink::Csv { file, rays }
+                TrajectorySink::Csv {
+                    file,
+                    rays,
+                    pending: Vec::with_capacity(CSV_CHUNK + 4096),
+                }
             }
             TrajectoryFormat::Parquet => {
                 let schema = if rays == 0 {
@@ -614,16 +654,19 @@ impl TrajectorySink {
 
     fn push(&mut self, path: &Path, sample: &Sample, seen: &[Range]) -> Result<(), OutputError> {
         match self {
-            TrajectorySink::Csv { file, rays: 0 } => file
-                .write_all(trajectory_line(sample).as_bytes())
-                .map_err(|e| out_err(path, e)),
-            TrajectorySink::Csv { file, rays } => {
-                let mut line = trajectory_line(sample);
-                line.pop(); // the newline, after the ray fields
-                line.push_str(&ray_fields(*rays, seen));
-                line.push('\n');
-                file.write_all(line.as_bytes())
-                    .map_err(|e| out_err(path, e))
+            TrajectorySink::Csv {
+                file,
+                rays,
+                pending,
+            } => {
+                push_trajectory_fields(pending, sample);
+                push_ray_fields(pending, *rays, seen);
+                pending.push(b'\n');
+                if pending.len() >= CSV_CHUNK {
+                    file.write_all(pending).map_err(|e| out_err(path, e))?;
+                    pending.clear();
+                }
+                Ok(())
             }
             TrajectorySink::Parquet {
                 writer,
@@ -648,7 +691,12 @@ impl TrajectorySink {
 
     fn commit(self, path: &Path) -> Result<(), OutputError> {
         let file = match self {
-            TrajectorySink::Csv { file, .. } => file,
+            TrajectorySink::Csv {
+                mut file, pending, ..
+            } => {
+                file.write_all(&pending).map_err(|e| out_err(path, e))?;
+                file
+            }
             TrajectorySink::Parquet {
                 mut writer,
                 schema,
