@@ -16,6 +16,7 @@
 #![deny(missing_docs)]
 
 pub mod anim;
+mod numbers;
 pub mod panels;
 pub mod pdf;
 pub mod replay;
@@ -76,9 +77,28 @@ pub struct Picture<'a> {
     markers: Vec<Marker>,
 }
 
-/// A coordinate as the pictures write it: two decimals.
+/// A coordinate as the pictures write it: two decimals (`format!("{x:.2}")`'s text).
 pub(crate) fn f(x: f64) -> String {
-    format!("{x:.2}")
+    let mut b = Vec::with_capacity(12);
+    numbers::push_fixed2(&mut b, x);
+    String::from_utf8(b).expect("ASCII digits")
+}
+
+/// Appends the `points` attribute of a polyline: `x,y` a point, two decimals each,
+/// separated by spaces. In one pass into one buffer: a track of a long run has a hundred
+/// thousand points, and a `String` per coordinate and per point cost more than the rest
+/// of the picture.
+fn push_points(s: &mut String, points: impl ExactSizeIterator<Item = (f64, f64)>) {
+    let mut b = Vec::with_capacity(16 * points.len());
+    for (k, (x, y)) in points.enumerate() {
+        if k > 0 {
+            b.push(b' ');
+        }
+        numbers::push_fixed2(&mut b, x);
+        b.push(b',');
+        numbers::push_fixed2(&mut b, y);
+    }
+    s.push_str(std::str::from_utf8(&b).expect("ASCII digits"));
 }
 
 /// How [`walls_svg`] draws walls.
@@ -107,20 +127,12 @@ pub(crate) fn walls_svg(
     for wall in &map.walls {
         match wall {
             Wall::Box { .. } => {
-                let pts: Vec<String> = wall
-                    .segments()
-                    .iter()
-                    .map(|seg| {
-                        let (x, y) = px(seg.a);
-                        format!("{},{}", f(x), f(y))
-                    })
-                    .collect();
+                s.push_str(r#"<polygon points=""#);
+                push_points(s, wall.segments().iter().map(|seg| px(seg.a)));
                 let _ = writeln!(
                     s,
-                    r#"<polygon points="{}" fill="{}" stroke="{}"{outline}/>"#,
-                    pts.join(" "),
-                    style.fill,
-                    style.stroke
+                    r#"" fill="{}" stroke="{}"{outline}/>"#,
+                    style.fill, style.stroke
                 );
             }
             Wall::Segment { from, to } => {
@@ -196,7 +208,9 @@ impl<'a> Picture<'a> {
             + 30.0
             + 18.0 * entries.len() as f64
             + 10.0;
-        let mut s = String::new();
+        // The tracks take most of the document: about 15 bytes a point.
+        let points: usize = self.tracks.iter().map(|t| t.points.len()).sum();
+        let mut s = String::with_capacity(4096 + 16 * points);
         let _ = writeln!(
             s,
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" viewBox="0 0 {} {}" font-family="sans-serif" font-size="13">"#,
@@ -232,23 +246,16 @@ impl<'a> Picture<'a> {
             },
         );
         for t in &self.tracks {
-            let pts: Vec<String> = t
-                .points
-                .iter()
-                .map(|p| {
-                    let (x, y) = self.px(*p);
-                    format!("{},{}", f(x), f(y))
-                })
-                .collect();
             let dash = if t.dashed {
                 r#" stroke-dasharray="6 4""#
             } else {
                 ""
             };
+            s.push_str(r#"<polyline points=""#);
+            push_points(&mut s, t.points.iter().map(|p| self.px(*p)));
             let _ = writeln!(
                 s,
-                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2"{dash}><title>{}</title></polyline>"#,
-                pts.join(" "),
+                r#"" fill="none" stroke="{}" stroke-width="2"{dash}><title>{}</title></polyline>"#,
                 t.color,
                 escape(&t.label)
             );

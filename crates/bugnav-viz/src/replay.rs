@@ -7,12 +7,14 @@
 //! controller's state and the distance to the target. Nothing is fetched: it opens from
 //! a file, offline.
 
-use std::fmt::Write;
+use std::fmt::Write as _;
+use std::io::Write as _;
 
 use bugnav_core::Range;
 use bugnav_sim::episode::Sample;
 use bugnav_sim::map::Map;
 
+use crate::numbers::{push_i64, push_thousandths, push_u64};
 use crate::{MARGIN, Picture, SCALE, TITLE_HEIGHT, escape};
 
 /// Most frames a replay holds, and most readings (frames x rays): longer episodes keep
@@ -177,17 +179,9 @@ impl Replay {
         self.flush();
         let a = &map.arena;
         let target = map.target_position();
-        let mut data = String::new();
-        let nums = |v: &mut String, xs: &mut dyn Iterator<Item = String>| {
-            v.push('[');
-            for (k, x) in xs.enumerate() {
-                if k > 0 {
-                    v.push(',');
-                }
-                v.push_str(&x);
-            }
-            v.push(']');
-        };
+        // About 8 bytes a number: 7 numbers and the readings a frame. Bytes, checked as
+        // UTF-8 once at the end (see `crate::numbers`).
+        let mut data = Vec::with_capacity(1024 + 8 * (7 * self.frames.len() + self.rays.len()));
         let _ = write!(
             data,
             "{{\"title\":{},\"arena\":[{},{},{},{}],\"scale\":{SCALE},\"margin\":{MARGIN},\"top\":{TITLE_HEIGHT},\"radius\":{},\"rate\":{},\"target\":[{},{}],\"angles\":",
@@ -201,36 +195,42 @@ impl Replay {
             target.x,
             target.y
         );
-        nums(
-            &mut data,
-            &mut self.ray_angles.iter().map(|x| format!("{x:.5}")),
-        );
-        data.push_str(",\"states\":");
-        nums(&mut data, &mut self.states.iter().map(|s| json_string(s)));
-        data.push_str(",\"ticks\":");
-        nums(&mut data, &mut self.frames.iter().map(|f| f.0.to_string()));
+        push_list(&mut data, &self.ray_angles, |v, x| {
+            let _ = write!(v, "{x:.5}");
+        });
+        data.extend_from_slice(b",\"states\":");
+        push_list(&mut data, &self.states, |v, s| {
+            v.extend_from_slice(json_string(s).as_bytes());
+        });
+        data.extend_from_slice(b",\"ticks\":");
+        push_list(&mut data, &self.frames, |v, f| push_u64(v, u64::from(f.0)));
         for (k, name) in ["x", "y", "h", "ex", "ey", "d"].iter().enumerate() {
             let _ = write!(data, ",\"{name}\":");
-            nums(
-                &mut data,
-                &mut self.frames.iter().map(|f| compact(f.1[k], 1000.0)),
-            );
+            push_list(&mut data, &self.frames, |v, f| push_thousandths(v, f.1[k]));
         }
-        data.push_str(",\"s\":");
-        nums(&mut data, &mut self.frames.iter().map(|f| f.2.to_string()));
-        data.push_str(",\"e\":");
-        nums(&mut data, &mut self.frames.iter().map(|f| f.3.to_string()));
-        data.push_str(",\"r\":");
-        nums(&mut data, &mut self.rays.iter().map(|r| r.to_string()));
-        data.push('}');
-        data
+        data.extend_from_slice(b",\"s\":");
+        push_list(&mut data, &self.frames, |v, f| push_u64(v, f.2 as u64));
+        data.extend_from_slice(b",\"e\":");
+        push_list(&mut data, &self.frames, |v, f| push_u64(v, u64::from(f.3)));
+        data.extend_from_slice(b",\"r\":");
+        push_list(&mut data, &self.rays, |v, r| push_i64(v, i64::from(*r)));
+        data.push(b'}');
+        String::from_utf8(data).expect("JSON text is UTF-8")
     }
 }
 
-/// `x` rounded to 1/`per` (mm for metres), as short as it prints.
-fn compact(x: f64, per: f64) -> String {
-    let r = (x * per).round() / per;
-    if r == 0.0 { "0".into() } else { format!("{r}") }
+/// Appends `items` as a JSON array, each written by `each` straight into `out`: the
+/// replay's arrays hold tens of thousands of numbers, and a `String` per number cost
+/// more than writing them.
+fn push_list<T>(out: &mut Vec<u8>, items: &[T], mut each: impl FnMut(&mut Vec<u8>, &T)) {
+    out.push(b'[');
+    for (k, x) in items.iter().enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        each(out, x);
+    }
+    out.push(b']');
 }
 
 /// `template` with each placeholder replaced once, in one pass: what is put in is never
