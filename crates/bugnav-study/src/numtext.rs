@@ -147,7 +147,7 @@ fn push_plain(out: &mut Vec<u8>, negative: bool, mut digits: u64, mut exponent: 
         out.extend_from_slice(b"0.0");
         return;
     }
-    while digits % 10 == 0 {
+    while digits.is_multiple_of(10) {
         digits /= 10;
         exponent += 1;
     }
@@ -263,7 +263,7 @@ mod tests {
             2f64.powi(-1074),
             // Exactly half-way between two shortest candidates: Display rounds away from
             // zero (zmij alone would round to even).
-            -840847321408031.25,
+            f64::from_bits(0xc307_e5f8_2f39_10fa), // -840847321408031.25
             1.0 + 1.0 / 131072.0,
             -(1.0 + 1.0 / 131072.0),
             f64::NAN,

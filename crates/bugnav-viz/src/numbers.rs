@@ -19,7 +19,7 @@ use std::io::Write as _;
 /// `100 x = 100 m 2^-s` is a shift of a 60-bit integer: its integer part and whether
 /// the rest is below, at or above one half are exact. Anything else goes to `format!`.
 pub(crate) fn push_fixed2(out: &mut Vec<u8>, x: f64) {
-    if !(x.abs() < 1e15) {
+    if x.is_nan() || x.abs() >= 1e15 {
         let _ = write!(out, "{x:.2}");
         return;
     }
@@ -63,7 +63,7 @@ pub(crate) fn push_thousandths(out: &mut Vec<u8>, x: f64) {
         out.push(b'0');
         return;
     }
-    if !(k.abs() < 1e15) {
+    if k.is_nan() || k.abs() >= 1e15 {
         let _ = write!(out, "{}", k / 1000.0);
         return;
     }
