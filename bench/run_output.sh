@@ -22,9 +22,10 @@ trap 'rm -rf "$tmp"' EXIT
 args=(run --map examples/maps/mirrored_g.toml --algo wf --force)
 
 echo "bugnav run ${args[*]:1} ($(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg))"
-python3 - "$bin" "$tmp/out" "${args[@]}" <<'EOF'
+wall() { # wall WHAT OUT: 30 runs writing into OUT
+  python3 - "$1" "$bin" "$2" "${args[@]}" <<'EOF'
 import statistics, subprocess, sys, time
-binary, out, args = sys.argv[1], sys.argv[2], sys.argv[3:]
+what, binary, out, args = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
 cmd = [binary, *args, "--out", out]
 subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)  # warm the caches
 times = []
@@ -32,8 +33,18 @@ for _ in range(30):
     start = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     times.append((time.perf_counter() - start) * 1000)
-print(f"wall time, 30 runs: median {statistics.median(times):.2f} ms, min {min(times):.2f} ms")
+print(f"wall time, 30 runs, {what}: median {statistics.median(times):.2f} ms, min {min(times):.2f} ms")
 EOF
+}
+wall "files in $(dirname "$tmp")" "$tmp/out"
+# The files are synced to the disk (each, and the folder after each rename): on a busy
+# disk that wait varies from run to run. In memory (tmpfs) a sync costs nothing, which
+# leaves the process's own time.
+if [ -d /dev/shm ] && [ -w /dev/shm ]; then
+  shm=$(mktemp -d -p /dev/shm)
+  trap 'rm -rf "$tmp" "$shm"' EXIT
+  wall "files in /dev/shm (tmpfs: no disk syncs)" "$shm/out"
+fi
 
 if ! command -v valgrind >/dev/null; then
   echo "instructions: valgrind is not installed"
