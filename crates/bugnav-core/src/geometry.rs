@@ -26,7 +26,9 @@ impl Vec2 {
     pub const ZERO: Vec2 = Vec2::new(0.0, 0.0);
     /// Unit vector at angle `a` (rad, anticlockwise from +x).
     pub fn from_angle(a: f64) -> Self {
-        Self::new(libm::cos(a), libm::sin(a))
+        // `sincos` reduces the argument once and gives `cos`'s and `sin`'s bits.
+        let (s, c) = libm::sincos(a);
+        Self::new(c, s)
     }
     /// Dot product.
     pub fn dot(self, o: Vec2) -> f64 {
@@ -46,7 +48,8 @@ impl Vec2 {
     }
     /// This vector rotated by `a` radians anticlockwise.
     pub fn rotated(self, a: f64) -> Self {
-        self.rotated_sc(libm::sin(a), libm::cos(a))
+        let (s, c) = libm::sincos(a);
+        self.rotated_sc(s, c)
     }
     /// The vector rotated by the angle whose sine and cosine are `s` and `c`:
     /// [`Vec2::rotated`] for callers that turn several vectors by one angle and take its
@@ -113,4 +116,31 @@ pub fn wrap_angle(a: f64) -> f64 {
         r += 2.0 * PI;
     }
     r - PI
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::rng::Pcg32;
+
+    /// The simulator and the controllers take sines and cosines through `libm::sincos`
+    /// where both are needed: it must give `libm::sin`'s and `libm::cos`'s bits, or
+    /// every trajectory would move.
+    #[test]
+    fn sincos_gives_sin_s_and_cos_s_bits() {
+        let mut rng = Pcg32::new(12);
+        for k in 0..300_000u32 {
+            let u = rng.next_f64();
+            let x = match k % 3 {
+                0 => (u - 0.5) * 8.0,
+                1 => (u - 0.5) * 2e4,
+                _ => f64::from_bits((u64::from(rng.next_u32()) << 32) | u64::from(rng.next_u32())),
+            };
+            if x.is_nan() {
+                continue;
+            }
+            let (s, c) = libm::sincos(x);
+            assert_eq!(s.to_bits(), libm::sin(x).to_bits(), "sin {x:e}");
+            assert_eq!(c.to_bits(), libm::cos(x).to_bits(), "cos {x:e}");
+        }
+    }
 }

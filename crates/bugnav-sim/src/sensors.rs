@@ -62,9 +62,10 @@ impl RangeSensors {
     /// - the walls near the robot come from the grid once every few ticks: the query
     ///   takes the walls within [`SCAN_CACHE_SLACK`] more than the rays' reach, and
     ///   serves while the robot stays within that slack of where it was made;
-    /// - of those, a wall whose bounding box misses the rays' box, or that lies beyond
-    ///   their reach, is skipped: it could be hit only beyond the range (with
-    ///   [`CULL_MARGIN`] to spare for rounding), where a reading is out of range anyway;
+    /// - of those, a wall whose bounding box misses the square around the rays' reach, or
+    ///   that lies beyond their reach, is skipped: it could be hit only beyond the range
+    ///   (with [`CULL_MARGIN`] to spare for rounding), where a reading is out of range
+    ///   anyway;
     /// - the rays are radial, so a wall can meet only the rays within the angle it covers
     ///   as seen from the robot's centre ([`coarse_atan2`], within its error): the
     ///   wedge's rays are cast in runs against it ([`ray_segment_lanes`], SIMD over the
@@ -81,20 +82,10 @@ impl RangeSensors {
     pub fn scan(&self, world: &World, pose: &Pose, scratch: &mut QueryScratch) -> Scan {
         use std::f64::consts::{PI, TAU};
         let l = self.lanes(pose);
-        let (mut lo, mut hi) = (l.ox[0], l.ox[0]);
-        let (mut ylo, mut yhi) = (l.oy[0], l.oy[0]);
-        for i in 0..NUM_RAYS {
-            let (x0, y0) = (l.ox[i], l.oy[i]);
-            let (x1, y1) = (x0 + l.dx[i] * self.max_range, y0 + l.dy[i] * self.max_range);
-            (lo, hi) = (lo.min(x0.min(x1)), hi.max(x0.max(x1)));
-            (ylo, yhi) = (ylo.min(y0.min(y1)), yhi.max(y0.max(y1)));
-        }
-        let (lo, hi) = (
-            Vec2::new(lo - CULL_MARGIN, ylo - CULL_MARGIN),
-            Vec2::new(hi + CULL_MARGIN, yhi + CULL_MARGIN),
-        );
+        // Every ray lies within `reach` of the centre: the square around it bounds them.
         let p = pose.position;
         let reach = self.radius + self.max_range + CULL_MARGIN;
+        let (lo, hi) = (p - Vec2::new(reach, reach), p + Vec2::new(reach, reach));
         let candidates = world.query_near_cached(p, reach, SCAN_CACHE_SLACK, scratch);
         let mut best = [f64::INFINITY; NUM_RAYS];
         let rays = l.as_lanes();
