@@ -19,9 +19,12 @@ wall = time.monotonic() - t0
 if p.returncode != 0:
     sys.exit(p.stderr)
 peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-last = p.stdout.strip().splitlines()[-1]
+lines = p.stdout.strip().splitlines()
+sweep = next((l for l in lines if " episodes in " in l), "")
+last = lines[-1]
 print(f"command:        {' '.join(cmd)}")
 print(f"wall time:      {wall:.1f} s")
 print(f"peak memory:    {peak_mb:.0f} MB (max resident set size)")
-print(f"bugnav says:    {last}")
+print(f"bugnav says:    {sweep}")
+print(f"                {last}")
 PY
