@@ -55,6 +55,17 @@ impl Pcg32 {
         let rot = (old >> 59) as u32;
         xorshifted.rotate_right(rot)
     }
+    /// The next 64 random bits (two draws of 32, the first high).
+    ///
+    /// ```
+    /// let (mut a, mut b) = (bugnav_core::rng::Pcg32::new(3), bugnav_core::rng::Pcg32::new(3));
+    /// let hi = u64::from(b.next_u32());
+    /// assert_eq!(a.next_u64(), hi << 32 | u64::from(b.next_u32()));
+    /// ```
+    pub fn next_u64(&mut self) -> u64 {
+        let hi = u64::from(self.next_u32());
+        hi << 32 | u64::from(self.next_u32())
+    }
     /// A uniform draw in [0, 1) with 53 random bits.
     pub fn next_f64(&mut self) -> f64 {
         let hi = (self.next_u32() >> 5) as u64; // 27 bits

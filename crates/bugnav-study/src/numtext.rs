@@ -212,17 +212,7 @@ mod tests {
         assert_eq!(got, want, "bits {:#018x}", x.to_bits());
     }
 
-    /// A SplitMix64 stream: reproducible values without a dependency.
-    struct SplitMix(u64);
-    impl SplitMix {
-        fn next(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-            z ^ (z >> 31)
-        }
-    }
+    use bugnav_core::rng::Pcg32;
 
     #[test]
     fn edge_cases_read_as_display_writes_them() {
@@ -296,19 +286,19 @@ mod tests {
     /// trajectories hold them (|x| < 1000, 1 to 17 significant digits): 1.2 million in all.
     #[test]
     fn a_million_values_read_as_display_writes_them() {
-        let mut rng = SplitMix(0x5eed);
+        let mut rng = Pcg32::new(0x5eed);
         for _ in 0..400_000 {
-            let bits = rng.next();
+            let bits = rng.next_u64();
             check(f64::from_bits(bits));
             // Subnormals and tiny values: a random exponent field of 0 or nearly.
             check(f64::from_bits(bits & 0x800f_ffff_ffff_ffff));
         }
         for _ in 0..400_000 {
-            let r = rng.next();
+            let r = rng.next_u64();
             let digits = 1 + (r % 17) as i32;
             // A value with `digits` significant digits and at most 3 before the point.
             let int_digits = ((r >> 8) % 4) as i32;
-            let mantissa = (rng.next() % 10u64.pow(digits as u32)) as f64;
+            let mantissa = (rng.next_u64() % 10u64.pow(digits as u32)) as f64;
             let mut x: f64 = format!("{mantissa}e{}", int_digits - digits)
                 .parse()
                 .unwrap();
@@ -317,7 +307,7 @@ mod tests {
             }
             check(x);
             // And an arbitrary double of that size (all 17 digits).
-            let y = (rng.next() as f64 / u64::MAX as f64 - 0.5) * 2000.0;
+            let y = (rng.next_u64() as f64 / u64::MAX as f64 - 0.5) * 2000.0;
             check(y);
         }
     }
@@ -326,15 +316,15 @@ mod tests {
     /// digits), where ties between two shortest candidates happen.
     #[test]
     fn values_with_short_expansions_and_ties_read_as_display_writes_them() {
-        let mut rng = SplitMix(0x71e5);
+        let mut rng = Pcg32::new(0x71e5);
         let mut ties = 0;
         for _ in 0..200_000 {
-            let j = 1 + (rng.next() % 25) as u32;
+            let j = 1 + (rng.next_u64() % 25) as u32;
             // The largest odd m that keeps m 5^j below 10^18 (and m below 2^53).
             let most = (10u128.pow(18) / 5u128.pow(j)).min(1 << 53) as u64;
-            let m = (rng.next() % most) | 1;
+            let m = (rng.next_u64() % most) | 1;
             let x = m as f64 / 2f64.powi(j as i32);
-            let x = if rng.next() & 1 == 1 { -x } else { x };
+            let x = if rng.next_u64() & 1 == 1 { -x } else { x };
             check(x);
             // Where zmij's own text differs from Display's (a tie that zmij rounds to
             // even), the correction was needed.
@@ -353,14 +343,14 @@ mod tests {
 
     #[test]
     fn integers_read_as_display_writes_them() {
-        let mut rng = SplitMix(7);
+        let mut rng = Pcg32::new(7);
         for n in (0..1000).chain([u64::MAX, u64::MAX - 1, 10u64.pow(19)]) {
             let mut b = Vec::new();
             push_u64(&mut b, n);
             assert_eq!(b, n.to_string().as_bytes());
         }
         for _ in 0..10_000 {
-            let n = rng.next() >> (rng.next() % 64);
+            let n = rng.next_u64() >> (rng.next_u64() % 64);
             let mut b = Vec::new();
             push_u64(&mut b, n);
             assert_eq!(b, n.to_string().as_bytes());

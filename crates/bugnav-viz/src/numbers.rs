@@ -124,17 +124,7 @@ pub(crate) fn push_i64(out: &mut Vec<u8>, n: i64) {
 mod tests {
     use super::*;
 
-    /// A SplitMix64 stream: reproducible values without a dependency.
-    struct SplitMix(u64);
-    impl SplitMix {
-        fn next(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-            z ^ (z >> 31)
-        }
-    }
+    use bugnav_core::rng::Pcg32;
 
     /// What the replay wrote before: `compact(x, 1000.0)`.
     fn thousandths_format(x: f64) -> String {
@@ -204,30 +194,30 @@ mod tests {
     /// patterns: `format!` takes microseconds on the huge ones.)
     #[test]
     fn a_million_values_read_as_format_writes_them() {
-        let mut rng = SplitMix(0xc0ffee);
+        let mut rng = Pcg32::new(0xc0ffee);
         for _ in 0..100_000 {
-            check(f64::from_bits(rng.next()));
+            check(f64::from_bits(rng.next_u64()));
         }
         for _ in 0..450_000 {
-            let r = rng.next();
+            let r = rng.next_u64();
             let scale = [1.0, 10.0, 1000.0, 1e5][(r % 4) as usize];
-            check((rng.next() as f64 / u64::MAX as f64 - 0.5) * 2.0 * scale);
+            check((rng.next_u64() as f64 / u64::MAX as f64 - 0.5) * 2.0 * scale);
             let j = (r >> 8) % 12;
-            let k = (rng.next() % 2_000_000) as f64 - 1_000_000.0;
+            let k = (rng.next_u64() % 2_000_000) as f64 - 1_000_000.0;
             check(k / 2f64.powi(j as i32));
         }
     }
 
     #[test]
     fn integers_read_as_display_writes_them() {
-        let mut rng = SplitMix(3);
+        let mut rng = Pcg32::new(3);
         for n in (-1000..1000).chain([i64::MIN, i64::MAX, 0]) {
             let mut s = Vec::new();
             push_i64(&mut s, n);
             assert_eq!(s, n.to_string().as_bytes());
         }
         for _ in 0..10_000 {
-            let n = (rng.next() >> (rng.next() % 64)) as i64;
+            let n = (rng.next_u64() >> (rng.next_u64() % 64)) as i64;
             let mut s = Vec::new();
             push_i64(&mut s, n);
             assert_eq!(s, n.to_string().as_bytes());
