@@ -15,7 +15,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source bench/lib.sh
 need_valgrind bench/instructions.sh
-bin=$(bench_binary bugnav-study ticks)
+bin=$(bench_binary bugnav-study ticks) && [ -n "$bin" ] || { echo "bench/instructions.sh: the benchmark did not build" >&2; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "== simulation only: wf, 300 s episodes, no noise (callgrind)"

@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source bench/lib.sh
 need_valgrind bench/ring_instructions.sh
-bin=$(bench_binary bugnav-study ring)
+bin=$(bench_binary bugnav-study ring) && [ -n "$bin" ] || { echo "bench/ring_instructions.sh: the benchmark did not build" >&2; exit 1; }
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 scans=$(valgrind --tool=callgrind --callgrind-out-file="$out" \

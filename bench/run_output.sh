@@ -15,7 +15,7 @@ bin=${BUGNAV_BIN:-}
 for l in sys.stdin:
     m = json.loads(l)
     if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "bugnav" and m.get("executable"):
-        print(m["executable"])')
+        print(m["executable"])') || true
 [ -x "$bin" ] || { echo "bench/run_output.sh: the release build failed" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -56,8 +56,9 @@ pub struct RunArgs {
     #[arg(long, value_name = "NAME", value_parser = parse_algo, required_unless_present = "from")]
     algo: Option<&'static AlgorithmInfo>,
     /// Re-run one episode of a results folder (from `bugnav sweep`) with its exact seeds
-    /// and parameters; needs --episode. Writes its trajectory and picture, and checks that
-    /// its summary equals the folder's row.
+    /// and parameters; needs --episode. Writes what a run writes (the trajectory with its
+    /// ray columns unless --no-rays, replay.html, run.svg, the GIF of --gif) and checks
+    /// that its summary equals the folder's row.
     #[arg(long, value_name = "DIR", requires = "episode", conflicts_with_all = ["map", "algo"])]
     from: Option<PathBuf>,
     /// The episode id (the `episode` column of runs.csv), with --from.
@@ -146,8 +147,8 @@ struct Summary<'a> {
     false_negative: f64,
     final_distance_m: f64,
     min_distance_m: f64,
-    /// The other noise levels, where a caller set them (the Python package's `run`);
-    /// `bugnav run` sets none, and writes no such field.
+    /// The other noise levels (`--noise`, or the Python package's `noise`), where any is
+    /// set; none, and no such field, otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     noise: Option<&'a serde_json::Map<String, serde_json::Value>>,
 }
@@ -211,8 +212,8 @@ impl RunSpec<'_> {
     }
 
     /// The seed of the run's noise streams, derived from the run's (they draw only where
-    /// a noise level is set: `bugnav run` sets none but the recognition failures, which
-    /// the controller draws from its own stream).
+    /// a noise level is set; the recognition failures are drawn by the controller, from
+    /// its own stream).
     pub fn noise_seed(&self) -> u64 {
         derive(self.seed, Purpose::Noise, &[])
     }

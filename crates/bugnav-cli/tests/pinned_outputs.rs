@@ -14,8 +14,9 @@
 //! arc tangent and power come from the `libm` crate instead of the platform's maths
 //! library, so that the browser's WebAssembly build computes the same episodes bit for
 //! bit (docs/web.md, "The same episode"). That moves some poses in their last bits; no outcome or
-//! tick count of the smoke study changed, and the paper's five experiments on five map
-//! sets gave the same published tables to the printed digit.
+//! tick count of the smoke study changed; of the paper's five experiments on five map
+//! sets, 164 of 50 125 outcomes changed and no success rate by more than 1.0 point (the
+//! README's tables were re-run).
 
 mod common;
 

@@ -117,9 +117,9 @@ fn close(a: f64, b: f64, m: f64) -> bool {
 /// the geometric angle of the layout is 60.2 degrees).
 #[cfg_attr(not(test), allow(dead_code))] // kept as the source of the two below
 const BETA: f64 = core::f64::consts::FRAC_PI_3;
-/// `libm::cos(BETA)` and `libm::sin(BETA)`, folded: the step needs them every tick
-/// (a test checks the bits).
+/// `libm::cos(BETA)`, folded: the step needs it every tick (a test checks the bits).
 const COS_BETA: f64 = 0.4999999999999999;
+/// `libm::sin(BETA)`, folded likewise.
 const SIN_BETA: f64 = 0.8660254037844387;
 /// "Front lost": the front ray reads more than this (i.e. out of range), m.
 const FRONT_LOST: f64 = 2.0;

@@ -400,7 +400,8 @@ pub fn inflate_brute(grid: &Grid, radius: f64) -> Grid {
     if k <= 0 {
         return grid.clone();
     }
-    let r2 = (radius / grid.resolution).powi(2);
+    let r = radius / grid.resolution;
+    let r2 = r * r;
     let mut out = grid.clone();
     for j in 0..grid.height {
         for i in 0..grid.width {

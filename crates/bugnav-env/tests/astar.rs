@@ -96,7 +96,8 @@ fn empty_map_gives_the_straight_line_up_to_the_grid() {
     // In general within the 8-connected detour (at most 8.24 %) and one cell.
     for (x, y) in [(9.0, 2.0), (3.3, 7.7), (9.9, 9.1), (0.2, 5.0)] {
         let d = path_between(&g, at(0.05, 0.05), at(x, y), &opts).unwrap();
-        let e = ((x - 0.05f64).powi(2) + (y - 0.05f64).powi(2)).sqrt();
+        let (dx, dy) = (x - 0.05f64, y - 0.05f64);
+        let e = (dx * dx + dy * dy).sqrt();
         assert!(
             d >= e - 0.15 && d <= e * 1.0824 + 0.15,
             "({x}, {y}): A* {d} vs straight {e}"

@@ -97,16 +97,6 @@ impl RayLanes<'_> {
         self.ox.is_empty()
     }
 
-    /// The rays `r` of the run.
-    pub fn slice(&self, r: std::ops::Range<usize>) -> RayLanes<'_> {
-        RayLanes {
-            ox: &self.ox[r.clone()],
-            oy: &self.oy[r.clone()],
-            dx: &self.dx[r.clone()],
-            dy: &self.dy[r],
-        }
-    }
-
     /// Ray `j` of the run.
     pub fn ray(&self, j: usize) -> Ray {
         Ray {

@@ -318,7 +318,7 @@ impl Obstacle {
                 let (qa, qb, qc) = (
                     dir.norm2(),
                     2.0 * m.dot(dir),
-                    m.norm2() - self.d_ref.powi(2),
+                    m.norm2() - self.d_ref * self.d_ref,
                 );
                 let disc = qb * qb - 4.0 * qa * qc;
                 if disc >= 0.0 && qa > 0.0 {

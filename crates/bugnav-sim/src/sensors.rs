@@ -67,9 +67,9 @@ impl RangeSensors {
     ///   (with [`CULL_MARGIN`] to spare for rounding), where a reading is out of range
     ///   anyway;
     /// - the rays are radial, so a wall can meet only the rays within the angle it covers
-    ///   as seen from the robot's centre ([`coarse_atan2`], within its error): the
-    ///   wedge's rays are cast in runs against it ([`ray_segment_lanes`], SIMD over the
-    ///   rays), and the four single rays (ahead, the sides, behind) together.
+    ///   as seen from the robot's centre ([`coarse_atan2`], within its error): only those
+    ///   are cast against it, each as [`ray_segment`] casts it (so the reference's bits),
+    ///   and a wall very near the centre against all 24.
     ///
     /// ```
     /// use bugnav_sim::{Map, World, sensors::RangeSensors, robot::Pose, world::QueryScratch};
@@ -82,6 +82,8 @@ impl RangeSensors {
     pub fn scan(&self, world: &World, pose: &Pose, scratch: &mut QueryScratch) -> Scan {
         use std::f64::consts::{PI, TAU};
         let l = self.lanes(pose);
+        // Ray 0 points straight ahead: its direction is the heading's (cos, sin).
+        let heading = reference_heading(pose.heading, (l.dy[0], l.dx[0]));
         // Every ray lies within `reach` of the centre: the square around it bounds them.
         let p = pose.position;
         let reach = self.radius + self.max_range + CULL_MARGIN;
@@ -118,7 +120,7 @@ impl RangeSensors {
                 } else {
                     to - from + TAU
                 };
-                let rel = from - pose.heading;
+                let rel = from - heading;
                 let rel = rel - TAU * floor_i64((rel + PI) / TAU) as f64;
                 let first = rel - COARSE_ATAN2_ERROR;
                 arc_rays(first, first + span + 2.0 * COARSE_ATAN2_ERROR)
@@ -158,12 +160,13 @@ impl RangeSensors {
     }
 }
 
-/// What the wedge scan's box of rays is widened by before culling walls with it, m: far
-/// more than the rounding of the rays' end points (about 1e-15 m).
+/// What the wedge scan's reach is widened by before culling walls with it, m: far more
+/// than the rounding of the rays' end points (about 1e-15 m).
 const CULL_MARGIN: f64 = 1e-6;
 
-/// Walls nearer the robot's centre than this are cast against all 24 rays, m: the arc
-/// a nearer wall covers can come within the [`coarse_atan2`] error of half a turn.
+/// Walls nearer the robot's centre than this are cast against all 24 rays, m: a nearer
+/// wall can cover nearly half a turn, where the approximate angles of its ends could
+/// put the arc on the wrong side.
 const CAST_ALL_WITHIN: f64 = 0.25;
 
 /// How much farther than the rays reach the wedge scan's cached walls go, m: the cache
@@ -277,10 +280,22 @@ fn reading(t: f64, max_range: f64) -> Range {
 }
 
 /// `floor(x)` as an integer, without the library call that `f64::floor` is on baseline
-/// x86-64 (no SSE4.1): exact for `|x| < 2^53`.
+/// x86-64 (no SSE4.1): exact for `|x| < 2^53`; beyond the integers' range it saturates
+/// (and wraps at the very bottom rather than panic: only choosing rays reads it).
 fn floor_i64(x: f64) -> i64 {
     let t = x as i64;
-    if (t as f64) > x { t - 1 } else { t }
+    if (t as f64) > x { t.wrapping_sub(1) } else { t }
+}
+
+/// The direction of a heading whose sine and cosine are `s` and `c`, rad in (-pi, pi]:
+/// the heading itself when it is already there, else its angle recovered from them (for
+/// choosing rays, a heading of, say, 1e15 rad must not lose its fraction to rounding).
+fn reference_heading(heading: f64, (s, c): (f64, f64)) -> f64 {
+    if heading.abs() <= std::f64::consts::PI {
+        heading
+    } else {
+        libm::atan2(s, c)
+    }
 }
 
 /// Which range sensor a robot carries (docs/survey.md, "The two sensors").
@@ -453,6 +468,7 @@ impl RingSensors {
     ) {
         let n = self.dirs.len();
         let (c, s) = (libm::cos(pose.heading), libm::sin(pose.heading));
+        let heading = reference_heading(pose.heading, (s, c));
         let reach = self.radius + self.max_range;
         world.query_near(pose.position, reach, scratch);
         let p = pose.position;
@@ -496,12 +512,7 @@ impl RingSensors {
                 let (a, b) = (seg.a - p, seg.b - p);
                 let (aa, ab) = (coarse_atan2(a.y, a.x), coarse_atan2(b.y, b.x));
                 let span = bugnav_core::geometry::wrap_angle(ab - aa);
-                Self::arc(
-                    n,
-                    if span >= 0.0 { aa } else { ab },
-                    span.abs(),
-                    pose.heading,
-                )
+                Self::arc(n, if span >= 0.0 { aa } else { ab }, span.abs(), heading)
             };
             if count > 2 * edge && world.solid_side(i as usize).faces_away(seg, p) {
                 backs.push((i, lo, count));
@@ -546,12 +557,7 @@ impl RingSensors {
                 (0, n)
             } else {
                 let half = libm::asin(circle.radius / dist);
-                Self::arc(
-                    n,
-                    coarse_atan2(rel.y, rel.x) - half,
-                    2.0 * half,
-                    pose.heading,
-                )
+                Self::arc(n, coarse_atan2(rel.y, rel.x) - half, 2.0 * half, heading)
             };
             for r in runs(lo, count, n) {
                 let run = lanes(r.clone());

@@ -76,14 +76,16 @@ fn episodes(worlds: &[World], algo: &AlgorithmInfo, wrap: bool) -> u64 {
     black_box(ticks)
 }
 
+// Two functions with different bodies (the tag), so that the optimiser cannot merge
+// them into one name that callgrind would report for both.
 #[inline(never)]
 fn sim_g(worlds: &[World]) -> u64 {
-    episodes(worlds, wf(), false)
+    black_box(1) * episodes(worlds, wf(), false)
 }
 
 #[inline(never)]
 fn sim_generated(worlds: &[World]) -> u64 {
-    episodes(worlds, wf(), false)
+    black_box(1) * episodes(worlds, wf(), false) + black_box(0)
 }
 
 fn wf() -> &'static AlgorithmInfo {

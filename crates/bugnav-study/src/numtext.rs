@@ -283,7 +283,7 @@ mod tests {
     }
 
     /// Random bit patterns (every exponent, subnormals, both zeros, NaNs) and values as
-    /// trajectories hold them (|x| < 1000, 1 to 17 significant digits): 1.2 million in all.
+    /// trajectories hold them (|x| < 1000, 1 to 17 significant digits): 1.6 million in all.
     #[test]
     fn a_million_values_read_as_display_writes_them() {
         let mut rng = Pcg32::new(0x5eed);

@@ -112,3 +112,44 @@ fn where_rays_meet_corners_exactly_the_culled_scan_is_the_brute_force_scan() {
     }
     assert!(scans > 10_000, "only {scans} scans");
 }
+
+#[test]
+fn headings_of_many_turns_are_scanned_as_their_direction() {
+    use bugnav_sim::sensors::RingSensors;
+    let sensors = RangeSensors::footbot(BODY_RADIUS);
+    let mut ring = RingSensors::new(120, BODY_RADIUS);
+    let (mut fast, mut brute) = (Vec::new(), Vec::new());
+    let world = world(4);
+    let mut rng = Pcg32::new(9);
+    let mut scratch = QueryScratch::default();
+    let mut scans = 0;
+    while scans < 2_000 {
+        let p = Vec2::new(-7.0 + 14.0 * rng.next_f64(), -7.0 + 14.0 * rng.next_f64());
+        if world.clearance(p) <= BODY_RADIUS || world.inside_wall(p) {
+            continue;
+        }
+        let turns = [1e3, -4e7, 3e12, -1e15, 6e18, 1e300][scans % 6];
+        let pose = Pose {
+            position: p,
+            heading: turns * (1.0 + rng.next_f64()),
+        };
+        assert_eq!(
+            sensors.scan(&world, &pose, &mut scratch),
+            sensors.scan_brute(&world, &pose),
+            "{pose:?}"
+        );
+        ring.scan(&world, &pose, &mut scratch, &mut fast);
+        ring.scan_brute(&world, &pose, &mut brute);
+        assert_eq!(fast, brute, "ring, {pose:?}");
+        scans += 1;
+    }
+    // Not a number: no panic, and nothing seen, as by brute force.
+    let pose = Pose {
+        position: Vec2::new(0.0, 0.0),
+        heading: f64::INFINITY,
+    };
+    assert_eq!(
+        sensors.scan(&world, &pose, &mut scratch),
+        sensors.scan_brute(&world, &pose)
+    );
+}
