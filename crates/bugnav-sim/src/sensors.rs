@@ -62,10 +62,9 @@ impl RangeSensors {
     /// - the walls near the robot come from the grid once every few ticks: the query
     ///   takes the walls within [`SCAN_CACHE_SLACK`] more than the rays' reach, and
     ///   serves while the robot stays within that slack of where it was made;
-    /// - of those, a wall whose bounding box misses the square around the rays' reach, or
-    ///   that lies beyond their reach, is skipped: it could be hit only beyond the range
-    ///   (with [`CULL_MARGIN`] to spare for rounding), where a reading is out of range
-    ///   anyway;
+    /// - of those, a wall beyond the rays' reach is skipped: it could be hit only beyond
+    ///   the range (with [`CULL_MARGIN`] to spare for rounding), where a reading is out
+    ///   of range anyway;
     /// - the rays are radial, so a wall can meet only the rays within the angle it covers
     ///   as seen from the robot's centre ([`coarse_atan2`], within its error): only those
     ///   are cast against it, each as [`ray_segment`] casts it (so the reference's bits),
@@ -84,25 +83,20 @@ impl RangeSensors {
         let l = self.lanes(pose);
         // Ray 0 points straight ahead: its direction is the heading's (cos, sin).
         let heading = reference_heading(pose.heading, (l.dy[0], l.dx[0]));
-        // Every ray lies within `reach` of the centre: the square around it bounds them.
+        // Every ray lies within `reach` of the centre.
         let p = pose.position;
         let reach = self.radius + self.max_range + CULL_MARGIN;
-        let (lo, hi) = (p - Vec2::new(reach, reach), p + Vec2::new(reach, reach));
         let candidates = world.query_near_cached(p, reach, SCAN_CACHE_SLACK, scratch);
         let mut best = [f64::INFINITY; NUM_RAYS];
         let rays = l.as_lanes();
         let segments = world.segments();
         for &i in candidates {
-            let (a, b) = world.segment_box(i as usize);
-            if a.x > hi.x || b.x < lo.x || a.y > hi.y || b.y < lo.y {
-                continue;
-            }
             let seg = &segments[i as usize];
-            let near = seg.distance(p);
-            if near > reach {
+            let near2 = world.distance2(i as usize, p);
+            if near2 > reach * reach {
                 continue;
             }
-            let mut rays_to_cast = if near <= CAST_ALL_WITHIN {
+            let mut rays_to_cast = if near2 <= CAST_ALL_WITHIN * CAST_ALL_WITHIN {
                 ALL_RAYS
             } else {
                 // The arc from one end to the other that is under half a turn, on the side

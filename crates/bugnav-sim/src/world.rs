@@ -99,8 +99,8 @@ pub struct World {
     /// Tells worlds apart for [`QueryScratch`]'s cache (a clone keeps it: same walls).
     id: u64,
     segments: Vec<Segment>,
-    /// Each segment's bounding box (lowest, highest corner), for culling.
-    boxes: Vec<(Vec2, Vec2)>,
+    /// Each segment's `1 / |b - a|^2` (0 for a point), for culling by distance.
+    inv_len2: Vec<f64>,
     /// Which side of each segment (from `a` to `b`) is solid.
     solid: Vec<Solid>,
     circles: Vec<Circle>,
@@ -187,20 +187,18 @@ impl World {
         let total_len: f64 = segments.iter().map(|s| (s.b - s.a).norm()).sum();
         let shape = grid_shape(lo, hi, total_len);
         let (cell, origin, cols, rows) = shape.unwrap_or((f64::INFINITY, Vec2::ZERO, 1, 1));
-        let boxes = segments
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let inv_len2 = segments
             .iter()
             .map(|s| {
-                (
-                    Vec2::new(s.a.x.min(s.b.x), s.a.y.min(s.b.y)),
-                    Vec2::new(s.a.x.max(s.b.x), s.a.y.max(s.b.y)),
-                )
+                let l2 = (s.b - s.a).norm2();
+                if l2 > 0.0 { 1.0 / l2 } else { 0.0 }
             })
             .collect();
-        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         let mut w = World {
             id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             segments,
-            boxes,
+            inv_len2,
             solid,
             circles,
             origin,
@@ -267,9 +265,16 @@ impl World {
         &self.segments
     }
 
-    /// The bounding box of segment `i`: its lowest and highest corner.
-    pub fn segment_box(&self, i: usize) -> (Vec2, Vec2) {
-        self.boxes[i]
+    /// The squared distance from `p` to segment `i`, for culling: [`Segment::distance`]
+    /// squared to within rounding, without its division and square root.
+    pub fn distance2(&self, i: usize, p: Vec2) -> f64 {
+        let s = &self.segments[i];
+        let e = s.b - s.a;
+        // `max` then `min` rather than `clamp`, which keeps a NaN and costs more in the
+        // scan's inner loop (bench/instructions.sh); a NaN here only culls less.
+        #[allow(clippy::manual_clamp)]
+        let u = ((p - s.a).dot(e) * self.inv_len2[i]).max(0.0).min(1.0);
+        (p - (s.a + e * u)).norm2()
     }
 
     /// Which side of segment `i` (seen from its `a` towards its `b`) is solid: a box's
