@@ -18,9 +18,9 @@ timeout 120 chromium "${flags[@]}" --window-size=1000,900 --virtual-time-budget=
 python3 - "$work" <<'PY'
 import json, os, re, sys
 work = sys.argv[1]
-log = open(f"{work}/console.log", errors="replace").read()
-errors = [l for l in log.splitlines() if "CONSOLE" in l and ("ERROR" in l or "Uncaught" in l)]
-assert not errors, "console errors:\n" + "\n".join(errors)
+sys.path.insert(0, ".ci")
+import browser_checks
+browser_checks.no_console_errors(work)
 summary = json.load(open(f"{work}/run/summary.json"))
 def state(name):
     dom = open(f"{work}/{name}", errors="replace").read()
@@ -38,6 +38,6 @@ assert f'max="{summary["ticks"]}"' in slider, slider
 assert r1 != r0, "the robot did not move"
 assert summary["outcome"] in hud and f'tick {summary["ticks"]} / {summary["ticks"]}' in hud, hud
 shot = f"{work}/shot.png"
-assert os.path.exists(shot) and os.path.getsize(shot) > 10_000, "no screenshot, or a blank one"
+browser_checks.screenshot(shot, 10_000, "no screenshot, or a blank one")
 print(f"chromium: replay.html plays to tick {f1} ({summary['outcome']}); the robot moved from {r0} to {r1}; screenshot {os.path.getsize(shot)} bytes")
 PY

@@ -15,9 +15,9 @@ timeout 120 chromium "${flags[@]}" --virtual-time-budget=2000 --dump-dom "$page"
 python3 - "$work" <<'PY'
 import re, sys, os
 work = sys.argv[1]
-log = open(f"{work}/console.log", errors="replace").read()
-errors = [l for l in log.splitlines() if "CONSOLE" in l and ("ERROR" in l or "Uncaught" in l)]
-assert not errors, "console errors:\n" + "\n".join(errors)
+sys.path.insert(0, ".ci")
+import browser_checks
+browser_checks.no_console_errors(work)
 dom = open(f"{work}/dom.html", errors="replace").read()
 figures = re.findall(r"<figure\b.*?</figure>", dom, re.S)
 assert len(figures) >= 4, f"only {len(figures)} figures in the rendered page"
@@ -27,7 +27,7 @@ for k, f in enumerate(figures):
     shapes = len(re.findall(r"<(rect|path|circle|polyline|polygon|line)\b", svg.group(0)))
     assert shapes > 5, f"figure {k} is an empty svg ({shapes} shapes)"
 shot = f"{work}/shot.png"
-assert os.path.exists(shot) and os.path.getsize(shot) > 10_000, "no screenshot"
+browser_checks.screenshot(shot, 10_000, "no screenshot")
 tables = len(re.findall(r"<table\b", dom))
 print(f"chromium: the report loads with no console errors; {len(figures)} figures, each a non-empty SVG; {tables} tables; screenshot {os.path.getsize(shot)} bytes")
 PY

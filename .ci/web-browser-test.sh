@@ -25,9 +25,9 @@ timeout 120 chromium "${flags[@]}" --window-size=1150,820 --virtual-time-budget=
 python3 - "$work" <<'PY'
 import html, json, os, re, struct, sys
 work = sys.argv[1]
-log = open(f"{work}/console.log", errors="replace").read()
-errors = [l for l in log.splitlines() if "CONSOLE" in l and ("ERROR" in l or "Uncaught" in l)]
-assert not errors, "console errors:\n" + "\n".join(errors)
+sys.path.insert(0, ".ci")
+import browser_checks
+browser_checks.no_console_errors(work)
 size = os.path.getsize(f"{work}/web/index.html")
 assert size < 1.5e6, f"the page is {size} bytes"
 def same_episode(name):
@@ -57,7 +57,7 @@ ms = re.search(r'data-draw-ms="([0-9.]+)"', six)
 assert ms, "the six-robot page did not draw"
 ms = float(ms.group(1))  # a figure to print, not a timed check (it depends on the machine's load)
 shot = f"{work}/shot.png"
-assert os.path.exists(shot) and os.path.getsize(shot) > 20_000, "no screenshot, or a blank one"
+browser_checks.screenshot(shot, 20_000, "no screenshot, or a blank one")
 print(f"chromium: the browser's alg2 in reversal.toml is bugnav run's, every pose bit for bit: "
       f"{web['outcome']} at tick {web['ticks']} ({web['hits']} hits, {web['leaves']} leaves, {web['reversals']} reversal), "
       f"and with noise {noisy['outcome']} at tick {noisy['ticks']} ({noisy['hits']} hits, {noisy['leaves']} leaves); "

@@ -461,7 +461,7 @@ impl RingSensors {
         out: &mut Vec<Range>,
     ) {
         let n = self.dirs.len();
-        let (c, s) = (libm::cos(pose.heading), libm::sin(pose.heading));
+        let (s, c) = libm::sincos(pose.heading);
         let heading = reference_heading(pose.heading, (s, c));
         let reach = self.radius + self.max_range;
         world.query_near(pose.position, reach, scratch);
@@ -588,7 +588,8 @@ impl RingSensors {
 
     /// The reference for [`RingSensors::scan`]: every ray against every wall.
     pub fn scan_brute(&self, world: &World, pose: &Pose, out: &mut Vec<Range>) {
-        let cs = (libm::cos(pose.heading), libm::sin(pose.heading));
+        let (s, c) = libm::sincos(pose.heading);
+        let cs = (c, s);
         out.clear();
         out.extend((0..self.dirs.len()).map(|j| {
             reading(
