@@ -292,8 +292,9 @@ fn episode<C: Controller + ?Sized>(
         }
         odo.update(prev_cmd, pose.heading, &mut noise, dt);
         let rel = target - odo.position;
-        // One sine and cosine of the heading for both turns into the robot's frame.
-        let (sin_h, cos_h) = libm::sincos(-pose.heading);
+        // One sine and cosine of the heading for both turns into the robot's frame (the
+        // scan's and the motion's, through the memo).
+        let (sin_h, cos_h) = scratch.trig.sincos_of_negative(pose.heading);
         let local = rel.rotated_sc(sin_h, cos_h);
         let scan = match ring_sensors.as_mut() {
             None => noise.scan(sensors.scan(world, &pose, &mut scratch), sensors.max_range),
@@ -307,6 +308,7 @@ fn episode<C: Controller + ?Sized>(
         // The beacon (IBug's signal) is measured from the true pose: odometry never
         // reaches it; the distance error of this tick does, as it does the range.
         let true_local = (target - pose.position).rotated_sc(sin_h, cos_h);
+        let target_bearing = libm::atan2(local.y, local.x);
         let obs = Observation {
             tick,
             scan,
@@ -316,11 +318,19 @@ fn episode<C: Controller + ?Sized>(
             target: TargetReading {
                 rel,
                 range: rel.norm() + distance_error,
-                bearing: libm::atan2(local.y, local.x),
+                bearing: target_bearing,
             },
             beacon: BeaconReading {
                 intensity: BeaconReading::intensity_at(distance + distance_error),
-                bearing: libm::atan2(true_local.y, true_local.x),
+                // Where the estimate is the true position, it is the target's own
+                // bearing (the same bits: a signed zero would change atan2's answer).
+                bearing: if (true_local.x.to_bits(), true_local.y.to_bits())
+                    == (local.x.to_bits(), local.y.to_bits())
+                {
+                    target_bearing
+                } else {
+                    libm::atan2(true_local.y, true_local.x)
+                },
             },
         };
         let cmd = controller.step(&obs);

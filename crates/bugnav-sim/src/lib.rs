@@ -13,7 +13,8 @@
 //! - [`world`]: a map compiled into segments with the grid;
 //! - [`robot`], [`sensors`], [`odometry`]: the robot's body, range ring and dead reckoning;
 //! - [`episode`]: the control loop of one run;
-//! - [`registry`]: the behaviours known by name; [`seeds`]: seed derivation.
+//! - [`registry`]: the behaviours known by name; [`seeds`]: seed derivation;
+//! - [`trig`]: the heading's sine and cosine, once a tick.
 //!
 //! It deliberately knows nothing of statistics, studies or pictures.
 //!
@@ -37,6 +38,7 @@ pub mod registry;
 pub mod robot;
 pub mod seeds;
 pub mod sensors;
+pub mod trig;
 pub mod world;
 
 pub use map::{Map, MapError};

@@ -6,6 +6,7 @@ use bugnav_core::geometry::wrap_angle;
 
 use crate::geometry::{Vec2, sweep_disc_circle, sweep_disc_segment};
 use crate::map::FOOTBOT_RADIUS;
+use crate::trig::TrigMemo;
 use crate::world::{QueryScratch, World};
 
 /// FootBot wheel radius, m.
@@ -59,7 +60,18 @@ pub struct Motion {
 
 /// The displacement of an exact unicycle arc: speed `v` (m/s), turn rate `w` (rad/s),
 /// for `dt` seconds from heading `psi`.
+///
+/// ```
+/// use bugnav_sim::robot::arc_displacement;
+/// let d = arc_displacement(0.0, 1.0, 0.0, 2.0); // straight ahead
+/// assert!((d.x - 2.0).abs() < 1e-12 && d.y.abs() < 1e-12);
+/// ```
 pub fn arc_displacement(psi: f64, v: f64, w: f64, dt: f64) -> Vec2 {
+    arc_displacement_with(psi, v, w, dt, &mut TrigMemo::default())
+}
+
+/// [`arc_displacement`], its sines and cosines through `trig` (the same bits).
+fn arc_displacement_with(psi: f64, v: f64, w: f64, dt: f64, trig: &mut TrigMemo) -> Vec2 {
     if (w * dt).abs() < 1e-9 {
         // Second-order expansion, exact to rounding for tiny turns.
         let mid = psi + 0.5 * w * dt;
@@ -67,8 +79,9 @@ pub fn arc_displacement(psi: f64, v: f64, w: f64, dt: f64) -> Vec2 {
     }
     let r = v / w;
     let psi1 = psi + w * dt;
-    // `sincos` gives `sin`'s and `cos`'s bits from one argument reduction.
-    let ((s0, c0), (s1, c1)) = (libm::sincos(psi), libm::sincos(psi1));
+    // `sincos` gives `sin`'s and `cos`'s bits from one argument reduction; `psi` is
+    // usually this tick's heading, whose the scan took, and `psi1` the next tick's.
+    let ((s0, c0), (s1, c1)) = (trig.sincos(psi), trig.sincos(psi1));
     Vec2::new(r * (s1 - s0), r * (c0 - c1))
 }
 
@@ -91,7 +104,7 @@ impl RobotParams {
         let v = cmd.v * self.twist_unit;
         let w = cmd.w * self.twist_unit;
         let heading = wrap_angle(pose.heading + w * dt);
-        let mut delta = arc_displacement(pose.heading, v, w, dt);
+        let mut delta = arc_displacement_with(pose.heading, v, w, dt, &mut scratch.trig);
         let start = pose.position;
         let mut p = start;
         let mut blocked = false;
@@ -100,7 +113,13 @@ impl RobotParams {
             world.query_near(p, delta.norm() + r + 1e-3, scratch);
             for _ in 0..3 {
                 let mut hit: Option<(f64, Vec2)> = None;
+                // A wall farther than the motion plus the body cannot be touched: skipped
+                // by a squared distance (no division or root), with room for rounding.
+                let far = (delta.norm() + r) * (1.0 + 1e-9) + 1e-9;
                 for &i in &scratch.candidates {
+                    if world.distance2(i as usize, p) > far * far {
+                        continue;
+                    }
                     if let Some(h) = sweep_disc_segment(p, delta, r, &world.segments()[i as usize])
                         && hit.is_none_or(|b| h.0 < b.0)
                     {
@@ -135,14 +154,14 @@ impl RobotParams {
                 }
             }
             // The guarantee: never accept an overlapping pose.
-            let ok = scratch
-                .candidates
+            let clear = self.radius * (1.0 + 1e-9) + 1e-9;
+            let ok = scratch.candidates.iter().all(|&i| {
+                world.distance2(i as usize, p) > clear * clear
+                    || world.segments()[i as usize].distance(p) >= self.radius
+            }) && world
+                .circles()
                 .iter()
-                .all(|&i| world.segments()[i as usize].distance(p) >= self.radius)
-                && world
-                    .circles()
-                    .iter()
-                    .all(|c| (p - c.center).norm() >= self.radius + c.radius);
+                .all(|c| (p - c.center).norm() >= self.radius + c.radius);
             if !ok {
                 p = start;
                 blocked = true;

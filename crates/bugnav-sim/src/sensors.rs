@@ -45,8 +45,7 @@ impl RangeSensors {
     /// The 24 rays from `pose`, as lanes: the heading's sine and cosine are taken once
     /// (`sincos` gives `sin`'s and `cos`'s bits), and each direction is
     /// [`Vec2::rotated`]'s arithmetic on them (so [`Self::ray`]'s bits).
-    fn lanes(&self, pose: &Pose) -> WedgeLanes {
-        let (s, c) = libm::sincos(pose.heading);
+    fn lanes(&self, pose: &Pose, (s, c): (f64, f64)) -> WedgeLanes {
         let mut l = WedgeLanes::default();
         for (i, d) in self.dirs.iter().enumerate() {
             let dir = d.rotated_sc(s, c);
@@ -80,7 +79,7 @@ impl RangeSensors {
     /// ```
     pub fn scan(&self, world: &World, pose: &Pose, scratch: &mut QueryScratch) -> Scan {
         use std::f64::consts::{PI, TAU};
-        let l = self.lanes(pose);
+        let l = self.lanes(pose, scratch.trig.sincos(pose.heading));
         // Ray 0 points straight ahead: its direction is the heading's (cos, sin).
         let heading = reference_heading(pose.heading, (l.dy[0], l.dx[0]));
         // Every ray lies within `reach` of the centre.
@@ -128,6 +127,10 @@ impl RangeSensors {
             }
         }
         for c in world.circles() {
+            // As a wall: beyond reach it could be hit only out of range.
+            if (c.center - p).norm2() > (reach + c.radius) * (reach + c.radius) {
+                continue;
+            }
             for (j, b) in best.iter_mut().enumerate() {
                 if let Some(t) = ray_circle(&rays.ray(j), c) {
                     *b = b.min(t);
@@ -461,7 +464,7 @@ impl RingSensors {
         out: &mut Vec<Range>,
     ) {
         let n = self.dirs.len();
-        let (s, c) = libm::sincos(pose.heading);
+        let (s, c) = scratch.trig.sincos(pose.heading);
         let heading = reference_heading(pose.heading, (s, c));
         let reach = self.radius + self.max_range;
         world.query_near(pose.position, reach, scratch);

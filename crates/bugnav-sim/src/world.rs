@@ -129,6 +129,9 @@ pub struct QueryScratch {
     /// the slack it was made for.
     cached_for: Option<(u64, Vec2, f64, f64)>,
     cached: Vec<u32>,
+    /// The heading's sine and cosine, shared by a tick's scan, frame and motion
+    /// ([`crate::trig`]).
+    pub trig: crate::trig::TrigMemo,
 }
 
 impl World {
@@ -289,14 +292,12 @@ impl World {
     }
 
     fn cell_of(&self, p: Vec2) -> (usize, usize) {
-        let c = ((p.x - self.origin.x) * self.inv_cell).floor();
-        let r = ((p.y - self.origin.y) * self.inv_cell).floor();
+        let c = (p.x - self.origin.x) * self.inv_cell;
+        let r = (p.y - self.origin.y) * self.inv_cell;
+        // The cell's floor: truncation is the floor from 0 up, and below 0 (or NaN) the
+        // first cell; `f64::floor` would be a library call on baseline x86-64.
         let clamp = |x: f64, n: usize| {
-            if x.is_nan() || x < 0.0 {
-                0
-            } else {
-                (x as usize).min(n - 1)
-            }
+            if x >= 0.0 { (x as usize).min(n - 1) } else { 0 }
         };
         (clamp(c, self.cols), clamp(r, self.rows))
     }
