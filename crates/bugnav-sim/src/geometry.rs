@@ -147,7 +147,8 @@ pub fn ray_circle(ray: &Ray, c: &Circle) -> Option<f64> {
         return None;
     }
     let disc = b * b - cc;
-    if disc < 0.0 {
+    // Written so that a ray of NaNs (a heading of infinity) misses, as it misses walls.
+    if disc.is_nan() || disc < 0.0 {
         return None;
     }
     Some((-b - disc.sqrt()).max(0.0))
