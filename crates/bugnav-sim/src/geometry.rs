@@ -107,7 +107,7 @@ impl RayLanes<'_> {
 }
 
 /// [`ray_segment`] for every ray of `rays`, keeping each ray's nearest hit in `best`
-/// (`best[j] = best[j].min(t)`). The arithmetic is `ray_segment`'s, operation for
+/// (`best[j]` becomes `t` where that is strictly less). The arithmetic is `ray_segment`'s, operation for
 /// operation, with the misses masked rather than branched on: the same bits, and a
 /// loop the compiler turns into SIMD over rays (a ring scan casts a run of consecutive
 /// rays against each wall).
@@ -134,7 +134,9 @@ pub fn ray_segment_lanes(rays: RayLanes<'_>, seg: &Segment, best: &mut [f64]) {
         // 7 % more instructions per ring scan (bench/ring_instructions.sh).
         #[allow(clippy::manual_range_contains)]
         let hit = denom != 0.0 && t >= 0.0 && u >= 0.0 && u <= 1.0;
-        best[j] = if hit { best[j].min(t) } else { best[j] };
+        // Kept only where strictly nearer (what `min` does on x86-64, written out so
+        // that every target and kernel agrees on a tie of +0 and -0).
+        best[j] = if hit && t < best[j] { t } else { best[j] };
     }
 }
 

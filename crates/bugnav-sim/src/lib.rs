@@ -12,6 +12,7 @@
 //! - [`map`]: the native TOML map format and its validation;
 //! - [`world`]: a map compiled into segments with the grid;
 //! - [`robot`], [`sensors`], [`odometry`]: the robot's body, range ring and dead reckoning;
+//!   [`batch`]: the rays of a scan cast in SIMD batches;
 //! - [`episode`]: the control loop of one run;
 //! - [`registry`]: the behaviours known by name; [`seeds`]: seed derivation;
 //! - [`trig`]: the heading's sine and cosine, once a tick.
@@ -28,6 +29,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod batch;
 pub mod episode;
 pub mod geometry;
 pub mod idealised;

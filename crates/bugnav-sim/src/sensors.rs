@@ -8,7 +8,10 @@ use bugnav_core::sensors::{
 };
 use bugnav_core::{Range, Scan};
 
-use crate::geometry::{Ray, RayLanes, Vec2, ray_circle, ray_segment, ray_segment_lanes};
+#[cfg(target_arch = "x86_64")]
+use crate::batch::AvxCasts;
+use crate::batch::{Casts, Kernel, PortableCasts};
+use crate::geometry::{Ray, RayLanes, Vec2, ray_circle};
 use crate::robot::Pose;
 use crate::world::{QueryScratch, World};
 
@@ -21,6 +24,9 @@ pub struct RangeSensors {
     pub max_range: f64,
     /// Unit ray directions in the body frame.
     dirs: [Vec2; NUM_RAYS],
+    /// The code that casts the rays ([`crate::batch`]): only x86-64 has a choice.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    kernel: Kernel,
 }
 
 impl RangeSensors {
@@ -30,7 +36,14 @@ impl RangeSensors {
             radius,
             max_range: MAX_RANGE,
             dirs: RAY_ANGLES.map(Vec2::from_angle),
+            kernel: Kernel::detect(),
         }
+    }
+
+    /// The same sensors, casting with `kernel` (the same readings, bit for bit; for
+    /// tests and benchmarks).
+    pub fn with_kernel(self, kernel: Kernel) -> Self {
+        RangeSensors { kernel, ..self }
     }
 
     /// The ray `i` for the robot at `pose`.
@@ -66,8 +79,12 @@ impl RangeSensors {
     ///   of range anyway;
     /// - the rays are radial, so a wall can meet only the rays within the angle it covers
     ///   as seen from the robot's centre ([`coarse_atan2`], within its error): only those
-    ///   are cast against it, each as [`ray_segment`] casts it (so the reference's bits),
-    ///   and a wall very near the centre against all 24.
+    ///   are cast against it, and a wall very near the centre against all 24;
+    /// - the casts are the kernel's ([`crate::batch`]), with [`ray_segment`]'s operations
+    ///   (so the reference's bits): the portable one casts the chosen rays one by one;
+    ///   the AVX one casts the groups of four they fall in (the single rays 0-3, then the
+    ///   wedge's five), so it only needs the wedge's rays chosen, and not even those for
+    ///   a wall outside a cone about the wedge (`WedgeCone`, no angle computed).
     ///
     /// ```
     /// use bugnav_sim::{Map, World, sensors::RangeSensors, robot::Pose, world::QueryScratch};
@@ -78,6 +95,28 @@ impl RangeSensors {
     /// assert_eq!(s.scan(&world, &pose, &mut QueryScratch::default()), s.scan_brute(&world, &pose));
     /// ```
     pub fn scan(&self, world: &World, pose: &Pose, scratch: &mut QueryScratch) -> Scan {
+        #[cfg(target_arch = "x86_64")]
+        if !self.kernel.is_portable() {
+            // SAFETY: a kernel other than the portable one is made only where the CPU
+            // has AVX.
+            return unsafe { self.scan_avx(world, pose, scratch) };
+        }
+        self.scan_with::<PortableCasts>(world, pose, scratch)
+    }
+
+    /// [`Self::scan`] compiled with AVX, its casts inlined.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn scan_avx(&self, world: &World, pose: &Pose, scratch: &mut QueryScratch) -> Scan {
+        self.scan_with::<AvxCasts>(world, pose, scratch)
+    }
+
+    /// [`Self::scan`] with the casts of `C`.
+    #[inline(always)]
+    fn scan_with<C: Casts>(&self, world: &World, pose: &Pose, scratch: &mut QueryScratch) -> Scan {
         use std::f64::consts::{PI, TAU};
         let l = self.lanes(pose, scratch.trig.sincos(pose.heading));
         // Ray 0 points straight ahead: its direction is the heading's (cos, sin).
@@ -89,14 +128,19 @@ impl RangeSensors {
         let mut best = [f64::INFINITY; NUM_RAYS];
         let rays = l.as_lanes();
         let segments = world.segments();
+        // The heading's direction and the edges of a cone a little wider than the
+        // wedge's, for the kernels that cast in groups (see `WedgeCone`).
+        let cone = WedgeCone::new(Vec2::new(l.dx[0], l.dy[0]));
         for &i in candidates {
             let seg = &segments[i as usize];
             let near2 = world.distance2(i as usize, p);
             if near2 > reach * reach {
                 continue;
             }
-            let mut rays_to_cast = if near2 <= CAST_ALL_WITHIN * CAST_ALL_WITHIN {
+            let rays_to_cast = if near2 <= CAST_ALL_WITHIN * CAST_ALL_WITHIN {
                 ALL_RAYS
+            } else if C::GROUPS && cone.misses(seg.a - p, seg.b - p) {
+                SINGLE_RAYS
             } else {
                 // The arc from one end to the other that is under half a turn, on the side
                 // the cross product says, relative to the heading, widened by the
@@ -116,15 +160,9 @@ impl RangeSensors {
                 let rel = from - heading;
                 let rel = rel - TAU * floor_i64((rel + PI) / TAU) as f64;
                 let first = rel - COARSE_ATAN2_ERROR;
-                arc_rays(first, first + span + 2.0 * COARSE_ATAN2_ERROR)
+                arc_rays(first, first + span + 2.0 * COARSE_ATAN2_ERROR, C::GROUPS)
             };
-            while rays_to_cast != 0 {
-                let j = rays_to_cast.trailing_zeros() as usize;
-                rays_to_cast &= rays_to_cast - 1;
-                if let Some(t) = ray_segment(&rays.ray(j), seg) {
-                    best[j] = best[j].min(t);
-                }
-            }
+            C::set(rays, seg, rays_to_cast, &mut best);
         }
         for c in world.circles() {
             // As a wall: beyond reach it could be hit only out of range.
@@ -176,11 +214,16 @@ const ALL_RAYS: u32 = (1 << NUM_RAYS) - 1;
 
 /// The rays of the paper's layout that may point into the arc `lo..=hi` of angles
 /// relative to the heading, rad (`lo` in about [-pi, pi), `hi - lo` under a turn), as a
-/// set of ray indices: the four single rays that lie on it (a turn either way included),
-/// and the wedge's rays ([`WEDGE_START`]..) it overlaps with one more at each end,
-/// against rounding.
-fn arc_rays(lo: f64, hi: f64) -> u32 {
+/// set of ray indices: the four single rays that lie on it (a turn either way included;
+/// all four if `groups`, for a kernel that casts them together anyway), and the wedge's
+/// rays ([`WEDGE_START`]..) it overlaps with one more at each end, against rounding.
+fn arc_rays(lo: f64, hi: f64, groups: bool) -> u32 {
     use std::f64::consts::TAU;
+    if groups {
+        // The four single rays are one group of the kernel's: cast it whole, cheaper than
+        // choosing among them.
+        return SINGLE_RAYS | wedge_arc_rays(lo, hi);
+    }
     let mut set = 0;
     for (j, &angle) in RAY_ANGLES[..WEDGE_START].iter().enumerate() {
         // How far round from `lo` the ray points, in [0, 2 pi): on the arc if no farther
@@ -196,6 +239,57 @@ fn arc_rays(lo: f64, hi: f64) -> u32 {
             set |= 1 << j;
         }
     }
+    set | wedge_arc_rays(lo, hi)
+}
+
+/// A cone about the heading, from the robot's centre, a little wider than the wedge:
+/// every wedge ray lies in it (the rays are radial, from the body's surface), so a wall
+/// outside it meets none of them. Outside it is decided by half-planes, with no angle
+/// computed: a wall with both ends beyond one of its two edges (or both behind the
+/// robot) cannot reach it.
+struct WedgeCone {
+    /// The heading's direction.
+    ahead: Vec2,
+    /// The directions of the cone's edges, [`WedgeCone::HALF_ANGLE`] either side.
+    upper: Vec2,
+    lower: Vec2,
+}
+
+impl WedgeCone {
+    /// The cone's half angle, rad: the wedge's 0.52, and 0.02 more (a tenth of the
+    /// angle between two wedge rays, and far more than any rounding).
+    #[cfg(test)]
+    const HALF_ANGLE: f64 = WEDGE_HALF_ANGLE + 0.02;
+    /// Its cosine and sine (a test checks them to within 1e-15).
+    const COS: f64 = 0.8577086813638242;
+    const SIN: f64 = 0.5141359916531132;
+
+    /// The cone about `ahead`, a unit vector.
+    fn new(ahead: Vec2) -> Self {
+        let (c, s) = (Self::COS, Self::SIN);
+        WedgeCone {
+            ahead,
+            upper: Vec2::new(ahead.x * c - ahead.y * s, ahead.y * c + ahead.x * s),
+            lower: Vec2::new(ahead.x * c + ahead.y * s, ahead.y * c - ahead.x * s),
+        }
+    }
+
+    /// True if the wall from `a` to `b` (relative to the robot's centre) lies wholly
+    /// outside the cone.
+    fn misses(&self, a: Vec2, b: Vec2) -> bool {
+        (self.upper.cross(a) > 0.0 && self.upper.cross(b) > 0.0)
+            || (self.lower.cross(a) < 0.0 && self.lower.cross(b) < 0.0)
+            || (self.ahead.dot(a) < 0.0 && self.ahead.dot(b) < 0.0)
+    }
+}
+
+/// The single rays of the paper's layout, as a set of ray indices.
+const SINGLE_RAYS: u32 = (1 << WEDGE_START) - 1;
+
+/// The wedge's rays of [`arc_rays`].
+fn wedge_arc_rays(lo: f64, hi: f64) -> u32 {
+    use std::f64::consts::TAU;
+    let mut set = 0;
     // The wedge lies within +-0.52 rad: it can meet the arc as it is, or a turn lower
     // (`lo` is at least -pi, so a turn higher starts beyond it).
     let step = 2.0 * WEDGE_HALF_ANGLE / (WEDGE_LEN as f64 - 1.0);
@@ -400,6 +494,9 @@ pub struct RingSensors {
     /// Maximum range, m.
     pub max_range: f64,
     dirs: Vec<Vec2>,
+    /// The code that casts the rays ([`crate::batch`]): only x86-64 has a choice.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    kernel: Kernel,
     /// The current scan's rays, as lanes: origins and directions.
     lanes: [Vec<f64>; 4],
     best: Vec<f64>,
@@ -416,11 +513,18 @@ impl RingSensors {
             radius,
             max_range: MAX_RANGE,
             dirs: (0..n).map(|j| Vec2::from_angle(ring_angle(j, n))).collect(),
+            kernel: Kernel::detect(),
             lanes: std::array::from_fn(|_| vec![0.0; n]),
             best: vec![f64::INFINITY; n],
             corner: vec![false; n],
             backs: Vec::new(),
         }
+    }
+
+    /// The same ring, casting with `kernel` (the same readings, bit for bit; for tests
+    /// and benchmarks).
+    pub fn with_kernel(self, kernel: Kernel) -> Self {
+        RingSensors { kernel, ..self }
     }
 
     /// Number of rays.
@@ -457,6 +561,40 @@ impl RingSensors {
     /// assert_eq!(fast, brute);
     /// ```
     pub fn scan(
+        &mut self,
+        world: &World,
+        pose: &Pose,
+        scratch: &mut QueryScratch,
+        out: &mut Vec<Range>,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if !self.kernel.is_portable() {
+            // SAFETY: a kernel other than the portable one is made only where the CPU
+            // has AVX.
+            return unsafe { self.scan_avx(world, pose, scratch, out) };
+        }
+        self.scan_with::<PortableCasts>(world, pose, scratch, out)
+    }
+
+    /// [`Self::scan`] compiled with AVX, its casts inlined.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn scan_avx(
+        &mut self,
+        world: &World,
+        pose: &Pose,
+        scratch: &mut QueryScratch,
+        out: &mut Vec<Range>,
+    ) {
+        self.scan_with::<AvxCasts>(world, pose, scratch, out)
+    }
+
+    /// [`Self::scan`] with the casts of `C`.
+    #[inline(always)]
+    fn scan_with<C: Casts>(
         &mut self,
         world: &World,
         pose: &Pose,
@@ -516,7 +654,7 @@ impl RingSensors {
                 continue;
             }
             for r in runs(lo, count, n) {
-                ray_segment_lanes(lanes(r.clone()), seg, &mut best[r]);
+                C::segment(lanes(r.clone()), seg, &mut best[r]);
             }
             let ends = edge.min(count);
             for r in runs(lo, ends, n)
@@ -536,11 +674,11 @@ impl RingSensors {
                 .into_iter()
                 .chain(runs(wrap(lo + count - edge), edge, n))
             {
-                ray_segment_lanes(lanes(r.clone()), seg, &mut best[r]);
+                C::segment(lanes(r.clone()), seg, &mut best[r]);
             }
             for r in runs(wrap(lo + edge), count - 2 * edge, n) {
                 for j in r.filter(|&j| corner[j]) {
-                    ray_segment_lanes(lanes(j..j + 1), seg, &mut best[j..j + 1]);
+                    C::segment(lanes(j..j + 1), seg, &mut best[j..j + 1]);
                 }
             }
         }
@@ -600,6 +738,29 @@ impl RingSensors {
                 self.max_range,
             )
         }));
+    }
+}
+
+#[cfg(test)]
+mod wedge_cone_tests {
+    use super::WedgeCone;
+
+    #[test]
+    fn the_cone_s_cosine_and_sine_are_its_half_angle_s() {
+        let (s, c) = libm::sincos(WedgeCone::HALF_ANGLE);
+        assert!((WedgeCone::COS - c).abs() < 1e-15 && (WedgeCone::SIN - s).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_wall_across_the_wedge_is_inside_and_one_beside_or_behind_is_not() {
+        let cone = WedgeCone::new(bugnav_core::geometry::Vec2::new(0.0, 1.0)); // facing +y
+        let v = bugnav_core::geometry::Vec2::new;
+        assert!(!cone.misses(v(-1.0, 1.0), v(1.0, 1.0))); // across, ahead
+        assert!(!cone.misses(v(-0.1, 1.0), v(-0.1, 2.0))); // along the heading, inside
+        assert!(!cone.misses(v(-5.0, -0.1), v(5.0, 1.0))); // ends outside, crossing it
+        assert!(cone.misses(v(-1.0, 0.5), v(-1.0, 1.0))); // left of the cone
+        assert!(cone.misses(v(1.0, 0.5), v(1.0, 1.0))); // right of it
+        assert!(cone.misses(v(-1.0, -0.5), v(1.0, -0.5))); // behind
     }
 }
 

@@ -2,11 +2,14 @@
 //! angle), reads exactly what casting every ray against every wall reads: along real
 //! trajectories (the cache serving tick after tick), from poses far apart with one
 //! scratch (the cache refreshed), across worlds with one scratch, and where rays meet
-//! box corners exactly.
+//! box corners exactly. Every cast kernel this CPU runs (`bugnav_sim::batch`: portable
+//! and AVX) is checked, and the kernels' readings are compared bit for bit.
 
 use bugnav_core::rng::Pcg32;
 use bugnav_core::sensors::BODY_RADIUS;
+use bugnav_core::{Range, Scan};
 use bugnav_env::generator::{GeneratorParams, generate};
+use bugnav_sim::batch::Kernel;
 use bugnav_sim::episode::{EpisodeConfig, run_episode};
 use bugnav_sim::geometry::Vec2;
 use bugnav_sim::registry::{ControllerParams, find};
@@ -19,9 +22,48 @@ fn world(seed: u64) -> World {
     World::new(generate(&GeneratorParams::default(), seed).expect("a generated map"))
 }
 
+/// The paper's sensors, once per kernel this CPU runs, the portable one first.
+fn sensors() -> Vec<RangeSensors> {
+    Kernel::available()
+        .map(|k| RangeSensors::footbot(BODY_RADIUS).with_kernel(k))
+        .collect()
+}
+
+/// A scan's readings as bits (out of range as all ones): signed zeros told apart.
+fn bits(scan: &Scan) -> Vec<u64> {
+    scan.rays
+        .iter()
+        .map(|r| match r {
+            Range::Hit(t) => t.to_bits(),
+            Range::OutOfRange => u64::MAX,
+        })
+        .collect()
+}
+
+/// Asserts that every kernel's scan from `pose` is the brute-force scan, and that the
+/// kernels agree bit for bit.
+fn check(
+    sensors: &[RangeSensors],
+    world: &World,
+    pose: &Pose,
+    scratch: &mut QueryScratch,
+    what: &str,
+) {
+    let brute = sensors[0].scan_brute(world, pose);
+    let portable = sensors[0].scan(world, pose, scratch);
+    assert_eq!(portable, brute, "{what}");
+    for s in &sensors[1..] {
+        assert_eq!(
+            bits(&s.scan(world, pose, scratch)),
+            bits(&portable),
+            "{what}, AVX"
+        );
+    }
+}
+
 #[test]
 fn along_real_trajectories_the_culled_scan_is_the_brute_force_scan() {
-    let sensors = RangeSensors::footbot(BODY_RADIUS);
+    let sensors = sensors();
     let mut scans = 0;
     for seed in 0..6 {
         let world = world(seed);
@@ -34,12 +76,8 @@ fn along_real_trajectories_the_culled_scan_is_the_brute_force_scan() {
             let res = run_episode(&world, c.as_mut(), &cfg);
             let mut scratch = QueryScratch::default();
             for s in &res.trajectory {
-                assert_eq!(
-                    sensors.scan(&world, &s.pose, &mut scratch),
-                    sensors.scan_brute(&world, &s.pose),
-                    "{algo} in generated {seed}, tick {}",
-                    s.tick
-                );
+                let what = format!("{algo} in generated {seed}, tick {}", s.tick);
+                check(&sensors, &world, &s.pose, &mut scratch, &what);
                 scans += 1;
             }
         }
@@ -49,7 +87,7 @@ fn along_real_trajectories_the_culled_scan_is_the_brute_force_scan() {
 
 #[test]
 fn from_scattered_poses_and_across_worlds_one_scratch_serves() {
-    let sensors = RangeSensors::footbot(BODY_RADIUS);
+    let sensors = sensors();
     let worlds: Vec<World> = (10..14).map(world).collect();
     let mut rng = Pcg32::new(5);
     let mut scratch = QueryScratch::default();
@@ -68,11 +106,7 @@ fn from_scattered_poses_and_across_worlds_one_scratch_serves() {
                 position: p + hop,
                 heading: rng.next_f64() * 40.0 - 20.0,
             };
-            assert_eq!(
-                sensors.scan(world, &pose, &mut scratch),
-                sensors.scan_brute(world, &pose),
-                "{pose:?}"
-            );
+            check(&sensors, world, &pose, &mut scratch, &format!("{pose:?}"));
             scans += 1;
         }
     }
@@ -80,7 +114,7 @@ fn from_scattered_poses_and_across_worlds_one_scratch_serves() {
 
 #[test]
 fn where_rays_meet_corners_exactly_the_culled_scan_is_the_brute_force_scan() {
-    let sensors = RangeSensors::footbot(BODY_RADIUS);
+    let sensors = sensors();
     let mut scratch = QueryScratch::default();
     let mut scans = 0;
     let path = concat!(
@@ -100,11 +134,7 @@ fn where_rays_meet_corners_exactly_the_culled_scan_is_the_brute_force_scan() {
                         position: p,
                         heading: f64::from(k) * std::f64::consts::FRAC_PI_4,
                     };
-                    assert_eq!(
-                        sensors.scan(world, &pose, &mut scratch),
-                        sensors.scan_brute(world, &pose),
-                        "{pose:?}"
-                    );
+                    check(&sensors, world, &pose, &mut scratch, &format!("{pose:?}"));
                     scans += 1;
                 }
             }
@@ -116,9 +146,11 @@ fn where_rays_meet_corners_exactly_the_culled_scan_is_the_brute_force_scan() {
 #[test]
 fn headings_of_many_turns_are_scanned_as_their_direction() {
     use bugnav_sim::sensors::RingSensors;
-    let sensors = RangeSensors::footbot(BODY_RADIUS);
-    let mut ring = RingSensors::new(120, BODY_RADIUS);
-    let (mut fast, mut brute) = (Vec::new(), Vec::new());
+    let sensors = sensors();
+    let mut rings: Vec<RingSensors> = Kernel::available()
+        .map(|k| RingSensors::new(120, BODY_RADIUS).with_kernel(k))
+        .collect();
+    let (mut fast, mut brute, mut first) = (Vec::new(), Vec::new(), Vec::new());
     let world = world(4);
     let mut rng = Pcg32::new(9);
     let mut scratch = QueryScratch::default();
@@ -133,14 +165,25 @@ fn headings_of_many_turns_are_scanned_as_their_direction() {
             position: p,
             heading: turns * (1.0 + rng.next_f64()),
         };
-        assert_eq!(
-            sensors.scan(&world, &pose, &mut scratch),
-            sensors.scan_brute(&world, &pose),
-            "{pose:?}"
-        );
-        ring.scan(&world, &pose, &mut scratch, &mut fast);
-        ring.scan_brute(&world, &pose, &mut brute);
-        assert_eq!(fast, brute, "ring, {pose:?}");
+        check(&sensors, &world, &pose, &mut scratch, &format!("{pose:?}"));
+        rings[0].scan_brute(&world, &pose, &mut brute);
+        for (k, ring) in rings.iter_mut().enumerate() {
+            ring.scan(&world, &pose, &mut scratch, &mut fast);
+            assert_eq!(fast, brute, "ring, {pose:?}, kernel {k}");
+            if k == 0 {
+                first.clone_from(&fast);
+            }
+            let ring_bits = |v: &[Range]| {
+                v.iter()
+                    .map(|r| r.distance().map_or(u64::MAX, f64::to_bits))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(
+                ring_bits(&fast),
+                ring_bits(&first),
+                "ring, {pose:?}, kernel {k}"
+            );
+        }
         scans += 1;
     }
     // Not a number: no panic, and nothing seen, as by brute force.
@@ -148,8 +191,11 @@ fn headings_of_many_turns_are_scanned_as_their_direction() {
         position: Vec2::new(0.0, 0.0),
         heading: f64::INFINITY,
     };
-    assert_eq!(
-        sensors.scan(&world, &pose, &mut scratch),
-        sensors.scan_brute(&world, &pose)
+    check(
+        &sensors,
+        &world,
+        &pose,
+        &mut scratch,
+        "a heading of infinity",
     );
 }
