@@ -47,16 +47,31 @@ fn sorted_files(dir: &Path) -> Vec<std::path::PathBuf> {
 
 #[test]
 fn the_smoke_study_s_results_and_trajectories_are_unchanged() {
-    let out = tmp("pinned-smoke");
-    ok(&bugnav(&[
-        "sweep",
-        &repo("examples/studies/smoke.toml"),
-        "--out",
-        out.to_str().unwrap(),
-        "--jobs",
-        "2",
-        "--trajectories",
-    ]));
+    smoke_study_pins(&[]);
+}
+
+/// The range scan casts with the CPU's fastest kernel (bugnav_sim::batch); the portable
+/// one must give the same bytes. (On a CPU without AVX both runs use the portable one.)
+#[test]
+fn the_portable_cast_kernel_gives_the_same_results() {
+    smoke_study_pins(&[("BUGNAV_SIMD", "portable")]);
+    omni_study_pins(&[("BUGNAV_SIMD", "portable")]);
+}
+
+fn smoke_study_pins(env: &[(&str, &str)]) {
+    let out = tmp(&format!("pinned-smoke{}", env.len()));
+    ok(&bugnav_with_env(
+        &[
+            "sweep",
+            &repo("examples/studies/smoke.toml"),
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            "2",
+            "--trajectories",
+        ],
+        env,
+    ));
     let got = [
         hash_files(&[out.join("runs.csv")]),
         hash_files(&[out.join("runs.parquet")]),
@@ -64,7 +79,7 @@ fn the_smoke_study_s_results_and_trajectories_are_unchanged() {
     ];
     assert_eq!(
         got, PINNED_SMOKE,
-        "the smoke study's runs.csv, runs.parquet or trajectories changed: {got:#018x?}"
+        "the smoke study's runs.csv, runs.parquet or trajectories changed ({env:?}): {got:#018x?}"
     );
     let _ = std::fs::remove_dir_all(&out);
 }
@@ -190,16 +205,23 @@ fn every_other_wedge_robot_run_is_unchanged() {
 
 #[test]
 fn the_range_bugs_runs_are_unchanged() {
-    let out = tmp("pinned-omni");
-    ok(&bugnav(&[
-        "sweep",
-        &repo("crates/bugnav-cli/tests/data/omni_pin.toml"),
-        "--out",
-        out.to_str().unwrap(),
-        "--jobs",
-        "2",
-        "--trajectories",
-    ]));
+    omni_study_pins(&[]);
+}
+
+fn omni_study_pins(env: &[(&str, &str)]) {
+    let out = tmp(&format!("pinned-omni{}", env.len()));
+    ok(&bugnav_with_env(
+        &[
+            "sweep",
+            &repo("crates/bugnav-cli/tests/data/omni_pin.toml"),
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            "2",
+            "--trajectories",
+        ],
+        env,
+    ));
     let trajectories = sorted_files(&out.join("trajectories"));
     assert_eq!(trajectories.len(), (10 + 4) * 6 * 3 + 2 * 4);
     let got = [
@@ -208,7 +230,7 @@ fn the_range_bugs_runs_are_unchanged() {
     ];
     assert_eq!(
         got, PINNED_OMNI,
-        "a range bug's result or trajectory changed: {got:#018x?}"
+        "a range bug's result or trajectory changed ({env:?}): {got:#018x?}"
     );
     let _ = std::fs::remove_dir_all(&out);
 }

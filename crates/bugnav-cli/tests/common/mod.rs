@@ -6,8 +6,14 @@ use std::process::{Command, Output};
 
 /// Runs the `bugnav` binary under test.
 pub fn bugnav(args: &[&str]) -> Output {
+    bugnav_with_env(args, &[])
+}
+
+/// [`bugnav`] with environment variables set.
+pub fn bugnav_with_env(args: &[&str], env: &[(&str, &str)]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_bugnav"))
         .args(args)
+        .envs(env.iter().copied())
         .output()
         .expect("bugnav runs")
 }
