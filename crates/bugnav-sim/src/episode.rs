@@ -297,7 +297,11 @@ fn episode<C: Controller + ?Sized>(
         let (sin_h, cos_h) = scratch.trig.sincos_of_negative(pose.heading);
         let local = rel.rotated_sc(sin_h, cos_h);
         let scan = match ring_sensors.as_mut() {
-            None => noise.scan(sensors.scan(world, &pose, &mut scratch), sensors.max_range),
+            None => {
+                let mut scan = sensors.scan(world, &pose, &mut scratch);
+                noise.apply_to_ranges(&mut scan.rays, sensors.max_range);
+                scan
+            }
             Some(r) => {
                 r.scan(world, &pose, &mut scratch, &mut ring);
                 noise.apply_to_ranges(&mut ring, r.max_range);

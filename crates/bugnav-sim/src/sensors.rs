@@ -24,6 +24,9 @@ pub struct RangeSensors {
     pub max_range: f64,
     /// Unit ray directions in the body frame.
     dirs: [Vec2; NUM_RAYS],
+    /// The same, as lanes.
+    dirs_x: [f64; NUM_RAYS],
+    dirs_y: [f64; NUM_RAYS],
     /// The code that casts the rays ([`crate::batch`]): only x86-64 has a choice.
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     kernel: Kernel,
@@ -32,10 +35,13 @@ pub struct RangeSensors {
 impl RangeSensors {
     /// The FootBot ring of the paper: the layout of [`bugnav_core::sensors`], 2 m range.
     pub fn footbot(radius: f64) -> Self {
+        let dirs = RAY_ANGLES.map(Vec2::from_angle);
         RangeSensors {
             radius,
             max_range: MAX_RANGE,
-            dirs: RAY_ANGLES.map(Vec2::from_angle),
+            dirs,
+            dirs_x: dirs.map(|d| d.x),
+            dirs_y: dirs.map(|d| d.y),
             kernel: Kernel::detect(),
         }
     }
@@ -58,12 +64,16 @@ impl RangeSensors {
     /// The 24 rays from `pose`, as lanes: the heading's sine and cosine are taken once
     /// (`sincos` gives `sin`'s and `cos`'s bits), and each direction is
     /// [`Vec2::rotated`]'s arithmetic on them (so [`Self::ray`]'s bits).
+    #[inline(always)]
     fn lanes(&self, pose: &Pose, (s, c): (f64, f64)) -> WedgeLanes {
         let mut l = WedgeLanes::default();
-        for (i, d) in self.dirs.iter().enumerate() {
-            let dir = d.rotated_sc(s, c);
-            let origin = pose.position + dir * self.radius;
-            (l.ox[i], l.oy[i], l.dx[i], l.dy[i]) = (origin.x, origin.y, dir.x, dir.y);
+        // `rotated_sc` and `position + dir * radius` written out over the lanes (the
+        // same operations), so that the loop vectorises.
+        let (bx, by) = (&self.dirs_x, &self.dirs_y);
+        let (px, py, r) = (pose.position.x, pose.position.y, self.radius);
+        for i in 0..NUM_RAYS {
+            let (dx, dy) = (c * bx[i] - s * by[i], s * bx[i] + c * by[i]);
+            (l.ox[i], l.oy[i], l.dx[i], l.dy[i]) = (px + dx * r, py + dy * r, dx, dy);
         }
         l
     }
