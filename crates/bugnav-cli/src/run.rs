@@ -22,7 +22,7 @@ use bugnav_viz::{Marker, Picture, Track};
 
 use bugnav_mapio::error::compact;
 use bugnav_mapio::write_atomic;
-use bugnav_study::output::{TrajectoryFormat, stream_trajectory_with_rays};
+use bugnav_study::output::{TrajectoryFormat, stream_trajectory_unsynced};
 use bugnav_study::study::NoiseLevels;
 
 use crate::sweep::TrajectoryFormatArg;
@@ -476,7 +476,7 @@ impl RunFiles<'_> {
         let mut pic = PictureData::new(max_ticks + 1);
         let mut replay = Replay::new(angles, RobotParams::default().radius, tick_rate);
         let rays = if self.rays { angles.len() } else { 0 };
-        let (res, written) = stream_trajectory_with_rays(
+        let (res, written) = stream_trajectory_unsynced(
             &self.out.join(trajectory_file(self.format)),
             self.format,
             rays,
@@ -486,22 +486,29 @@ impl RunFiles<'_> {
                 replay.add(p, seen);
             },
         );
-        written?;
+        let written = written?;
         let title = title(&res);
-        write_atomic(
-            &self.out.join("replay.html"),
-            replay.render(map, &title).as_bytes(),
-        )?;
-        if let Some(path) = self.gif {
-            let bytes = replay.gif(map).with_context(|| {
-                format!("--gif {}: cannot encode the animation", path.display())
-            })?;
-            write_atomic(path, &bytes)?;
-        }
-        write_atomic(
-            &self.out.join("run.svg"),
-            pic.render(map, &title).as_bytes(),
-        )?;
+        // Each file is synced before it is renamed into place, as always; the syncs
+        // wait on the disk in threads of their own while the next file is drawn.
+        std::thread::scope(|scope| -> Result<()> {
+            let mut syncs =
+                vec![scope.spawn(move || written.commit().map_err(anyhow::Error::from))];
+            let bytes = replay.render(map, &title).into_bytes();
+            let path = self.out.join("replay.html");
+            syncs.push(scope.spawn(move || write_atomic(&path, &bytes).map_err(Into::into)));
+            if let Some(path) = self.gif {
+                let bytes = replay.gif(map).with_context(|| {
+                    format!("--gif {}: cannot encode the animation", path.display())
+                })?;
+                syncs.push(scope.spawn(move || write_atomic(path, &bytes).map_err(Into::into)));
+            }
+            let bytes = pic.render(map, &title).into_bytes();
+            write_atomic(&self.out.join("run.svg"), &bytes)?;
+            for sync in syncs {
+                sync.join().expect("a file's sync does not panic")?;
+            }
+            Ok(())
+        })?;
         Ok(res)
     }
 }

@@ -293,10 +293,21 @@ fn a_resumed_sweep_and_two_kills_in_a_row_finish_identically() {
         ("fsync", 6, "SIGKILL"),
         ("write", 8, "SIGINT"),
     ];
-    for (syscall, when, signal) in firsts {
-        let state = f.root.join(format!("state-{syscall}-{when}-{signal}"));
-        let _ = std::fs::remove_dir_all(&state);
-        assert!(signal_at(&strs(&sweep_args(&state)), syscall, when, signal));
+    for (syscall, mut when, signal) in firsts {
+        let state = |when: usize| f.root.join(format!("state-{syscall}-{when}-{signal}"));
+        let _ = std::fs::remove_dir_all(state(when));
+        // A Ctrl-C lets the episodes in progress finish: the worker may have finished all
+        // twelve (a few milliseconds) before the main thread's eighth write, and then the
+        // sweep rightly completes. Earlier writes leave it less time, down to the header.
+        while !signal_at(&strs(&sweep_args(&state(when))), syscall, when, signal) {
+            assert!(
+                signal == "SIGINT" && when > 4,
+                "a {signal} at {syscall} #{when} did not stop the sweep"
+            );
+            when -= 1;
+            let _ = std::fs::remove_dir_all(state(when));
+        }
+        let state = state(when);
         let killed = every_crash_point(
             &format!("restart after a {signal} at {syscall} #{when}"),
             &dir,

@@ -160,14 +160,65 @@ impl AtomicWriter {
 
     /// Syncs the bytes written, renames the temporary file onto the path and syncs the
     /// folder.
+    pub fn commit(self) -> Result<(), EnvError> {
+        self.written()?.commit()
+    }
+
+    /// Writes out what is buffered, leaving the sync and the rename to
+    /// [`WrittenFile::commit`]: a thread of its own can wait on the disk while this one
+    /// goes on (`bugnav run` renders its pictures meanwhile).
+    ///
+    /// ```
+    /// use std::io::Write;
+    /// use bugnav_mapio::fileio::AtomicWriter;
+    /// let path = std::env::temp_dir().join(format!("bugnav-doc-written-{}.txt", std::process::id()));
+    /// let mut w = AtomicWriter::create(&path).unwrap();
+    /// w.write_all(b"done").unwrap();
+    /// let written = w.written().unwrap();
+    /// assert!(!path.exists()); // not yet in place
+    /// std::thread::spawn(move || written.commit()).join().unwrap().unwrap();
+    /// assert_eq!(std::fs::read(&path).unwrap(), b"done");
+    /// # std::fs::remove_file(&path).unwrap();
+    /// ```
+    pub fn written(mut self) -> Result<WrittenFile, EnvError> {
+        let out = self.out.take().expect("committed once");
+        let file = match out.into_inner() {
+            Ok(file) => file,
+            Err(e) => {
+                let _ = std::fs::remove_file(&self.tmp);
+                return Err(EnvError::new(
+                    self.path.display(),
+                    format!("cannot write (temporary file): {}", e.into_error()),
+                ));
+            }
+        };
+        Ok(WrittenFile {
+            path: std::mem::take(&mut self.path),
+            dir: std::mem::take(&mut self.dir),
+            tmp: std::mem::take(&mut self.tmp),
+            file: Some(file),
+        })
+    }
+}
+
+/// An [`AtomicWriter`]'s temporary file with every byte written, not yet synced or in
+/// place. Dropped without a commit, the temporary file is removed.
+#[derive(Debug)]
+pub struct WrittenFile {
+    path: PathBuf,
+    dir: PathBuf,
+    tmp: PathBuf,
+    file: Option<File>,
+}
+
+impl WrittenFile {
+    /// Syncs the temporary file, renames it onto the path and syncs the folder: the
+    /// rest of [`AtomicWriter::commit`].
     pub fn commit(mut self) -> Result<(), EnvError> {
         let fail = |what: &str, e: std::io::Error| {
             EnvError::new(self.path.display(), format!("cannot write ({what}): {e}"))
         };
-        let out = self.out.take().expect("committed once");
-        let f = out
-            .into_inner()
-            .map_err(|e| fail("temporary file", e.into_error()))?;
+        let f = self.file.take().expect("committed once");
         f.sync_all().map_err(|e| fail("temporary file", e))?;
         drop(f);
         std::fs::rename(&self.tmp, &self.path)
@@ -175,6 +226,14 @@ impl AtomicWriter {
         File::open(&self.dir)
             .and_then(|d| d.sync_all())
             .map_err(|e| fail("syncing the folder", e))
+    }
+}
+
+impl Drop for WrittenFile {
+    fn drop(&mut self) {
+        if self.file.take().is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
     }
 }
 

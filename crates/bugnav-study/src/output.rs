@@ -17,7 +17,7 @@ use std::sync::Arc;
 use arrow_array::{ArrayRef, BooleanArray, Float64Array, Int64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
 use bugnav_core::Range;
-use bugnav_mapio::fileio::AtomicWriter;
+use bugnav_mapio::fileio::{AtomicWriter, WrittenFile};
 use bugnav_sim::episode::{EpisodeResult, Sample};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
@@ -689,7 +689,8 @@ impl TrajectorySink {
         }
     }
 
-    fn commit(self, path: &Path) -> Result<(), OutputError> {
+    /// Everything written to the temporary file, not yet synced or in place.
+    fn written(self, path: &Path) -> Result<WrittenFile, OutputError> {
         let file = match self {
             TrajectorySink::Csv {
                 mut file, pending, ..
@@ -712,7 +713,7 @@ impl TrajectorySink {
                 writer.into_inner().map_err(|e| out_err(path, e))?
             }
         };
-        file.commit().map_err(|e| OutputError {
+        file.written().map_err(|e| OutputError {
             path: e.origin,
             message: e.message,
         })
@@ -769,8 +770,27 @@ pub fn stream_trajectory_with_rays<T>(
     format: TrajectoryFormat,
     rays: usize,
     run: impl FnOnce(&mut dyn FnMut(&Sample, &[Range])) -> T,
-    mut also: impl FnMut(&Sample, &[Range]),
+    also: impl FnMut(&Sample, &[Range]),
 ) -> (T, Result<(), OutputError>) {
+    let (result, written) = stream_trajectory_unsynced(path, format, rays, run, also);
+    let done = written.and_then(|w| {
+        w.commit().map_err(|e| OutputError {
+            path: e.origin,
+            message: e.message,
+        })
+    });
+    (result, done)
+}
+
+/// [`stream_trajectory_with_rays`], stopping short of the sync and rename: the file is
+/// put in place by [`WrittenFile::commit`], which another thread can wait on.
+pub fn stream_trajectory_unsynced<T>(
+    path: &Path,
+    format: TrajectoryFormat,
+    rays: usize,
+    run: impl FnOnce(&mut dyn FnMut(&Sample, &[Range])) -> T,
+    mut also: impl FnMut(&Sample, &[Range]),
+) -> (T, Result<WrittenFile, OutputError>) {
     let mut sink = TrajectorySink::create(path, format, rays);
     let mut error: Option<OutputError> = None;
     let result = run(&mut |sample: &Sample, seen: &[Range]| {
@@ -781,9 +801,9 @@ pub fn stream_trajectory_with_rays<T>(
             error = Some(e);
         }
     });
-    let done = match (sink, error) {
+    let written = match (sink, error) {
         (Err(e), _) | (Ok(_), Some(e)) => Err(e),
-        (Ok(s), None) => s.commit(path),
+        (Ok(s), None) => s.written(path),
     };
-    (result, done)
+    (result, written)
 }
