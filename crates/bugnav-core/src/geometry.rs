@@ -107,13 +107,26 @@ impl Neg for Vec2 {
 /// assert_eq!(wrap_angle(core::f64::consts::PI), core::f64::consts::PI);
 /// ```
 pub fn wrap_angle(a: f64) -> f64 {
-    use core::f64::consts::PI;
+    use core::f64::consts::{PI, TAU};
     if a > -PI && a <= PI {
         return a;
     }
-    let mut r = libm::fmod(a + PI, 2.0 * PI);
+    let x = a + PI;
+    // `fmod` is exact, and within two turns so is a subtraction (Sterbenz's lemma:
+    // `x - TAU` is exact for `x` in [TAU/2, 2 TAU]), which leaves `fmod`'s remainder
+    // (under a turn, with the sign of `x`) without its bit-by-bit loop. Where the two
+    // zeros differ (`x = -TAU`), `r <= 0` treats them alike.
+    let mut r = if libm::fabs(x) < TAU {
+        x
+    } else if (TAU..2.0 * TAU).contains(&x) {
+        x - TAU
+    } else if x <= -TAU && x > -2.0 * TAU {
+        x + TAU
+    } else {
+        libm::fmod(x, TAU)
+    };
     if r <= 0.0 {
-        r += 2.0 * PI;
+        r += TAU;
     }
     r - PI
 }
@@ -121,6 +134,53 @@ pub fn wrap_angle(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use crate::rng::Pcg32;
+
+    /// `wrap_angle` as it was written first, all through `fmod`.
+    fn wrap_angle_by_fmod(a: f64) -> f64 {
+        use core::f64::consts::PI;
+        if a > -PI && a <= PI {
+            return a;
+        }
+        let mut r = libm::fmod(a + PI, 2.0 * PI);
+        if r <= 0.0 {
+            r += 2.0 * PI;
+        }
+        r - PI
+    }
+
+    #[test]
+    fn wrap_angle_is_the_fmod_reduction_bit_for_bit() {
+        use core::f64::consts::{PI, TAU};
+        let mut rng = Pcg32::new(41);
+        let mut check = |a: f64| {
+            assert_eq!(
+                super::wrap_angle(a).to_bits(),
+                wrap_angle_by_fmod(a).to_bits(),
+                "{a:e}"
+            );
+        };
+        for _ in 0..400_000 {
+            check((rng.next_f64() - 0.5) * 8.0 * TAU);
+            check((rng.next_f64() - 0.5) * 1e6);
+        }
+        // Each edge of the fast paths, and its neighbours.
+        for edge in [
+            PI,
+            3.0 * PI,
+            5.0 * PI,
+            -3.0 * PI,
+            -5.0 * PI,
+            TAU - PI,
+            -TAU - PI,
+        ] {
+            for k in -4i64..=4 {
+                check(f64::from_bits((edge.to_bits() as i64 + k) as u64));
+            }
+        }
+        for a in [f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300] {
+            check(a);
+        }
+    }
 
     /// The simulator and the controllers take sines and cosines through `libm::sincos`
     /// where both are needed: it must give `libm::sin`'s and `libm::cos`'s bits, or

@@ -249,10 +249,12 @@ impl Scan {
             } else {
                 angle
             };
+            // `u` is in [0, n): truncation is its floor, exactly, without `floor`'s call.
             let u = a / step;
-            let j0 = (libm::floor(u) as usize) % n;
+            let k = u as usize;
+            let j0 = k % n;
             let j1 = (j0 + 1) % n;
-            let f = u - libm::floor(u);
+            let f = u - k as f64;
             *r = match (ring[j0], ring[j1]) {
                 _ if f < 1e-9 => ring[j0],
                 (Range::Hit(a), Range::Hit(b)) => Range::Hit(a + f * (b - a)),

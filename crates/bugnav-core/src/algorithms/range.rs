@@ -217,7 +217,7 @@ pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
         return None;
     }
     let step = core::f64::consts::TAU / n as f64;
-    let unseen_within = libm::asin(CORRIDOR_HALF_WIDTH / MAX_RANGE) + step;
+    let unseen_within = CORRIDOR_AT_MAX_RANGE + step;
     let mut free = MAX_RANGE;
     for j in 0..n {
         let off = libm::fabs(wrap_angle(ring.angle(j) - bearing));
@@ -234,11 +234,68 @@ pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
                 continue;
             }
         };
-        if r < free && off <= libm::asin((CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0)) {
+        if r < free && within_asin(off, (CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0)) {
             free = r;
         }
     }
     Some(free)
+}
+
+/// `libm::asin(CORRIDOR_HALF_WIDTH / MAX_RANGE)`, folded (a test checks the bits): the
+/// half angle of the corridor at the rays' reach.
+const CORRIDOR_AT_MAX_RANGE: f64 = 0.06755136319294247;
+
+/// `angle <= libm::asin(x)` for `x` in [0, 1], mostly without the arc sine: `asin x` is
+/// at least `x` there and, being convex with `asin 1 = pi/2`, at most `x pi/2` (`libm`'s
+/// within an ulp of it, far inside the margin), so only an angle between the two needs
+/// it. The same answer, bit for bit (a test compares the two on a million pairs).
+#[inline]
+fn within_asin(angle: f64, x: f64) -> bool {
+    if angle <= x {
+        true
+    } else if angle > x * core::f64::consts::FRAC_PI_2 * (1.0 + 1e-12) {
+        false
+    } else {
+        angle <= libm::asin(x)
+    }
+}
+
+#[cfg(test)]
+mod folded_tests {
+    #[test]
+    fn the_corridor_s_folded_arc_sine_is_libm_s() {
+        assert_eq!(
+            super::CORRIDOR_AT_MAX_RANGE.to_bits(),
+            libm::asin(super::CORRIDOR_HALF_WIDTH / super::MAX_RANGE).to_bits()
+        );
+    }
+
+    #[test]
+    fn within_asin_is_the_comparison_with_the_arc_sine() {
+        let mut rng = crate::rng::Pcg32::new(77);
+        for k in 0..1_000_000 {
+            let x = match k % 4 {
+                0 => 1.0,
+                1 => rng.next_f64() * 0.01,
+                _ => rng.next_f64(),
+            };
+            // Angles on each bound and beside the arc sine itself, and anywhere.
+            let near_asin = libm::asin(x)
+                .to_bits()
+                .wrapping_add(u64::from(rng.below(3)));
+            let angle = match k % 5 {
+                0 => x,
+                1 => x * core::f64::consts::FRAC_PI_2,
+                2 => f64::from_bits(near_asin.wrapping_sub(1)),
+                _ => rng.next_f64() * core::f64::consts::FRAC_PI_2,
+            };
+            assert_eq!(
+                super::within_asin(angle, x),
+                angle <= libm::asin(x),
+                "{angle:e} {x:e}"
+            );
+        }
+    }
 }
 
 /// TangentBug's motion-to-goal decision on one ring (docs/survey.md, "TangentBug").
@@ -331,11 +388,26 @@ pub fn decide(ring: &impl Ring, target: Vec2, waypoints: Waypoints) -> Decision 
 /// (the ring's on the omnidirectional robot, the layout's 24 rays on the paper's),
 /// world frame, from the estimated pose: for TangentBug's `d_followed`.
 pub fn for_each_sensed_point(obs: &Observation, within: f64, mut f: impl FnMut(Vec2)) {
+    for_each_sensed_reading(obs, within, |angle, d| {
+        f(sensed_point(obs, angle, d));
+    });
+}
+
+/// The wall point seen at range `d` along the ray at `angle` from the heading: that of
+/// [`for_each_sensed_point`].
+pub fn sensed_point(obs: &Observation, angle: f64, d: f64) -> Vec2 {
+    obs.position + Vec2::from_angle(obs.heading + angle) * (BODY_RADIUS + d)
+}
+
+/// [`for_each_sensed_point`] before the point is worked out: each reading's ray angle
+/// from the heading and range, for a caller that can rule a point out from its range
+/// alone (and so skip the sine and cosine).
+pub fn for_each_sensed_reading(obs: &Observation, within: f64, mut f: impl FnMut(f64, f64)) {
     let mut visit = |angle: f64, r: Range| {
         if let Range::Hit(d) = r
             && d <= within
         {
-            f(obs.position + Vec2::from_angle(obs.heading + angle) * (BODY_RADIUS + d));
+            f(angle, d);
         }
     };
     if obs.ring.is_empty() {

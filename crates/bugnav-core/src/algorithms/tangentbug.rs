@@ -33,12 +33,13 @@
 
 use super::primitives::{StoredPoint, hit_distance, wall_ahead};
 use super::range::{
-    Decision, LiveRing, Waypoints, bearing_to, decide, driving, for_each_sensed_point,
-    free_towards_target, steer,
+    Decision, LiveRing, Waypoints, bearing_to, decide, driving, for_each_sensed_reading,
+    free_towards_target, sensed_point, steer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
+use crate::sensors::BODY_RADIUS;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{WallFollower, WallFollowerParams};
 
@@ -140,8 +141,16 @@ impl Boundary {
     pub fn update(&mut self, obs: &Observation, d_hit: f64) -> BoundaryStep {
         let target = obs.position + obs.target.rel;
         let mut d_followed = self.d_followed;
-        for_each_sensed_point(obs, FOLLOWED_WITHIN, |p| {
-            d_followed = d_followed.min((target - p).norm());
+        // A point seen at range d is at least `|T - x| - (radius + d)` from T: where that
+        // is already beyond d_followed (with room for rounding), the point cannot lower
+        // it and its sine and cosine are not taken. The minimum is the same, bit for bit.
+        let from_here = (target - obs.position).norm();
+        let slack = 1e-9 * (1.0 + from_here);
+        for_each_sensed_reading(obs, FOLLOWED_WITHIN, |angle, d| {
+            if from_here - (BODY_RADIUS + d) > d_followed + slack {
+                return;
+            }
+            d_followed = d_followed.min((target - sensed_point(obs, angle, d)).norm());
         });
         self.d_followed = d_followed;
         if let Some(free) = free_towards_target(obs) {
