@@ -152,7 +152,7 @@ mod tests {
     fn wrap_angle_is_the_fmod_reduction_bit_for_bit() {
         use core::f64::consts::{PI, TAU};
         let mut rng = Pcg32::new(41);
-        let mut check = |a: f64| {
+        let check = |a: f64| {
             assert_eq!(
                 super::wrap_angle(a).to_bits(),
                 wrap_angle_by_fmod(a).to_bits(),
