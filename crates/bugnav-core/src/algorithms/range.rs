@@ -63,6 +63,11 @@ pub trait Ring {
     fn point(&self, j: usize, r: f64) -> Vec2 {
         self.origin() + Vec2::from_angle(self.angle(j)) * (BODY_RADIUS + r)
     }
+    /// `Some(b)` if ray `j`'s angle is `b + ring_angle(j, len)` (evenly spaced rays, ray
+    /// 0 at `b`): a search about a bearing can then visit only the rays near it.
+    fn base_angle(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// The omnidirectional robot's ring of this tick, placed at the estimated position.
@@ -101,6 +106,9 @@ impl Ring for LiveRing<'_> {
     }
     fn origin(&self) -> Vec2 {
         self.origin
+    }
+    fn base_angle(&self) -> Option<f64> {
+        Some(self.heading)
     }
 }
 
@@ -219,7 +227,24 @@ pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
     let step = core::f64::consts::TAU / n as f64;
     let unseen_within = CORRIDOR_AT_MAX_RANGE + step;
     let mut free = MAX_RANGE;
-    for j in 0..n {
+    // Only rays within a quarter turn of the bearing count. On evenly spaced rays those
+    // are the quarter ring either side of the ray nearest the bearing (n/4 rays), and
+    // three more each side cover the estimate's rounding; the others would be skipped
+    // below anyway, and the answer (a minimum, or None if any unseen ray is near) does
+    // not depend on the order the rays are visited in.
+    let window = n / 4 + 3;
+    let (first, count) = match ring.base_angle() {
+        Some(base) if 2 * window + 1 < n => {
+            let nearest = (wrap_angle(bearing - base) / step) as i64;
+            (
+                (nearest - window as i64).rem_euclid(n as i64) as usize,
+                2 * window + 1,
+            )
+        }
+        _ => (0, n),
+    };
+    for k in 0..count {
+        let j = (first + k) % n;
         let off = libm::fabs(wrap_angle(ring.angle(j) - bearing));
         if off > core::f64::consts::FRAC_PI_2 {
             continue;
@@ -257,6 +282,76 @@ fn within_asin(angle: f64, x: f64) -> bool {
         false
     } else {
         angle <= libm::asin(x)
+    }
+}
+
+#[cfg(test)]
+mod window_tests {
+    use super::*;
+
+    /// Evenly spaced rays (ray 0 at `base`), saying so or not.
+    struct Even<const N: usize> {
+        readings: [Reading; N],
+        base: f64,
+        says_even: bool,
+    }
+
+    impl<const N: usize> Ring for Even<N> {
+        fn len(&self) -> usize {
+            N
+        }
+        fn reading(&self, j: usize) -> Reading {
+            self.readings[j]
+        }
+        fn angle(&self, j: usize) -> f64 {
+            self.base + ring_angle(j, N)
+        }
+        fn origin(&self) -> Vec2 {
+            Vec2::ZERO
+        }
+        fn base_angle(&self) -> Option<f64> {
+            self.says_even.then_some(self.base)
+        }
+    }
+
+    fn check<const N: usize>(rng: &mut crate::rng::Pcg32) {
+        let mut ring = Even::<N> {
+            readings: [Reading::Open; N],
+            base: (rng.next_f64() - 0.5) * 40.0,
+            says_even: true,
+        };
+        for r in ring.readings.iter_mut() {
+            *r = match rng.below(10) {
+                0 => Reading::Unseen,
+                1..=3 => Reading::Open,
+                _ => Reading::Hit(rng.next_f64() * MAX_RANGE),
+            };
+        }
+        let bearing = match rng.below(4) {
+            // On a ray, and a quarter turn from one: where the window's edges are.
+            0 => ring.base + core::f64::consts::TAU * f64::from(rng.below(N as u32)) / N as f64,
+            1 => ring.angle(rng.below(N as u32) as usize) + core::f64::consts::FRAC_PI_2,
+            _ => (rng.next_f64() - 0.5) * 40.0,
+        };
+        let windowed = ring_free_range(&ring, bearing);
+        ring.says_even = false;
+        let whole = ring_free_range(&ring, bearing);
+        assert_eq!(
+            windowed.map(f64::to_bits),
+            whole.map(f64::to_bits),
+            "{bearing}"
+        );
+    }
+
+    #[test]
+    fn the_windowed_search_is_the_whole_ring_s() {
+        let mut rng = crate::rng::Pcg32::new(19);
+        for _ in 0..20_000 {
+            check::<120>(&mut rng);
+            check::<36>(&mut rng);
+            check::<17>(&mut rng);
+            check::<6>(&mut rng);
+        }
     }
 }
 
@@ -508,6 +603,9 @@ impl Ring for DecisionScan {
     }
     fn origin(&self) -> Vec2 {
         self.origin
+    }
+    fn base_angle(&self) -> Option<f64> {
+        Some(0.0)
     }
 }
 
