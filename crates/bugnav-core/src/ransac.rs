@@ -109,6 +109,47 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
+/// The median of `|y - med|` over `sorted` (ascending, with median `med`), as
+/// [`median`] of those deviations gives it, without sorting them: below `med` they fall
+/// as `y` rises and above it they rise (rounding is monotone), so the sorted deviations
+/// are the two runs merged, and only the merge's first half is needed.
+fn median_deviation(sorted: &[f64], med: f64) -> f64 {
+    let n = sorted.len();
+    // The runs: down from the last element under `med`, and up from the first at or
+    // above it; `lo` counts the elements left in the first.
+    let mut lo = sorted.partition_point(|&y| y < med);
+    let mut hi = lo;
+    let mut next = || {
+        let below = (lo > 0).then(|| libm::fabs(sorted[lo - 1] - med));
+        let above = (hi < n).then(|| libm::fabs(sorted[hi] - med));
+        match (below, above) {
+            // On a tie either is the same value.
+            (Some(b), Some(a)) if b < a => {
+                lo -= 1;
+                b
+            }
+            (_, Some(a)) => {
+                hi += 1;
+                a
+            }
+            (Some(b), None) => {
+                lo -= 1;
+                b
+            }
+            (None, None) => unreachable!("at most n deviations are taken"),
+        }
+    };
+    let mut prev = next();
+    for _ in 0..(n - 1) / 2 {
+        prev = next();
+    }
+    if n % 2 == 1 {
+        prev
+    } else {
+        0.5 * (prev + next())
+    }
+}
+
 /// `libm::log(1 - STOP_PROBABILITY)`, folded (a test checks the bits).
 const LOG_NOM: f64 = -4.60517018598809;
 
@@ -181,32 +222,130 @@ fn line_through(xs: &[f64], ys: &[f64], i: usize, j: usize) -> (f64, f64) {
 /// assert!((est.distance - 0.5).abs() < 0.05, "{est:?}");
 /// ```
 pub fn estimate_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallEstimate> {
+    let fit = fit_wall(scan, rng)?;
+    Some(WallEstimate {
+        distance: fit.distance(),
+        angle: fit.angle,
+    })
+}
+
+/// A wall fitted by RANSAC (steps 1-4 of the module's procedure, [`fit_wall`]): its
+/// angle and the in-range wedge rays its distance (step 5) is taken over. The hit test
+/// needs only whether that distance is under a limit: [`WallFit::nearer_than`] answers
+/// it, bit for bit as the distance would, mostly without the distance's 20 cosines.
+///
+/// ```
+/// use bugnav_core::{Scan, rng::Pcg32, ransac::{estimate_wall, fit_wall}};
+/// let scan = Scan::straight_wall(0.4);
+/// let est = estimate_wall(&scan, &mut Pcg32::new(2)).unwrap();
+/// let fit = fit_wall(&scan, &mut Pcg32::new(2)).unwrap(); // the same draws
+/// assert_eq!((fit.angle, fit.distance()), (est.angle, est.distance));
+/// assert!(fit.nearer_than(est.distance + 1e-3));
+/// assert!(!fit.nearer_than(est.distance)); // not under itself
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct WallFit {
+    /// `alpha = atan(slope)`, rad.
+    pub angle: f64,
+    /// How many wedge rays are in range.
+    n: usize,
+    /// Their ranges, in wedge order.
+    ys: [f64; WEDGE_LEN],
+    /// Their indices in the wedge.
+    ks: [u8; WEDGE_LEN],
+}
+
+impl WallFit {
+    /// Step 5: the mean of `r_i cos(alpha + theta_i)`, [`WallEstimate::distance`].
+    pub fn distance(&self) -> f64 {
+        let n = self.n;
+        let sum: f64 = (0..n)
+            .map(|i| {
+                let theta = RAY_ANGLES[WEDGE_START + usize::from(self.ks[i])];
+                self.ys[i] * libm::cos(self.angle + theta)
+            })
+            .sum();
+        sum / n as f64
+    }
+
+    /// `self.distance() < limit`, mostly without its cosines: the sum is first taken
+    /// with `cos(alpha + theta) = cos alpha cos theta - sin alpha sin theta` (one
+    /// `sincos`, and the wedge's folded cosines and sines). That differs from the exact
+    /// sum by well under 1e-12 m (a few roundings of terms under 2 m, 20 of them), so a
+    /// mean more than [`NEAR_LIMIT`] from `limit` decides; nearer, the exact distance does.
+    pub fn nearer_than(&self, limit: f64) -> bool {
+        let (s, c) = libm::sincos(self.angle);
+        let mut sum = 0.0;
+        for i in 0..self.n {
+            let k = usize::from(self.ks[i]);
+            sum += self.ys[i] * (c * COS_WEDGE[k] - s * SIN_WEDGE[k]);
+        }
+        let near = sum / self.n as f64;
+        if near + NEAR_LIMIT < limit {
+            true
+        } else if near - NEAR_LIMIT >= limit {
+            false
+        } else {
+            self.distance() < limit
+        }
+    }
+}
+
+/// How near [`WallFit::nearer_than`]'s quick mean must come to the limit before the
+/// exact distance is taken, m: a thousand times its error bound.
+const NEAR_LIMIT: f64 = 1e-9;
+
+/// `libm::cos` of each wedge ray's angle, for the quick sum only (a test checks them to
+/// within 2e-16; the exact distance never reads them).
+const COS_WEDGE: [f64; WEDGE_LEN] = [
+    0.8678191796776499,
+    0.8937035286582021,
+    0.9169109014180994,
+    0.937371783198778,
+    0.9550248860090597,
+    0.9698173322056,
+    0.9817048128812015,
+    0.9906517205865571,
+    0.996631255987875,
+    0.9996255081409029,
+    0.9996255081409029,
+    0.996631255987875,
+    0.9906517205865571,
+    0.9817048128812015,
+    0.9698173322056,
+    0.9550248860090597,
+    0.937371783198778,
+    0.9169109014180994,
+    0.8937035286582021,
+    0.8678191796776499,
+];
+
+/// Steps 1-4: the points, the threshold, the trials and the refit; `None` where
+/// [`estimate_wall`] gives none. It draws what [`estimate_wall`] draws.
+pub fn fit_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallFit> {
     let mut xs = [0.0; WEDGE_LEN];
     let mut ys = [0.0; WEDGE_LEN];
-    let mut thetas = [0.0; WEDGE_LEN];
+    let mut ks = [0u8; WEDGE_LEN];
     let mut n = 0;
     for (k, r) in scan.wedge().iter().enumerate() {
         if let Some(d) = r.distance().filter(|d| *d < MAX_RANGE) {
-            let theta = RAY_ANGLES[WEDGE_START + k];
             xs[n] = d * SIN_WEDGE[k];
             ys[n] = d;
-            thetas[n] = theta;
+            ks[n] = k as u8;
             n += 1;
         }
     }
     if n < MIN_RAYS {
         return None;
     }
-    let (xs, ys, thetas) = (&xs[..n], &ys[..n], &thetas[..n]);
+    let all_ys = ys;
+    let (xs, ys) = (&xs[..n], &ys[..n]);
 
     // Residual threshold: the median absolute deviation of y.
-    let mut tmp = [0.0; WEDGE_LEN];
-    tmp[..n].copy_from_slice(ys);
-    let med = median(&mut tmp[..n]);
-    for i in 0..n {
-        tmp[i] = libm::fabs(ys[i] - med);
-    }
-    let threshold = median(&mut tmp[..n]);
+    let mut sorted = [0.0; WEDGE_LEN];
+    sorted[..n].copy_from_slice(ys);
+    let med = median(&mut sorted[..n]);
+    let threshold = median_deviation(&sorted[..n], med);
 
     // The best trial so far: its inlier count, line, inliers (bit k for point k) and,
     // once a tie needs it, its R^2 (computed only then: the same comparisons, fewer
@@ -257,11 +396,11 @@ pub fn estimate_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallEstimate> {
         return None;
     }
     let (slope, _) = least_squares(xs, ys, |k| best_mask >> k & 1 == 1);
-    let angle = libm::atan(slope);
-    let sum: f64 = (0..n).map(|k| ys[k] * libm::cos(angle + thetas[k])).sum();
-    Some(WallEstimate {
-        distance: sum / n as f64,
-        angle,
+    Some(WallFit {
+        angle: libm::atan(slope),
+        n,
+        ys: all_ys,
+        ks,
     })
 }
 
@@ -295,6 +434,75 @@ mod tests {
                 libm::sin(RAY_ANGLES[WEDGE_START + k]).to_bits(),
                 "ray {k}"
             );
+        }
+    }
+
+    #[test]
+    fn the_quick_cosines_are_libm_s_to_within_2e_16() {
+        for k in 0..WEDGE_LEN {
+            let want = libm::cos(RAY_ANGLES[WEDGE_START + k]);
+            assert!((COS_WEDGE[k] - want).abs() <= 2e-16, "ray {k}");
+        }
+    }
+
+    #[test]
+    fn the_quick_hit_test_is_the_distance_s_comparison() {
+        let mut rng = Pcg32::new(31);
+        let mut fits = 0;
+        for case in 0..20_000u32 {
+            // Walls at any distance and slant, some rays dropped or noisy.
+            let d = 0.1 + rng.next_f64() * 1.5;
+            let mut scan = wall_scan(d, (rng.next_f64() - 0.5) * 1.2);
+            for r in scan.rays.iter_mut() {
+                match rng.below(8) {
+                    0 => *r = Range::OutOfRange,
+                    1 => *r = Range::Hit(rng.next_f64() * MAX_RANGE),
+                    _ => {}
+                }
+            }
+            let seed = u64::from(case);
+            let Some(fit) = fit_wall(&scan, &mut Pcg32::new(seed)) else {
+                continue;
+            };
+            fits += 1;
+            let exact = fit.distance();
+            // The limit at the distance itself and its neighbours, and anywhere.
+            for limit in [
+                exact,
+                f64::from_bits(exact.to_bits() + 1),
+                f64::from_bits(exact.to_bits() - 1),
+                exact + 5e-10,
+                exact - 5e-10,
+                rng.next_f64() * 2.0,
+            ] {
+                assert_eq!(fit.nearer_than(limit), exact < limit, "{exact} {limit}");
+            }
+        }
+        assert!(fits > 10_000, "{fits}");
+    }
+
+    #[test]
+    fn the_merged_median_deviation_is_the_sorted_one() {
+        let mut rng = Pcg32::new(23);
+        for case in 0..100_000 {
+            let n = 1 + case % WEDGE_LEN;
+            let mut ys = [0.0; WEDGE_LEN];
+            for y in ys[..n].iter_mut() {
+                // Ties and repeats as well as spread values.
+                *y = match rng.below(4) {
+                    0 => f64::from(rng.below(4)) * 0.5,
+                    _ => rng.next_f64() * 2.0,
+                };
+            }
+            let mut sorted = ys;
+            let med = median(&mut sorted[..n]);
+            let mut dev = [0.0; WEDGE_LEN];
+            for i in 0..n {
+                dev[i] = libm::fabs(ys[i] - med);
+            }
+            let want = median(&mut dev[..n]);
+            let got = median_deviation(&sorted[..n], med);
+            assert_eq!(got.to_bits(), want.to_bits(), "{:?}", &ys[..n]);
         }
     }
 

@@ -30,7 +30,7 @@ use super::com::HIT_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
     HitPoint, MLine, Phase, RecognitionFailures, Reversal, away_from, start_as_hit_point,
-    stream_seeds, turn_towards, wall_distance,
+    stream_seeds, turn_towards, wall_nearer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -113,7 +113,7 @@ impl Controller for Alg1 {
                 }
             }
             State::Forward => {
-                if wall_distance(&obs.scan, &mut self.ransac) < p.d_ref + HIT_MARGIN {
+                if wall_nearer(&obs.scan, &mut self.ransac, p.d_ref + HIT_MARGIN) {
                     self.hit = HitPoint {
                         position: obs.position,
                         range: obs.target.range,

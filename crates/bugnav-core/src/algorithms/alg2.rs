@@ -26,7 +26,7 @@ use super::com::{HIT_MARGIN, LEAVE_MARGIN};
 pub use super::common::ReversingState as State;
 use super::common::{
     CornerTurn, HitPoint, Phase, RecognitionFailures, Reversal, away_from, start_as_hit_point,
-    stream_seeds, wall_distance,
+    stream_seeds, wall_nearer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -109,13 +109,13 @@ impl Controller for Alg2 {
                     self.first_rotation = false;
                     self.reversal.new_segment();
                     self.phase.enter(State::Forward, obs.tick);
-                } else if wall_distance(&obs.scan, &mut self.ransac) < p.d_ref + HIT_MARGIN {
+                } else if wall_nearer(&obs.scan, &mut self.ransac, p.d_ref + HIT_MARGIN) {
                     self.first_rotation = false;
                     self.phase.enter(State::WallFollowing, obs.tick);
                 }
             }
             State::Forward => {
-                if wall_distance(&obs.scan, &mut self.ransac) < p.d_ref + HIT_MARGIN {
+                if wall_nearer(&obs.scan, &mut self.ransac, p.d_ref + HIT_MARGIN) {
                     self.hit = HitPoint {
                         position: obs.position,
                         range: obs.target.range,

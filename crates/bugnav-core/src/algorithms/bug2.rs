@@ -20,7 +20,7 @@
 use super::BEARING_TOLERANCE;
 pub use super::common::State;
 use super::common::{
-    HitPoint, MLine, away_from, start_as_hit_point, stream_seeds, turn_towards, wall_distance,
+    HitPoint, MLine, away_from, start_as_hit_point, stream_seeds, turn_towards, wall_nearer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -93,7 +93,7 @@ impl Controller for Bug2 {
                 }
             }
             State::Forward => {
-                if wall_distance(&obs.scan, &mut self.ransac) < p.d_ref {
+                if wall_nearer(&obs.scan, &mut self.ransac, p.d_ref) {
                     self.hit = HitPoint {
                         position: obs.position,
                         range: obs.target.range,

@@ -20,7 +20,7 @@
 use super::BEARING_TOLERANCE;
 pub use super::common::State;
 use super::common::{
-    CornerTurn, HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, wall_distance,
+    CornerTurn, HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, wall_nearer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::rng::Pcg32;
@@ -117,7 +117,7 @@ impl Controller for Com {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     next = Some(State::Forward);
                 }
-                if wall_distance(&obs.scan, &mut self.ransac) < p.d_ref + HIT_MARGIN {
+                if wall_nearer(&obs.scan, &mut self.ransac, p.d_ref + HIT_MARGIN) {
                     next = Some(State::WallFollowing);
                 }
                 if let Some(s) = next {
@@ -126,7 +126,7 @@ impl Controller for Com {
                 }
             }
             State::Forward => {
-                if wall_distance(&obs.scan, &mut self.ransac) < p.d_ref + HIT_MARGIN {
+                if wall_nearer(&obs.scan, &mut self.ransac, p.d_ref + HIT_MARGIN) {
                     self.hit = HitPoint {
                         position: obs.position,
                         range: obs.target.range,

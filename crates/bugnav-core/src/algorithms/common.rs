@@ -4,7 +4,7 @@
 
 use crate::controller::Twist;
 use crate::geometry::Vec2;
-use crate::ransac::estimate_wall;
+use crate::ransac::fit_wall;
 use crate::rng::{Pcg32, mix64};
 use crate::sensors::{AS_RUN_OUT_OF_RANGE, Scan, Side};
 use crate::wall_follower::{WallFollower, WallFollowerParams};
@@ -84,10 +84,18 @@ impl<S> Phase<S> {
     }
 }
 
-/// The RANSAC distance to the wall ahead (`d_hat`), or 1000 when there is no estimate,
-/// as the authors' code had it.
-pub fn wall_distance(scan: &Scan, rng: &mut Pcg32) -> f64 {
-    estimate_wall(scan, rng).map_or(AS_RUN_OUT_OF_RANGE, |e| e.distance)
+/// The hit test's comparison `d_hat < limit`, with the RANSAC distance to the wall
+/// ahead `d_hat` taken as 1000 when there is no estimate, as the authors' code had it.
+/// [`WallFit::nearer_than`] answers it without computing `d_hat` unless it is near the
+/// limit: the same answer and draws.
+///
+/// ```
+/// use bugnav_core::{Scan, rng::Pcg32, algorithms::common::wall_nearer};
+/// assert!(wall_nearer(&Scan::straight_wall(0.4), &mut Pcg32::new(1), 0.5));
+/// assert!(!wall_nearer(&Scan::open(), &mut Pcg32::new(1), 0.5));
+/// ```
+pub fn wall_nearer(scan: &Scan, rng: &mut Pcg32, limit: f64) -> bool {
+    fit_wall(scan, rng).map_or(AS_RUN_OUT_OF_RANGE < limit, |fit| fit.nearer_than(limit))
 }
 
 /// Seeds of the two streams a bug owns, derived from its one seed: one for the RANSAC

@@ -42,7 +42,7 @@ use super::primitives::hit_distance;
 use super::primitives::{StoredPoint, free_range};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
-use crate::ransac::estimate_wall;
+use crate::ransac::fit_wall;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{WallFollower, WallFollowerParams};
@@ -172,8 +172,8 @@ impl Controller for DistBug {
                 }
             }
             State::Forward => {
-                if let Some(wall) = estimate_wall(&obs.scan, &mut self.ransac)
-                    && wall.distance < d_hit
+                if let Some(wall) = fit_wall(&obs.scan, &mut self.ransac)
+                    && wall.nearer_than(d_hit)
                 {
                     self.hit = StoredPoint::new(x);
                     self.d_min = d;

@@ -9,7 +9,7 @@
 //! Heap-free and `no_std`, like the rest of the core.
 
 use super::com::HIT_MARGIN;
-use super::common::{REVERSAL_ANGLE, wall_distance};
+use super::common::{REVERSAL_ANGLE, wall_nearer};
 use crate::controller::Twist;
 use crate::geometry::{Vec2, wrap_angle};
 use crate::rng::Pcg32;
@@ -272,5 +272,5 @@ pub fn hit_distance(params: &WallFollowerParams) -> f64 {
 /// assert!(wall_ahead(&Scan::straight_wall(0.4), &mut Pcg32::new(1), 0.5));
 /// ```
 pub fn wall_ahead(scan: &Scan, rng: &mut Pcg32, d_hit: f64) -> bool {
-    wall_distance(scan, rng) < d_hit
+    wall_nearer(scan, rng, d_hit)
 }
