@@ -31,29 +31,45 @@ fn project(points: &[Vec2], axis: Vec2) -> (f64, f64) {
         })
 }
 
-/// Separating-axis test of the convex polygon (or segment) `shape` against the
-/// axis-aligned square `[lo, hi]`. A polygon must overlap the square's interior by more
-/// than [`EPS`]; a segment (which has no interior) blocks every cell it touches, so that
-/// a thin wall on a cell boundary blocks both sides.
-fn overlaps_cell(shape: &[Vec2], lo: Vec2, hi: Vec2) -> bool {
-    let thin = shape.len() == 2;
-    let square = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)];
-    let mut axes = vec![Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)];
-    for k in 0..shape.len() {
-        let e = shape[(k + 1) % shape.len()] - shape[k];
-        if e.norm2() > 0.0 {
-            axes.push(e.perp() * (1.0 / e.norm()));
+/// A wall's convex polygon (or segment) ready for [`WallShape::overlaps_cell`]: its
+/// separating axes against a grid cell (the grid's two, then each edge's unit normal) and
+/// its projection on each, worked out once per wall rather than once per cell.
+struct WallShape {
+    /// A segment, which has no interior.
+    thin: bool,
+    /// Each axis with the shape's projection interval on it.
+    axes: Vec<(Vec2, (f64, f64))>,
+}
+
+impl WallShape {
+    fn new(shape: &[Vec2]) -> Self {
+        let mut axes = vec![Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)];
+        for k in 0..shape.len() {
+            let e = shape[(k + 1) % shape.len()] - shape[k];
+            if e.norm2() > 0.0 {
+                axes.push(e.perp() * (1.0 / e.norm()));
+            }
+        }
+        WallShape {
+            thin: shape.len() == 2,
+            axes: axes.into_iter().map(|a| (a, project(shape, a))).collect(),
         }
     }
-    axes.iter().all(|&a| {
-        let (s0, s1) = project(shape, a);
-        let (c0, c1) = project(&square, a);
-        if thin {
-            s1 >= c0 - EPS && c1 >= s0 - EPS
-        } else {
-            s1 > c0 + EPS && c1 > s0 + EPS
-        }
-    })
+
+    /// Separating-axis test against the axis-aligned square `[lo, hi]`. A polygon must
+    /// overlap the square's interior by more than [`EPS`]; a segment blocks every cell it
+    /// touches, so that a thin wall on a cell boundary blocks both sides.
+    fn overlaps_cell(&self, lo: Vec2, hi: Vec2) -> bool {
+        let square = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)];
+        self.axes.iter().all(|&(a, (s0, s1))| {
+            let (c0, c1) = project(&square, a);
+            if self.thin {
+                s1 >= c0 - EPS && c1 >= s0 - EPS
+            } else {
+                s1 > c0 + EPS && c1 > s0 + EPS
+            }
+        })
+    }
 }
 
 fn wall_outline(w: &Wall) -> Vec<Vec2> {
@@ -100,6 +116,7 @@ pub fn rasterize(map: &Map, resolution: f64) -> Result<Grid, GridTooLarge> {
     }
     for w in &map.walls {
         let shape = wall_outline(w);
+        let wall = WallShape::new(&shape);
         let (x0, x1) = (
             shape.iter().map(|p| p.x).fold(f64::INFINITY, f64::min),
             shape.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max),
@@ -118,7 +135,7 @@ pub fn rasterize(map: &Map, resolution: f64) -> Result<Grid, GridTooLarge> {
                     min[1] + j as f64 * resolution,
                 );
                 let hi = lo + Vec2::new(resolution, resolution);
-                if overlaps_cell(&shape, lo, hi) {
+                if wall.overlaps_cell(lo, hi) {
                     grid.set(i, j, Cell::Occupied);
                 }
             }
