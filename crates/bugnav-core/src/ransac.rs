@@ -364,15 +364,14 @@ pub fn fit_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallFit> {
             j += 1;
         }
         let line = line_through(xs, ys, i, j);
-        let mut mask = 0u32;
-        for k in 0..n {
-            let inlier = libm::fabs(ys[k] - (line.0 * xs[k] + line.1)) < threshold;
-            mask |= u32::from(inlier) << k;
-        }
-        let count = mask.count_ones() as usize;
+        let inlier = |k: usize| libm::fabs(ys[k] - (line.0 * xs[k] + line.1)) < threshold;
+        // Counted first (a sum the compiler vectorises); the inliers themselves only for
+        // a trial that is kept or tied, with the same comparisons.
+        let count = (0..n).map(|k| usize::from(inlier(k))).sum::<usize>();
         if count == 0 || count < best_inliers {
             continue;
         }
+        let mask = (0..n).fold(0u32, |m, k| m | u32::from(inlier(k)) << k);
         let score = if count == best_inliers {
             let score = r2(xs, ys, line, |k| mask >> k & 1 == 1);
             let best = *best_score
