@@ -11,33 +11,8 @@
 //! changes nothing.
 
 use bugnav_core::Controller;
-use bugnav_core::Side;
+use bugnav_core::algorithms::behaviour::{Algorithm, Behaviour, BuildParams};
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
-use bugnav_core::algorithms::{
-    alg1::Alg1,
-    alg2::Alg2,
-    bug1::Bug1,
-    bug2::Bug2,
-    bug2_original::Bug2Original,
-    cautiousbug::CautiousBug,
-    com::{Com, Variant},
-    distbug::DistBug,
-    fuzzybug::FuzzyBug,
-    ibug::IBug,
-    insertbug,
-    pledge::Pledge,
-    random_walk::RandomWalk,
-    randombug::RandomBug,
-    rev1::Rev1,
-    rev2::Rev2,
-    sgba::Sgba,
-    tangentbug::TangentBug,
-    tangentbug_look,
-    visbug21::VisBug21,
-    wedgebug::{Looking, WedgeBug},
-    wf::{StartState, WallFollowOnly},
-};
-use bugnav_core::wall_follower::WallFollowerParams;
 use thiserror::Error;
 
 use crate::noise::{AS_RUN_TICK_RATE, miss_per_tick, rate_per_tick};
@@ -103,9 +78,22 @@ impl ControllerParams {
         }
     }
 
-    /// The follower constants `base` at this tick rate.
-    fn follower(&self, base: WallFollowerParams) -> WallFollowerParams {
-        base.at_tick_rate(self.tick_rate)
+    /// What the core's construction table ([`Behaviour::build`]) takes: the seed, the
+    /// recognition failures per tick ([`ControllerParams::recognition_per_tick`]) and
+    /// the tick rate, to which the follower's 10 Hz timers are converted.
+    ///
+    /// ```
+    /// use bugnav_sim::registry::ControllerParams;
+    /// let p = ControllerParams { seed: 5, ..ControllerParams::default() };
+    /// assert_eq!(p.build_params().seed, 5);
+    /// assert_eq!(p.build_params().tick_rate, 10.0);
+    /// ```
+    pub fn build_params(&self) -> BuildParams {
+        BuildParams {
+            seed: self.seed,
+            recognition: self.recognition_per_tick(),
+            tick_rate: self.tick_rate,
+        }
     }
 }
 
@@ -128,8 +116,10 @@ pub struct AlgorithmInfo {
 /// How an [`AlgorithmInfo`] makes its controllers.
 #[derive(Clone, Copy, Debug)]
 pub enum Builder {
-    /// A behaviour of this crate's table: a plain function.
-    Native(fn(&ControllerParams) -> BoxedController),
+    /// A built-in behaviour: made by the core's construction table
+    /// ([`Behaviour::build`]), the one place every controller is built (the C
+    /// interface and the firmware build theirs there too).
+    Native(Algorithm),
     /// A behaviour defined outside Rust (a Python class, through the Python package),
     /// found by [`find`] through the [`Resolver`] set with [`set_resolver`].
     External(&'static dyn ExternalBuilder),
@@ -151,7 +141,7 @@ impl AlgorithmInfo {
     /// ```
     pub fn build(&self, params: &ControllerParams) -> BoxedController {
         match self.builder {
-            Builder::Native(f) => f(params),
+            Builder::Native(a) => Box::new(Behaviour::build(a, &params.build_params())),
             Builder::External(b) => b.build(params),
         }
     }
@@ -392,243 +382,166 @@ const RANGES_ONLY: &[NoiseInput] = &[NoiseInput::RangeSensors];
 const RANGES_AND_INTENSITY: &[NoiseInput] =
     &[NoiseInput::RangeSensors, NoiseInput::DistanceToTarget];
 
-/// A bug that matches stored points, built the one way they all are: the bugs' follower
-/// constants, the recognition failures per tick, the run's seed.
-fn matching_bug<C: Controller + Send + 'static>(
-    p: &ControllerParams,
-    new: fn(WallFollowerParams, RecognitionFailures, u64) -> C,
-) -> BoxedController {
-    Box::new(new(
-        p.follower(WallFollowerParams::BUGS),
-        p.recognition_per_tick(),
-        p.seed,
-    ))
-}
-
 /// Every registered behaviour, in the order `bugnav algos` lists them.
 pub const ALGORITHMS: &[AlgorithmInfo] = &[
     AlgorithmInfo {
         name: "wf",
         summary: "wall following only: turn to the target, drive to the first wall, follow it (left-hand) forever",
-        builder: Builder::Native(|p| {
-            Box::new(WallFollowOnly::new(
-                Side::Left,
-                StartState::RotateToGoal,
-                p.follower(WallFollowerParams::WF_ONLY),
-            ))
-        }),
+        builder: Builder::Native(Algorithm::Wf),
         senses: ODOMETRY_AND_RANGES,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "com",
         summary: "Com: head for the target; follow a wall until the way towards the target is free; no memory",
-        builder: Builder::Native(|p| {
-            Box::new(Com::new(
-                Variant::Com,
-                p.follower(WallFollowerParams::BUGS),
-                p.seed,
-            ))
-        }),
+        builder: Builder::Native(Algorithm::Com),
         senses: ODOMETRY_AND_RANGES,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "com1",
         summary: "Com1 (Class1): as Com, but leave only closer to the target than at the last hit point",
-        builder: Builder::Native(|p| {
-            Box::new(Com::new(
-                Variant::Com1,
-                p.follower(WallFollowerParams::BUGS),
-                p.seed,
-            ))
-        }),
+        builder: Builder::Native(Algorithm::Com1),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "bug2",
         summary: "Bug2: follow a wall until back on the start-target M-line, closer than at the hit point",
-        builder: Builder::Native(|p| {
-            Box::new(Bug2::new(p.follower(WallFollowerParams::BUGS), p.seed))
-        }),
+        builder: Builder::Native(Algorithm::Bug2),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "alg1",
         summary: "Alg1: Bug2 that reverses its wall-following direction at a stored hit point",
-        builder: Builder::Native(|p| matching_bug(p, Alg1::new)),
+        builder: Builder::Native(Algorithm::Alg1),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "alg2",
         summary: "Alg2: Com1 that reverses its wall-following direction at a stored hit point",
-        builder: Builder::Native(|p| matching_bug(p, Alg2::new)),
+        builder: Builder::Native(Algorithm::Alg2),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "bug1",
         summary: "Bug1: go round the whole obstacle, return the shorter way to its point closest to the target, leave there; unreachable if blocked there (docs/survey.md) [adaptation: hit at d_ref + 0.1, loop closed by a 0.5 m match (recognition failures act on it), arrival at Q by arclength and range]",
-        builder: Builder::Native(|p| matching_bug(p, Bug1::new)),
+        builder: Builder::Native(Algorithm::Bug1),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "bug2-original",
         summary: "Bug2 as Lumelsky defined it: leave on the M-line closer than H only if the way to the target is free; unreachable back at H (docs/survey.md) [adaptation: sign-change M-line, free = no hit after turning to the target]",
-        builder: Builder::Native(|p| matching_bug(p, Bug2Original::new)),
+        builder: Builder::Native(Algorithm::Bug2Original),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "distbug",
         summary: "DistBug (basic): leave when the free range towards the target promises a point STEP closer than any on this boundary; side from the wall's slope; unreachable back at H (docs/survey.md) [adaptation: free range only in the wedge or side rays, counted from the hit distance; reconstruction: STEP = 0.5 m]",
-        builder: Builder::Native(|p| matching_bug(p, DistBug::new)),
+        builder: Builder::Native(Algorithm::DistBug),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "rev1",
         summary: "Rev1: Alg1 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test, a false-positive revisit keeps the last side]",
-        // The first hit point is followed with the wall on the left.
-        builder: Builder::Native(|p| {
-            matching_bug(p, |f, r, seed| Rev1::new(f, Side::Left, r, seed))
-        }),
+        builder: Builder::Native(Algorithm::Rev1),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "rev2",
         summary: "Rev2: Alg2 with a local direction alternating at each new hit point, the opposite of the stored one at a revisit [reconstruction: matching, one reversal per segment, the unreachable test, a false-positive revisit keeps the last side; adaptation: free = the free range towards the target, not the wall-side ray]",
-        // The first hit point is followed with the wall on the left.
-        builder: Builder::Native(|p| {
-            matching_bug(p, |f, r, seed| Rev2::new(f, Side::Left, r, seed))
-        }),
+        builder: Builder::Native(Algorithm::Rev2),
         senses: EVERYTHING,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "pledge",
         summary: "Pledge: keep a preferred heading; follow a wall until the unwrapped turn count is back at 0 [adaptation: heading = bearing to the target at the start and again at each leave (a fixed heading misses a point goal), leave also needs a clear front]",
-        builder: Builder::Native(|p| {
-            Box::new(Pledge::new(p.follower(WallFollowerParams::BUGS), p.seed))
-        }),
+        builder: Builder::Native(Algorithm::Pledge),
         senses: RANGES_ONLY,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "random-walk",
         summary: "random walker: straight on; at an obstacle turn by a random oblique angle; no target knowledge [reconstruction: turn uniform in [pi/4, 7pi/4], clear-front redraws]",
-        builder: Builder::Native(|p| {
-            Box::new(RandomWalk::new(
-                p.follower(WallFollowerParams::BUGS),
-                p.seed,
-            ))
-        }),
+        builder: Builder::Native(Algorithm::RandomWalk),
         senses: RANGES_ONLY,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "ibug",
         summary: "IBug: face the beacon and go; follow a wall until the intensity peaks above its value at the hit; no odometry [adaptation: intensity 1/(1+d^2) of the true range]",
-        builder: Builder::Native(|p| {
-            Box::new(IBug::new(p.follower(WallFollowerParams::BUGS), p.seed))
-        }),
+        builder: Builder::Native(Algorithm::IBug),
         senses: RANGES_AND_INTENSITY,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "sgba",
         summary: "SGBA (one robot, bearing mode): head for the target; at a wall pick the side by the side rays; leave at an outer corner with the target on the open side; reverse the next side when found behind the hit point [adaptation: front = wedge rays within 5 deg, bugnav's wall follower, no lateral nudges, 1 m gate on the loop test]",
-        builder: Builder::Native(|p| Box::new(Sgba::new(p.follower(WallFollowerParams::BUGS)))),
+        builder: Builder::Native(Algorithm::Sgba),
         senses: ODOMETRY_AND_RANGES,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "tangentbug",
         summary: "TangentBug (omnidirectional robot): straight at the target when free in view, else at the range discontinuity of least d(x,O)+d(O,T); follow the wall once that stops decreasing, leave when a reachable point is closer than any of the followed wall; unreachable after a loop (docs/survey.md) [adaptation: 0.5 m clearance beside nodes, h hysteresis 0.05 m over 3 ticks or 3 s]",
-        builder: Builder::Native(|p| {
-            Box::new(TangentBug::new(
-                p.follower(WallFollowerParams::BUGS),
-                p.seed,
-            ))
-        }),
+        builder: Builder::Native(Algorithm::TangentBug),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
     },
     AlgorithmInfo {
         name: "tangentbug-look",
         summary: "TangentBug on the wedge robot: a 360 degree look-around in place before each decision, the wedge alone in between and while following (docs/survey.md) [adaptation]",
-        builder: Builder::Native(|p| {
-            Box::new(tangentbug_look::new(
-                p.follower(WallFollowerParams::BUGS),
-                p.seed,
-            ))
-        }),
+        builder: Builder::Native(Algorithm::TangentBugLook),
         senses: WITH_DISTANCE,
         robot: Robot::WedgeOnly,
     },
     AlgorithmInfo {
         name: "wedgebug",
         summary: "WedgeBug: TangentBug on the wedge, turning 60 degrees at a time only while the best node is at the edge of the view (docs/survey.md) [reconstruction: the steps are not published]",
-        builder: Builder::Native(|p| {
-            Box::new(WedgeBug::new(
-                p.follower(WallFollowerParams::BUGS),
-                Looking::OnDemand,
-                p.seed,
-            ))
-        }),
+        builder: Builder::Native(Algorithm::WedgeBug),
         senses: WITH_DISTANCE,
         robot: Robot::WedgeOnly,
     },
     AlgorithmInfo {
         name: "insertbug",
         summary: "InsertBug (omnidirectional robot): TangentBug steering at waypoints inserted 0.4 m beside the obstacle ends it sees (docs/survey.md) [reconstruction]",
-        builder: Builder::Native(|p| {
-            Box::new(insertbug::new(p.follower(WallFollowerParams::BUGS), p.seed))
-        }),
+        builder: Builder::Native(Algorithm::InsertBug),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
     },
     AlgorithmInfo {
         name: "visbug21",
         summary: "VisBug-21 (omnidirectional robot): Bug2 that, while following, takes a straight shortcut to the visible, reachable M-line point closest to the target and closer than H; unreachable back at H (docs/survey.md) [adaptation: Bug2 plus the shortcut rules, no main-semiplane test]",
-        builder: Builder::Native(|p| {
-            Box::new(VisBug21::new(p.follower(WallFollowerParams::BUGS), p.seed))
-        }),
+        builder: Builder::Native(Algorithm::VisBug21),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
     },
     AlgorithmInfo {
         name: "randombug",
         summary: "RandomBug (omnidirectional robot): with something on the way, steer every 0.5 s at the best of 50 random reachable points in view (closest to the target); Com1's wall following when that makes no progress (docs/survey.md) [reconstruction: region, budgets, fall-back]",
-        builder: Builder::Native(|p| {
-            Box::new(RandomBug::new(p.follower(WallFollowerParams::BUGS), p.seed))
-        }),
+        builder: Builder::Native(Algorithm::RandomBug),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
     },
     AlgorithmInfo {
         name: "cautiousbug",
         summary: "CautiousBug: at a hit, search both ways along the wall with budgets 1, 2, 4, ... m, turning about at each; leave by DistBug's range condition; unreachable after a loop (docs/survey.md) [reconstruction: the search's budgets]",
-        builder: Builder::Native(|p| {
-            Box::new(CautiousBug::new(
-                p.follower(WallFollowerParams::BUGS),
-                p.seed,
-            ))
-        }),
+        builder: Builder::Native(Algorithm::CautiousBug),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
     },
     AlgorithmInfo {
         name: "fuzzybug",
         summary: "FuzzyBug: Com whose side at a hit is chosen by fuzzy rules on the two +/-30 degree rays (the nearer wall kept on its side) (docs/survey.md) [reconstruction: the rule base]",
-        builder: Builder::Native(|p| {
-            Box::new(FuzzyBug::new(p.follower(WallFollowerParams::BUGS), p.seed))
-        }),
+        builder: Builder::Native(Algorithm::FuzzyBug),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
     },
@@ -712,8 +625,26 @@ pub fn find(name: &str) -> Result<&'static AlgorithmInfo, UnknownAlgorithm> {
 
 #[cfg(test)]
 mod state_size_tests {
-    use super::ALGORITHMS;
+    use super::{ALGORITHMS, Builder};
     use bugnav_core::algorithms::STATE_BYTES;
+    use bugnav_core::algorithms::behaviour::Algorithm;
+
+    /// Each registered name builds the core's behaviour of that name, and every built-in
+    /// behaviour is registered, in the core's order (the C interface's numbers).
+    #[test]
+    fn every_built_in_behaviour_is_registered_under_its_own_name() {
+        let natives: Vec<Algorithm> = ALGORITHMS
+            .iter()
+            .map(|a| match a.builder {
+                Builder::Native(n) => {
+                    assert_eq!(n.name(), a.name);
+                    n
+                }
+                Builder::External(_) => panic!("{} is external", a.name),
+            })
+            .collect();
+        assert_eq!(natives, Algorithm::ALL);
+    }
 
     /// Every registered behaviour has its state size listed (for `bugnav algos` and the
     /// README), and every listed size belongs to a registered behaviour; names are unique.

@@ -29,11 +29,15 @@
 //! | [`cautiousbug`] | CautiousBug (Magid and Rivlin) [R] | docs/survey.md, "CautiousBug" |
 //! | [`fuzzybug`] | FuzzyBug (Lee, Adams and Ryoo) [R] | docs/survey.md, "FuzzyBug" |
 //!
+//! [`behaviour`] builds every one of them by name, in one place (the simulator's registry,
+//! the C interface and the firmware all construct them there).
+//!
 //! [`common`] holds what they share, written once; [`primitives`] and [`range`] the
 //! survey's building blocks.
 
 pub mod alg1;
 pub mod alg2;
+pub mod behaviour;
 pub mod bug1;
 pub mod bug2;
 pub mod bug2_original;
