@@ -1,18 +1,23 @@
-//! Records the firmware's fixture: `cargo run -p bugnav-ffi --example record -- OUT.bin`
-//! (the checked-in one is tests/data/episodes.bin; docs/embedded.md says when to
-//! re-record it).
+//! Records episodes in the simulator: `cargo run -p bugnav-ffi --example record --
+//! OUT.bin` writes the firmware's short fixture (the checked-in one is
+//! tests/data/episodes.bin; docs/embedded.md says when to re-record it), and `--long
+//! OUT.bin` the C test's longer set, which .ci/firmware-test.sh embeds in the firmware.
 
 #[path = "../tests/record/mod.rs"]
-#[allow(dead_code)] // the C test's episode list is not used here
 mod record;
 
 fn main() {
-    let Some(out) = std::env::args_os().nth(1) else {
-        eprintln!("usage: record OUT.bin");
-        std::process::exit(2);
+    let args: Vec<_> = std::env::args_os().skip(1).collect();
+    let (specs, out) = match args.as_slice() {
+        [out] => (record::firmware_episodes(), out),
+        [flag, out] if flag == "--long" => (record::c_test_episodes(), out),
+        _ => {
+            eprintln!("usage: record [--long] OUT.bin");
+            std::process::exit(2);
+        }
     };
-    let bytes = record::record(&record::firmware_episodes());
-    if let Err(e) = std::fs::write(&out, &bytes) {
+    let bytes = record::record(&specs);
+    if let Err(e) = std::fs::write(out, &bytes) {
         eprintln!("cannot write {}: {e}", out.to_string_lossy());
         std::process::exit(1);
     }

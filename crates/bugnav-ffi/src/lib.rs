@@ -842,9 +842,10 @@ pub fn status_message(status: i32) -> &'static CStr {
 }
 
 /// Stops a bare-metal build on a panic, which the checks above leave no way to reach:
-/// a static library for a microcontroller must bring a handler, and looping keeps the
-/// robot's watchdog in charge. Firmware with its own handler (say, one that reports
-/// over semihosting) turns the `panic-handler` feature off.
+/// a static library for a microcontroller must bring a handler, and looping leaves the
+/// robot's watchdog in charge. Rust firmware that depends on this crate uses it too
+/// (cargo builds the static library for it as well, so the feature cannot be turned
+/// off there); a C firmware links the library with its own code and no Rust handler.
 #[cfg(all(target_os = "none", feature = "panic-handler", not(test)))]
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
