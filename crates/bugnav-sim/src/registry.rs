@@ -1,8 +1,10 @@
 //! The behaviours `bugnav` knows by name.
 //!
-//! To add one: implement [`bugnav_core::Controller`] in a file of its own and add an
-//! [`AlgorithmInfo`] line to [`ALGORITHMS`]. Nothing else needs to change: the CLI's
-//! `--algo`, `bugnav algos` and the studies all read this table. Its `senses` field says
+//! To add one: implement [`bugnav_core::Controller`] in a file of its own, give it a
+//! variant and a construction in the core's table ([`Behaviour::build`], which the C
+//! interface and the firmware use too), and add an [`AlgorithmInfo`] line to
+//! [`ALGORITHMS`]. Nothing else needs to change: the CLI's `--algo`, `bugnav algos` and
+//! the studies all read this table. Its `senses` field says
 //! which noise inputs the behaviour reads (docs/as-run.md section 4.2); a test in
 //! `bugnav-study` checks it against runs, so a new behaviour with a wrong line fails.
 //!
