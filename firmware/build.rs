@@ -1,6 +1,7 @@
 //! Puts memory.x where cortex-m-rt's link.x finds it, and the episodes to embed in
 //! OUT_DIR: the file named by `BUGNAV_EPISODES` (.ci/firmware-test.sh records a fresh,
-//! longer set in the simulator), else the checked-in fixture of bugnav-ffi.
+//! longer set in the simulator), else the checked-in fixture of bugnav-ffi; and the
+//! behaviour the footprint program measures, `BUGNAV_ONLY`.
 
 use std::path::PathBuf;
 
@@ -15,5 +16,15 @@ fn main() {
         panic!("cannot read the episodes to embed, {episodes}: {e}");
     }
     println!("cargo:rerun-if-env-changed=BUGNAV_EPISODES");
+    // The behaviour the footprint program links alone (src/bin/footprint.rs).
+    let only = std::env::var("BUGNAV_ONLY").unwrap_or_default();
+    std::fs::write(
+        out.join("only.rs"),
+        format!(
+            "/// The behaviour this build links (`BUGNAV_ONLY`).\nconst ONLY: &str = {only:?};\n"
+        ),
+    )
+    .expect("write only.rs");
+    println!("cargo:rerun-if-env-changed=BUGNAV_ONLY");
     println!("cargo:rerun-if-changed={episodes}");
 }

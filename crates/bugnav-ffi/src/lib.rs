@@ -326,7 +326,43 @@ c_struct! {
 }
 
 impl Observation {
+    /// The core's observation of these values, with `ring` as its ring (the readings
+    /// at [`Observation::ring`], converted by [`reading`]; the pointer itself is not
+    /// read).
+    ///
+    /// ```
+    /// use bugnav_ffi::Observation;
+    /// let core = Observation::open(4.0).to_core(&[]);
+    /// assert_eq!(core.target.range, 4.0);
+    /// assert_eq!(core.scan, bugnav_core::Scan::open());
+    /// ```
+    pub fn to_core<'a>(&self, ring: &'a [Range]) -> CoreObservation<'a> {
+        CoreObservation {
+            tick: self.tick,
+            scan: Scan {
+                rays: self.scan.map(reading),
+            },
+            ring,
+            heading: self.heading,
+            position: Vec2::new(self.position_x, self.position_y),
+            target: TargetReading {
+                rel: Vec2::new(self.target_rel_x, self.target_rel_y),
+                range: self.target_range,
+                bearing: self.target_bearing,
+            },
+            beacon: BeaconReading {
+                intensity: self.beacon_intensity,
+                bearing: self.beacon_bearing,
+            },
+        }
+    }
+
     /// Open space, heading 0, the target `distance` m straight ahead, the paper's robot.
+    ///
+    /// ```
+    /// let o = bugnav_ffi::Observation::open(10.0);
+    /// assert!(o.scan.iter().all(|d| d.is_infinite()) && o.ring_len == 0);
+    /// ```
     pub const fn open(distance: f64) -> Observation {
         Observation {
             tick: 0,
@@ -386,7 +422,14 @@ const _: () = assert!(align_of::<Block>() >= align_of::<Range>());
 const _: () = assert!(!core::mem::needs_drop::<Block>());
 
 /// A reading from C: finite is a wall at that distance, anything else nothing in range.
-fn range_of(d: f64) -> Range {
+///
+/// ```
+/// use bugnav_core::Range;
+/// assert_eq!(bugnav_ffi::reading(0.5), Range::Hit(0.5));
+/// assert_eq!(bugnav_ffi::reading(f64::INFINITY), Range::OutOfRange);
+/// assert_eq!(bugnav_ffi::reading(f64::NAN), Range::OutOfRange);
+/// ```
+pub fn reading(d: f64) -> Range {
     if d.is_finite() {
         Range::Hit(d)
     } else {
@@ -426,7 +469,7 @@ unsafe fn convert_ring<'a>(block: *mut Block, ring: *const f64, n: usize) -> &'a
     };
     // SAFETY: the caller's contract on the ring.
     for (slot, &d) in storage.iter_mut().zip(unsafe { doubles(ring, n) }) {
-        slot.write(range_of(d));
+        slot.write(reading(d));
     }
     // SAFETY: every one of the n slots was written just above.
     unsafe { core::slice::from_raw_parts(storage.as_ptr().cast::<Range>(), n) }
@@ -656,24 +699,7 @@ c_functions! {
         // SAFETY: the caller's block is bugnav_controller_size(capacity) bytes, so
         // `capacity` readings follow the block; n <= capacity; the ring is readable.
         let ring = unsafe { convert_ring(block, o.ring, n) };
-        let observation = CoreObservation {
-            tick: o.tick,
-            scan: Scan {
-                rays: o.scan.map(range_of),
-            },
-            ring,
-            heading: o.heading,
-            position: Vec2::new(o.position_x, o.position_y),
-            target: TargetReading {
-                rel: Vec2::new(o.target_rel_x, o.target_rel_y),
-                range: o.target_range,
-                bearing: o.target_bearing,
-            },
-            beacon: BeaconReading {
-                intensity: o.beacon_intensity,
-                bearing: o.beacon_bearing,
-            },
-        };
+        let observation = o.to_core(ring);
         let CoreTwist { v, w } = behaviour.step(&observation);
         // SAFETY: non-null and writable by the caller's contract.
         unsafe { *out = Twist { v, w } };

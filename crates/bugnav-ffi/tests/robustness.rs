@@ -3,7 +3,7 @@
 //! produce (walls at 0 m and at 1e300 m, NaN readings, headings of many turns, targets
 //! underfoot and far away, rings of every accepted length). A panic inside an
 //! `extern "C"` function aborts this test's process, so finishing is the check; the
-//! commands must also stay numbers.
+//! commands must also stay numbers, and every state label fit 32 bytes.
 
 use bugnav_core::algorithms::behaviour::Algorithm;
 use bugnav_core::rng::Pcg32;

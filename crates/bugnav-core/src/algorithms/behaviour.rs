@@ -380,6 +380,9 @@ impl Behaviour {
     ///     assert!(!b.state_label().is_empty());
     /// }
     /// ```
+    // Inline, so that a caller that builds one behaviour known at compile time (a
+    // firmware that carries one) links that behaviour's code only.
+    #[inline]
     pub fn build(algorithm: Algorithm, params: &BuildParams) -> Behaviour {
         let bugs = params.follower(WallFollowerParams::BUGS);
         let seed = params.seed;

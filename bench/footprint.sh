@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# What each behaviour costs on a Cortex-M4F (thumbv7em-none-eabihf; docs/embedded.md,
+# "Footprint"): the size of its state; the code (.text) and constants (.rodata) it adds
+# to a firmware that links it alone, at opt-level z and 3; the stack its steps reach;
+# and the instructions per step, mean and worst, under QEMU's mps2-an386 with
+# `-icount shift=6` (deterministic: the same counts on a loaded machine).
+#
+# Each behaviour is built into firmware/src/bin/footprint.rs alone (BUGNAV_ONLY=name),
+# and a build with no behaviour (the same harness) is subtracted. The steps are those of
+# the C test's eight episodes, recorded in the simulator first, each behaviour on the
+# episodes of its robot (the five of the paper's robot, or the two of the ring robot).
+#
+# Usage: bash bench/footprint.sh   (needs qemu-system-arm; 48 firmware builds, ~10 min)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+command -v qemu-system-arm > /dev/null || { echo "bench/footprint.sh: qemu-system-arm is not installed" >&2; exit 1; }
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+cargo run --locked --quiet -p bugnav-ffi --example record -- --long "$work/episodes.bin" > /dev/null
+export BUGNAV_EPISODES="$work/episodes.bin"
+# The built-in behaviours, as the C header numbers them.
+algorithms=$(sed -n 's/^\/\*\* The behaviour registered as "\(.*\)"\. \*\/$/\1/p' crates/bugnav-ffi/include/bugnav.h)
+[ -n "$algorithms" ] || { echo "bench/footprint.sh: no behaviour found in bugnav.h" >&2; exit 1; }
+
+# sections ELF: the sizes of .text and .rodata, bytes (an ELF32 little-endian's
+# section headers, read directly: no size tool needed).
+sections() {
+  python3 - "$1" <<'PY'
+import struct, sys
+d = open(sys.argv[1], "rb").read()
+shoff, = struct.unpack_from("<I", d, 0x20)
+shentsize, shnum, shstrndx = struct.unpack_from("<HHH", d, 0x2E)
+def sh(i):
+    return struct.unpack_from("<IIIIIIIIII", d, shoff + i * shentsize)
+names = sh(shstrndx)[4]
+size = {}
+for i in range(shnum):
+    name_off, _, _, _, _, sz, *_ = sh(i)
+    end = d.index(b"\0", names + name_off)
+    size[d[names + name_off:end].decode()] = sz
+print(size.get(".text", 0), size.get(".rodata", 0))
+PY
+}
+
+# build PROFILE ONLY: builds the footprint program and prints its ELF's path.
+build() {
+  (cd firmware && BUGNAV_ONLY="$2" cargo build --locked --quiet --profile "$1" --bin footprint)
+  echo "$CARGO_TARGET_DIR/thumbv7em-none-eabihf/$1/footprint"
+}
+
+run() {
+  timeout 600 qemu-system-arm -machine mps2-an386 -nographic -icount shift=6 \
+    -semihosting-config enable=on,target=native -kernel "$1"
+}
+
+for only in "" all $algorithms; do
+  name=${only:-baseline}
+  z=$(sections "$(build size "$only")")
+  elf=$(build release "$only")
+  o3=$(sections "$elf")
+  echo "size $name $z $o3" >> "$work/sizes"
+  [ "$only" = all ] || run "$elf" >> "$work/runs"
+done
+
+python3 - "$work/sizes" "$work/runs" <<'PY'
+import sys
+sizes = {}
+for line in open(sys.argv[1]):
+    _, name, tz, rz, t3, r3 = line.split()
+    sizes[name] = tuple(map(int, (tz, rz, t3, r3)))
+runs = {}
+calibration = None
+for line in open(sys.argv[2]):
+    f = dict(kv.split("=") for kv in line.split()[1:])
+    if line.startswith("calibration"):
+        calibration = (int(f["insns"]), int(f["ticks"]))
+    else:
+        runs[(f["algorithm"], f["ring"])] = f
+# Timer ticks per instruction, measured on a loop of known length (the harness's own
+# two timer reads subtracted); -icount shift=6 and the 25 MHz clock make it 64 / 40.
+b0 = runs[("baseline", "0")]
+harness0 = int(b0["ticks_total"]) / int(b0["steps"])
+PER_INSN = (calibration[1] - harness0) / calibration[0]
+if abs(PER_INSN - 1.6) > 0.01:
+    sys.exit(f"bench/footprint.sh: {PER_INSN:.4f} timer ticks per instruction, not 1.6: is -icount in effect?")
+base = sizes["baseline"]
+print(f"calibration: {calibration[0]} instructions took {calibration[1]} timer ticks ({PER_INSN:.4f} per instruction)")
+print(f"baseline firmware (harness, no behaviour): .text {base[0]} / {base[2]} bytes at opt-level z / 3, "
+      f".rodata {base[1]} / {base[3]}")
+print(f"every behaviour linked (run-time choice): .text +{sizes['all'][0] - base[0]} / +{sizes['all'][2] - base[2]}, "
+      f".rodata +{sizes['all'][1] - base[1]} / +{sizes['all'][3] - base[3]}")
+print()
+print(f"{'behaviour':<16} {'state':>5} {'.text z':>8} {'.rodata z':>9} {'.text 3':>8} {'.rodata 3':>9} "
+      f"{'stack':>6} {'steps':>6} {'insn/step':>9} {'worst':>7}")
+for name, s in sizes.items():
+    if name in ("baseline", "all"):
+        continue
+    r = next(v for (n, _), v in runs.items() if n == name)
+    b = runs[("baseline", r["ring"])]
+    steps = int(r["steps"])
+    harness = int(b["ticks_total"]) / int(b["steps"])
+    mean = (int(r["ticks_total"]) / steps - harness) / PER_INSN
+    worst = (int(r["ticks_worst"]) - harness) / PER_INSN
+    stack = int(r["stack"]) - int(b["stack"])
+    print(f"{name:<16} {r['state']:>5} {s[0] - base[0]:>8} {s[1] - base[1]:>9} {s[2] - base[2]:>8} "
+          f"{s[3] - base[3]:>9} {stack:>6} {steps:>6} {mean:>9.0f} {worst:>7.0f}")
+print()
+print("state: size_of the behaviour on the target, bytes; .text, .rodata: bytes added to the baseline firmware;")
+print("stack: bytes of stack below the harness's deepest; insn/step: instructions per control step, the harness's")
+print("own (the timer reads, the loop) subtracted; worst: the longest step. Opt-level 3 for stack and instructions.")
+PY
