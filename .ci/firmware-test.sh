@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The controllers on a Cortex-M4F give the host's results bit for bit (docs/embedded.md):
-# episodes freshly recorded in the simulator (8 episodes, RANSAC, recognition failures,
+# episodes freshly recorded in the simulator (9 episodes, RANSAC, recognition failures,
 # the ring robot) are embedded in the firmware (firmware/), which replays them through
 # the C interface under QEMU's mps2-an386 board (a Cortex-M4 with an FPU) for every
 # behaviour that runs on each robot; its result lines must equal those of the same

@@ -7,8 +7,8 @@
 #
 # Each behaviour is built into firmware/src/bin/footprint.rs alone (BUGNAV_ONLY=name),
 # and a build with no behaviour (the same harness) is subtracted. The steps are those of
-# the C test's eight episodes, recorded in the simulator first, each behaviour on the
-# episodes of its robot (the five of the paper's robot, or the two of the ring robot).
+# the C test's nine episodes, recorded in the simulator first, each behaviour on the
+# episodes of its robot (the seven of the paper's robot, or the two of the ring robot).
 #
 # Usage: bash bench/footprint.sh   (needs qemu-system-arm; 48 firmware builds, ~10 min)
 set -euo pipefail

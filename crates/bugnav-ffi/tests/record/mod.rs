@@ -73,7 +73,8 @@ const fn omni(mut s: Spec, rays: u16) -> Spec {
 
 /// The episodes the C test replays: RANSAC and recognition failures (alg2, alg1 at
 /// 20 Hz with per-tick false negatives), the ring robot (tangentbug, randombug),
-/// IBug's beacon under range and distance noise, and a few more bugs.
+/// IBug's beacon under range and distance noise, Bug1 concluding that the target is
+/// unreachable, and a few more bugs.
 pub fn c_test_episodes() -> Vec<Spec> {
     let mut ibug = spec("ibug", "room_box.toml", 9);
     ibug.noise.distance_sigma = 0.05;
@@ -99,6 +100,11 @@ pub fn c_test_episodes() -> Vec<Spec> {
         spec("bug2", "spiral.toml", 4),
         spec("wedgebug", "one_wall.toml", 6),
         spec("sgba", "mirrored_g.toml", 8),
+        {
+            let mut bug1 = spec("bug1", "ring.toml", 10);
+            bug1.time_limit = 200.0;
+            bug1
+        },
     ]
 }
 
