@@ -66,14 +66,16 @@ pub struct CFunction {
     pub params: &'static [CParam],
 }
 
-/// An integer constant of the header (`#define NAME VALUE`).
+/// An integer constant of the header (`#define NAME ((TYPE)VALUE)`).
 #[derive(Clone, Copy, Debug)]
 pub struct CConst {
-    /// The macro's name.
+    /// The macro's name, the Rust constant's.
     pub name: &'static str,
     /// Its value.
     pub value: i64,
-    /// Its C suffix-free type, for the cast (`int32_t`, `uint32_t`).
+    /// Its Rust type, as written.
+    pub rust_type: &'static str,
+    /// Its C type, for the cast (`int32_t`, `uint32_t`).
     pub c_type: &'static str,
     /// One line saying what it is.
     pub doc: &'static str,
@@ -155,7 +157,32 @@ macro_rules! c_functions {
     };
 }
 
-pub(crate) use {c_functions, c_struct};
+/// Defines integer constants and [`crate::CONSTANTS`], their descriptions for the
+/// header, from the same definitions.
+macro_rules! c_consts {
+    ($(
+        #[doc = $doc:literal]
+        pub const $name:ident : $ty:ty as $cty:literal = $value:expr;
+    )*) => {
+        $(
+            #[doc = $doc]
+            pub const $name: $ty = $value;
+        )*
+
+        /// The integer constants of the header, in its order.
+        pub const CONSTANTS: &[$crate::abi::CConst] = &[$(
+            $crate::abi::CConst {
+                name: stringify!($name),
+                value: $name as i64,
+                rust_type: stringify!($ty),
+                c_type: $cty,
+                doc: $doc,
+            }
+        ),*];
+    };
+}
+
+pub(crate) use {c_consts, c_functions, c_struct};
 
 /// The C types the interface uses, each with the one Rust type that matches it (the
 /// spelling `stringify!` gives). A test checks every field, parameter and return type
@@ -226,7 +253,7 @@ pub fn write_header(w: &mut dyn Write) -> fmt::Result {
         "#include <stddef.h>\n#include <stdint.h>\n\n#ifdef __cplusplus\nextern \"C\" {{\n#define BUGNAV_STATIC_ASSERT static_assert\n#define BUGNAV_ALIGNOF alignof\n#else\n#define BUGNAV_STATIC_ASSERT _Static_assert\n#define BUGNAV_ALIGNOF _Alignof\n#endif\n"
     )?;
     for c in crate::CONSTANTS {
-        writeln!(w, "/** {} */", c.doc)?;
+        writeln!(w, "/** {} */", c.doc.trim())?;
         writeln!(w, "#define {} (({}){})", c.name, c.c_type, c.value)?;
     }
     writeln!(w)?;

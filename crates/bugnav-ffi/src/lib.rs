@@ -64,38 +64,46 @@ use bugnav_core::{
 };
 use bugnav_core::{Vec2, controller::Twist as CoreTwist};
 
-use abi::{CConst, CStruct, c_functions, c_struct};
+use abi::{CStruct, c_consts, c_functions, c_struct};
 
-/// Success.
-pub const BUGNAV_OK: i32 = 0;
-/// A pointer that must not be NULL was NULL.
-pub const BUGNAV_E_NULL: i32 = 1;
-/// No built-in behaviour has that name or number.
-pub const BUGNAV_E_UNKNOWN_ALGORITHM: i32 = 2;
-/// The memory block (or a text buffer) is too small.
-pub const BUGNAV_E_TOO_SMALL: i32 = 3;
-/// The memory block is not aligned to [`bugnav_controller_align`].
-pub const BUGNAV_E_MISALIGNED: i32 = 4;
-/// A build parameter is out of its domain (tick rate, probabilities, ring capacity).
-pub const BUGNAV_E_BAD_PARAMETER: i32 = 5;
-/// The handle is not a controller that [`bugnav_controller_init`] built.
-pub const BUGNAV_E_NOT_INITIALISED: i32 = 6;
-/// An observation is out of its domain (see [`bugnav_controller_step`]).
-pub const BUGNAV_E_BAD_OBSERVATION: i32 = 7;
-
-/// Event bit: a hit point was recorded and wall following began.
-pub const BUGNAV_EVENT_HIT: u32 = 1;
-/// Event bit: the obstacle was left at a leave point.
-pub const BUGNAV_EVENT_LEAVE: u32 = 2;
-/// Event bit: the local wall-following direction was reversed.
-pub const BUGNAV_EVENT_REVERSAL: u32 = 4;
-/// Event bit: the behaviour concluded that the target cannot be reached.
-pub const BUGNAV_EVENT_UNREACHABLE: u32 = 8;
-
-/// False negatives drawn once per wall-following segment (the default).
-pub const BUGNAV_FN_PER_SEGMENT: u32 = 0;
-/// False negatives drawn every wall-following tick.
-pub const BUGNAV_FN_PER_TICK: u32 = 1;
+c_consts! {
+    /// Success.
+    pub const BUGNAV_OK: i32 as "int32_t" = 0;
+    /// A pointer that must not be NULL was NULL.
+    pub const BUGNAV_E_NULL: i32 as "int32_t" = 1;
+    /// No built-in behaviour has that name or number.
+    pub const BUGNAV_E_UNKNOWN_ALGORITHM: i32 as "int32_t" = 2;
+    /// The memory block (or a text buffer) is too small.
+    pub const BUGNAV_E_TOO_SMALL: i32 as "int32_t" = 3;
+    /// The memory block is not aligned to bugnav_controller_align().
+    pub const BUGNAV_E_MISALIGNED: i32 as "int32_t" = 4;
+    /// A build parameter is out of its domain (tick rate, probabilities, ring capacity).
+    pub const BUGNAV_E_BAD_PARAMETER: i32 as "int32_t" = 5;
+    /// The handle is not a controller that bugnav_controller_init built.
+    pub const BUGNAV_E_NOT_INITIALISED: i32 as "int32_t" = 6;
+    /// An observation is out of its domain (see bugnav_controller_step).
+    pub const BUGNAV_E_BAD_OBSERVATION: i32 as "int32_t" = 7;
+    /// Event bit: a hit point was recorded and wall following began.
+    pub const BUGNAV_EVENT_HIT: u32 as "uint32_t" = 1;
+    /// Event bit: the obstacle was left at a leave point.
+    pub const BUGNAV_EVENT_LEAVE: u32 as "uint32_t" = 2;
+    /// Event bit: the local wall-following direction was reversed.
+    pub const BUGNAV_EVENT_REVERSAL: u32 as "uint32_t" = 4;
+    /// Event bit: the behaviour concluded that the target cannot be reached.
+    pub const BUGNAV_EVENT_UNREACHABLE: u32 as "uint32_t" = 8;
+    /// False negatives drawn once per wall-following segment (the default).
+    pub const BUGNAV_FN_PER_SEGMENT: u32 as "uint32_t" = 0;
+    /// False negatives drawn every wall-following tick.
+    pub const BUGNAV_FN_PER_TICK: u32 as "uint32_t" = 1;
+    /// Range readings of the paper's layout (bugnav_observation.scan).
+    pub const BUGNAV_NUM_RAYS: u32 as "uint32_t" = NUM_RAYS as u32;
+    /// Fewest rays of an omnidirectional ring (a ring of 0 rays is the paper's robot).
+    pub const BUGNAV_RING_MIN_RAYS: u32 as "uint32_t" = OMNI_MIN_RAYS as u32;
+    /// Most rays of an omnidirectional ring.
+    pub const BUGNAV_RING_MAX_RAYS: u32 as "uint32_t" = OMNI_MAX_RAYS as u32;
+    /// Built-in behaviours: numbers 0 to BUGNAV_ALGORITHM_COUNT - 1 (BUGNAV_ALGO_*).
+    pub const BUGNAV_ALGORITHM_COUNT: u32 as "uint32_t" = Algorithm::ALL.len() as u32;
+}
 
 /// A tick's events and the unreachable verdict as `BUGNAV_EVENT_*` bits.
 ///
@@ -111,118 +119,6 @@ pub fn event_bits(e: Events, unreachable: bool) -> u32 {
         | bit(e.reversal, BUGNAV_EVENT_REVERSAL)
         | bit(unreachable, BUGNAV_EVENT_UNREACHABLE)
 }
-
-/// The integer constants of the header, in its order.
-pub const CONSTANTS: &[CConst] = &[
-    CConst {
-        name: "BUGNAV_OK",
-        value: BUGNAV_OK as i64,
-        c_type: "int32_t",
-        doc: "Success.",
-    },
-    CConst {
-        name: "BUGNAV_E_NULL",
-        value: BUGNAV_E_NULL as i64,
-        c_type: "int32_t",
-        doc: "A pointer that must not be NULL was NULL.",
-    },
-    CConst {
-        name: "BUGNAV_E_UNKNOWN_ALGORITHM",
-        value: BUGNAV_E_UNKNOWN_ALGORITHM as i64,
-        c_type: "int32_t",
-        doc: "No built-in behaviour has that name or number.",
-    },
-    CConst {
-        name: "BUGNAV_E_TOO_SMALL",
-        value: BUGNAV_E_TOO_SMALL as i64,
-        c_type: "int32_t",
-        doc: "The memory block (or a text buffer) is too small.",
-    },
-    CConst {
-        name: "BUGNAV_E_MISALIGNED",
-        value: BUGNAV_E_MISALIGNED as i64,
-        c_type: "int32_t",
-        doc: "The memory block is not aligned to bugnav_controller_align().",
-    },
-    CConst {
-        name: "BUGNAV_E_BAD_PARAMETER",
-        value: BUGNAV_E_BAD_PARAMETER as i64,
-        c_type: "int32_t",
-        doc: "A build parameter is out of its domain (tick rate, probabilities, ring capacity).",
-    },
-    CConst {
-        name: "BUGNAV_E_NOT_INITIALISED",
-        value: BUGNAV_E_NOT_INITIALISED as i64,
-        c_type: "int32_t",
-        doc: "The handle is not a controller that bugnav_controller_init built.",
-    },
-    CConst {
-        name: "BUGNAV_E_BAD_OBSERVATION",
-        value: BUGNAV_E_BAD_OBSERVATION as i64,
-        c_type: "int32_t",
-        doc: "An observation is out of its domain (see bugnav_controller_step).",
-    },
-    CConst {
-        name: "BUGNAV_EVENT_HIT",
-        value: BUGNAV_EVENT_HIT as i64,
-        c_type: "uint32_t",
-        doc: "Event bit: a hit point was recorded and wall following began.",
-    },
-    CConst {
-        name: "BUGNAV_EVENT_LEAVE",
-        value: BUGNAV_EVENT_LEAVE as i64,
-        c_type: "uint32_t",
-        doc: "Event bit: the obstacle was left at a leave point.",
-    },
-    CConst {
-        name: "BUGNAV_EVENT_REVERSAL",
-        value: BUGNAV_EVENT_REVERSAL as i64,
-        c_type: "uint32_t",
-        doc: "Event bit: the local wall-following direction was reversed.",
-    },
-    CConst {
-        name: "BUGNAV_EVENT_UNREACHABLE",
-        value: BUGNAV_EVENT_UNREACHABLE as i64,
-        c_type: "uint32_t",
-        doc: "Event bit: the behaviour concluded that the target cannot be reached.",
-    },
-    CConst {
-        name: "BUGNAV_FN_PER_SEGMENT",
-        value: BUGNAV_FN_PER_SEGMENT as i64,
-        c_type: "uint32_t",
-        doc: "False negatives drawn once per wall-following segment (the default).",
-    },
-    CConst {
-        name: "BUGNAV_FN_PER_TICK",
-        value: BUGNAV_FN_PER_TICK as i64,
-        c_type: "uint32_t",
-        doc: "False negatives drawn every wall-following tick.",
-    },
-    CConst {
-        name: "BUGNAV_NUM_RAYS",
-        value: NUM_RAYS as i64,
-        c_type: "uint32_t",
-        doc: "Range readings of the paper's layout (bugnav_observation.scan).",
-    },
-    CConst {
-        name: "BUGNAV_RING_MIN_RAYS",
-        value: OMNI_MIN_RAYS as i64,
-        c_type: "uint32_t",
-        doc: "Fewest rays of an omnidirectional ring (a ring of 0 rays is the paper's robot).",
-    },
-    CConst {
-        name: "BUGNAV_RING_MAX_RAYS",
-        value: OMNI_MAX_RAYS as i64,
-        c_type: "uint32_t",
-        doc: "Most rays of an omnidirectional ring.",
-    },
-    CConst {
-        name: "BUGNAV_ALGORITHM_COUNT",
-        value: Algorithm::ALL.len() as i64,
-        c_type: "uint32_t",
-        doc: "Built-in behaviours: numbers 0 to BUGNAV_ALGORITHM_COUNT - 1 (BUGNAV_ALGO_*).",
-    },
-];
 
 /// Every struct of the header, in its order.
 pub const STRUCTS: &[CStruct] = &[Params::C, Observation::C, Twist::C];

@@ -4,7 +4,7 @@
 //! header's structs against the Rust layout through its `_Static_assert`s (tests/c_api.rs).
 
 use bugnav_ffi::abi::{TYPE_PAIRS, write_header};
-use bugnav_ffi::{FUNCTIONS, STRUCTS};
+use bugnav_ffi::{CONSTANTS, FUNCTIONS, STRUCTS};
 
 fn rendered() -> String {
     let mut h = String::new();
@@ -37,6 +37,15 @@ fn the_checked_in_header_is_the_rendering_of_the_rust_definitions() {
 #[test]
 fn every_rust_type_of_the_interface_has_its_c_type() {
     let ok = |rust: &str, c: &str| TYPE_PAIRS.contains(&(rust, c));
+    for c in CONSTANTS {
+        assert!(
+            ok(c.rust_type, c.c_type),
+            "{}: Rust {} is not C {}",
+            c.name,
+            c.rust_type,
+            c.c_type
+        );
+    }
     for s in STRUCTS {
         for f in s.fields {
             assert!(
