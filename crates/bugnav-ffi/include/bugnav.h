@@ -306,7 +306,7 @@ int32_t bugnav_controller_init_id(void *mem, size_t len, uint32_t algorithm, con
  * # Safety
  * ctrl NULL or a handle from bugnav_controller_init whose memory is still the
  * controller's; obs NULL or a bugnav_observation whose ring points to ring_len
- * doubles; out NULL or writable.
+ * doubles outside the controller's memory; out NULL or writable.
  */
 int32_t bugnav_controller_step(bugnav_controller *ctrl, const bugnav_observation *obs, bugnav_twist *out);
 
@@ -365,8 +365,8 @@ int32_t bugnav_algorithm_id(const char *name);
  * if ring_len is neither 0 nor within BUGNAV_RING_MIN_RAYS and the capacity.
  *
  * # Safety
- * ctrl as for bugnav_controller_step; ring NULL or ring_len readable doubles;
- * out NULL or 24 writable doubles.
+ * ctrl as for bugnav_controller_step; ring NULL or ring_len readable doubles
+ * outside the controller's memory; out NULL or 24 writable doubles.
  */
 int32_t bugnav_controller_scan_from_ring(bugnav_controller *ctrl, const double *ring, uint32_t ring_len, double *out);
 

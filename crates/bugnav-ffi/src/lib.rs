@@ -549,7 +549,7 @@ c_functions! {
     /// # Safety
     /// ctrl NULL or a handle from bugnav_controller_init whose memory is still the
     /// controller's; obs NULL or a bugnav_observation whose ring points to ring_len
-    /// doubles; out NULL or writable.
+    /// doubles outside the controller's memory; out NULL or writable.
     pub unsafe fn bugnav_controller_step(
         ctrl: *mut BugnavController as "bugnav_controller *",
         obs: *const Observation as "const bugnav_observation *",
@@ -708,8 +708,8 @@ c_functions! {
     /// if ring_len is neither 0 nor within BUGNAV_RING_MIN_RAYS and the capacity.
     ///
     /// # Safety
-    /// ctrl as for bugnav_controller_step; ring NULL or ring_len readable doubles;
-    /// out NULL or 24 writable doubles.
+    /// ctrl as for bugnav_controller_step; ring NULL or ring_len readable doubles
+    /// outside the controller's memory; out NULL or 24 writable doubles.
     pub unsafe fn bugnav_controller_scan_from_ring(
         ctrl: *mut BugnavController as "bugnav_controller *",
         ring: *const f64 as "const double *",
