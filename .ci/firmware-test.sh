@@ -24,7 +24,7 @@ echo "-- recording the episodes in the simulator"
 cargo run --locked --quiet -p bugnav-ffi --example record -- --long "$out/episodes.bin"
 
 echo "-- building the firmware (thumbv7em-none-eabihf, release)"
-(cd firmware && BUGNAV_EPISODES="$out/episodes.bin" cargo build --locked --release --quiet)
+(cd firmware && BUGNAV_EPISODES="$out/episodes.bin" cargo build --locked --release --quiet --bin bugnav-firmware)
 elf="$CARGO_TARGET_DIR/thumbv7em-none-eabihf/release/bugnav-firmware"
 
 echo "-- the same replay on this machine"
