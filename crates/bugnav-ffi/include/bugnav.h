@@ -358,9 +358,9 @@ int32_t bugnav_algorithm_id(const char *name);
 
 /**
  * The 24 readings of the paper's layout as the omnidirectional ring of ring_len
- * rays sees them (what the simulator gives the ring robot as its scan), into
- * out[24], out of range as INFINITY. It uses ctrl's ring storage as scratch (no
- * stack of ring size), so ring_len is bounded by its ring capacity. Returns
+ * rays sees them (what the simulator gives the ring robot as its scan), into the
+ * 24 doubles at out, out of range as INFINITY. It uses ctrl's ring storage as
+ * scratch (no stack of ring size), so ring_len is bounded by its ring capacity. Returns
  * BUGNAV_OK, BUGNAV_E_NULL, BUGNAV_E_NOT_INITIALISED, or BUGNAV_E_BAD_OBSERVATION
  * if ring_len is neither 0 nor within BUGNAV_RING_MIN_RAYS and the capacity.
  *
