@@ -5,7 +5,10 @@
 # the C interface under QEMU's mps2-an386 board (a Cortex-M4 with an FPU) for every
 # behaviour that runs on each robot; its result lines must equal those of the same
 # replay on this machine, byte for byte, and every recorded behaviour must reproduce
-# the simulator's commands. Installs qemu-system-arm if it is missing.
+# the simulator's commands. Then the same from C: tests/c/m4f.c of bugnav-ffi, compiled
+# with arm-none-eabi-gcc against bugnav.h and the bare-metal static library, replays the
+# episodes under QEMU and must reproduce every recording bit for bit. Installs
+# qemu-system-arm and gcc-arm-none-eabi if they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # One target directory for the host and the firmware builds (the firmware is a
@@ -14,11 +17,13 @@ export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
 out="$CARGO_TARGET_DIR/firmware-test"
 mkdir -p "$out"
 
-if ! command -v qemu-system-arm > /dev/null; then
+if ! command -v qemu-system-arm > /dev/null || ! command -v arm-none-eabi-gcc > /dev/null; then
     apt-get update -qq > /dev/null
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq qemu-system-arm > /dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+        qemu-system-arm gcc-arm-none-eabi > /dev/null
 fi
 qemu-system-arm --version | sed -n 1p
+arm-none-eabi-gcc --version | sed -n 1p
 
 echo "-- recording the episodes in the simulator"
 cargo run --locked --quiet -p bugnav-ffi --example record -- --long "$out/episodes.bin"
@@ -61,3 +66,22 @@ fi
 deepest=$(sed -n 's/^stack .* bytes=\([0-9]*\)$/\1/p' "$out/qemu.txt" | sort -n | tail -n 1)
 echo "firmware under QEMU: $lines result lines equal to the host's bit for bit;" \
     "$reproduced of $episodes recordings reproduced; deepest stack ${deepest} bytes"
+
+echo "-- the C interface from C on the M4F (arm-none-eabi-gcc, the bare-metal static library)"
+cargo build --locked --quiet --release -p bugnav-ffi --target thumbv7em-none-eabihf
+arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -std=c11 -O2 \
+    -ffreestanding -nostdlib -Wall -Wextra -Werror -pedantic -I crates/bugnav-ffi/include \
+    -DEPISODES="\"$out/episodes.bin\"" crates/bugnav-ffi/tests/c/m4f.c \
+    "$CARGO_TARGET_DIR/thumbv7em-none-eabihf/release/libbugnav_ffi.a" \
+    -T crates/bugnav-ffi/tests/c/m4f.ld -Wl,--gc-sections -Wl,--no-warn-execstack -o "$out/m4f.elf"
+status=0
+timeout 600 qemu-system-arm -machine mps2-an386 -nographic \
+    -semihosting-config enable=on,target=native -kernel "$out/m4f.elf" \
+    > "$out/c-qemu.txt" 2>&1 || status=$?
+c_done=$(sed -n 's/^c done: \(.*\)$/\1/p' "$out/c-qemu.txt")
+if [ "$status" -ne 0 ] || [ "$c_done" != "$episodes of $episodes recordings reproduced" ]; then
+    echo "FAILED: the C program on the M4F (status $status):" >&2
+    grep -v 'bit for bit$' "$out/c-qemu.txt" | tail -n 20 >&2 || true
+    exit 1
+fi
+echo "C on the M4F under QEMU: $c_done, bit for bit"
