@@ -173,7 +173,7 @@ typedef struct bugnav_observation {
     uint32_t ring_len;
     /**
      * The 24 readings of the paper's layout (on the ring robot, the ring seen at
-     * the layout's angles: bugnav_scan_from_ring).
+     * the layout's angles: bugnav_controller_scan_from_ring).
      */
     double scan[24];
     /**

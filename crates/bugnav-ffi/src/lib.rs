@@ -195,7 +195,7 @@ c_struct! {
         /// controller's ring capacity.
         pub ring_len: u32 as "uint32_t",
         /// The 24 readings of the paper's layout (on the ring robot, the ring seen at
-        /// the layout's angles: bugnav_scan_from_ring).
+        /// the layout's angles: bugnav_controller_scan_from_ring).
         pub scan: [f64; NUM_RAYS] as "double" [24],
         /// Heading, rad, in (-pi, pi].
         pub heading: f64 as "double",
