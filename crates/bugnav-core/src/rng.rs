@@ -83,11 +83,43 @@ impl Pcg32 {
 
     /// A uniform integer in `0..n` (n > 0), without modulo bias (Lemire's method).
     pub fn below(&mut self, n: u32) -> u32 {
+        Below::new(n).sample(self)
+    }
+}
+
+/// [`Pcg32::below`] for one `n`, its rejection threshold (a division) taken once: for
+/// many draws from the same range. The same draws, bit for bit.
+///
+/// ```
+/// use bugnav_core::rng::{Below, Pcg32};
+/// let (mut a, mut b) = (Pcg32::new(3), Pcg32::new(3));
+/// let six = Below::new(6);
+/// for _ in 0..100 {
+///     assert_eq!(six.sample(&mut a), b.below(6));
+/// }
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Below {
+    n: u32,
+    threshold: u32,
+}
+
+impl Below {
+    /// Draws from `0..n` (n > 0).
+    pub fn new(n: u32) -> Self {
         debug_assert!(n > 0);
-        let threshold = n.wrapping_neg() % n;
+        Below {
+            n,
+            threshold: n.wrapping_neg() % n,
+        }
+    }
+
+    /// One draw from `rng`.
+    #[inline]
+    pub fn sample(&self, rng: &mut Pcg32) -> u32 {
         loop {
-            let m = self.next_u32() as u64 * n as u64;
-            if (m as u32) >= threshold {
+            let m = rng.next_u32() as u64 * self.n as u64;
+            if (m as u32) >= self.threshold {
                 return (m >> 32) as u32;
             }
         }

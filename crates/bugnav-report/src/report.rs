@@ -7,7 +7,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use bugnav_core::rng::{Pcg32, mix64};
+use bugnav_core::rng::mix64;
 use bugnav_study::folder::FolderLock;
 use bugnav_study::output::read_rows;
 use bugnav_study::row::Row;
@@ -18,8 +18,12 @@ use thiserror::Error;
 
 use crate::charts::{Bar, bar_chart, box_chart};
 use crate::stats::{
-    ALPHA, BoxStats, Count, bootstrap_mean_test, box_stats, logistic, ols, two_proportion, wilson,
+    ALPHA, BoxStats, Count, bootstrap_mean_tests, box_stats, logistic, ols, two_proportion, wilson,
 };
+
+/// One pairwise bootstrap test of the report: the first columns of its row, the two
+/// samples, and the seed of its stream.
+type BootstrapJob = (Vec<String>, Vec<f64>, Vec<f64>, u64);
 
 /// Why there is no report.
 #[derive(Debug, Error)]
@@ -490,7 +494,9 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
                 );
             }
         }
-        // Pairwise bootstrap tests within each cell.
+        // Pairwise bootstrap tests within each cell: the first columns of each row, the
+        // two samples and the test's seed.
+        let mut tests: Vec<BootstrapJob> = Vec::new();
         for c in 0..e.cells.len() {
             for i in 0..names.len() {
                 for j in i + 1..names.len() {
@@ -518,21 +524,32 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
                         ),
                     ];
                     for (m, (metric, va, vb)) in metrics.into_iter().enumerate() {
-                        let mut rng = Pcg32::new(mix64(seed ^ m as u64));
-                        let (d, p) = bootstrap_mean_test(&va, &vb, opts.resamples, &mut rng);
-                        boot.rows.push(vec![
+                        let row = vec![
                             e.name.clone(),
                             groups[c].clone(),
                             metric.into(),
                             names[i].into(),
                             names[j].into(),
-                            fmt(d, 4),
-                            fmt(p, 4),
-                            if p < ALPHA { "1" } else { "0" }.into(),
-                        ]);
+                        ];
+                        tests.push((row, va, vb, mix64(seed ^ m as u64)));
                     }
                 }
             }
+        }
+        // Each test has a stream of its own, so they run on every core and give the
+        // same p-values in the same rows as one after the other.
+        let jobs: Vec<(&[f64], &[f64], u64)> = tests
+            .iter()
+            .map(|(_, va, vb, seed)| (va.as_slice(), vb.as_slice(), *seed))
+            .collect();
+        let results = bootstrap_mean_tests(&jobs, opts.resamples);
+        for ((mut row, ..), (d, p)) in tests.into_iter().zip(results) {
+            row.extend([
+                fmt(d, 4),
+                fmt(p, 4),
+                if p < ALPHA { "1" } else { "0" }.into(),
+            ]);
+            boot.rows.push(row);
         }
         let x_label = if axis.is_some() {
             axis_name.replace('_', " ")

@@ -2,7 +2,7 @@
 //! and a test compares every one with numpy/scipy/statsmodels reference values in
 //! `tests/reference/`).
 
-use bugnav_core::rng::Pcg32;
+use bugnav_core::rng::{Below, Pcg32};
 
 /// z for a two-sided 95 % interval: the 0.975 quantile of the standard normal.
 pub const Z95: f64 = 1.959_963_984_540_054;
@@ -250,17 +250,50 @@ pub fn bootstrap_mean_test(a: &[f64], b: &[f64], resamples: u32, rng: &mut Pcg32
     }
     let d = mean(a) - mean(b);
     let pool: Vec<f64> = a.iter().chain(b).copied().collect();
-    let m = pool.len() as u32;
+    // `rng.below(m)`'s draws, its rejection threshold taken once.
+    let draw = Below::new(pool.len() as u32);
     let mut extreme = 0u32;
     for _ in 0..resamples {
-        let sa: f64 = (0..a.len()).map(|_| pool[rng.below(m) as usize]).sum();
-        let sb: f64 = (0..b.len()).map(|_| pool[rng.below(m) as usize]).sum();
+        let sa: f64 = (0..a.len()).map(|_| pool[draw.sample(rng) as usize]).sum();
+        let sb: f64 = (0..b.len()).map(|_| pool[draw.sample(rng) as usize]).sum();
         let ds = sa / a.len() as f64 - sb / b.len() as f64;
         if ds.abs() >= d.abs() - 1e-12 {
             extreme += 1;
         }
     }
     (d, (1.0 + extreme as f64) / (1.0 + resamples as f64))
+}
+
+/// [`bootstrap_mean_test`] of each `(a, b, seed)`, its stream `Pcg32::new(seed)`, on
+/// as many threads as the machine has: the same results, in the same order, as running
+/// them one after the other.
+///
+/// ```
+/// use bugnav_core::rng::Pcg32;
+/// use bugnav_report::stats::{bootstrap_mean_test, bootstrap_mean_tests};
+/// let (a, b) = ([1.0, 2.0, 3.0], [2.0, 4.0, 6.0, 8.0]);
+/// let jobs = [(&a[..], &b[..], 7), (&b[..], &a[..], 8), (&a[..], &a[..], 9)];
+/// let all = bootstrap_mean_tests(&jobs, 500);
+/// for (job, got) in jobs.iter().zip(&all) {
+///     assert_eq!(*got, bootstrap_mean_test(job.0, job.1, 500, &mut Pcg32::new(job.2)));
+/// }
+/// ```
+pub fn bootstrap_mean_tests(jobs: &[(&[f64], &[f64], u64)], resamples: u32) -> Vec<(f64, f64)> {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(jobs.len().max(1));
+    let mut out = vec![(f64::NAN, f64::NAN); jobs.len()];
+    let chunk = jobs.len().div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        for (part, slots) in jobs.chunks(chunk).zip(out.chunks_mut(chunk)) {
+            scope.spawn(move || {
+                for (&(a, b, seed), slot) in part.iter().zip(slots) {
+                    *slot = bootstrap_mean_test(a, b, resamples, &mut Pcg32::new(seed));
+                }
+            });
+        }
+    });
+    out
 }
 
 /// The standard normal distribution function, Φ(z) = erfc(-z / √2) / 2.
