@@ -1,5 +1,6 @@
 //! `bugnav run`: one episode, written out.
 
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -22,7 +23,7 @@ use bugnav_viz::{Marker, Picture, Track};
 
 use bugnav_mapio::error::compact;
 use bugnav_mapio::write_atomic;
-use bugnav_study::output::{TrajectoryFormat, stream_trajectory_unsynced};
+use bugnav_study::output::{TrajectoryFormat, stream_trajectory_beside};
 use bugnav_study::study::NoiseLevels;
 
 use crate::sweep::TrajectoryFormatArg;
@@ -473,37 +474,56 @@ impl RunFiles<'_> {
         run: impl FnOnce(&mut dyn FnMut(&Sample, &[Range])) -> T,
         title: impl FnOnce(&T) -> String,
     ) -> Result<T> {
-        let mut pic = PictureData::new(max_ticks + 1);
-        let mut replay = Replay::new(angles, RobotParams::default().radius, tick_rate);
+        // The samples go to the picture and the replay as they come (`add`), which are
+        // then drawn while the trajectory's last rows are written (`render`): one at a
+        // time, so the cells never clash.
+        let pic = RefCell::new(PictureData::new(max_ticks + 1));
+        let replay = RefCell::new(Replay::new(
+            angles,
+            RobotParams::default().radius,
+            tick_rate,
+        ));
         let rays = if self.rays { angles.len() } else { 0 };
-        let (res, written) = stream_trajectory_unsynced(
+        let (res, drawn, written) = stream_trajectory_beside(
             &self.out.join(trajectory_file(self.format)),
             self.format,
             rays,
             run,
             |p, seen| {
-                pic.add(p);
-                replay.add(p, seen);
+                pic.borrow_mut().add(p);
+                replay.borrow_mut().add(p, seen);
+            },
+            |res| -> Result<_> {
+                let title = title(res);
+                let mut replay = replay.borrow_mut();
+                let gif = match self.gif {
+                    Some(path) => Some(replay.gif(map).with_context(|| {
+                        format!("--gif {}: cannot encode the animation", path.display())
+                    })?),
+                    None => None,
+                };
+                Ok((
+                    replay.render(map, &title).into_bytes(),
+                    pic.replace(PictureData::new(0))
+                        .render(map, &title)
+                        .into_bytes(),
+                    gif,
+                ))
             },
         );
         let written = written?;
-        let title = title(&res);
+        let (replay_bytes, svg_bytes, gif_bytes) = drawn?;
         // Each file is synced before it is renamed into place, as always; the syncs
-        // wait on the disk in threads of their own while the next file is drawn.
+        // wait on the disk side by side, in threads of their own.
         std::thread::scope(|scope| -> Result<()> {
             let mut syncs =
                 vec![scope.spawn(move || written.commit().map_err(anyhow::Error::from))];
-            let bytes = replay.render(map, &title).into_bytes();
             let path = self.out.join("replay.html");
-            syncs.push(scope.spawn(move || write_atomic(&path, &bytes).map_err(Into::into)));
-            if let Some(path) = self.gif {
-                let bytes = replay.gif(map).with_context(|| {
-                    format!("--gif {}: cannot encode the animation", path.display())
-                })?;
+            syncs.push(scope.spawn(move || write_atomic(&path, &replay_bytes).map_err(Into::into)));
+            if let (Some(path), Some(bytes)) = (self.gif, gif_bytes) {
                 syncs.push(scope.spawn(move || write_atomic(path, &bytes).map_err(Into::into)));
             }
-            let bytes = pic.render(map, &title).into_bytes();
-            write_atomic(&self.out.join("run.svg"), &bytes)?;
+            write_atomic(&self.out.join("run.svg"), &svg_bytes)?;
             for sync in syncs {
                 sync.join().expect("a file's sync does not panic")?;
             }

@@ -58,12 +58,13 @@ fn the_portable_cast_kernel_gives_the_same_results() {
     omni_study_pins(&[("BUGNAV_SIMD", "portable")]);
 }
 
-fn smoke_study_pins(env: &[(&str, &str)]) {
-    let out = tmp(&format!("pinned-smoke{}", env.len()));
+/// The results folder of `sweep STUDY --jobs 2 --trajectories` with `env` set.
+fn pinned_sweep(study: &str, name: &str, env: &[(&str, &str)]) -> std::path::PathBuf {
+    let out = tmp(&format!("{name}{}", env.len()));
     ok(&bugnav_with_env(
         &[
             "sweep",
-            &repo("examples/studies/smoke.toml"),
+            &repo(study),
             "--out",
             out.to_str().unwrap(),
             "--jobs",
@@ -72,6 +73,11 @@ fn smoke_study_pins(env: &[(&str, &str)]) {
         ],
         env,
     ));
+    out
+}
+
+fn smoke_study_pins(env: &[(&str, &str)]) {
+    let out = pinned_sweep("examples/studies/smoke.toml", "pinned-smoke", env);
     let got = [
         hash_files(&[out.join("runs.csv")]),
         hash_files(&[out.join("runs.parquet")]),
@@ -209,19 +215,11 @@ fn the_range_bugs_runs_are_unchanged() {
 }
 
 fn omni_study_pins(env: &[(&str, &str)]) {
-    let out = tmp(&format!("pinned-omni{}", env.len()));
-    ok(&bugnav_with_env(
-        &[
-            "sweep",
-            &repo("crates/bugnav-cli/tests/data/omni_pin.toml"),
-            "--out",
-            out.to_str().unwrap(),
-            "--jobs",
-            "2",
-            "--trajectories",
-        ],
+    let out = pinned_sweep(
+        "crates/bugnav-cli/tests/data/omni_pin.toml",
+        "pinned-omni",
         env,
-    ));
+    );
     let trajectories = sorted_files(&out.join("trajectories"));
     assert_eq!(trajectories.len(), (10 + 4) * 6 * 3 + 2 * 4);
     let got = [

@@ -126,6 +126,53 @@ impl Below {
     }
 }
 
+/// FNV-1a, 64 bits, of `bytes`: the hash behind seed derivation and the pinned results,
+/// one any C or Rust program can compute in five lines.
+///
+/// ```
+/// assert_eq!(bugnav_core::rng::fnv1a(b""), 0xcbf2_9ce4_8422_2325);
+/// ```
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h = Fnv1a::default();
+    h.write(bytes);
+    h.0
+}
+
+/// [`fnv1a`] fed piece by piece: the hash of everything written so far.
+///
+/// ```
+/// use bugnav_core::rng::{Fnv1a, fnv1a};
+/// let mut h = Fnv1a::default();
+/// h.write(b"ab");
+/// h.add_f64(1.5);
+/// let mut all = [0u8; 10];
+/// all[..2].copy_from_slice(b"ab");
+/// all[2..].copy_from_slice(&1.5f64.to_bits().to_le_bytes());
+/// assert_eq!(h.0, fnv1a(&all));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Fnv1a(pub u64);
+
+impl Default for Fnv1a {
+    fn default() -> Self {
+        Fnv1a(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv1a {
+    /// Adds bytes.
+    pub fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0 ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+
+    /// Adds a float's eight bytes, little-endian (its exact bits).
+    pub fn add_f64(&mut self, v: f64) {
+        self.write(&v.to_bits().to_le_bytes());
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

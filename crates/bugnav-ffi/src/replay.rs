@@ -18,24 +18,7 @@ use crate::{
     bugnav_controller_state_label, bugnav_controller_step,
 };
 
-/// FNV-1a, 64 bits: a hash any C or Rust program can compute in five lines.
-#[derive(Clone, Copy, Debug)]
-pub struct Fnv1a(pub u64);
-
-impl Default for Fnv1a {
-    fn default() -> Self {
-        Fnv1a(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl Fnv1a {
-    /// Adds `bytes`.
-    pub fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-}
+pub use bugnav_core::rng::Fnv1a;
 
 /// What one behaviour answered to one episode's observations.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -32,48 +32,6 @@ pub fn derive(seed: u64, purpose: Purpose, keys: &[u64]) -> u64 {
     h
 }
 
-/// FNV-1a, 64 bit: a stable hash of bytes, for keys derived from names and values
-/// (std's `DefaultHasher` is not stable across releases).
-///
-/// ```
-/// assert_eq!(bugnav_sim::seeds::fnv1a(b""), 0xcbf2_9ce4_8422_2325);
-/// ```
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h = Fnv1a::default();
-    h.write(bytes);
-    h.0
-}
-
-/// [`fnv1a`] fed piece by piece: the hash of everything written so far.
-///
-/// ```
-/// use bugnav_sim::seeds::{Fnv1a, fnv1a};
-/// let mut h = Fnv1a::default();
-/// h.write(b"ab");
-/// h.add_f64(1.5);
-/// let mut all = b"ab".to_vec();
-/// all.extend(1.5f64.to_bits().to_le_bytes());
-/// assert_eq!(h.0, fnv1a(&all));
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Fnv1a(pub u64);
-
-impl Default for Fnv1a {
-    fn default() -> Self {
-        Fnv1a(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl Fnv1a {
-    /// Adds bytes.
-    pub fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.0 = (self.0 ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-
-    /// Adds a float's eight bytes, little-endian (its exact bits).
-    pub fn add_f64(&mut self, v: f64) {
-        self.write(&v.to_bits().to_le_bytes());
-    }
-}
+/// FNV-1a: the hash of seed derivation, kept in the core (no_std, shared with the C
+/// interface).
+pub use bugnav_core::rng::{Fnv1a, fnv1a};

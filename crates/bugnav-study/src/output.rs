@@ -807,3 +807,68 @@ pub fn stream_trajectory_unsynced<T>(
     };
     (result, written)
 }
+
+/// [`stream_trajectory_unsynced`] with the rows formatted and written by a thread of
+/// their own, in batches, while `run` goes on, and then while `meanwhile` works on the
+/// result (draws the pictures, say): the same file, byte for byte, in about the time of
+/// the slower of the two (`bugnav run` on a machine with a core to spare).
+pub fn stream_trajectory_beside<T, R>(
+    path: &Path,
+    format: TrajectoryFormat,
+    rays: usize,
+    run: impl FnOnce(&mut dyn FnMut(&Sample, &[Range])) -> T,
+    mut also: impl FnMut(&Sample, &[Range]),
+    meanwhile: impl FnOnce(&T) -> R,
+) -> (T, R, Result<WrittenFile, OutputError>) {
+    /// Samples per batch handed over.
+    const BATCH: usize = 256;
+    /// A batch: the samples, their readings end to end, and where each one's end.
+    type Batch = (Vec<Sample>, Vec<Range>, Vec<usize>);
+    let empty = || -> Batch {
+        (
+            Vec::with_capacity(BATCH),
+            Vec::new(),
+            Vec::with_capacity(BATCH),
+        )
+    };
+    std::thread::scope(|scope| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(4);
+        let writer = scope.spawn(move || {
+            let mut sink = TrajectorySink::create(path, format, rays);
+            let mut error: Option<OutputError> = None;
+            for (samples, seen, ends) in rx {
+                let mut start = 0;
+                for (sample, &end) in samples.iter().zip(&ends) {
+                    if let (Ok(s), None) = (&mut sink, &error)
+                        && let Err(e) = s.push(path, sample, &seen[start..end])
+                    {
+                        error = Some(e);
+                    }
+                    start = end;
+                }
+            }
+            match (sink, error) {
+                (Err(e), _) | (Ok(_), Some(e)) => Err(e),
+                (Ok(s), None) => s.written(path),
+            }
+        });
+        let mut batch = empty();
+        let result = run(&mut |sample: &Sample, seen: &[Range]| {
+            also(sample, seen);
+            batch.0.push(*sample);
+            batch.1.extend_from_slice(seen);
+            batch.2.push(batch.1.len());
+            if batch.0.len() == BATCH {
+                // A writer that has stopped (its file failed) says so when joined.
+                let _ = tx.send(std::mem::replace(&mut batch, empty()));
+            }
+        });
+        if !batch.0.is_empty() {
+            let _ = tx.send(batch);
+        }
+        drop(tx);
+        let also_done = meanwhile(&result);
+        let written = writer.join().expect("the trajectory writer does not panic");
+        (result, also_done, written)
+    })
+}
