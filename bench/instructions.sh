@@ -25,7 +25,10 @@ for group in G generated; do
     "$bin" --sim-once "$group" 2>/dev/null)
   total=$(callgrind_annotate "$work/$group" | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1}')
   step=$(callgrind_annotate --inclusive=yes "$work/$group" |
-    awk '/Controller>::step/ {gsub(",", "", $1); s += $1} END {print s + 0}')
+    awk '/Controller>::step/ {gsub(",", "", $1); if (/behaviour::Behaviour as/) b += $1; else s += $1}
+         END {print (b > 0 ? b : s) + 0}')
+  # (The registry's controllers are a `Behaviour`, whose step wraps the behaviour's own:
+  # counting both would count each step twice.)
   what=$([ "$group" = G ] && echo "the mirrored G" || echo "generated 0-19")
   printf '%-16s %7d ticks: %6d instructions per tick = simulation %6d + controller %4d\n' \
     "$what" "$ticks" $((total / ticks)) $(((total - step) / ticks)) $((step / ticks))

@@ -16,6 +16,11 @@
 //! below compare them on random rays and walls and along real trajectories.
 //! `BUGNAV_SIMD=portable` in the environment makes [`Kernel::detect`] choose the
 //! portable code, to compare the two on one machine.
+//!
+//! The wedge scan casts with [`Kernel::detect`]'s choice (AVX there halves the scan's
+//! instructions and is a third faster per tick). The ring scan defaults to the portable
+//! code: on the development machine the AVX one, though fewer instructions, took longer
+//! per scan (see `RingSensors::new`).
 
 use crate::geometry::{RayLanes, Segment, ray_segment_lanes};
 

@@ -523,7 +523,11 @@ impl RingSensors {
             radius,
             max_range: MAX_RANGE,
             dirs: (0..n).map(|j| Vec2::from_angle(ring_angle(j, n))).collect(),
-            kernel: Kernel::detect(),
+            // The portable kernel, whatever the CPU: on the development machine the AVX
+            // one casts the ring's runs in fewer instructions but more time (3.8 against
+            // 2.1 us a scan, `cargo bench -p bugnav-study --bench ring`); `with_kernel`
+            // still chooses it, with the same bits.
+            kernel: Kernel::portable(),
             lanes: std::array::from_fn(|_| vec![0.0; n]),
             best: vec![f64::INFINITY; n],
             corner: vec![false; n],
