@@ -66,7 +66,8 @@ total = incl["TOTAL"]
 def get(name):
     return incl.get(name)
 episode = get("bugnav_sim::episode::episode")
-observer = get("bugnav_study::output::stream_trajectory_unsynced::{{closure}}") or get("bugnav_study::output::stream_trajectory_with_rays::{{closure}}")
+observer = (get("bugnav_study::output::stream_trajectory_beside::{{closure}}") or get("bugnav_study::output::stream_trajectory_unsynced::{{closure}}")
+            or get("bugnav_study::output::stream_trajectory_with_rays::{{closure}}"))
 parts = [
     ("simulation (the episode, less its observer)",
      episode - observer if episode is not None and observer is not None else None),

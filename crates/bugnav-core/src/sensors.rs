@@ -206,10 +206,15 @@ impl Scan {
     }
     /// `closest_obstacle` of the authors' code: the smallest wedge reading, 1000 if none.
     pub fn closest_in_wedge(&self) -> f64 {
-        self.wedge()
-            .iter()
-            .map(|r| r.as_run())
-            .fold(AS_RUN_OUT_OF_RANGE, f64::min)
+        // `fold(1000, f64::min)` written out: a reading replaces the least so far only
+        // where strictly less (readings are never NaN; a tie keeps the same value), which
+        // compiles to a branch-free loop.
+        let mut least = AS_RUN_OUT_OF_RANGE;
+        for r in self.wedge() {
+            let d = r.as_run();
+            least = if d < least { d } else { least };
+        }
+        least
     }
     /// Side ray reading (as-run value) for the given wall side.
     pub fn side(&self, side: Side) -> f64 {
@@ -263,5 +268,31 @@ impl Scan {
             };
         }
         scan
+    }
+}
+
+#[cfg(test)]
+mod closest_tests {
+    use super::*;
+
+    #[test]
+    fn closest_in_wedge_is_the_fold_of_min() {
+        let mut rng = crate::rng::Pcg32::new(5);
+        for _ in 0..50_000 {
+            let mut scan = Scan::open();
+            for r in scan.rays.iter_mut() {
+                *r = match rng.below(4) {
+                    0 => Range::OutOfRange,
+                    1 => Range::Hit(f64::from(rng.below(3)) * 0.5),
+                    _ => Range::Hit(rng.next_f64() * MAX_RANGE),
+                };
+            }
+            let want = scan
+                .wedge()
+                .iter()
+                .map(|r| r.as_run())
+                .fold(AS_RUN_OUT_OF_RANGE, f64::min);
+            assert_eq!(scan.closest_in_wedge().to_bits(), want.to_bits());
+        }
     }
 }

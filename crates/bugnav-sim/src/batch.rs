@@ -107,15 +107,26 @@ impl Kernel {
 /// A kernel's casts, for code compiled once per kernel: a scan's loop, generic over
 /// this, is inlined into a function that enables the kernel's CPU features, so that the
 /// casts inline into it (see `RangeSensors::scan`).
+///
+/// # Safety
+/// The casts may use CPU features the kernel needs ([`AvxCasts`]: AVX): they must be
+/// called only where the CPU has them, that is from code reached through a
+/// non-portable [`Kernel`].
 pub(crate) trait Casts {
     /// True if [`Casts::set`] casts whole groups of four: then choosing single rays
     /// within a group saves nothing.
     const GROUPS: bool;
     /// [`Kernel::segment`].
-    fn segment(rays: RayLanes<'_>, seg: &Segment, best: &mut [f64]);
+    ///
+    /// # Safety
+    /// As the trait's.
+    unsafe fn segment(rays: RayLanes<'_>, seg: &Segment, best: &mut [f64]);
     /// The rays of `set` (bit `j` for ray `j` of 24) against `seg`, and perhaps others
     /// of the 24 too (casting a ray that cannot meet the wall changes nothing).
-    fn set(rays: RayLanes<'_>, seg: &Segment, set: u32, best: &mut [f64; 24]);
+    ///
+    /// # Safety
+    /// As the trait's.
+    unsafe fn set(rays: RayLanes<'_>, seg: &Segment, set: u32, best: &mut [f64; 24]);
 }
 
 /// The portable casts: the rays of a set one by one.
@@ -125,12 +136,12 @@ impl Casts for PortableCasts {
     const GROUPS: bool = false;
 
     #[inline(always)]
-    fn segment(rays: RayLanes<'_>, seg: &Segment, best: &mut [f64]) {
+    unsafe fn segment(rays: RayLanes<'_>, seg: &Segment, best: &mut [f64]) {
         ray_segment_lanes(rays, seg, best);
     }
 
     #[inline(always)]
-    fn set(rays: RayLanes<'_>, seg: &Segment, mut set: u32, best: &mut [f64; 24]) {
+    unsafe fn set(rays: RayLanes<'_>, seg: &Segment, mut set: u32, best: &mut [f64; 24]) {
         while set != 0 {
             let j = set.trailing_zeros() as usize;
             set &= set - 1;
@@ -152,14 +163,13 @@ impl Casts for AvxCasts {
     const GROUPS: bool = true;
 
     #[inline(always)]
-    fn segment(rays: RayLanes<'_>, seg: &Segment, best: &mut [f64]) {
-        // SAFETY: `AvxCasts` runs only inside functions that enable AVX, called where the
-        // CPU has it (a non-portable `Kernel`).
+    unsafe fn segment(rays: RayLanes<'_>, seg: &Segment, best: &mut [f64]) {
+        // SAFETY: the caller's (the trait's): the CPU has AVX.
         unsafe { avx::segment(rays, seg, best) }
     }
 
     #[inline(always)]
-    fn set(rays: RayLanes<'_>, seg: &Segment, set: u32, best: &mut [f64; 24]) {
+    unsafe fn set(rays: RayLanes<'_>, seg: &Segment, set: u32, best: &mut [f64; 24]) {
         use std::arch::x86_64::*;
         let (ox, oy, dx, dy) = (
             &rays.ox[..24],
@@ -171,7 +181,8 @@ impl Casts for AvxCasts {
             if set >> g & 0xf == 0 {
                 continue;
             }
-            // SAFETY: as in `segment`; `g + 4 <= 24`, the slices' length.
+            // SAFETY: the CPU has AVX (the caller's promise); `g + 4 <= 24`, the
+            // slices' length.
             unsafe {
                 let four = |s: &[f64]| _mm256_loadu_pd(s.as_ptr().add(g));
                 let b = avx::segment4([four(ox), four(oy), four(dx), four(dy)], seg, four(best));

@@ -116,8 +116,11 @@ impl RobotParams {
                 // A wall farther than the motion plus the body cannot be touched: skipped
                 // by a squared distance (no division or root), with room for rounding.
                 let far = (delta.norm() + r) * (1.0 + 1e-9) + 1e-9;
+                // (Only a finite distance is trusted: from a position of infinities the
+                // squared distance can come out infinite where the exact test gives NaN.)
+                let cull = far.is_finite() && p.x.is_finite() && p.y.is_finite();
                 for &i in &scratch.candidates {
-                    if world.distance2(i as usize, p) > far * far {
+                    if cull && world.distance2(i as usize, p) > far * far {
                         continue;
                     }
                     if let Some(h) = sweep_disc_segment(p, delta, r, &world.segments()[i as usize])
@@ -155,8 +158,9 @@ impl RobotParams {
             }
             // The guarantee: never accept an overlapping pose.
             let clear = self.radius * (1.0 + 1e-9) + 1e-9;
+            let cull = p.x.is_finite() && p.y.is_finite();
             let ok = scratch.candidates.iter().all(|&i| {
-                world.distance2(i as usize, p) > clear * clear
+                (cull && world.distance2(i as usize, p) > clear * clear)
                     || world.segments()[i as usize].distance(p) >= self.radius
             }) && world
                 .circles()

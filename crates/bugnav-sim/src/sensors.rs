@@ -111,7 +111,8 @@ impl RangeSensors {
             // has AVX.
             return unsafe { self.scan_avx(world, pose, scratch) };
         }
-        self.scan_with::<PortableCasts>(world, pose, scratch)
+        // SAFETY: the portable casts need nothing of the CPU.
+        unsafe { self.scan_with::<PortableCasts>(world, pose, scratch) }
     }
 
     /// [`Self::scan`] compiled with AVX, its casts inlined.
@@ -121,12 +122,21 @@ impl RangeSensors {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn scan_avx(&self, world: &World, pose: &Pose, scratch: &mut QueryScratch) -> Scan {
-        self.scan_with::<AvxCasts>(world, pose, scratch)
+        // SAFETY: the caller's: the CPU has AVX.
+        unsafe { self.scan_with::<AvxCasts>(world, pose, scratch) }
     }
 
     /// [`Self::scan`] with the casts of `C`.
+    ///
+    /// # Safety
+    /// `C`'s casts must be callable here ([`Casts`]).
     #[inline(always)]
-    fn scan_with<C: Casts>(&self, world: &World, pose: &Pose, scratch: &mut QueryScratch) -> Scan {
+    unsafe fn scan_with<C: Casts>(
+        &self,
+        world: &World,
+        pose: &Pose,
+        scratch: &mut QueryScratch,
+    ) -> Scan {
         use std::f64::consts::{PI, TAU};
         let l = self.lanes(pose, scratch.trig.sincos(pose.heading));
         // Ray 0 points straight ahead: its direction is the heading's (cos, sin).
@@ -172,7 +182,8 @@ impl RangeSensors {
                 let first = rel - COARSE_ATAN2_ERROR;
                 arc_rays(first, first + span + 2.0 * COARSE_ATAN2_ERROR, C::GROUPS)
             };
-            C::set(rays, seg, rays_to_cast, &mut best);
+            // SAFETY: the caller's ([`Casts`]).
+            unsafe { C::set(rays, seg, rays_to_cast, &mut best) };
         }
         for c in world.circles() {
             // As a wall: beyond reach it could be hit only out of range.
@@ -266,7 +277,7 @@ struct WedgeCone {
 }
 
 impl WedgeCone {
-    /// The cone's half angle, rad: the wedge's 0.52, and 0.02 more (a tenth of the
+    /// The cone's half angle, rad: the wedge's 0.52, and 0.02 more (over a third of the
     /// angle between two wedge rays, and far more than any rounding).
     #[cfg(test)]
     const HALF_ANGLE: f64 = WEDGE_HALF_ANGLE + 0.02;
@@ -587,7 +598,8 @@ impl RingSensors {
             // has AVX.
             return unsafe { self.scan_avx(world, pose, scratch, out) };
         }
-        self.scan_with::<PortableCasts>(world, pose, scratch, out)
+        // SAFETY: the portable casts need nothing of the CPU.
+        unsafe { self.scan_with::<PortableCasts>(world, pose, scratch, out) }
     }
 
     /// [`Self::scan`] compiled with AVX, its casts inlined.
@@ -603,12 +615,16 @@ impl RingSensors {
         scratch: &mut QueryScratch,
         out: &mut Vec<Range>,
     ) {
-        self.scan_with::<AvxCasts>(world, pose, scratch, out)
+        // SAFETY: the caller's: the CPU has AVX.
+        unsafe { self.scan_with::<AvxCasts>(world, pose, scratch, out) }
     }
 
     /// [`Self::scan`] with the casts of `C`.
+    ///
+    /// # Safety
+    /// `C`'s casts must be callable here ([`Casts`]).
     #[inline(always)]
-    fn scan_with<C: Casts>(
+    unsafe fn scan_with<C: Casts>(
         &mut self,
         world: &World,
         pose: &Pose,
@@ -668,7 +684,8 @@ impl RingSensors {
                 continue;
             }
             for r in runs(lo, count, n) {
-                C::segment(lanes(r.clone()), seg, &mut best[r]);
+                // SAFETY: the caller's ([`Casts`]).
+                unsafe { C::segment(lanes(r.clone()), seg, &mut best[r]) };
             }
             let ends = edge.min(count);
             for r in runs(lo, ends, n)
@@ -688,11 +705,13 @@ impl RingSensors {
                 .into_iter()
                 .chain(runs(wrap(lo + count - edge), edge, n))
             {
-                C::segment(lanes(r.clone()), seg, &mut best[r]);
+                // SAFETY: the caller's ([`Casts`]).
+                unsafe { C::segment(lanes(r.clone()), seg, &mut best[r]) };
             }
             for r in runs(wrap(lo + edge), count - 2 * edge, n) {
                 for j in r.filter(|&j| corner[j]) {
-                    C::segment(lanes(j..j + 1), seg, &mut best[j..j + 1]);
+                    // SAFETY: the caller's ([`Casts`]).
+                    unsafe { C::segment(lanes(j..j + 1), seg, &mut best[j..j + 1]) };
                 }
             }
         }

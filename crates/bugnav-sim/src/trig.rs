@@ -46,10 +46,14 @@ impl TrigMemo {
     }
 
     /// `libm::sincos(-x)`, from `x`'s: `libm`'s sine is odd and its cosine even to the
-    /// bit (its argument reduction is symmetric; a test checks a million angles, and
-    /// the episode's headings are within (-pi, pi]).
+    /// bit for every finite angle (its argument reduction is symmetric; a test checks a
+    /// million angles); a NaN or an infinity is passed to `libm` as it is.
     #[inline]
     pub fn sincos_of_negative(&mut self, x: f64) -> (f64, f64) {
+        if !x.is_finite() {
+            // NaN's signs do not follow the identity: the negative's own.
+            return libm::sincos(-x);
+        }
         let (s, c) = self.sincos(x);
         (-s, c)
     }
@@ -83,7 +87,13 @@ mod tests {
                 _ => f64::from_bits(next() & !(0x7ffu64 << 52) | ((next() % 0x7ff) << 52)),
             };
             if !x.is_finite() {
-                continue; // the neighbours of 0 below it are NaNs: never a heading
+                // The neighbours of 0 below it are NaNs: the negative is libm's own.
+                assert_eq!(
+                    bits(memo.sincos_of_negative(x)),
+                    bits(libm::sincos(-x)),
+                    "-{x:e}"
+                );
+                continue;
             }
             assert_eq!(bits(memo.sincos(x)), bits(libm::sincos(x)), "{x:e}");
             assert_eq!(bits(memo.sincos(x)), bits(libm::sincos(x)), "{x:e} again");

@@ -14,7 +14,7 @@ use bugnav_sim::episode::{EpisodeConfig, run_episode};
 use bugnav_sim::geometry::Vec2;
 use bugnav_sim::registry::{ControllerParams, find};
 use bugnav_sim::robot::Pose;
-use bugnav_sim::sensors::RangeSensors;
+use bugnav_sim::sensors::{RangeSensors, RingSensors};
 use bugnav_sim::world::QueryScratch;
 use bugnav_sim::{Map, World};
 
@@ -88,6 +88,7 @@ fn along_real_trajectories_the_culled_scan_is_the_brute_force_scan() {
 #[test]
 fn from_scattered_poses_and_across_worlds_one_scratch_serves() {
     let sensors = sensors();
+    let mut rings = rings();
     let worlds: Vec<World> = (10..14).map(world).collect();
     let mut rng = Pcg32::new(5);
     let mut scratch = QueryScratch::default();
@@ -107,8 +108,49 @@ fn from_scattered_poses_and_across_worlds_one_scratch_serves() {
                 heading: rng.next_f64() * 40.0 - 20.0,
             };
             check(&sensors, world, &pose, &mut scratch, &format!("{pose:?}"));
+            // The ring's back-face culling holds where a robot can be: clear of walls
+            // (a hop may land inside one).
+            let free =
+                world.clearance(pose.position) > BODY_RADIUS && !world.inside_wall(pose.position);
+            if scans % 10 == 0 && free {
+                check_ring(&mut rings, world, &pose, &mut scratch, &format!("{pose:?}"));
+            }
             scans += 1;
         }
+    }
+}
+
+/// The omnidirectional ring's sensors, once per kernel this CPU runs, the portable one
+/// (the ring's default) first.
+fn rings() -> Vec<RingSensors> {
+    Kernel::available()
+        .map(|k| RingSensors::new(120, BODY_RADIUS).with_kernel(k))
+        .collect()
+}
+
+/// Asserts that every kernel's ring scan from `pose` is the brute-force scan, and that
+/// the kernels agree bit for bit.
+fn check_ring(
+    rings: &mut [RingSensors],
+    world: &World,
+    pose: &Pose,
+    scratch: &mut QueryScratch,
+    what: &str,
+) {
+    let bits = |v: &[Range]| {
+        v.iter()
+            .map(|r| r.distance().map_or(u64::MAX, f64::to_bits))
+            .collect::<Vec<_>>()
+    };
+    let (mut brute, mut first, mut fast) = (Vec::new(), Vec::new(), Vec::new());
+    rings[0].scan_brute(world, pose, &mut brute);
+    for (k, ring) in rings.iter_mut().enumerate() {
+        ring.scan(world, pose, scratch, &mut fast);
+        assert_eq!(fast, brute, "ring, {what}, kernel {k}");
+        if k == 0 {
+            first.clone_from(&fast);
+        }
+        assert_eq!(bits(&fast), bits(&first), "ring, {what}, kernel {k}");
     }
 }
 
@@ -145,12 +187,8 @@ fn where_rays_meet_corners_exactly_the_culled_scan_is_the_brute_force_scan() {
 
 #[test]
 fn headings_of_many_turns_are_scanned_as_their_direction() {
-    use bugnav_sim::sensors::RingSensors;
     let sensors = sensors();
-    let mut rings: Vec<RingSensors> = Kernel::available()
-        .map(|k| RingSensors::new(120, BODY_RADIUS).with_kernel(k))
-        .collect();
-    let (mut fast, mut brute, mut first) = (Vec::new(), Vec::new(), Vec::new());
+    let mut rings = rings();
     let world = world(4);
     let mut rng = Pcg32::new(9);
     let mut scratch = QueryScratch::default();
@@ -166,24 +204,13 @@ fn headings_of_many_turns_are_scanned_as_their_direction() {
             heading: turns * (1.0 + rng.next_f64()),
         };
         check(&sensors, &world, &pose, &mut scratch, &format!("{pose:?}"));
-        rings[0].scan_brute(&world, &pose, &mut brute);
-        for (k, ring) in rings.iter_mut().enumerate() {
-            ring.scan(&world, &pose, &mut scratch, &mut fast);
-            assert_eq!(fast, brute, "ring, {pose:?}, kernel {k}");
-            if k == 0 {
-                first.clone_from(&fast);
-            }
-            let ring_bits = |v: &[Range]| {
-                v.iter()
-                    .map(|r| r.distance().map_or(u64::MAX, f64::to_bits))
-                    .collect::<Vec<_>>()
-            };
-            assert_eq!(
-                ring_bits(&fast),
-                ring_bits(&first),
-                "ring, {pose:?}, kernel {k}"
-            );
-        }
+        check_ring(
+            &mut rings,
+            &world,
+            &pose,
+            &mut scratch,
+            &format!("{pose:?}"),
+        );
         scans += 1;
     }
     // Not a number: no panic, and nothing seen, as by brute force.

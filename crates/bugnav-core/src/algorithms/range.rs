@@ -232,36 +232,46 @@ pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
     // three more each side cover the estimate's rounding; the others would be skipped
     // below anyway, and the answer (a minimum, or None if any unseen ray is near) does
     // not depend on the order the rays are visited in.
+    // The rays are visited in ascending order all the same (a window across ray 0 as
+    // its two ends, the lower first), so that of equal readings the same one counts.
+    // A bearing far from the rays' base (over a thousand radians, where the angles lose
+    // their fractions) gets the whole ring.
     let window = n / 4 + 3;
-    let (first, count) = match ring.base_angle() {
-        Some(base) if 2 * window + 1 < n => {
+    let (lower, upper) = match ring.base_angle() {
+        Some(base) if 2 * window + 1 < n && libm::fabs(bearing - base) < 1e3 => {
             let nearest = (wrap_angle(bearing - base) / step) as i64;
-            (
-                (nearest - window as i64).rem_euclid(n as i64) as usize,
-                2 * window + 1,
-            )
+            let first = (nearest - window as i64).rem_euclid(n as i64) as usize;
+            let end = first + 2 * window + 1;
+            if end <= n {
+                (first..end, 0..0)
+            } else {
+                (0..end - n, first..n)
+            }
         }
-        _ => (0, n),
+        _ => (0..n, 0..0),
     };
-    for k in 0..count {
-        let j = (first + k) % n;
+    // Ray `j` seen: `None` if it is unseen too near the bearing.
+    let mut visit = |j: usize| -> Option<()> {
         let off = libm::fabs(wrap_angle(ring.angle(j) - bearing));
         if off > core::f64::consts::FRAC_PI_2 {
-            continue;
+            return Some(());
         }
         let r = match ring.reading(j) {
             Reading::Hit(r) => r,
             Reading::Open => MAX_RANGE,
-            Reading::Unseen => {
-                if off <= unseen_within {
-                    return None;
-                }
-                continue;
-            }
+            Reading::Unseen if off <= unseen_within => return None,
+            Reading::Unseen => return Some(()),
         };
         if r < free && within_asin(off, (CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0)) {
             free = r;
         }
+        Some(())
+    };
+    for j in lower {
+        visit(j)?;
+    }
+    for j in upper {
+        visit(j)?;
     }
     Some(free)
 }
@@ -321,9 +331,13 @@ mod window_tests {
             says_even: true,
         };
         for r in ring.readings.iter_mut() {
-            *r = match rng.below(10) {
+            *r = match rng.below(12) {
                 0 => Reading::Unseen,
                 1..=3 => Reading::Open,
+                // Ties, and zeros of both signs: which of equal readings counts.
+                4 => Reading::Hit(0.0),
+                5 => Reading::Hit(-0.0),
+                6 => Reading::Hit(0.5),
                 _ => Reading::Hit(rng.next_f64() * MAX_RANGE),
             };
         }
@@ -331,6 +345,8 @@ mod window_tests {
             // On a ray, and a quarter turn from one: where the window's edges are.
             0 => ring.base + core::f64::consts::TAU * f64::from(rng.below(N as u32)) / N as f64,
             1 => ring.angle(rng.below(N as u32) as usize) + core::f64::consts::FRAC_PI_2,
+            // Far from the base, where the whole ring is searched.
+            2 => (rng.next_f64() - 0.5) * 1e16,
             _ => (rng.next_f64() - 0.5) * 40.0,
         };
         let windowed = ring_free_range(&ring, bearing);
