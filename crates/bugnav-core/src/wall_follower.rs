@@ -24,6 +24,8 @@
 //! follower belongs to one controller of one run, and its constants are parameters:
 //! [`WallFollowerParams::BUGS`] (d_ref 0.4, d90 0.805) is what the bugs ran with after
 //! that first leave, [`WallFollowerParams::WF_ONLY`] (0.5 / 0.875) what WF-only ran with.
+//! A follower does not copy them: it carries [`FollowerConstants`], a reference to the
+//! (static) set and its own tick rate, so that every controller's state stays small.
 
 use crate::controller::{Observation, Twist};
 use crate::sensors::{Scan, Side};
@@ -108,6 +110,64 @@ impl WallFollowerParams {
     }
 }
 
+/// The constants a follower carries: a shared parameter set and the tick rate it runs
+/// at. The set lives once, in a `static` (for the as-run sets, the constants
+/// [`WallFollowerParams::BUGS`] and [`WallFollowerParams::WF_ONLY`]), rather than in every
+/// controller: 16 bytes per follower instead of 80. The tick rate, which the simulator
+/// chooses at run time, overrides the set's `ticks_per_second`; [`FollowerConstants::params`]
+/// gives back exactly the values [`WallFollowerParams::at_tick_rate`] would.
+///
+/// Custom constants are a `static` (or, with a heap, a leaked box):
+///
+/// ```
+/// use bugnav_core::wall_follower::{FollowerConstants, WallFollowerParams};
+/// static CLOSER: WallFollowerParams = WallFollowerParams { d_ref: 0.3, ..WallFollowerParams::BUGS };
+/// let c = FollowerConstants::new(&CLOSER, 20.0);
+/// assert_eq!(c.params(), CLOSER.at_tick_rate(20.0));
+/// assert_eq!(FollowerConstants::from(&CLOSER).params(), CLOSER);
+/// assert_eq!(FollowerConstants::BUGS.params(), WallFollowerParams::BUGS);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FollowerConstants {
+    set: &'static WallFollowerParams,
+    ticks_per_second: f64,
+}
+
+impl FollowerConstants {
+    /// The bugs' constants ([`WallFollowerParams::BUGS`]) at the authors' 10 Hz.
+    pub const BUGS: FollowerConstants =
+        FollowerConstants::new(&WallFollowerParams::BUGS, AS_RUN_TICKS_PER_SECOND);
+    /// WF-only's constants ([`WallFollowerParams::WF_ONLY`]) at the authors' 10 Hz.
+    pub const WF_ONLY: FollowerConstants =
+        FollowerConstants::new(&WallFollowerParams::WF_ONLY, AS_RUN_TICKS_PER_SECOND);
+
+    /// The set `set` at `ticks_per_second` Hz (the set's own `ticks_per_second` is
+    /// ignored).
+    pub const fn new(set: &'static WallFollowerParams, ticks_per_second: f64) -> Self {
+        FollowerConstants {
+            set,
+            ticks_per_second,
+        }
+    }
+
+    /// The same set at `ticks_per_second` Hz.
+    pub const fn at_tick_rate(self, ticks_per_second: f64) -> Self {
+        FollowerConstants::new(self.set, ticks_per_second)
+    }
+
+    /// The constants in full: the set at this tick rate.
+    pub const fn params(&self) -> WallFollowerParams {
+        self.set.at_tick_rate(self.ticks_per_second)
+    }
+}
+
+impl From<&'static WallFollowerParams> for FollowerConstants {
+    /// The set at its own tick rate.
+    fn from(set: &'static WallFollowerParams) -> Self {
+        FollowerConstants::new(set, set.ticks_per_second)
+    }
+}
+
 /// `close(a, b, m)` of the authors' code: `b - m < a < b + m`, strict.
 fn close(a: f64, b: f64, m: f64) -> bool {
     b - m < a && a < b + m
@@ -189,12 +249,13 @@ impl WfInputs {
     }
 }
 
-/// The wall follower: a state machine of about 80 bytes.
+/// The wall follower: a state machine of 72 bytes (its constants shared, see
+/// [`FollowerConstants`]).
 ///
 /// ```
 /// use bugnav_core::{Observation, Side};
-/// use bugnav_core::wall_follower::{WallFollower, WallFollowerParams, WfInputs, WfState};
-/// let mut wf = WallFollower::new(WallFollowerParams::BUGS);
+/// use bugnav_core::wall_follower::{FollowerConstants, WallFollower, WfInputs, WfState};
+/// let mut wf = WallFollower::new(FollowerConstants::BUGS);
 /// let obs = Observation::empty();
 /// let inputs = WfInputs::from_scan(&obs.scan, Side::Left, 0.0, 0);
 /// let first = wf.step(Side::Left, inputs);
@@ -207,13 +268,16 @@ impl WfInputs {
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct WallFollower {
-    params: WallFollowerParams,
+    constants: FollowerConstants,
     state: WfState,
     /// Tick at which the current state was entered (`t0`).
     state_start: u32,
-    /// Side range and heading of the previous call.
-    prev_side: Option<f64>,
-    prev_heading: Option<f64>,
+    /// Whether `prev_side` and `prev_heading` hold a previous call's values: false until
+    /// the first call (one flag for both, which are always written together).
+    has_previous: bool,
+    /// Side range and heading of the previous call (0 before the first).
+    prev_side: f64,
+    prev_heading: f64,
     /// Corner manoeuvre memory: side range and heading when the wall was lost, the
     /// turn reference heading, the straight distance `D`, and whether the rotate phase
     /// is over.
@@ -226,13 +290,14 @@ pub struct WallFollower {
 
 impl WallFollower {
     /// A follower in its start state.
-    pub const fn new(params: WallFollowerParams) -> Self {
+    pub const fn new(constants: FollowerConstants) -> Self {
         WallFollower {
-            params,
+            constants,
             state: WfState::StartWallFollowing,
             state_start: 0,
-            prev_side: None,
-            prev_heading: None,
+            has_previous: false,
+            prev_side: 0.0,
+            prev_heading: 0.0,
             side_lost: 0.0,
             heading_lost: 0.0,
             heading_turn: 0.0,
@@ -252,9 +317,14 @@ impl WallFollower {
         self.state
     }
 
-    /// The constants.
-    pub const fn params(&self) -> &WallFollowerParams {
-        &self.params
+    /// The constants, in full (the shared set at this follower's tick rate).
+    pub const fn params(&self) -> WallFollowerParams {
+        self.constants.params()
+    }
+
+    /// The constants as the follower carries them.
+    pub const fn constants(&self) -> FollowerConstants {
+        self.constants
     }
 
     fn enter(&mut self, s: WfState, tick: u32) {
@@ -264,11 +334,12 @@ impl WallFollower {
 
     /// Ticks the corner manoeuvre drives straight for distance `d`.
     fn straight_ticks(&self, d: f64) -> f64 {
-        d / self.params.assumed_speed * self.params.ticks_per_second
+        let p = self.params();
+        d / p.assumed_speed * p.ticks_per_second
     }
 
     fn turn_in_corner(&self, s: f64) -> Twist {
-        Twist::new(0.0, -self.params.turn_rate * s)
+        Twist::new(0.0, -self.params().turn_rate * s)
     }
 
     /// One tick of following the wall on `side`, reading the inputs from `obs`.
@@ -282,10 +353,13 @@ impl WallFollower {
     /// One tick: transitions first (in the code's order, later rules overriding earlier
     /// ones), then the action of the resulting state.
     pub fn step(&mut self, side: Side, inp: WfInputs) -> Twist {
-        let p = self.params;
+        let p = self.params();
         let s = side.sign();
-        let prev_side = self.prev_side.unwrap_or(inp.side);
-        let prev_heading = self.prev_heading.unwrap_or(inp.heading);
+        let (prev_side, prev_heading) = if self.has_previous {
+            (self.prev_side, self.prev_heading)
+        } else {
+            (inp.side, inp.heading)
+        };
         let aligned_with_wall = close(inp.side, inp.front * COS_BETA, p.align_tolerance);
         let too_close = inp.closest < p.d_ref + p.obstacle_margin;
         let front_lost = inp.front > FRONT_LOST;
@@ -339,14 +413,15 @@ impl WallFollower {
             WfState::WallFollowing => self.along_wall(s, inp),
             WfState::RotateAroundCorner => self.around_corner(s, inp),
         };
-        self.prev_side = Some(inp.side);
-        self.prev_heading = Some(inp.heading);
+        self.has_previous = true;
+        self.prev_side = inp.side;
+        self.prev_heading = inp.heading;
         cmd
     }
 
     /// `twistWallFollowing`: full speed, bang-bang turn to hold `d_ref` and alignment.
     fn along_wall(&self, s: f64, inp: WfInputs) -> Twist {
-        let p = self.params;
+        let p = self.params();
         let (rs, rf) = (inp.side, inp.front);
         // Paper eq. (1): perpendicular distance from the two rays.
         let h = rs * rf * SIN_BETA / libm::sqrt(rs * rs + rf * rf - 2.0 * rs * rf * COS_BETA);
@@ -369,7 +444,7 @@ impl WallFollower {
 
     /// The ROTATE_AROUND_CORNER action (docs/as-run.md section 2, steps 1-5).
     fn around_corner(&mut self, s: f64, inp: WfInputs) -> Twist {
-        let p = self.params;
+        let p = self.params();
         let mut cmd = Twist::STOP;
         // Literal IEEE comparison of the code; see the module docs.
         if !self.aligned && inp.heading - self.heading_turn > -CORNER_TURN {
@@ -416,7 +491,7 @@ mod tests {
     }
 
     /// Drives a fresh follower into WallFollowing: aligned readings (r_s = r_f cos 60).
-    fn following(params: WallFollowerParams) -> WallFollower {
+    fn following(params: FollowerConstants) -> WallFollower {
         let mut wf = WallFollower::new(params);
         wf.step(Side::Left, inputs(0.5, 1.0, 0.9, 0.0, 0));
         wf.step(Side::Left, inputs(0.5, 1.0, 0.9, 0.0, 1));
@@ -426,7 +501,7 @@ mod tests {
 
     #[test]
     fn outer_corner_drives_d90_straight_stops_one_tick_then_arcs() {
-        let mut wf = following(WallFollowerParams::BUGS);
+        let mut wf = following(FollowerConstants::BUGS);
         // Front ray lost: outer corner. D = d90 = 0.805 m = exactly 23 ticks at 0.35 m/s.
         let mut cmds = [Twist::STOP; 30];
         for (k, c) in cmds.iter_mut().enumerate() {
@@ -448,8 +523,8 @@ mod tests {
 
     #[test]
     fn right_side_is_the_mirror_image() {
-        let mut l = WallFollower::new(WallFollowerParams::BUGS);
-        let mut r = WallFollower::new(WallFollowerParams::BUGS);
+        let mut l = WallFollower::new(FollowerConstants::BUGS);
+        let mut r = WallFollower::new(FollowerConstants::BUGS);
         for k in 0..40 {
             let (side, front) = (0.3 + 0.01 * k as f64, if k < 20 { 0.9 } else { 1000.0 });
             let a = l.step(Side::Left, inputs(side, front, 0.8, 0.1, k));
@@ -462,7 +537,7 @@ mod tests {
 
     #[test]
     fn too_close_ahead_turns_away_from_the_wall() {
-        let mut wf = following(WallFollowerParams::BUGS);
+        let mut wf = following(FollowerConstants::BUGS);
         let c = wf.step(Side::Left, inputs(0.5, 1.0, 0.45, 0.0, 2));
         assert_eq!(wf.state(), WfState::RotateToAlignWall);
         assert_eq!(
@@ -474,7 +549,7 @@ mod tests {
 
     #[test]
     fn distance_keeping_turns_towards_a_far_wall_and_away_from_a_near_one() {
-        let p = WallFollowerParams::BUGS;
+        let p = FollowerConstants::BUGS;
         // h from eq. (1) with r_s = r_f cos 60 (aligned): h = r_s.
         let mut far = following(p);
         assert_eq!(far.step(Side::Left, inputs(0.8, 1.6, 1.5, 0.0, 2)).w, 0.15);
@@ -491,7 +566,7 @@ mod tests {
     #[test]
     fn rotate_phase_keeps_the_literal_double_comparison() {
         let enter_from_align = |psi: f64| {
-            let mut wf = WallFollower::new(WallFollowerParams::BUGS);
+            let mut wf = WallFollower::new(FollowerConstants::BUGS);
             wf.step(Side::Left, inputs(0.5, 0.5, 0.45, psi, 0)); // -> RotateToAlignWall
             // Front lost while aligning -> RotateAroundCorner, not yet aligned.
             let c = wf.step(Side::Left, inputs(0.5, 1000.0, 1000.0, psi, 1));

@@ -2,7 +2,7 @@
 
 use bugnav_core::Side;
 use bugnav_core::algorithms::wf::{StartState, WallFollowOnly};
-use bugnav_core::wall_follower::WallFollowerParams;
+use bugnav_core::wall_follower::{FollowerConstants, WallFollowerParams};
 use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, run_episode};
 use bugnav_sim::{Map, World};
 
@@ -15,7 +15,7 @@ fn g_map() -> Map {
 }
 
 fn run(world: &World, side: Side, seconds: f64) -> EpisodeResult {
-    let mut wf = WallFollowOnly::new(side, StartState::RotateToGoal, WallFollowerParams::WF_ONLY);
+    let mut wf = WallFollowOnly::new(side, StartState::RotateToGoal, FollowerConstants::WF_ONLY);
     run_episode(
         world,
         &mut wf,
@@ -119,7 +119,7 @@ fn each_noise_source_reaches_the_controller() {
         let mut wf = WallFollowOnly::new(
             Side::Left,
             StartState::RotateToGoal,
-            WallFollowerParams::WF_ONLY,
+            FollowerConstants::WF_ONLY,
         );
         let cfg = EpisodeConfig {
             time_limit: 60.0,

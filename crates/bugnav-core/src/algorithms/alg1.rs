@@ -36,7 +36,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// M-line tolerance, rad (the code's slope tolerance 0.02).
 pub const M_LINE_TOLERANCE: f64 = 0.01;
@@ -67,12 +67,12 @@ pub struct Alg1 {
 impl Alg1 {
     /// Alg1 as run, with the given recognition failures.
     pub fn as_run(failures: RecognitionFailures, seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, failures, seed)
+        Self::new(FollowerConstants::BUGS, failures, seed)
     }
 
     /// Alg1 with the given follower constants and recognition failures; `seed` seeds
     /// its RANSAC and recognition streams.
-    pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, failures: RecognitionFailures, seed: u64) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         Alg1 {
             phase: Phase::new(State::RotateToGoal),
@@ -99,7 +99,7 @@ impl Alg1 {
 
 impl Controller for Alg1 {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         if obs.tick == 0 {
             self.m_line = MLine::new(obs.target.rel);

@@ -32,7 +32,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// Alg2.
 ///
@@ -58,12 +58,12 @@ pub struct Alg2 {
 impl Alg2 {
     /// Alg2 as run, with the given recognition failures.
     pub fn as_run(failures: RecognitionFailures, seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, failures, seed)
+        Self::new(FollowerConstants::BUGS, failures, seed)
     }
 
     /// Alg2 with the given follower constants and recognition failures; `seed` seeds
     /// its RANSAC and recognition streams.
-    pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, failures: RecognitionFailures, seed: u64) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         Alg2 {
             phase: Phase::new(State::RotateToGoal),
@@ -98,7 +98,7 @@ impl Alg2 {
 
 impl Controller for Alg2 {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         if obs.tick == 0 {
             self.hit = start_as_hit_point(obs.position, obs.target.range);

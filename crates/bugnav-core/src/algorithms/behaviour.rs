@@ -35,7 +35,7 @@ use crate::algorithms::{
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::sensors::Side;
-use crate::wall_follower::{AS_RUN_TICKS_PER_SECOND, WallFollowerParams};
+use crate::wall_follower::{AS_RUN_TICKS_PER_SECOND, FollowerConstants};
 
 /// A built-in behaviour, by name. The discriminants are the behaviours' numbers in the
 /// C interface (`BUGNAV_ALGO_*` of `bugnav.h`): never renumber, only append.
@@ -196,7 +196,7 @@ pub struct BuildParams {
     /// points; the others ignore it.
     pub recognition: RecognitionFailures,
     /// Control ticks per second: the follower's timers, stated for the authors' 10 Hz,
-    /// are converted to this rate ([`WallFollowerParams::at_tick_rate`]).
+    /// are converted to this rate ([`FollowerConstants::at_tick_rate`]).
     pub tick_rate: f64,
 }
 
@@ -232,7 +232,7 @@ impl BuildParams {
     }
 
     /// The follower constants `base` at this tick rate.
-    fn follower(&self, base: WallFollowerParams) -> WallFollowerParams {
+    fn follower(&self, base: FollowerConstants) -> FollowerConstants {
         base.at_tick_rate(self.tick_rate)
     }
 }
@@ -384,14 +384,14 @@ impl Behaviour {
     // firmware that carries one) links that behaviour's code only.
     #[inline]
     pub fn build(algorithm: Algorithm, params: &BuildParams) -> Behaviour {
-        let bugs = params.follower(WallFollowerParams::BUGS);
+        let bugs = params.follower(FollowerConstants::BUGS);
         let seed = params.seed;
         let failures = params.recognition;
         match algorithm {
             Algorithm::Wf => Behaviour::Wf(WallFollowOnly::new(
                 Side::Left,
                 StartState::RotateToGoal,
-                params.follower(WallFollowerParams::WF_ONLY),
+                params.follower(FollowerConstants::WF_ONLY),
             )),
             Algorithm::Com => Behaviour::Com(Com::new(Variant::Com, bugs, seed)),
             Algorithm::Com1 => Behaviour::Com1(Com::new(Variant::Com1, bugs, seed)),

@@ -45,7 +45,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// A hit this close to the leave point Q, on the way out, means the straight line from
 /// Q towards the target enters the obstacle: the reachability test fails, m.
@@ -147,12 +147,12 @@ pub struct Bug1 {
 impl Bug1 {
     /// Bug1 with the bugs' follower constants and perfect recognition.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, RecognitionFailures::NONE, seed)
+        Self::new(FollowerConstants::BUGS, RecognitionFailures::NONE, seed)
     }
 
     /// Bug1 with the given follower constants and recognition failures; `seed` seeds
     /// the RANSAC fit and, in a stream of its own, the failures.
-    pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, failures: RecognitionFailures, seed: u64) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         Bug1 {
             phase: Phase::new(State::RotateToGoal),
@@ -191,7 +191,7 @@ impl Controller for Bug1 {
     /// soon as its distance to the target is within [`AT_Q_TOLERANCE`] of Q's, and at the
     /// latest [`RETURN_LATE`] after it.
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {

@@ -26,7 +26,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// M-line tolerance, rad (the code's slope tolerance 0.1).
 pub const M_LINE_TOLERANCE: f64 = 0.05;
@@ -55,11 +55,11 @@ pub struct Bug2 {
 impl Bug2 {
     /// Bug2 as run: left-hand wall following with the bugs' constants.
     pub fn as_run(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(FollowerConstants::BUGS, seed)
     }
 
     /// Bug2 with the given follower constants; `seed` seeds the RANSAC fit.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         Bug2 {
             state: State::RotateToGoal,
             follower: WallFollower::new(params),
@@ -80,7 +80,7 @@ impl Bug2 {
 impl Controller for Bug2 {
     fn step(&mut self, obs: &Observation) -> Twist {
         const SIDE: Side = Side::Left;
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         if obs.tick == 0 {
             self.m_line = MLine::new(obs.target.rel);

@@ -42,7 +42,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// The states of Bug2 with the original semantics.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,12 +98,12 @@ pub struct Bug2Original {
 impl Bug2Original {
     /// Bug2 (original) with the bugs' follower constants and perfect recognition.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, RecognitionFailures::NONE, seed)
+        Self::new(FollowerConstants::BUGS, RecognitionFailures::NONE, seed)
     }
 
     /// Bug2 (original) with the given follower constants and recognition failures;
     /// `seed` seeds the RANSAC fit and, in a stream of its own, the failures.
-    pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, failures: RecognitionFailures, seed: u64) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         Bug2Original {
             phase: Phase::new(State::RotateToGoal),
@@ -129,7 +129,7 @@ impl Bug2Original {
 impl Controller for Bug2Original {
     fn step(&mut self, obs: &Observation) -> Twist {
         const SIDE: Side = Side::Left;
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {

@@ -45,7 +45,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// The first excursion's arclength budget, m (reconstruction).
 pub const B0: f64 = 1.0;
@@ -163,11 +163,11 @@ pub struct CautiousBug {
 impl CautiousBug {
     /// CautiousBug with the bugs' follower constants.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(FollowerConstants::BUGS, seed)
     }
 
     /// CautiousBug with the given follower constants; `seed` seeds the RANSAC fit.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         CautiousBug {
             phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
@@ -204,7 +204,7 @@ impl CautiousBug {
 
 impl Controller for CautiousBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {

@@ -25,7 +25,7 @@ use super::common::{
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// The leave test's "away from H" margin, m.
 pub const LEAVE_MARGIN: f64 = 0.05;
@@ -64,11 +64,11 @@ pub struct Com {
 impl Com {
     /// Com as run: left-hand wall following with the bugs' constants.
     pub fn as_run(seed: u64) -> Self {
-        Self::new(Variant::Com, WallFollowerParams::BUGS, seed)
+        Self::new(Variant::Com, FollowerConstants::BUGS, seed)
     }
 
     /// Com or Com1 with the given follower constants; `seed` seeds the RANSAC fit.
-    pub fn new(variant: Variant, params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(variant: Variant, params: FollowerConstants, seed: u64) -> Self {
         Com {
             variant,
             phase: Phase::new(State::RotateToGoal),
@@ -106,7 +106,7 @@ impl Com {
 impl Controller for Com {
     fn step(&mut self, obs: &Observation) -> Twist {
         const SIDE: Side = Side::Left;
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         if obs.tick == 0 {
             self.hit = start_as_hit_point(obs.position, obs.target.range);

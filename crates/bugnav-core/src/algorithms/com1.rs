@@ -16,7 +16,7 @@
 //! is kept from the earlier hit, as in the code.
 
 use super::com::{Com, Variant};
-use crate::wall_follower::WallFollowerParams;
+use crate::wall_follower::FollowerConstants;
 
 /// Com1 as run: left-hand wall following with the bugs' constants; `seed` seeds RANSAC.
 ///
@@ -27,5 +27,5 @@ use crate::wall_follower::WallFollowerParams;
 /// assert_eq!(c.state_label(), "forward");
 /// ```
 pub fn as_run(seed: u64) -> Com {
-    Com::new(Variant::Com1, WallFollowerParams::BUGS, seed)
+    Com::new(Variant::Com1, FollowerConstants::BUGS, seed)
 }

@@ -45,7 +45,7 @@ use crate::geometry::{Vec2, wrap_angle};
 use crate::ransac::fit_wall;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 pub use super::common::State;
 
@@ -123,12 +123,12 @@ pub struct DistBug {
 impl DistBug {
     /// DistBug with the bugs' follower constants and perfect recognition.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, RecognitionFailures::NONE, seed)
+        Self::new(FollowerConstants::BUGS, RecognitionFailures::NONE, seed)
     }
 
     /// DistBug with the given follower constants and recognition failures; `seed`
     /// seeds the RANSAC fit and, in a stream of its own, the failures.
-    pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, failures: RecognitionFailures, seed: u64) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         DistBug {
             phase: Phase::new(State::RotateToGoal),
@@ -157,7 +157,7 @@ impl DistBug {
 
 impl Controller for DistBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {

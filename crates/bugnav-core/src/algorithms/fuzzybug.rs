@@ -48,7 +48,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::{FRONT_LEFT, FRONT_RIGHT, MAX_RANGE, Range, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 pub use super::common::State;
 
@@ -164,11 +164,11 @@ pub struct FuzzyBug {
 impl FuzzyBug {
     /// FuzzyBug with the bugs' follower constants.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(FollowerConstants::BUGS, seed)
     }
 
     /// FuzzyBug with the given follower constants; `seed` seeds the RANSAC fit.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         FuzzyBug {
             phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
@@ -193,7 +193,7 @@ impl FuzzyBug {
 
 impl Controller for FuzzyBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         let x = obs.position;
         match self.phase.state {

@@ -32,7 +32,7 @@ use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// IBug's states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -54,8 +54,8 @@ fn median3(a: f64, b: f64, c: f64) -> f64 {
 ///
 /// ```
 /// use bugnav_core::{Controller, Observation, algorithms::ibug::IBug};
-/// use bugnav_core::wall_follower::WallFollowerParams;
-/// let mut b = IBug::new(WallFollowerParams::BUGS, 1);
+/// use bugnav_core::wall_follower::FollowerConstants;
+/// let mut b = IBug::new(FollowerConstants::BUGS, 1);
 /// b.step(&Observation::empty()); // beacon straight ahead
 /// assert_eq!(b.state_label(), "go");
 /// ```
@@ -75,7 +75,7 @@ pub struct IBug {
 
 impl IBug {
     /// IBug with the given follower constants; `seed` seeds its RANSAC stream.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         IBug {
             phase: Phase::new(State::FaceBeacon),
             follower: WallFollower::new(params),
@@ -122,7 +122,7 @@ impl IBug {
 
 impl Controller for IBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         let i = obs.beacon.intensity;
         let d_hit = hit_distance(&p);

@@ -12,7 +12,7 @@
 
 use super::range::Waypoints;
 use super::tangentbug::TangentBug;
-use crate::wall_follower::WallFollowerParams;
+use crate::wall_follower::FollowerConstants;
 
 /// The safety margin `d_s`: the wall follower's `d_ref`, m.
 pub const SAFETY_MARGIN: f64 = 0.4;
@@ -21,12 +21,12 @@ pub const SAFETY_MARGIN: f64 = 0.4;
 ///
 /// ```
 /// use bugnav_core::{Controller, Observation, sensors::Range, algorithms::insertbug};
-/// use bugnav_core::wall_follower::WallFollowerParams;
+/// use bugnav_core::wall_follower::FollowerConstants;
 /// let ring = [Range::OutOfRange; 120];
-/// let mut b = insertbug::new(WallFollowerParams::BUGS, 1);
+/// let mut b = insertbug::new(FollowerConstants::BUGS, 1);
 /// assert!(b.step(&Observation { ring: &ring, ..Observation::empty() }).v > 0.0);
 /// ```
-pub fn new(params: WallFollowerParams, seed: u64) -> TangentBug {
+pub fn new(params: FollowerConstants, seed: u64) -> TangentBug {
     TangentBug::with_waypoints(
         params,
         Waypoints::Inserted {

@@ -35,7 +35,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::wrap_angle;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// The counter must be within this of zero to leave, rad (5 degrees).
 pub const LEAVE_TOLERANCE: f64 = 5.0 * core::f64::consts::PI / 180.0;
@@ -57,8 +57,8 @@ pub enum State {
 ///
 /// ```
 /// use bugnav_core::{Controller, Observation, algorithms::pledge::Pledge};
-/// use bugnav_core::wall_follower::WallFollowerParams;
-/// let mut p = Pledge::new(WallFollowerParams::BUGS, 1);
+/// use bugnav_core::wall_follower::FollowerConstants;
+/// let mut p = Pledge::new(FollowerConstants::BUGS, 1);
 /// p.step(&Observation::empty()); // beacon straight ahead: go at once
 /// assert_eq!(p.state_label(), "go");
 /// assert_eq!(p.turned(), 0.0);
@@ -78,7 +78,7 @@ pub struct Pledge {
 
 impl Pledge {
     /// Pledge with the given follower constants; `seed` seeds its RANSAC stream.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         Pledge {
             phase: Phase::new(State::TurnToHeading),
             follower: WallFollower::new(params),
@@ -109,7 +109,7 @@ impl Pledge {
 
 impl Controller for Pledge {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         if obs.tick == 0 {
             self.preferred = wrap_angle(obs.heading + obs.beacon.bearing);

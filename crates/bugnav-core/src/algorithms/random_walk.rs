@@ -26,7 +26,7 @@ use super::primitives::hit_distance;
 use crate::controller::{Controller, Observation, Twist};
 use crate::geometry::wrap_angle;
 use crate::rng::Pcg32;
-use crate::wall_follower::WallFollowerParams;
+use crate::wall_follower::FollowerConstants;
 use core::f64::consts::PI;
 
 /// After the turn the nearest wedge reading must exceed d_hit by this, m.
@@ -47,14 +47,15 @@ pub enum State {
 ///
 /// ```
 /// use bugnav_core::{Controller, Observation, Twist, algorithms::random_walk::RandomWalk};
-/// use bugnav_core::wall_follower::WallFollowerParams;
-/// let mut r = RandomWalk::new(WallFollowerParams::BUGS, 7);
+/// use bugnav_core::wall_follower::FollowerConstants;
+/// let mut r = RandomWalk::new(FollowerConstants::BUGS, 7);
 /// assert_eq!(r.step(&Observation::empty()), Twist::new(1.0, 0.0)); // open space: straight on
 /// ```
 #[derive(Clone, Debug)]
 pub struct RandomWalk {
     phase: Phase<State>,
-    params: WallFollowerParams,
+    /// The robot's constants (d_ref, speeds), shared with the follower's.
+    params: FollowerConstants,
     rng: Pcg32,
     /// The heading the current turn ends at, world frame, rad.
     goal_heading: f64,
@@ -64,7 +65,7 @@ pub struct RandomWalk {
 impl RandomWalk {
     /// A random walker with the robot's constants (d_ref, speeds); `seed` seeds its
     /// stream of turns.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         RandomWalk {
             phase: Phase::new(State::Forward),
             params,
@@ -94,7 +95,7 @@ impl RandomWalk {
 
 impl Controller for RandomWalk {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = self.params;
+        let p = self.params.params();
         let d_hit = hit_distance(&p);
         let nearest = obs.scan.closest_in_wedge();
         match self.phase.state {

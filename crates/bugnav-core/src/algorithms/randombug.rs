@@ -29,7 +29,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::{BODY_RADIUS, MAX_RANGE, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// Points drawn per decision.
 pub const SAMPLES: u32 = 50;
@@ -86,12 +86,12 @@ pub struct RandomBug {
 impl RandomBug {
     /// RandomBug with the bugs' follower constants.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(FollowerConstants::BUGS, seed)
     }
 
     /// RandomBug with the given follower constants; `seed` seeds the RANSAC hit test and,
     /// in a stream of its own, the draws.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         let (ransac, draws) = stream_seeds(seed);
         RandomBug {
             state: State::ToGoal,
@@ -145,7 +145,7 @@ impl RandomBug {
 
 impl Controller for RandomBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         let target = obs.position + obs.target.rel;

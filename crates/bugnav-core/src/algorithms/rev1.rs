@@ -47,7 +47,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// How many (hit point, side) pairs Rev1 and Rev2 remember; the oldest is overwritten.
 pub const REV_CAPACITY: usize = 8;
@@ -234,10 +234,10 @@ impl RevCore {
 ///
 /// ```
 /// use bugnav_core::{Controller, Observation, algorithms::rev1::Rev1};
-/// use bugnav_core::wall_follower::WallFollowerParams;
+/// use bugnav_core::wall_follower::FollowerConstants;
 /// use bugnav_core::Side;
 /// use bugnav_core::algorithms::common::RecognitionFailures;
-/// let mut r = Rev1::new(WallFollowerParams::BUGS, Side::Left, RecognitionFailures::NONE, 1);
+/// let mut r = Rev1::new(FollowerConstants::BUGS, Side::Left, RecognitionFailures::NONE, 1);
 /// r.step(&Observation::empty());
 /// assert_eq!(r.state_label(), "forward");
 /// ```
@@ -258,7 +258,7 @@ impl Rev1 {
     /// Rev1 with the given follower constants, first side and recognition failures;
     /// `seed` seeds its RANSAC stream and, separately, the failures.
     pub fn new(
-        params: WallFollowerParams,
+        params: FollowerConstants,
         first_side: Side,
         failures: RecognitionFailures,
         seed: u64,
@@ -290,7 +290,7 @@ impl Rev1 {
 
 impl Controller for Rev1 {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         if obs.tick == 0 {
             let target = obs.position + obs.target.rel;

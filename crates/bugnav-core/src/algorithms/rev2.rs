@@ -43,7 +43,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// Rev2's "the way towards the target is free": the free range along the target's
 /// bearing ([`free_range`], the robot's own corridor) reaches the sensor's range, or
@@ -57,10 +57,10 @@ pub fn toward_target_is_free(obs: &Observation) -> bool {
 ///
 /// ```
 /// use bugnav_core::{Controller, Observation, algorithms::rev2::Rev2};
-/// use bugnav_core::wall_follower::WallFollowerParams;
+/// use bugnav_core::wall_follower::FollowerConstants;
 /// use bugnav_core::Side;
 /// use bugnav_core::algorithms::common::RecognitionFailures;
-/// let mut r = Rev2::new(WallFollowerParams::BUGS, Side::Left, RecognitionFailures::NONE, 1);
+/// let mut r = Rev2::new(FollowerConstants::BUGS, Side::Left, RecognitionFailures::NONE, 1);
 /// r.step(&Observation::empty());
 /// assert_eq!(r.state_label(), "forward");
 /// ```
@@ -80,7 +80,7 @@ impl Rev2 {
     /// Rev2 with the given follower constants, first side and recognition failures;
     /// `seed` seeds its RANSAC stream and, separately, the failures.
     pub fn new(
-        params: WallFollowerParams,
+        params: FollowerConstants,
         first_side: Side,
         failures: RecognitionFailures,
         seed: u64,
@@ -119,7 +119,7 @@ impl Rev2 {
 
 impl Controller for Rev2 {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         if obs.tick == 0 {
             self.hit = start_as_hit_point(obs.position, obs.target.range);

@@ -44,7 +44,7 @@
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
 use crate::sensors::{RAY_ANGLES, Scan, Side, WEDGE_LEN, WEDGE_START};
-use crate::wall_follower::{WallFollower, WallFollowerParams, WfState};
+use crate::wall_follower::{FollowerConstants, WallFollower, WfState};
 
 /// A wall ahead nearer than `d_ref` plus this starts wall following, m.
 pub const HIT_MARGIN: f64 = 0.2;
@@ -163,8 +163,8 @@ pub fn behind_hit_point(hit: Vec2, wanted_at_hit: f64, position: Vec2) -> bool {
 ///
 /// ```
 /// use bugnav_core::{Controller, Observation, algorithms::sgba::Sgba};
-/// use bugnav_core::wall_follower::WallFollowerParams;
-/// let mut c = Sgba::new(WallFollowerParams::BUGS);
+/// use bugnav_core::wall_follower::FollowerConstants;
+/// let mut c = Sgba::new(FollowerConstants::BUGS);
 /// c.step(&Observation::empty());
 /// assert_eq!(c.state_label(), "forward"); // the target is straight ahead
 /// ```
@@ -182,7 +182,7 @@ pub struct Sgba {
 
 impl Sgba {
     /// SGBA with these follower constants (SGBA's own d_ref is 0.4 m, the bugs').
-    pub fn new(params: WallFollowerParams) -> Self {
+    pub fn new(params: FollowerConstants) -> Self {
         Sgba {
             state: State::RotateToGoal,
             follower: WallFollower::new(params),
@@ -218,7 +218,7 @@ impl Sgba {
 
 impl Controller for Sgba {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         self.events = Events::NONE;
         let rel = obs.target.rel;
         let wanted = libm::atan2(rel.y, rel.x);
@@ -327,7 +327,7 @@ mod tests {
 
     #[test]
     fn the_loop_flag_reverses_the_next_hit_once() {
-        let mut c = Sgba::new(WallFollowerParams::BUGS);
+        let mut c = Sgba::new(FollowerConstants::BUGS);
         let mut obs = Observation::empty();
         // Forward with a wall ahead, none beside: right-hand following, H at the origin.
         c.state = State::Forward;
@@ -350,7 +350,7 @@ mod tests {
 
     #[test]
     fn in_open_space_it_turns_then_drives_straight() {
-        let mut c = Sgba::new(WallFollowerParams::BUGS);
+        let mut c = Sgba::new(FollowerConstants::BUGS);
         let mut obs = Observation::empty();
         obs.target.rel = Vec2::new(0.0, 10.0); // target to the left
         obs.target.bearing = core::f64::consts::FRAC_PI_2;

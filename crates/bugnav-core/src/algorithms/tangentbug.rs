@@ -41,7 +41,7 @@ use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::BODY_RADIUS;
 use crate::sensors::{MAX_RANGE, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 use super::common::stream_seeds;
 
@@ -208,16 +208,16 @@ pub struct TangentBug {
 impl TangentBug {
     /// TangentBug with the bugs' follower constants.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(FollowerConstants::BUGS, seed)
     }
 
     /// TangentBug with the given follower constants; `seed` seeds the RANSAC hit test.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         Self::with_waypoints(params, Waypoints::Tangent { clearance: 0.5 }, seed)
     }
 
     /// The engine with the given way of placing waypoints (InsertBug's).
-    pub fn with_waypoints(params: WallFollowerParams, waypoints: Waypoints, seed: u64) -> Self {
+    pub fn with_waypoints(params: FollowerConstants, waypoints: Waypoints, seed: u64) -> Self {
         TangentBug {
             state: State::MotionToGoal,
             waypoints,
@@ -246,7 +246,7 @@ impl TangentBug {
 
 impl Controller for TangentBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {

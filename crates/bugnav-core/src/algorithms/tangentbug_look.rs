@@ -11,17 +11,17 @@
 //! the decision needs. Slower than TangentBug on the ring robot by the turns.
 
 use super::wedgebug::{Looking, WedgeBug};
-use crate::wall_follower::WallFollowerParams;
+use crate::wall_follower::FollowerConstants;
 
 /// TangentBug with look-around.
 ///
 /// ```
 /// use bugnav_core::{Controller, Observation, algorithms::tangentbug_look};
-/// let mut b = tangentbug_look::new(WallFollowerParams::BUGS, 1);
-/// # use bugnav_core::wall_follower::WallFollowerParams;
+/// let mut b = tangentbug_look::new(FollowerConstants::BUGS, 1);
+/// # use bugnav_core::wall_follower::FollowerConstants;
 /// b.step(&Observation::empty());
 /// assert_eq!(b.state_label(), "scanning"); // looks all round first
 /// ```
-pub fn new(params: WallFollowerParams, seed: u64) -> WedgeBug {
+pub fn new(params: FollowerConstants, seed: u64) -> WedgeBug {
     WedgeBug::new(params, Looking::Full, seed)
 }

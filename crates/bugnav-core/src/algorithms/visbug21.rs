@@ -40,7 +40,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::{BODY_RADIUS, MAX_RANGE, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// Step of the search along the M-line, m.
 pub const M_LINE_STEP: f64 = 0.1;
@@ -88,11 +88,11 @@ pub struct VisBug21 {
 impl VisBug21 {
     /// VisBug-21 with the bugs' follower constants.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(FollowerConstants::BUGS, seed)
     }
 
     /// VisBug-21 with the given follower constants; `seed` seeds the RANSAC hit test.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         VisBug21 {
             state: State::ToTarget,
             follower: WallFollower::new(params),
@@ -160,7 +160,7 @@ fn corridor_free(ring: &LiveRing, x: Vec2, p: Vec2, beyond: f64) -> bool {
 
 impl Controller for VisBug21 {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {

@@ -36,7 +36,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// How much the robot looks before a decision.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -113,12 +113,12 @@ pub struct WedgeBug {
 impl WedgeBug {
     /// WedgeBug with the bugs' follower constants.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, Looking::OnDemand, seed)
+        Self::new(FollowerConstants::BUGS, Looking::OnDemand, seed)
     }
 
     /// The engine with the given follower constants and way of looking; `seed` seeds the
     /// RANSAC hit test.
-    pub fn new(params: WallFollowerParams, looking: Looking, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, looking: Looking, seed: u64) -> Self {
         WedgeBug {
             state: State::FaceTarget,
             looking,
@@ -211,7 +211,7 @@ impl WedgeBug {
 
 impl Controller for WedgeBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {

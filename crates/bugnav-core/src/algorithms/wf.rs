@@ -12,13 +12,13 @@
 //! wall follower's turn-away sense (clockwise for a left-hand wall); the authors switched
 //! the start state to FORWARD only after the experiments ([`StartState::Forward`]).
 //! WF-only never called the follower's `init()`, so it ran with d_ref 0.5 m and d90
-//! 0.875 m ([`WallFollowerParams::WF_ONLY`]).
+//! 0.875 m ([`FollowerConstants::WF_ONLY`]).
 
 use super::BEARING_TOLERANCE;
 pub use super::common::State;
 use crate::controller::{Controller, Observation, Twist};
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// Which state a run starts in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -54,12 +54,12 @@ impl WallFollowOnly {
         Self::new(
             Side::Left,
             StartState::RotateToGoal,
-            WallFollowerParams::WF_ONLY,
+            FollowerConstants::WF_ONLY,
         )
     }
 
     /// WF-only with a chosen wall side, start state and follower constants.
-    pub fn new(side: Side, start: StartState, params: WallFollowerParams) -> Self {
+    pub fn new(side: Side, start: StartState, params: FollowerConstants) -> Self {
         let state = match start {
             StartState::RotateToGoal => State::RotateToGoal,
             StartState::Forward => State::Forward,
@@ -79,7 +79,7 @@ impl WallFollowOnly {
 
 impl Controller for WallFollowOnly {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let s = self.side.sign();
         match self.state {
             State::RotateToGoal => {
