@@ -477,8 +477,7 @@ pub fn bug1(scene: &Scene, ds: f64) -> Run {
         let cap = 3.0 * o.curve_length() + 10.0;
         // CIRCUMNAVIGATE: the registers R1 (Q, d(Q)), R2 (arclength since H), R3.
         let mut h = StoredPoint::new(x);
-        let mut r2 = Arclength::default();
-        r2.update(x);
+        let mut r2 = Arclength::starting_at(x);
         let (mut q_d, mut r2_at_q) = (d(x), 0.0);
         // Once the match fires: the curve parameter of H itself, unwrapped, so that
         // arriving there is `s == s_end` and not a modulo that rounding can flip from
@@ -519,8 +518,7 @@ pub fn bug1(scene: &Scene, ds: f64) -> Run {
         } else {
             (r3, -1.0)
         };
-        let mut ret = Arclength::default();
-        ret.update(x);
+        let mut ret = Arclength::starting_at(x);
         while ret.length < way {
             s = o.advance(s, sense, ds.min(way - ret.length));
             let next = o.point_at(s);

@@ -23,7 +23,7 @@
 //! ```
 //!
 //! Adaptations: contact is the hit test at d_ref + 0.1 m, and the "boundary" is the
-//! curve the wall follower traces at d_ref; back at H is a [`StoredPoint`] match; the
+//! curve the wall follower traces at d_ref; back at H is an [`arming_latch`] match; the
 //! way back the other way is the reversal manoeuvre of Alg1/Alg2 (a turn in place away
 //! from the wall until the heading has changed by [`REVERSAL_ANGLE`], one more tick,
 //! then following with the other side); arrival at Q is decided by the arclength and
@@ -39,7 +39,7 @@
 
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
-use super::primitives::{Arclength, StoredPoint, Turnaround};
+use super::primitives::{Arclength, Turnaround, arming_latch};
 use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -91,30 +91,27 @@ impl State {
 /// What Bug1 remembers of the current obstacle: the book's three registers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Registers {
-    /// The hit point H, with its latch.
-    hit: StoredPoint,
+    /// The hit point H (its latch is [`Bug1`]'s `hit_armed`, kept with the other flags).
+    hit: Vec2,
     /// The arclength since H (then, on the way back, since the decision at H).
     arclength: Arclength,
     /// The point Q of the loop closest to the target, and its distance to the target.
     q: Vec2,
     q_range: f64,
-    /// The arclength from H to Q.
+    /// The arclength to Q from where `arclength` counts: from H while going round; once
+    /// the loop is closed, the length to go back to Q the shorter way. One register for
+    /// both, since the first is spent by the decision that sets the second.
     q_arclength: f64,
-    /// The length to go back to Q, once the loop is closed.
-    return_length: f64,
 }
 
 impl Registers {
     fn at_hit(x: Vec2, range: f64) -> Self {
-        let mut arclength = Arclength::default();
-        arclength.update(x);
         Registers {
-            hit: StoredPoint::new(x),
-            arclength,
+            hit: x,
+            arclength: Arclength::starting_at(x),
             q: x,
             q_range: range,
             q_arclength: 0.0,
-            return_length: 0.0,
         }
     }
 }
@@ -135,10 +132,16 @@ pub struct Bug1 {
     ransac: Pcg32,
     recognition: Recognition,
     side: Side,
-    turnaround: Turnaround,
+    /// The heading at which the turnaround in progress started (its side is `side`,
+    /// set when it starts: a [`Turnaround`] without its own copy of the side).
+    turn_heading: f64,
     registers: Registers,
-    /// The leave point Q while the reachability test is still running.
-    leaving: Option<Vec2>,
+    /// The latch of the hit point H (see [`arming_latch`]).
+    hit_armed: bool,
+    /// True while the reachability test is still running, from the leave point Q,
+    /// `leave_point` (a flag and a point rather than an `Option`: 8 bytes fewer).
+    leaving: bool,
+    leave_point: Vec2,
     last_bearing: f64,
     unreachable: bool,
     events: Events,
@@ -160,9 +163,11 @@ impl Bug1 {
             ransac: Pcg32::new(ransac),
             recognition: Recognition::new(failures, recognition),
             side: Side::Left,
-            turnaround: Turnaround::start(Side::Right, 0.0),
+            turn_heading: 0.0,
             registers: Registers::at_hit(Vec2::ZERO, f64::INFINITY),
-            leaving: None,
+            hit_armed: false,
+            leaving: false,
+            leave_point: Vec2::ZERO,
             last_bearing: 0.0,
             unreachable: false,
             events: Events::NONE,
@@ -177,6 +182,12 @@ impl Bug1 {
     /// The leave point Q of the current obstacle so far, and its distance to the target.
     pub fn closest_point(&self) -> (Vec2, f64) {
         (self.registers.q, self.registers.q_range)
+    }
+
+    /// The turnaround in progress: started at `turn_heading` when following the side
+    /// opposite to `side`, which it turns to.
+    fn turnaround(&self) -> Turnaround {
+        Turnaround::start(self.side.flipped(), self.turn_heading)
     }
 
     /// Concludes that the target cannot be reached.
@@ -202,7 +213,7 @@ impl Controller for Bug1 {
             State::RotateToGoal => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     // The reachability test, right after turning towards the target at Q.
-                    if self.leaving.is_some() && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
+                    if self.leaving && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                         self.give_up();
                         return Twist::STOP;
                     }
@@ -210,17 +221,16 @@ impl Controller for Bug1 {
                 }
             }
             State::Forward => {
-                if let Some(q) = self.leaving
-                    && (x - q).norm() > BLOCKED_PROBE
-                {
-                    self.leaving = None;
+                if self.leaving && (x - self.leave_point).norm() > BLOCKED_PROBE {
+                    self.leaving = false;
                 }
                 if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
-                    if self.leaving.is_some() {
+                    if self.leaving {
                         self.give_up();
                         return Twist::STOP;
                     }
                     self.registers = Registers::at_hit(x, obs.target.range);
+                    self.hit_armed = false;
                     self.recognition.start_segment();
                     self.side = Side::Left;
                     self.events.hit = true;
@@ -235,18 +245,19 @@ impl Controller for Bug1 {
                     r.q_range = obs.target.range;
                     r.q_arclength = r.arclength.length;
                 }
-                if self.recognition.while_following(r.hit.update(x)) {
+                let back_at_h = arming_latch(r.hit, &mut self.hit_armed, x);
+                if self.recognition.while_following(back_at_h) {
                     // The loop is closed (or the robot believes so): go to Q the
                     // shorter way.
                     let loop_length = r.arclength.length;
                     r.arclength.anchor();
                     if r.q_arclength <= loop_length / 2.0 {
-                        r.return_length = r.q_arclength;
+                        // The same way round: the length back is the arclength to Q.
                         self.phase.enter(State::Return, obs.tick);
                     } else {
-                        r.return_length = loop_length - r.q_arclength;
-                        self.turnaround = Turnaround::start(self.side, obs.heading);
-                        self.side = self.turnaround.side();
+                        r.q_arclength = loop_length - r.q_arclength;
+                        self.turn_heading = obs.heading;
+                        self.side = Turnaround::start(self.side, obs.heading).side();
                         self.follower.restart();
                         self.events.reversal = true;
                         self.phase.enter(State::Rotate180, obs.tick);
@@ -254,7 +265,7 @@ impl Controller for Bug1 {
                 }
             }
             State::Rotate180 => {
-                if self.turnaround.complete(obs.heading) {
+                if self.turnaround().complete(obs.heading) {
                     self.phase.enter(State::TurnComp, obs.tick);
                 }
             }
@@ -263,10 +274,11 @@ impl Controller for Bug1 {
                 let r = &mut self.registers;
                 r.arclength.update(x);
                 let s = r.arclength.length;
-                let at_q = s >= r.return_length - RETURN_EARLY
+                let at_q = s >= r.q_arclength - RETURN_EARLY
                     && obs.target.range <= r.q_range + AT_Q_TOLERANCE;
-                if at_q || s >= r.return_length + RETURN_LATE {
-                    self.leaving = Some(x);
+                if at_q || s >= r.q_arclength + RETURN_LATE {
+                    self.leaving = true;
+                    self.leave_point = x;
                     self.last_bearing = obs.target.bearing;
                     self.side = Side::Left;
                     self.follower.restart();
@@ -279,7 +291,7 @@ impl Controller for Bug1 {
             State::RotateToGoal => turn_towards(&p, self.last_bearing),
             State::Forward => Twist::new(p.forward_speed, 0.0),
             State::Circumnavigate | State::Return => self.follower.follow(self.side, obs),
-            State::Rotate180 | State::TurnComp => self.turnaround.twist(&p),
+            State::Rotate180 | State::TurnComp => self.turnaround().twist(&p),
         }
     }
 

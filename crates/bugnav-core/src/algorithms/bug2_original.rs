@@ -88,8 +88,10 @@ pub struct Bug2Original {
     m_line: MLineCrossing,
     hit: StoredPoint,
     hit_range: f64,
-    /// Where the last leave check found the way blocked.
-    blocked_at: Option<Vec2>,
+    /// Whether a leave check on this obstacle found the way blocked, and where the last
+    /// one did (a flag and a point rather than an `Option`: 8 bytes fewer).
+    blocked: bool,
+    blocked_at: Vec2,
     last_bearing: f64,
     unreachable: bool,
     events: Events,
@@ -113,7 +115,8 @@ impl Bug2Original {
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
             hit: StoredPoint::new(Vec2::ZERO),
             hit_range: f64::INFINITY,
-            blocked_at: None,
+            blocked: false,
+            blocked_at: Vec2::ZERO,
             last_bearing: 0.0,
             unreachable: false,
             events: Events::NONE,
@@ -150,7 +153,7 @@ impl Controller for Bug2Original {
                     self.hit = StoredPoint::new(x);
                     self.hit_range = obs.target.range;
                     self.recognition.start_segment();
-                    self.blocked_at = None;
+                    self.blocked = false;
                     self.m_line.reset();
                     self.events.hit = true;
                     self.phase.enter(State::WallFollowing, obs.tick);
@@ -166,7 +169,7 @@ impl Controller for Bug2Original {
                 if on_m_line
                     && obs.target.range < self.hit_range
                     && clear_of(self.hit.point)
-                    && self.blocked_at.is_none_or(clear_of)
+                    && (!self.blocked || clear_of(self.blocked_at))
                 {
                     self.last_bearing = obs.target.bearing;
                     self.phase.enter(State::CheckLeave, obs.tick);
@@ -178,7 +181,8 @@ impl Controller for Bug2Original {
                     if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                         // The line towards the target enters the obstacle here: keep
                         // following, with the same H.
-                        self.blocked_at = Some(x);
+                        self.blocked = true;
+                        self.blocked_at = x;
                         self.phase.enter(State::WallFollowing, obs.tick);
                     } else {
                         self.events.leave = true;

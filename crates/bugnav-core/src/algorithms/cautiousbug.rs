@@ -124,8 +124,7 @@ struct Search {
 
 impl Search {
     fn at_hit(x: Vec2, range: f64) -> Self {
-        let mut arclength = Arclength::default();
-        arclength.update(x);
+        let arclength = Arclength::starting_at(x);
         Search {
             hit: x,
             k: 0,

@@ -152,13 +152,16 @@ pub const HIT_POINT_CAPACITY: usize = 16;
 #[derive(Clone, Debug, PartialEq)]
 pub struct HitPointList<const N: usize> {
     points: [Vec2; N],
-    len: usize,
-    next: usize,
+    /// The count and the next index are bytes (at most 255 points), not `usize`s: 8
+    /// bytes fewer.
+    len: u8,
+    next: u8,
 }
 
 impl<const N: usize> HitPointList<N> {
     /// An empty list.
     pub const fn new() -> Self {
+        const { assert!(N <= u8::MAX as usize, "at most 255 hit points") };
         HitPointList {
             points: [Vec2::ZERO; N],
             len: 0,
@@ -170,16 +173,18 @@ impl<const N: usize> HitPointList<N> {
     /// authors' unbounded list exactly as long as it holds at most `N` distinct points
     /// (Alg2 can store the same hit point at every re-leave of one corner).
     pub fn push(&mut self, p: Vec2) {
-        if self.points[..self.len].contains(&p) {
+        let len = self.len();
+        if self.points[..len].contains(&p) {
             return;
         }
-        self.points[self.next] = p;
-        self.next = (self.next + 1) % N;
-        self.len = (self.len + 1).min(N);
+        let next = usize::from(self.next);
+        self.points[next] = p;
+        self.next = ((next + 1) % N) as u8;
+        self.len = (len + 1).min(N) as u8;
     }
     /// Number of remembered points.
     pub const fn len(&self) -> usize {
-        self.len
+        self.len as usize
     }
     /// True when nothing is remembered.
     pub const fn is_empty(&self) -> bool {
@@ -187,7 +192,7 @@ impl<const N: usize> HitPointList<N> {
     }
     /// True if `p` matches any remembered hit point.
     pub fn any_matches(&self, p: Vec2) -> bool {
-        self.points[..self.len].iter().any(|h| matches(*h, p))
+        self.points[..self.len()].iter().any(|h| matches(*h, p))
     }
 }
 

@@ -36,12 +36,27 @@ pub const M_LINE_EPSILON: f64 = 0.1;
 /// assert!(m.update(Vec2::new(3.2, -0.5))); // crossed between the two ticks
 /// assert!(!m.update(Vec2::new(12.0, -0.5)));   // beyond the target: not the M-line
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct MLineCrossing {
     start: Vec2,
     target: Vec2,
     epsilon: f64,
-    last_offset: Option<f64>,
+    /// The last tick's offset, NaN when there is none (before the first tick, after a
+    /// reset): a NaN makes the sign-change test `last * e <= 0` false, exactly as no last
+    /// offset does, and saves an `Option`'s 8 bytes.
+    last_offset: f64,
+}
+
+impl PartialEq for MLineCrossing {
+    /// Equal lines, and equal last offsets or none on both.
+    fn eq(&self, other: &Self) -> bool {
+        let same_last = self.last_offset == other.last_offset
+            || (self.last_offset.is_nan() && other.last_offset.is_nan());
+        self.start == other.start
+            && self.target == other.target
+            && self.epsilon == other.epsilon
+            && same_last
+    }
 }
 
 impl MLineCrossing {
@@ -51,7 +66,7 @@ impl MLineCrossing {
             start,
             target,
             epsilon,
-            last_offset: None,
+            last_offset: f64::NAN,
         }
     }
 
@@ -71,8 +86,9 @@ impl MLineCrossing {
     /// changed sign since the last tick, or is within epsilon, between S and T).
     pub fn update(&mut self, x: Vec2) -> bool {
         let e = self.offset(x);
-        let crossed = self.last_offset.is_some_and(|last| last * e <= 0.0);
-        self.last_offset = Some(e);
+        // False when there is no last offset (NaN), as for a NaN offset.
+        let crossed = self.last_offset * e <= 0.0;
+        self.last_offset = e;
         let t = self.progress(x);
         (crossed || e.abs() < self.epsilon) && t > 0.0 && t < 1.0
     }
@@ -84,7 +100,7 @@ impl MLineCrossing {
 
     /// Forgets the last offset (after a jump, so that no crossing is invented).
     pub fn reset(&mut self) {
-        self.last_offset = None;
+        self.last_offset = f64::NAN;
     }
 }
 
@@ -124,42 +140,65 @@ impl StoredPoint {
 
     /// Feeds this tick's position; true on a match (which disarms the latch).
     pub fn update(&mut self, x: Vec2) -> bool {
-        let d = (x - self.point).norm();
-        if d > ARM_RADIUS {
-            self.armed = true;
-        }
-        if self.armed && d < MATCH_RADIUS {
-            self.armed = false;
-            return true;
-        }
-        false
+        arming_latch(self.point, &mut self.armed, x)
     }
 }
 
-/// Distance travelled (by the position estimate) since an anchor.
+/// [`StoredPoint::update`] for a point and its latch kept apart, so that a state can
+/// keep its latches with its other flags (a [`StoredPoint`] pads its one flag to 8
+/// bytes): feeds this tick's position `x`; true on a match (which disarms the latch).
+///
+/// ```
+/// use bugnav_core::{Vec2, algorithms::primitives::arming_latch};
+/// let (h, mut armed) = (Vec2::new(0.0, 0.0), false);
+/// assert!(!arming_latch(h, &mut armed, Vec2::new(3.0, 0.0))); // away: armed
+/// assert!(armed);
+/// assert!(arming_latch(h, &mut armed, Vec2::new(0.2, 0.1))); // back: a match
+/// assert!(!armed);
+/// ```
+pub fn arming_latch(point: Vec2, armed: &mut bool, x: Vec2) -> bool {
+    let d = (x - point).norm();
+    if d > ARM_RADIUS {
+        *armed = true;
+    }
+    if *armed && d < MATCH_RADIUS {
+        *armed = false;
+        return true;
+    }
+    false
+}
+
+/// Distance travelled (by the position estimate) since an anchor, counted from a first
+/// position (so that there is always a last position: no `Option`, 8 bytes fewer).
 ///
 /// ```
 /// use bugnav_core::{Vec2, algorithms::primitives::Arclength};
-/// let mut s = Arclength::default();
-/// for x in [0.0, 1.0, 3.0] { s.update(Vec2::new(x, 0.0)); }
+/// let mut s = Arclength::starting_at(Vec2::new(0.0, 0.0));
+/// for x in [1.0, 3.0] { s.update(Vec2::new(x, 0.0)); }
 /// assert_eq!(s.length, 3.0);
 /// s.anchor();
 /// assert_eq!(s.length, 0.0);
 /// ```
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Arclength {
     /// Metres since the anchor.
     pub length: f64,
-    last: Option<Vec2>,
+    last: Vec2,
 }
 
 impl Arclength {
+    /// Nothing travelled yet, at `x`.
+    pub const fn starting_at(x: Vec2) -> Self {
+        Arclength {
+            length: 0.0,
+            last: x,
+        }
+    }
+
     /// Adds the step to `x`.
     pub fn update(&mut self, x: Vec2) {
-        if let Some(l) = self.last {
-            self.length += (x - l).norm();
-        }
-        self.last = Some(x);
+        self.length += (x - self.last).norm();
+        self.last = x;
     }
     /// Starts counting again from the last position.
     pub fn anchor(&mut self) {

@@ -19,7 +19,7 @@
 //! ```
 //!
 //! Reconstruction (the paper gives only the alternation; docs/survey.md): points match
-//! within 0.5 m with an arming latch ([`StoredPoint`]); one reversal per obstacle
+//! within 0.5 m with an arming latch ([`arming_latch`]); one reversal per obstacle
 //! segment, whose new side is stored at the current hit point and becomes the last side;
 //! back at the current hit point without a reversal, it reverses there (to try the
 //! other way round); back at it after one, it concludes the target is unreachable. The
@@ -41,7 +41,7 @@ use super::common::{
     HitPoint, Phase, Recognition, RecognitionFailures, away_from, start_as_hit_point, stream_seeds,
     turn_towards,
 };
-use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint, Turnaround};
+use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, Turnaround, arming_latch};
 use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -55,6 +55,10 @@ pub const REV_CAPACITY: usize = 8;
 /// Rev1/Rev2's memory: the hit points with the side chosen at each, the last side
 /// used, and the index of the current hit point.
 ///
+/// Each stored point is a [`StoredPoint`](super::primitives::StoredPoint) (a point and its
+/// arming latch) with a side, kept in three arrays rather than as pairs: padded, the
+/// pairs take 256 bytes for what the arrays hold in 144.
+///
 /// ```
 /// use bugnav_core::{Side, Vec2, algorithms::rev1::RevMemory};
 /// let mut m = RevMemory::new(Side::Left);
@@ -65,18 +69,27 @@ pub const REV_CAPACITY: usize = 8;
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct RevMemory {
-    points: [(StoredPoint, Side); REV_CAPACITY],
-    len: usize,
-    next: usize,
-    current: usize,
+    points: [Vec2; REV_CAPACITY],
+    /// The arming latch of each point ([`arming_latch`]).
+    armed: [bool; REV_CAPACITY],
+    /// The side chosen at each point.
+    sides: [Side; REV_CAPACITY],
+    len: u8,
+    next: u8,
+    current: u8,
     last_side: Side,
 }
+
+// The indices are bytes.
+const _: () = assert!(REV_CAPACITY <= u8::MAX as usize);
 
 impl RevMemory {
     /// Nothing stored; the first hit point gets the opposite of `last_side`.
     pub fn new(last_side: Side) -> Self {
         RevMemory {
-            points: [(StoredPoint::new(Vec2::ZERO), Side::Left); REV_CAPACITY],
+            points: [Vec2::ZERO; REV_CAPACITY],
+            armed: [false; REV_CAPACITY],
+            sides: [Side::Left; REV_CAPACITY],
             len: 0,
             next: 0,
             current: 0,
@@ -86,7 +99,7 @@ impl RevMemory {
 
     /// Number of stored hit points.
     pub const fn len(&self) -> usize {
-        self.len
+        self.len as usize
     }
 
     /// True when nothing is stored.
@@ -112,13 +125,14 @@ impl RevMemory {
     /// point near keeps the last side (the alternation undone, as a revisit of the last
     /// hit point would have it) and is stored as new.
     pub fn at_hit_recognising(&mut self, x: Vec2, recognise: impl FnOnce(bool) -> bool) -> Side {
-        let stored = (0..self.len).find(|&k| (x - self.points[k].0.point).norm() < MATCH_RADIUS);
+        let stored = (0..self.len()).find(|&k| (x - self.points[k]).norm() < MATCH_RADIUS);
         let believed = recognise(stored.is_some());
         let side = match (stored, believed) {
             (Some(k), true) => {
-                let side = self.points[k].1.flipped();
-                self.points[k] = (StoredPoint::new(self.points[k].0.point), side);
-                self.current = k;
+                let side = self.sides[k].flipped();
+                self.armed[k] = false;
+                self.sides[k] = side;
+                self.current = k as u8;
                 side
             }
             (_, believed) => {
@@ -127,10 +141,13 @@ impl RevMemory {
                 } else {
                     self.last_side.flipped()
                 };
-                self.points[self.next] = (StoredPoint::new(x), side);
+                let next = usize::from(self.next);
+                self.points[next] = x;
+                self.armed[next] = false;
+                self.sides[next] = side;
                 self.current = self.next;
-                self.next = (self.next + 1) % REV_CAPACITY;
-                self.len = (self.len + 1).min(REV_CAPACITY);
+                self.next = ((next + 1) % REV_CAPACITY) as u8;
+                self.len = (self.len() + 1).min(REV_CAPACITY) as u8;
                 side
             }
         };
@@ -142,9 +159,9 @@ impl RevMemory {
     /// point other than the current one, back at the current one).
     pub fn while_following(&mut self, x: Vec2) -> (bool, bool) {
         let (mut other, mut current) = (false, false);
-        for k in 0..self.len {
-            if self.points[k].0.update(x) {
-                if k == self.current {
+        for k in 0..self.len() {
+            if arming_latch(self.points[k], &mut self.armed[k], x) {
+                if k == usize::from(self.current) {
                     current = true;
                 } else {
                     other = true;
@@ -159,7 +176,7 @@ impl RevMemory {
     pub fn reverse(&mut self) -> Side {
         let side = self.last_side.flipped();
         if self.len > 0 {
-            self.points[self.current].1 = side;
+            self.sides[usize::from(self.current)] = side;
         }
         self.last_side = side;
         side
@@ -249,7 +266,10 @@ pub struct Rev1 {
     core: RevCore,
     m_line: MLineCrossing,
     hit: HitPoint,
-    leave_point: Option<Vec2>,
+    /// Whether it has left an obstacle yet, and where it last left (a flag and a point
+    /// rather than an `Option`: 8 bytes fewer).
+    has_left: bool,
+    leave_point: Vec2,
     last_bearing: f64,
     events: Events,
 }
@@ -271,7 +291,8 @@ impl Rev1 {
             core: RevCore::new(first_side, failures, recognition),
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
             hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
-            leave_point: None,
+            has_left: false,
+            leave_point: Vec2::ZERO,
             last_bearing: 0.0,
             events: Events::NONE,
         }
@@ -306,9 +327,8 @@ impl Controller for Rev1 {
             }
             State::Forward => {
                 if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
-                    let blocked = self
-                        .leave_point
-                        .is_some_and(|l| (obs.position - l).norm() < MATCH_RADIUS);
+                    let blocked =
+                        self.has_left && (obs.position - self.leave_point).norm() < MATCH_RADIUS;
                     if !blocked {
                         self.hit = HitPoint {
                             position: obs.position,
@@ -328,7 +348,8 @@ impl Controller for Rev1 {
                     && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
                 {
                     self.last_bearing = obs.target.bearing;
-                    self.leave_point = Some(obs.position);
+                    self.has_left = true;
+                    self.leave_point = obs.position;
                     self.follower.restart();
                     self.events.leave = true;
                     self.phase.enter(State::RotateToGoal, obs.tick);
