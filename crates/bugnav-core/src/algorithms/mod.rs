@@ -67,14 +67,22 @@ pub mod wf;
 pub const BEARING_TOLERANCE: f64 = 0.05;
 
 /// The most memory any behaviour's whole state may take, bytes (checked by a test that
-/// prints every size). Alg1 and Alg2 take about 570 bytes: half of theirs is the list of
-/// [`common::HIT_POINT_CAPACITY`] hit points; the wall follower takes 152, 80 of which
-/// are its constants. Rev1 is the largest (656): its [`rev1::REV_CAPACITY`] (hit point,
-/// side) pairs carry an arming latch each (256 bytes), its sign-change M-line test
-/// keeps the start, the target and the last offset (56), and its hit-point recognition
-/// with failures (the rates, its own random stream and the held draw, 56) took it past
-/// the former 640.
-pub const MAX_STATE_BYTES: usize = 704;
+/// prints every size). Most behaviours fit in [`STATE_BUDGET`]; the wall follower takes 72
+/// bytes of it (its constants are shared, [`crate::wall_follower::FollowerConstants`]).
+/// Those above it, and why (each is listed, with its size, in the test
+/// `every_controller_state_fits_in_the_budget_or_is_a_known_exception`): Alg1 and Alg2
+/// keep [`common::HIT_POINT_CAPACITY`] hit points of two doubles each (256 bytes alone);
+/// Rev1 and Rev2 keep [`rev1::REV_CAPACITY`] (hit point, latch, side) triples (152
+/// bytes with their indices) and the hit-point recognition with failures (48), Rev1 also
+/// its sign-change M-line test (48); WedgeBug and TangentBug-with-look-around keep the
+/// decision scan, 120 bins in millimetres and its origin (256 bytes alone). Fewer points,
+/// or positions in single precision, would change results.
+pub const MAX_STATE_BYTES: usize = 512;
+
+/// The memory a behaviour's whole state should fit in, bytes: what a small
+/// microcontroller can spare for one controller (see [`MAX_STATE_BYTES`] for those that
+/// do not).
+pub const STATE_BUDGET: usize = 256;
 
 /// The size of each behaviour's whole state, bytes, by registered name: the memory it
 /// needs on a robot (`bugnav algos` prints it; a test keeps it under
@@ -145,5 +153,42 @@ mod tests {
             std::println!("size_of {name:<18} {bytes:>4} bytes");
             assert!(bytes <= MAX_STATE_BYTES, "{name}: {bytes} bytes");
         }
+    }
+
+    /// The behaviours above [`STATE_BUDGET`], with their size on a 64-bit host (see
+    /// [`MAX_STATE_BYTES`] for why): none may grow, and any other must fit.
+    const OVER_BUDGET: [(&str, usize); 6] = [
+        ("alg1", 480),
+        ("alg2", 464),
+        ("rev1", 424),
+        ("rev2", 360),
+        ("tangentbug-look", 440),
+        ("wedgebug", 440),
+    ];
+
+    #[test]
+    fn every_controller_state_fits_in_the_budget_or_is_a_known_exception() {
+        for &(name, bytes) in STATE_BYTES {
+            match OVER_BUDGET.iter().find(|(n, _)| *n == name) {
+                Some(&(_, known)) => {
+                    assert!(bytes <= known, "{name}: {bytes} bytes, up from {known}")
+                }
+                None => assert!(
+                    bytes <= STATE_BUDGET,
+                    "{name}: {bytes} bytes, over the budget of {STATE_BUDGET}"
+                ),
+            }
+        }
+        for (name, _) in OVER_BUDGET {
+            assert!(state_bytes(name).is_some(), "{name} is not a behaviour");
+        }
+        let parts = [
+            size_of::<crate::wall_follower::WallFollower>(),
+            size_of::<common::HitPointList<{ common::HIT_POINT_CAPACITY }>>(),
+            size_of::<rev1::RevMemory>(),
+            size_of::<range::DecisionScan>(),
+        ];
+        assert!(parts[0] <= 72, "the wall follower: {} bytes", parts[0]);
+        std::println!("follower, hit points, Rev memory, decision scan: {parts:?} bytes");
     }
 }
