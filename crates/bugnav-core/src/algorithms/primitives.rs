@@ -99,6 +99,17 @@ impl MLineCrossing {
     }
 
     /// Forgets the last offset (after a jump, so that no crossing is invented).
+    ///
+    /// ```
+    /// use bugnav_core::{Vec2, algorithms::primitives::MLineCrossing};
+    /// let line = || MLineCrossing::new(Vec2::new(0.0, 0.0), Vec2::new(10.0, 0.0), 0.1);
+    /// let mut m = line();
+    /// assert!(!m.update(Vec2::new(3.0, 1.0)));
+    /// m.reset();
+    /// assert_eq!(m, line()); // no last offset, as a fresh one
+    /// assert!(!m.update(Vec2::new(3.2, -0.5))); // a sign change across the reset: none
+    /// assert!(m.update(Vec2::new(3.4, 0.5))); // this one counts
+    /// ```
     pub fn reset(&mut self) {
         self.last_offset = f64::NAN;
     }
