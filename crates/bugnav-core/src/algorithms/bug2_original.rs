@@ -42,7 +42,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// The states of Bug2 with the original semantics.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -88,8 +88,10 @@ pub struct Bug2Original {
     m_line: MLineCrossing,
     hit: StoredPoint,
     hit_range: f64,
-    /// Where the last leave check found the way blocked.
-    blocked_at: Option<Vec2>,
+    /// Whether a leave check on this obstacle found the way blocked, and where the last
+    /// one did (a flag and a point rather than an `Option`: 8 bytes fewer).
+    blocked: bool,
+    blocked_at: Vec2,
     last_bearing: f64,
     unreachable: bool,
     events: Events,
@@ -98,12 +100,12 @@ pub struct Bug2Original {
 impl Bug2Original {
     /// Bug2 (original) with the bugs' follower constants and perfect recognition.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, RecognitionFailures::NONE, seed)
+        Self::new(FollowerConstants::BUGS, RecognitionFailures::NONE, seed)
     }
 
     /// Bug2 (original) with the given follower constants and recognition failures;
     /// `seed` seeds the RANSAC fit and, in a stream of its own, the failures.
-    pub fn new(params: WallFollowerParams, failures: RecognitionFailures, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, failures: RecognitionFailures, seed: u64) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         Bug2Original {
             phase: Phase::new(State::RotateToGoal),
@@ -113,7 +115,8 @@ impl Bug2Original {
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
             hit: StoredPoint::new(Vec2::ZERO),
             hit_range: f64::INFINITY,
-            blocked_at: None,
+            blocked: false,
+            blocked_at: Vec2::ZERO,
             last_bearing: 0.0,
             unreachable: false,
             events: Events::NONE,
@@ -129,7 +132,7 @@ impl Bug2Original {
 impl Controller for Bug2Original {
     fn step(&mut self, obs: &Observation) -> Twist {
         const SIDE: Side = Side::Left;
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {
@@ -150,7 +153,7 @@ impl Controller for Bug2Original {
                     self.hit = StoredPoint::new(x);
                     self.hit_range = obs.target.range;
                     self.recognition.start_segment();
-                    self.blocked_at = None;
+                    self.blocked = false;
                     self.m_line.reset();
                     self.events.hit = true;
                     self.phase.enter(State::WallFollowing, obs.tick);
@@ -166,7 +169,7 @@ impl Controller for Bug2Original {
                 if on_m_line
                     && obs.target.range < self.hit_range
                     && clear_of(self.hit.point)
-                    && self.blocked_at.is_none_or(clear_of)
+                    && (!self.blocked || clear_of(self.blocked_at))
                 {
                     self.last_bearing = obs.target.bearing;
                     self.phase.enter(State::CheckLeave, obs.tick);
@@ -178,7 +181,8 @@ impl Controller for Bug2Original {
                     if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                         // The line towards the target enters the obstacle here: keep
                         // following, with the same H.
-                        self.blocked_at = Some(x);
+                        self.blocked = true;
+                        self.blocked_at = x;
                         self.phase.enter(State::WallFollowing, obs.tick);
                     } else {
                         self.events.leave = true;

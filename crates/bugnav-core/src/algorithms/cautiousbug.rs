@@ -45,7 +45,7 @@ use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
-use crate::wall_follower::{WallFollower, WallFollowerParams};
+use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// The first excursion's arclength budget, m (reconstruction).
 pub const B0: f64 = 1.0;
@@ -124,8 +124,7 @@ struct Search {
 
 impl Search {
     fn at_hit(x: Vec2, range: f64) -> Self {
-        let mut arclength = Arclength::default();
-        arclength.update(x);
+        let arclength = Arclength::starting_at(x);
         Search {
             hit: x,
             k: 0,
@@ -163,11 +162,11 @@ pub struct CautiousBug {
 impl CautiousBug {
     /// CautiousBug with the bugs' follower constants.
     pub fn with_defaults(seed: u64) -> Self {
-        Self::new(WallFollowerParams::BUGS, seed)
+        Self::new(FollowerConstants::BUGS, seed)
     }
 
     /// CautiousBug with the given follower constants; `seed` seeds the RANSAC fit.
-    pub fn new(params: WallFollowerParams, seed: u64) -> Self {
+    pub fn new(params: FollowerConstants, seed: u64) -> Self {
         CautiousBug {
             phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
@@ -204,7 +203,7 @@ impl CautiousBug {
 
 impl Controller for CautiousBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = *self.follower.params();
+        let p = self.follower.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {
