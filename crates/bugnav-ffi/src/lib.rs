@@ -157,8 +157,9 @@ impl Params {
         ring_capacity: 0,
     };
 
-    /// The core's build parameters, or why there are none.
-    fn build_params(&self) -> Result<BuildParams, i32> {
+    /// The core's build parameters, or why there are none (a `BUGNAV_E_*` status):
+    /// the one reading of C's parameters, also the firmware's.
+    pub fn build_params(&self) -> Result<BuildParams, i32> {
         let model = match self.false_negative_model {
             BUGNAV_FN_PER_SEGMENT => FalseNegativeModel::PerSegment,
             BUGNAV_FN_PER_TICK => FalseNegativeModel::PerTick,

@@ -35,7 +35,7 @@
 //! more chances of a low range reading below r_H), as it would on a real robot.
 
 use bugnav_core::rng::Pcg32;
-use bugnav_core::{Range, Scan, Twist};
+use bugnav_core::{Range, Twist};
 
 use crate::geometry::Vec2;
 use crate::seeds::{Purpose, derive};
@@ -252,14 +252,8 @@ impl NoiseStreams {
         }
     }
 
-    /// Applies range noise and dropouts to a scan (`max_range`: beyond it, out of range).
-    pub fn scan(&mut self, mut scan: Scan, max_range: f64) -> Scan {
-        self.apply_to_ranges(&mut scan.rays, max_range);
-        scan
-    }
-
-    /// Applies range noise and dropouts to `rays` in order, as [`NoiseStreams::scan`]
-    /// does to a scan's (the omnidirectional ring's readings, say).
+    /// Applies range noise and dropouts to `rays` in order (a scan's, in place, or the
+    /// omnidirectional ring's readings); `max_range`: beyond it, out of range.
     pub fn apply_to_ranges(&mut self, rays: &mut [Range], max_range: f64) {
         let (sigma, dropout) = (self.model.range_sigma, self.model.range_dropout);
         if sigma <= 0.0 && dropout <= 0.0 {
@@ -387,12 +381,11 @@ mod tests {
             ..Default::default()
         };
         let mut s = NoiseStreams::new(model, 4);
-        let clean = Scan {
-            rays: [Range::Hit(1.0); 24],
-        };
         let (mut dropped, mut values) = (0, Vec::new());
         for _ in 0..10_000 {
-            for r in s.scan(clean, 2.0).rays {
+            let mut rays = [Range::Hit(1.0); 24];
+            s.apply_to_ranges(&mut rays, 2.0);
+            for r in rays {
                 match r {
                     Range::OutOfRange => dropped += 1,
                     Range::Hit(d) => values.push(d),
@@ -408,6 +401,9 @@ mod tests {
         );
         // Noise-free streams leave the scan untouched.
         let mut quiet = NoiseStreams::new(NoiseModel::default(), 4);
-        assert_eq!(quiet.scan(clean, 2.0), clean);
+        let clean = [Range::Hit(1.0); 24];
+        let mut rays = clean;
+        quiet.apply_to_ranges(&mut rays, 2.0);
+        assert_eq!(rays, clean);
     }
 }

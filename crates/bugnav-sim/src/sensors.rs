@@ -22,9 +22,7 @@ pub struct RangeSensors {
     pub radius: f64,
     /// Maximum range, m.
     pub max_range: f64,
-    /// Unit ray directions in the body frame.
-    dirs: [Vec2; NUM_RAYS],
-    /// The same, as lanes.
+    /// Unit ray directions in the body frame, as lanes: x and y.
     dirs_x: [f64; NUM_RAYS],
     dirs_y: [f64; NUM_RAYS],
     /// The code that casts the rays ([`crate::batch`]): only x86-64 has a choice.
@@ -39,7 +37,6 @@ impl RangeSensors {
         RangeSensors {
             radius,
             max_range: MAX_RANGE,
-            dirs,
             dirs_x: dirs.map(|d| d.x),
             dirs_y: dirs.map(|d| d.y),
             kernel: Kernel::detect(),
@@ -54,7 +51,7 @@ impl RangeSensors {
 
     /// The ray `i` for the robot at `pose`.
     pub fn ray(&self, pose: &Pose, i: usize) -> Ray {
-        let dir = self.dirs[i].rotated(pose.heading);
+        let dir = Vec2::new(self.dirs_x[i], self.dirs_y[i]).rotated(pose.heading);
         Ray {
             origin: pose.position + dir * self.radius,
             dir,

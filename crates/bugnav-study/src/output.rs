@@ -791,21 +791,40 @@ pub fn stream_trajectory_unsynced<T>(
     run: impl FnOnce(&mut dyn FnMut(&Sample, &[Range])) -> T,
     mut also: impl FnMut(&Sample, &[Range]),
 ) -> (T, Result<WrittenFile, OutputError>) {
-    let mut sink = TrajectorySink::create(path, format, rays);
-    let mut error: Option<OutputError> = None;
+    let mut rows = Rows::create(path, format, rays);
     let result = run(&mut |sample: &Sample, seen: &[Range]| {
         also(sample, seen);
-        if let (Ok(s), None) = (&mut sink, &error)
-            && let Err(e) = s.push(path, sample, seen)
-        {
-            error = Some(e);
-        }
+        rows.push(sample, seen);
     });
-    let written = match (sink, error) {
-        (Err(e), _) | (Ok(_), Some(e)) => Err(e),
-        (Ok(s), None) => s.written(path),
-    };
-    (result, written)
+    (result, rows.written())
+}
+
+/// A trajectory being written: its sink, or the first error, after which the rest of
+/// the rows are passed over (the error is what the file's writing answers).
+struct Rows<'p> {
+    path: &'p Path,
+    sink: Result<TrajectorySink, OutputError>,
+}
+
+impl<'p> Rows<'p> {
+    fn create(path: &'p Path, format: TrajectoryFormat, rays: usize) -> Self {
+        Rows {
+            path,
+            sink: TrajectorySink::create(path, format, rays),
+        }
+    }
+
+    fn push(&mut self, sample: &Sample, seen: &[Range]) {
+        if let Ok(s) = &mut self.sink
+            && let Err(e) = s.push(self.path, sample, seen)
+        {
+            self.sink = Err(e);
+        }
+    }
+
+    fn written(self) -> Result<WrittenFile, OutputError> {
+        self.sink?.written(self.path)
+    }
 }
 
 /// [`stream_trajectory_unsynced`] with the rows formatted and written by a thread of
@@ -834,23 +853,15 @@ pub fn stream_trajectory_beside<T, R>(
     std::thread::scope(|scope| {
         let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(4);
         let writer = scope.spawn(move || {
-            let mut sink = TrajectorySink::create(path, format, rays);
-            let mut error: Option<OutputError> = None;
+            let mut rows = Rows::create(path, format, rays);
             for (samples, seen, ends) in rx {
                 let mut start = 0;
                 for (sample, &end) in samples.iter().zip(&ends) {
-                    if let (Ok(s), None) = (&mut sink, &error)
-                        && let Err(e) = s.push(path, sample, &seen[start..end])
-                    {
-                        error = Some(e);
-                    }
+                    rows.push(sample, &seen[start..end]);
                     start = end;
                 }
             }
-            match (sink, error) {
-                (Err(e), _) | (Ok(_), Some(e)) => Err(e),
-                (Ok(s), None) => s.written(path),
-            }
+            rows.written()
         });
         let mut batch = empty();
         let result = run(&mut |sample: &Sample, seen: &[Range]| {

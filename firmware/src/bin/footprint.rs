@@ -19,11 +19,14 @@ use core::sync::atomic::{AtomicU32, Ordering};
 
 use bugnav_core::Controller;
 use bugnav_core::algorithms::behaviour::{Algorithm, Behaviour, BuildParams};
-use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
 use bugnav_core::sensors::Range;
 use bugnav_ffi::episodes::{Episode, Episodes};
 use cortex_m_rt::{entry, exception};
-use cortex_m_semihosting::{debug, hio};
+use cortex_m_semihosting::debug;
+
+#[path = "../harness.rs"]
+mod harness;
+use harness::{Line, high_water, paint, stack_pointer};
 
 include!(concat!(env!("OUT_DIR"), "/only.rs"));
 
@@ -104,70 +107,12 @@ fn now() -> u64 {
     }
 }
 
-const PAINT: u32 = 0xC0FF_EE42;
-const PAINT_DEPTH: usize = 64 * 1024;
-
-#[inline(always)]
-fn stack_pointer() -> usize {
-    let sp: usize;
-    // SAFETY: reads a register.
-    unsafe {
-        core::arch::asm!("mov {}, sp", out(reg) sp, options(nomem, nostack, preserves_flags))
-    };
-    sp
-}
-
-#[inline(never)]
-fn paint(top: usize) {
-    let (low, high) = (top - PAINT_DEPTH, stack_pointer() - 256);
-    let mut a = low;
-    while a < high {
-        // SAFETY: unused stack below every live frame, word-aligned, in RAM.
-        unsafe { core::ptr::write_volatile(a as *mut u32, PAINT) };
-        a += 4;
-    }
-}
-
-fn high_water(top: usize) -> usize {
-    let mut a = top - PAINT_DEPTH;
-    // SAFETY: the painted words.
-    while a < top && unsafe { core::ptr::read_volatile(a as *const u32) } == PAINT {
-        a += 4;
-    }
-    top - a
-}
-
-struct Line {
-    buf: [u8; 256],
-    len: usize,
-}
-
-impl Write for Line {
-    fn write_str(&mut self, s: &str) -> core::fmt::Result {
-        let end = self.len + s.len();
-        self.buf
-            .get_mut(self.len..end)
-            .ok_or(core::fmt::Error)?
-            .copy_from_slice(s.as_bytes());
-        self.len = end;
-        Ok(())
-    }
-}
-
+/// The episode's controller parameters, as the C interface reads them (recorded
+/// parameters are valid).
 fn params(e: &Episode) -> BuildParams {
-    let p = e.params;
-    BuildParams {
-        seed: p.seed,
-        recognition: RecognitionFailures {
-            false_positive: p.false_positive,
-            false_negative: p.false_negative,
-            model: if p.false_negative_model == bugnav_ffi::BUGNAV_FN_PER_TICK {
-                FalseNegativeModel::PerTick
-            } else {
-                FalseNegativeModel::PerSegment
-            },
-        },
-        tick_rate: p.tick_rate,
+    match e.params.build_params() {
+        Ok(p) => p,
+        Err(_) => halt(),
     }
 }
 
@@ -268,10 +213,7 @@ fn replay(algorithm: Option<Algorithm>, ring_robot: bool, episodes: &Episodes) -
 
 #[entry]
 fn main() -> ! {
-    let mut line = Line {
-        buf: [0; 256],
-        len: 0,
-    };
+    let mut line = Line::new();
     let Ok(episodes) = Episodes::parse(EPISODES) else {
         debug::exit(debug::EXIT_FAILURE);
         halt()
@@ -328,11 +270,9 @@ fn calibrate(line: &mut Line) {
         )
     };
     let ticks = now() - start;
-    line.len = 0;
+    line.clear();
     let _ = writeln!(line, "calibration insns={CALIBRATION_INSNS} ticks={ticks}");
-    if let Ok(mut out) = hio::hstdout() {
-        let _ = out.write_all(&line.buf[..line.len]);
-    }
+    line.flush();
 }
 
 /// Replays `algorithm` on the episodes of its robot and prints a `footprint` line.
@@ -355,7 +295,7 @@ fn measure(
     let state = algorithm
         .and_then(|a| bugnav_core::algorithms::state_bytes(a.name()))
         .unwrap_or(0);
-    line.len = 0;
+    line.clear();
     let _ = writeln!(
         line,
         "footprint algorithm={name} ring={} steps={} ticks_total={} ticks_worst={} stack={stack} state={state}",
@@ -364,7 +304,5 @@ fn measure(
         cost.total,
         cost.worst
     );
-    if let Ok(mut out) = hio::hstdout() {
-        let _ = out.write_all(&line.buf[..line.len]);
-    }
+    line.flush();
 }
