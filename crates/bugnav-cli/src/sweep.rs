@@ -145,7 +145,10 @@ pub struct SweepArgs {
 /// Flags of `bugnav study`.
 #[derive(Debug, Args)]
 pub struct StudyArgs {
-    /// Preset: "paper" (the paper's five experiments, 10 025 episodes), "smoke" (300 short ones) or "survey" (every behaviour on the paper's 200 maps, perfect localisation, 3 000 episodes).
+    /// Preset: "paper" (the paper's five experiments, 10 025 episodes), "smoke" (300 short
+    /// ones), "survey" (every behaviour under every noise of the paper and of the range
+    /// sensors, 1 000 maps, about 400 000 episodes; docs/survey-study.md) or
+    /// "survey-quick" (the same on its first 100 maps).
     #[arg(value_name = "PRESET")]
     preset: String,
     /// Run K independent map sets of the preset's sizes (new generator seeds for each set:

@@ -464,6 +464,8 @@ pub fn resolve(name: &str) -> Option<Result<&'static AlgorithmInfo, String>> {
         builder: Builder::External(Box::leak(Box::new(PyBuilder { name }))),
         senses: &NoiseInput::ALL,
         robot,
+        category: "external (Python)",
+        leave: "its own",
     }));
     seen.insert(name.to_string(), info);
     Some(Ok(info))

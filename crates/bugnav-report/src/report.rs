@@ -69,15 +69,15 @@ pub struct ReportSummary {
 }
 
 /// A table, written as CSV, Markdown and HTML.
-struct Table {
-    name: &'static str,
-    title: String,
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
+pub(crate) struct Table {
+    pub(crate) name: &'static str,
+    pub(crate) title: String,
+    pub(crate) header: Vec<String>,
+    pub(crate) rows: Vec<Vec<String>>,
 }
 
 impl Table {
-    fn new(name: &'static str, title: &str, header: &[&str]) -> Table {
+    pub(crate) fn new(name: &'static str, title: &str, header: &[&str]) -> Table {
         Table {
             name,
             title: title.into(),
@@ -110,7 +110,7 @@ impl Table {
         }
         s
     }
-    fn html(&self) -> String {
+    pub(crate) fn html(&self) -> String {
         let e = crate::charts::esc;
         let mut s = String::from("<table><thead><tr>");
         for h in &self.header {
@@ -198,7 +198,7 @@ fn level_label(e: &Experiment, cell: usize) -> String {
     }
 }
 
-fn fmt(x: f64, digits: usize) -> String {
+pub(crate) fn fmt(x: f64, digits: usize) -> String {
     if x.is_finite() {
         format!("{x:.digits$}")
     } else {
@@ -351,6 +351,9 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             "R^2 (logistic: McFadden)",
         ],
     );
+    // A study of many algorithms may leave the pairwise bootstrap out ([report]
+    // bootstrap = false): its tests grow with the square of the algorithms.
+    let bootstrap = study.file.report.as_ref().is_none_or(|r| r.bootstrap);
     for (x, e) in study.experiments.iter().enumerate() {
         let axis = sweep_axis(e);
         let axis_name = axis.map_or("none", |k| AXES[k]);
@@ -497,7 +500,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
         // Pairwise bootstrap tests within each cell: the first columns of each row, the
         // two samples and the test's seed.
         let mut tests: Vec<BootstrapJob> = Vec::new();
-        for c in 0..e.cells.len() {
+        for c in (0..e.cells.len()).filter(|_| bootstrap) {
             for i in 0..names.len() {
                 for j in i + 1..names.len() {
                     let (sa, sb) = (select(&rows, e, c, names[i]), select(&rows, e, c, names[j]));
@@ -809,7 +812,24 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
         ]);
     }
     let conclusions_html = conclusions_section(&conclusions, rows.len());
-    tables.extend([conclusions, success, lengths, boot, reg, versus, versus_reg]);
+    let mut survey = study
+        .file
+        .report
+        .as_ref()
+        .and_then(|r| r.baseline.as_deref())
+        .map(|b| crate::survey::pages(&study, &rows, b));
+    if let Some(s) = &survey {
+        figures.splice(0..0, s.figures.iter().cloned());
+    }
+    tables.push(conclusions);
+    if let Some(s) = survey.as_mut() {
+        tables.append(&mut s.tables);
+    }
+    tables.extend([success, lengths]);
+    if bootstrap {
+        tables.push(boot);
+    }
+    tables.extend([reg, versus, versus_reg]);
 
     // Files.
     for (file, _, svg) in &figures {
@@ -898,6 +918,9 @@ success rates, which is what the paper's appendix C tables actually report.</p>
         "  document.body.classList.toggle('successes-only', e.target.checked);\n});\n</script>\n"
     ));
     html.push_str(&conclusions_html);
+    if let Some(s) = &survey {
+        html.push_str(&s.html);
+    }
     html.push_str("<h2 id=\"figures\">Figures</h2>\n");
     html.push_str(&sections);
     for t in tables.iter().filter(|t| t.name != "conclusions") {

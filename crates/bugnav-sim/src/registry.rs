@@ -113,6 +113,36 @@ pub struct AlgorithmInfo {
     pub senses: &'static [NoiseInput],
     /// The robot it runs on (docs/survey.md, "The two sensors").
     pub robot: Robot,
+    /// Its place in the family, in a few words ("M-line", "range sensor, tangent
+    /// graph"): the survey report's family table (docs/survey-study.md).
+    pub category: &'static str,
+    /// When it leaves a wall, in a few words.
+    pub leave: &'static str,
+}
+
+/// How close a behaviour is to its publication (the survey report's family table): the
+/// paper's five and the wall follower are the authors' code as run; the rest follow
+/// their papers, some adapted to this robot and some with details the papers leave out
+/// reconstructed (docs/survey.md lists each).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Origin {
+    /// As published (or, for the paper's five, as its authors ran them).
+    AsPublished,
+    /// Adapted to the robot or the sensor; the summary's `[adaptation: ...]` says how.
+    Adapted,
+    /// Some rule the publication leaves open was reconstructed (`[reconstruction: ...]`).
+    Reconstructed,
+}
+
+impl Origin {
+    /// In words, for tables.
+    pub const fn describe(self) -> &'static str {
+        match self {
+            Origin::AsPublished => "as published",
+            Origin::Adapted => "adapted",
+            Origin::Reconstructed => "reconstructed",
+        }
+    }
 }
 
 /// How an [`AlgorithmInfo`] makes its controllers.
@@ -134,6 +164,25 @@ pub trait ExternalBuilder: Send + Sync + std::fmt::Debug {
 }
 
 impl AlgorithmInfo {
+    /// How close it is to its publication, read from the summary's tags: a
+    /// reconstruction anywhere makes it reconstructed, else an adaptation adapted.
+    ///
+    /// ```
+    /// use bugnav_sim::registry::{Origin, find};
+    /// assert_eq!(find("alg2").unwrap().origin(), Origin::AsPublished);
+    /// assert_eq!(find("pledge").unwrap().origin(), Origin::Adapted);
+    /// assert_eq!(find("rev2").unwrap().origin(), Origin::Reconstructed);
+    /// ```
+    pub fn origin(&self) -> Origin {
+        if self.summary.contains("reconstruction") {
+            Origin::Reconstructed
+        } else if self.summary.contains("[adaptation") {
+            Origin::Adapted
+        } else {
+            Origin::AsPublished
+        }
+    }
+
     /// A fresh controller for one run.
     ///
     /// ```
@@ -392,6 +441,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Wf),
         senses: ODOMETRY_AND_RANGES,
         robot: Robot::Wedge,
+        category: "baseline: wall following",
+        leave: "never: it follows the first wall for ever",
     },
     AlgorithmInfo {
         name: "com",
@@ -399,6 +450,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Com),
         senses: ODOMETRY_AND_RANGES,
         robot: Robot::Wedge,
+        category: "greedy, no memory",
+        leave: "the way towards the target is free",
     },
     AlgorithmInfo {
         name: "com1",
@@ -406,6 +459,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Com1),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
+        category: "distance-based (Class1)",
+        leave: "free towards the target and closer than at the last hit point",
     },
     AlgorithmInfo {
         name: "bug2",
@@ -413,6 +468,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Bug2),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
+        category: "M-line",
+        leave: "back on the M-line, closer than at the hit point",
     },
     AlgorithmInfo {
         name: "alg1",
@@ -420,6 +477,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Alg1),
         senses: EVERYTHING,
         robot: Robot::Wedge,
+        category: "M-line, hit-point list",
+        leave: "as Bug2; at a stored hit point it reverses the local direction",
     },
     AlgorithmInfo {
         name: "alg2",
@@ -427,6 +486,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Alg2),
         senses: EVERYTHING,
         robot: Robot::Wedge,
+        category: "distance-based, hit-point list",
+        leave: "as Com1; at a stored hit point it reverses the local direction",
     },
     AlgorithmInfo {
         name: "bug1",
@@ -434,6 +495,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Bug1),
         senses: EVERYTHING,
         robot: Robot::Wedge,
+        category: "full circumnavigation",
+        leave: "at the boundary point closest to the target, after a whole loop",
     },
     AlgorithmInfo {
         name: "bug2-original",
@@ -441,6 +504,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Bug2Original),
         senses: EVERYTHING,
         robot: Robot::Wedge,
+        category: "M-line",
+        leave: "on the M-line, closer than at H, with the way to the target free",
     },
     AlgorithmInfo {
         name: "distbug",
@@ -448,6 +513,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::DistBug),
         senses: EVERYTHING,
         robot: Robot::Wedge,
+        category: "range-based leave",
+        leave: "the free range promises a point STEP closer than any on this boundary",
     },
     AlgorithmInfo {
         name: "rev1",
@@ -455,6 +522,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Rev1),
         senses: EVERYTHING,
         robot: Robot::Wedge,
+        category: "M-line, alternating direction",
+        leave: "as Alg1; the local direction alternates at each new hit point",
     },
     AlgorithmInfo {
         name: "rev2",
@@ -462,6 +531,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Rev2),
         senses: EVERYTHING,
         robot: Robot::Wedge,
+        category: "distance-based, alternating direction",
+        leave: "as Alg2; the local direction alternates at each new hit point",
     },
     AlgorithmInfo {
         name: "pledge",
@@ -469,6 +540,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Pledge),
         senses: RANGES_ONLY,
         robot: Robot::Wedge,
+        category: "turn counting",
+        leave: "the unwrapped turn count is back at zero",
     },
     AlgorithmInfo {
         name: "random-walk",
@@ -476,6 +549,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::RandomWalk),
         senses: RANGES_ONLY,
         robot: Robot::Wedge,
+        category: "random",
+        leave: "none: a random turn at each obstacle",
     },
     AlgorithmInfo {
         name: "ibug",
@@ -483,6 +558,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::IBug),
         senses: RANGES_AND_INTENSITY,
         robot: Robot::Wedge,
+        category: "intensity gradient",
+        leave: "the intensity peaks above its value at the hit point",
     },
     AlgorithmInfo {
         name: "sgba",
@@ -490,6 +567,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::Sgba),
         senses: ODOMETRY_AND_RANGES,
         robot: Robot::Wedge,
+        category: "bearing, outer corners",
+        leave: "at an outer corner with the target on the open side",
     },
     AlgorithmInfo {
         name: "tangentbug",
@@ -497,6 +576,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::TangentBug),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
+        category: "range sensor, tangent graph",
+        leave: "a reachable point closer than any of the followed wall",
     },
     AlgorithmInfo {
         name: "tangentbug-look",
@@ -504,6 +585,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::TangentBugLook),
         senses: WITH_DISTANCE,
         robot: Robot::WedgeOnly,
+        category: "range sensor, look-around",
+        leave: "as TangentBug, each decision after a look-around",
     },
     AlgorithmInfo {
         name: "wedgebug",
@@ -511,6 +594,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::WedgeBug),
         senses: WITH_DISTANCE,
         robot: Robot::WedgeOnly,
+        category: "range sensor, limited view",
+        leave: "as TangentBug, within the wedge's view",
     },
     AlgorithmInfo {
         name: "insertbug",
@@ -518,6 +603,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::InsertBug),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
+        category: "range sensor, waypoints",
+        leave: "as TangentBug, steering at inserted waypoints",
     },
     AlgorithmInfo {
         name: "visbug21",
@@ -525,6 +612,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::VisBug21),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
+        category: "range sensor, M-line",
+        leave: "a visible, reachable M-line point closer than H",
     },
     AlgorithmInfo {
         name: "randombug",
@@ -532,6 +621,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::RandomBug),
         senses: WITH_DISTANCE,
         robot: Robot::Omni,
+        category: "range sensor, randomised",
+        leave: "the best of random reachable points in view",
     },
     AlgorithmInfo {
         name: "cautiousbug",
@@ -539,6 +630,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::CautiousBug),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
+        category: "search with growing budgets",
+        leave: "DistBug's range condition",
     },
     AlgorithmInfo {
         name: "fuzzybug",
@@ -546,6 +639,8 @@ pub const ALGORITHMS: &[AlgorithmInfo] = &[
         builder: Builder::Native(Algorithm::FuzzyBug),
         senses: WITH_DISTANCE,
         robot: Robot::Wedge,
+        category: "greedy, fuzzy side choice",
+        leave: "as Com: the way towards the target is free",
     },
 ];
 

@@ -9,12 +9,36 @@ use crate::study::{Study, StudyError};
 pub const PAPER: &str = include_str!("../../../examples/studies/paper.toml");
 /// The smoke study (`examples/studies/smoke.toml`).
 pub const SMOKE: &str = include_str!("../../../examples/studies/smoke.toml");
-/// Every behaviour on the paper's 200 maps with perfect localisation
-/// (`examples/studies/survey.toml`).
+/// Every behaviour under every noise on 1 000 maps (`examples/studies/survey.toml`).
 pub const SURVEY: &str = include_str!("../../../examples/studies/survey.toml");
 
+/// The maps of each experiment of the survey, and of its quick version.
+const SURVEY_MAPS: (&str, &str) = ("generated = 1000 }", "generated = 100 }");
+
 /// The names of the presets.
-pub const NAMES: &[&str] = &["paper", "smoke", "survey"];
+pub const NAMES: &[&str] = &["paper", "smoke", "survey", "survey-quick"];
+
+/// `survey-quick`: the survey on the first 100 of its maps, everything else the same.
+/// Made from the survey's text, so that the two cannot drift apart; the results
+/// folder's `study.toml` is this text.
+///
+/// ```
+/// use bugnav_study::presets::{preset, survey_quick};
+/// let (full, quick) = (preset("survey").unwrap(), preset("survey-quick").unwrap());
+/// assert_eq!(quick.file.name, "survey-quick");
+/// assert_eq!(10 * quick.episodes(), full.episodes());
+/// assert!(survey_quick().contains("generated = 100 }"));
+/// ```
+pub fn survey_quick() -> String {
+    SURVEY
+        .replacen("name = \"survey\"", "name = \"survey-quick\"", 1)
+        .replacen(
+            "description = \"",
+            "description = \"The first 100 maps of the survey. ",
+            1,
+        )
+        .replace(SURVEY_MAPS.0, SURVEY_MAPS.1)
+}
 
 /// A preset study by name.
 ///
@@ -39,10 +63,15 @@ pub fn preset(name: &str) -> Result<Study, StudyError> {
 ///            bugnav_study::presets::PAPER);
 /// ```
 pub fn preset_scaled(name: &str, map_sets: u32) -> Result<Study, StudyError> {
+    let quick;
     let text = match name {
         "paper" => PAPER,
         "smoke" => SMOKE,
         "survey" => SURVEY,
+        "survey-quick" => {
+            quick = survey_quick();
+            &quick
+        }
         _ => {
             return Err(StudyError {
                 origin: "bugnav study".into(),

@@ -122,13 +122,42 @@ pub struct StudyFile {
 
 /// `[report]`: choices of the report, kept in the study so that a study's figures can
 /// be made again the same way; they change no episode.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReportFile {
     /// The environment of the trajectory figures: an index into every experiment's
     /// environments.
     #[serde(default)]
     pub env: usize,
+    /// The survey's noise-free experiment (`baseline = "perfect"`): naming one turns on
+    /// the report's survey pages (rankings with significance groups per condition,
+    /// robustness profiles from this experiment's level 0, success against memory and
+    /// sensor, the family table). It must have one cell, without noise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub baseline: Option<String>,
+    /// The pairwise bootstrap tests of each experiment's cells (default true). A study of
+    /// many algorithms may turn them off: they grow with the square of the algorithms,
+    /// and the survey pages compare every pair by McNemar's test instead.
+    #[serde(default = "default_true", skip_serializing_if = "is_true")]
+    pub bootstrap: bool,
+}
+
+impl Default for ReportFile {
+    fn default() -> Self {
+        ReportFile {
+            env: 0,
+            baseline: None,
+            bootstrap: true,
+        }
+    }
+}
+
+fn default_true() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// `[astar]`: the optimum that lengths are normalised by.
@@ -740,6 +769,29 @@ impl Study {
                 e.environments.len().saturating_sub(1)
             )));
         }
+        if let Some(r) = &file.report
+            && let Some(name) = &r.baseline
+        {
+            match experiments.iter().find(|e| &e.name == name) {
+                None => {
+                    return Err(err(format!(
+                        "report.baseline: no experiment is named '{name}'; experiments: {}",
+                        experiments
+                            .iter()
+                            .map(|e| e.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )));
+                }
+                Some(e) if e.cells.len() != 1 || e.cells[0].values().iter().any(|v| *v != 0.0) => {
+                    return Err(err(format!(
+                        "report.baseline: experiment '{name}' must have one cell without noise (it has {} cells)",
+                        e.cells.len()
+                    )));
+                }
+                Some(_) => {}
+            }
+        }
         let relative_folders = file.experiments.iter().any(|e| {
             e.environments
                 .folder
@@ -869,8 +921,17 @@ fn resolve_experiment(
             registry::valid_names().join(", ")
         ));
     }
+    let cells = experiment_cells(e, key)?;
     let mut algorithms = Vec::new();
-    for name in &e.algorithms {
+    if e.algorithms.iter().any(|n| n == ALL_ALGORITHMS) {
+        if e.algorithms.len() != 1 {
+            return Err(format!(
+                "{key}.algorithms: \"{ALL_ALGORITHMS}\" stands for every behaviour and must be alone in the list"
+            ));
+        }
+        algorithms = reading_any(&cells);
+    }
+    for name in e.algorithms.iter().filter(|n| *n != ALL_ALGORITHMS) {
         let a = registry::find(name).map_err(|err| format!("{key}.algorithms: {err}"))?;
         if algorithms.iter().any(|b: &&AlgorithmInfo| b.name == a.name) {
             return Err(format!("{key}.algorithms: '{name}' is listed twice"));
@@ -897,29 +958,6 @@ fn resolve_experiment(
             ));
         }
     };
-    let cells = match &e.combinations {
-        Some(list) => {
-            if list.is_empty() {
-                return Err(format!("{key}.combinations: the list is empty"));
-            }
-            if list.len() as u64 > MAX_CELLS {
-                return Err(format!(
-                    "{key}.combinations: {} cells, above the limit of {MAX_CELLS} per experiment",
-                    list.len()
-                ));
-            }
-            if e.noise != NoiseAxes::default() {
-                return Err(format!(
-                    "{key}: give either noise axes or combinations, not both"
-                ));
-            }
-            list.clone()
-        }
-        None => product(&e.noise, key)?,
-    };
-    for (k, c) in cells.iter().enumerate() {
-        c.check(&format!("{key}.noise (cell {k})"))?;
-    }
     let environments = resolve_environments(
         &e.environments,
         &format!("{key}.environments"),
@@ -943,6 +981,54 @@ fn resolve_experiment(
         fn_model,
         varying,
     })
+}
+
+/// `algorithms = ["all"]`: every built-in behaviour that reads the experiment's noise.
+pub const ALL_ALGORITHMS: &str = "all";
+
+/// The built-in behaviours, in registry order, that some non-zero level of `cells` can
+/// reach; all of them when no cell has noise. One that reads none of the levels would
+/// run its noise-free episodes again, bit for bit (docs/as-run.md section 4.2).
+fn reading_any(cells: &[NoiseLevels]) -> Vec<&'static AlgorithmInfo> {
+    let set = |c: &NoiseLevels| c.named().iter().filter(|(_, v)| *v > 0.0).count();
+    let noisy = cells.iter().any(|c| set(c) > 0);
+    registry::ALGORITHMS
+        .iter()
+        .filter(|a| {
+            !noisy
+                || cells
+                    .iter()
+                    .any(|c| registry::ignored_noise(a, &c.named()).len() < set(c))
+        })
+        .collect()
+}
+
+/// The noise cells of an experiment: `combinations`, or the product of `noise`.
+fn experiment_cells(e: &ExperimentFile, key: &str) -> Result<Vec<NoiseLevels>, String> {
+    let cells = match &e.combinations {
+        Some(list) => {
+            if list.is_empty() {
+                return Err(format!("{key}.combinations: the list is empty"));
+            }
+            if list.len() as u64 > MAX_CELLS {
+                return Err(format!(
+                    "{key}.combinations: {} cells, above the limit of {MAX_CELLS} per experiment",
+                    list.len()
+                ));
+            }
+            if e.noise != NoiseAxes::default() {
+                return Err(format!(
+                    "{key}: give either noise axes or combinations, not both"
+                ));
+            }
+            list.clone()
+        }
+        None => product(&e.noise, key)?,
+    };
+    for (k, c) in cells.iter().enumerate() {
+        c.check(&format!("{key}.noise (cell {k})"))?;
+    }
+    Ok(cells)
 }
 
 fn product(axes: &NoiseAxes, key: &str) -> Result<Vec<NoiseLevels>, String> {

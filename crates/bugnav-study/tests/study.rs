@@ -112,6 +112,24 @@ fn bad_study_files_are_refused_naming_the_key_and_the_file() {
             SMALL.replace("[[experiment]]", "[report]\nenv = -1\n\n[[experiment]]"),
             "line 6, column 7: invalid value: integer `-1`, expected usize",
         ),
+        (
+            SMALL.replace(r#"["bug2", "alg2"]"#, r#"["all", "bug2"]"#),
+            "algorithms: \"all\" stands for every behaviour and must be alone",
+        ),
+        (
+            SMALL.replace(
+                "[[experiment]]",
+                "[report]\nbaseline = \"none\"\n\n[[experiment]]",
+            ),
+            "report.baseline: no experiment is named 'none'",
+        ),
+        (
+            SMALL.replace(
+                "[[experiment]]",
+                "[report]\nbaseline = \"a\"\n\n[[experiment]]",
+            ),
+            "report.baseline: experiment 'a' must have one cell without noise (it has 4 cells)",
+        ),
     ];
     for (text, expect) in cases {
         let e = study(&text).unwrap_err();
@@ -121,6 +139,88 @@ fn bad_study_files_are_refused_naming_the_key_and_the_file() {
         );
         assert_eq!(e.lines().count(), 1, "{e}");
     }
+}
+
+#[test]
+fn all_algorithms_are_those_that_read_the_experiments_noise() {
+    let one = |noise: &str| {
+        let text = format!(
+            "name = \"s\"\n[[experiment]]\nname = \"e\"\nalgorithms = [\"all\"]\nenvironments = {{ generated = 1 }}\n{noise}"
+        );
+        let s = study(&text).unwrap();
+        s.experiments[0]
+            .algorithms
+            .iter()
+            .map(|a| a.name)
+            .collect::<Vec<_>>()
+    };
+    let every: Vec<&str> = bugnav_sim::registry::ALGORITHMS
+        .iter()
+        .map(|a| a.name)
+        .collect();
+    assert_eq!(one(""), every);
+    assert_eq!(one("noise = { odometry_sigma = [0.0] }"), every);
+    assert_eq!(one("noise = { range_dropout = [0.1] }"), every);
+    let drift = one("noise = { odometry_sigma = [0.0, 0.1] }");
+    for absent in ["pledge", "random-walk", "ibug"] {
+        assert!(!drift.contains(&absent), "{absent}");
+    }
+    assert_eq!(drift.len(), every.len() - 3);
+    assert_eq!(
+        one("noise = { false_positive = [0.001] }"),
+        [
+            "alg1",
+            "alg2",
+            "bug1",
+            "bug2-original",
+            "distbug",
+            "rev1",
+            "rev2"
+        ]
+    );
+    // One cell that some algorithm reads is enough.
+    let mixed = one("combinations = [{ odometry_sigma = 0.1 }, { range_sigma = 0.1 }]");
+    assert_eq!(mixed, every);
+}
+
+#[test]
+fn the_survey_and_its_quick_version_share_every_setting_but_the_maps() {
+    let (full, quick) = (
+        presets::preset("survey").unwrap(),
+        presets::preset("survey-quick").unwrap(),
+    );
+    assert_eq!(
+        full.text,
+        std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/studies/survey.toml"
+        ))
+        .unwrap()
+    );
+    assert_eq!(full.experiments.len(), quick.experiments.len());
+    for (f, q) in full.experiments.iter().zip(&quick.experiments) {
+        assert_eq!(f.name, q.name);
+        assert_eq!(f.cells, q.cells);
+        assert_eq!(f.environments.len(), 1000);
+        assert_eq!(q.environments.len(), 100);
+        let names = |e: &bugnav_study::study::Experiment| {
+            e.algorithms.iter().map(|a| a.name).collect::<Vec<_>>()
+        };
+        assert_eq!(names(f), names(q));
+    }
+    assert_eq!(
+        full.file
+            .report
+            .as_ref()
+            .and_then(|r| r.baseline.as_deref()),
+        Some("perfect")
+    );
+    assert_eq!(quick.file.report, full.file.report);
+    assert_eq!(
+        full.experiments[0].algorithms.len(),
+        bugnav_sim::registry::ALGORITHMS.len()
+    );
+    assert_eq!(10 * quick.episodes(), full.episodes());
 }
 
 #[test]
