@@ -1,30 +1,4 @@
 #!/usr/bin/env bash
-# Benchmark of the whole `bugnav study paper` preset (10 025 episodes): prints the wall
-# time, the peak resident memory, the episode rate and simulated seconds per wall second.
+# Benchmark of the whole `bugnav study paper` preset (10 025 episodes), sweep and report.
 # Usage: bash bench/study_paper.sh [JOBS]   (default: all cores)
-set -euo pipefail
-cd "$(dirname "$0")/.."
-cargo build --release -q -p bugnav-cli
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-jobs=()
-[ $# -ge 1 ] && jobs=(--jobs "$1")
-python3 - "$out" "${jobs[@]}" <<'PY'
-import resource, subprocess, sys, time
-out, extra = sys.argv[1], sys.argv[2:]
-cmd = ["target/release/bugnav", "study", "paper", "--out", out + "/paper", *extra]
-t0 = time.monotonic()
-p = subprocess.run(cmd, capture_output=True, text=True)
-wall = time.monotonic() - t0
-if p.returncode != 0:
-    sys.exit(p.stderr)
-peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-lines = p.stdout.strip().splitlines()
-sweep = next((l for l in lines if " episodes in " in l), "")
-last = lines[-1]
-print(f"command:        {' '.join(cmd)}")
-print(f"wall time:      {wall:.1f} s")
-print(f"peak memory:    {peak_mb:.0f} MB (max resident set size)")
-print(f"bugnav says:    {sweep}")
-print(f"                {last}")
-PY
+exec bash "$(dirname "$0")/study.sh" paper "$@"

@@ -32,7 +32,8 @@ enum Command {
     Algos,
     /// Run a study file: every episode of its experiments, in parallel, to runs.csv and runs.parquet.
     Sweep(sweep::SweepArgs),
-    /// Run a built-in study: `paper` (the paper's five experiments) or `smoke`.
+    /// Run a built-in study: `paper` (the paper's five experiments), `smoke`, `survey` or
+    /// `survey-quick` (every behaviour under every noise).
     Study(sweep::StudyArgs),
     /// Join the shard folders of a sweep (`sweep --shard K/N`) into one results folder.
     Merge(sweep::MergeArgs),
