@@ -12,9 +12,14 @@ trap 'rm -rf "$work"' EXIT
 source .ci/chromium.sh "$work"
 "$bugnav" sweep examples/studies/smoke.toml --out "$work/smoke" --jobs 2 > /dev/null
 "$bugnav" report "$work/smoke"
-page="file://$work/smoke/report/index.html"
-timeout 120 chromium "${flags[@]}" --window-size=1200,2400 --screenshot="$work/shot.png" "$page" 2> "$work/console.log" || true
-timeout 120 chromium "${flags[@]}" --virtual-time-budget=2000 --dump-dom "$page" > "$work/dom.html" 2>> "$work/console.log"
+# render FOLDER: a screenshot of FOLDER's report page and its rendered DOM, with the
+# browser's console in console.log.
+render() {
+    local page="file://$1/report/index.html"
+    timeout 120 chromium "${flags[@]}" --window-size=1200,2400 --screenshot="$work/shot.png" "$page" 2> "$work/console.log" || true
+    timeout 120 chromium "${flags[@]}" --virtual-time-budget=2000 --dump-dom "$page" > "$work/dom.html" 2>> "$work/console.log"
+}
+render "$work/smoke"
 python3 - "$work" <<'PY'
 import re, sys, os
 work = sys.argv[1]
@@ -41,10 +46,7 @@ sed -e 's/generated = 1000 }/generated = 2 }/' -e 's/^time_limit = 300.0/time_li
 grep -q 'generated = 2 }' "$work/survey-tiny.toml"
 "$bugnav" sweep "$work/survey-tiny.toml" --out "$work/survey" --jobs 2 > /dev/null
 "$bugnav" report "$work/survey"
-page="file://$work/survey/report/index.html"
-rm -f "$work/console.log"
-timeout 120 chromium "${flags[@]}" --window-size=1200,2400 --screenshot="$work/shot.png" "$page" 2> "$work/console.log" || true
-timeout 120 chromium "${flags[@]}" --virtual-time-budget=2000 --dump-dom "$page" > "$work/dom.html" 2>> "$work/console.log"
+render "$work/survey"
 python3 - "$work" <<'PY'
 import re, sys, os
 work = sys.argv[1]

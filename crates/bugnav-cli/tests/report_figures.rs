@@ -20,21 +20,6 @@ algorithms = ["bug2", "alg1", "alg2"]
 environments = { generated = 2 }
 "#;
 
-fn sweep(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = tmp(name);
-    std::fs::create_dir_all(&dir).unwrap();
-    let study = dir.join("study-in.toml");
-    std::fs::write(&study, text).unwrap();
-    let out = dir.join("out");
-    ok(&bugnav(&[
-        "sweep",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]));
-    out
-}
-
 fn report(out: &Path, extra: &[&str]) -> std::process::Output {
     let mut args = vec!["report", out.to_str().unwrap(), "--resamples", "50"];
     args.extend_from_slice(extra);
@@ -60,7 +45,7 @@ fn tool(name: &str, args: &[&str]) -> Option<std::process::Output> {
 
 #[test]
 fn one_panel_per_algorithm_of_the_chosen_environment_and_valid_pdfs() {
-    let out = sweep("figures-panels", STUDY);
+    let out = sweep_text("figures-panels", STUDY);
     ok(&report(&out, &["--env", "1", "--format", "svg,pdf"]));
     let svg = figure(&out, "three_trajectories.svg");
     assert_eq!(svg.matches(r#"class="panel""#).count(), 3, "{svg}");
@@ -113,7 +98,7 @@ fn one_panel_per_algorithm_of_the_chosen_environment_and_valid_pdfs() {
 
 #[test]
 fn a_study_of_ones_own_gets_neutral_captions_and_a_table_of_contents() {
-    let out = sweep("figures-captions", STUDY);
+    let out = sweep_text("figures-captions", STUDY);
     ok(&report(&out, &[]));
     let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
     let captions: Vec<&str> = html
@@ -136,7 +121,7 @@ fn a_study_of_ones_own_gets_neutral_captions_and_a_table_of_contents() {
 
 #[test]
 fn env_comes_from_the_study_unless_the_flag_says_otherwise_and_must_exist() {
-    let out = sweep(
+    let out = sweep_text(
         "figures-env",
         &STUDY.replace("[[experiment]]", "[report]\nenv = 1\n\n[[experiment]]"),
     );

@@ -17,17 +17,7 @@ fn tiny_survey() -> String {
 }
 
 fn swept(name: &str) -> PathBuf {
-    let dir = tmp(name);
-    std::fs::create_dir_all(&dir).unwrap();
-    let study = dir.join("survey-tiny.toml");
-    std::fs::write(&study, tiny_survey()).unwrap();
-    let out = dir.join("out");
-    ok(&bugnav(&[
-        "sweep",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]));
+    let out = sweep_text(name, &tiny_survey());
     ok(&bugnav(&["report", out.to_str().unwrap()]));
     out
 }

@@ -889,14 +889,12 @@ figure.length-successes {{ display: none; }}
 body.successes-only figure.length-successes {{ display: block; }}
 body.successes-only figure.length-all {{ display: none; }}
 .switch {{ position: sticky; top: 0; background: white; padding: .4em 0; border-bottom: 1px solid #eee; }}
-</style></head><body>
+{survey_css}</style></head><body>
 <h1>bugnav report: {name}</h1>
 <p>{episodes} episodes from <code>{dir}</code> (study <code>{name}</code>, seed {seed}), made by bugnav {version}.</p>
 <p class="note">Success rates carry 95 % Wilson score intervals. Box plots follow the authors' convention
 (Tukey hinges, whiskers to the most extreme value within 1.5 IQR, outliers as grey dots, the mean as a circle,
-y clipped at 10), failures included unless marked "successes only". Bootstrap tests: two-sample, pooled
-resampling, statistic = difference of means, {resamples} resamples, two-sided, alpha = {alpha} (the paper states
-neither the statistic nor alpha: these are assumptions). Regressions: OLS of length / A* on the noise level;
+y clipped at 10), failures included unless marked "successes only". {bootstrap_note} Regressions: OLS of length / A* on the noise level;
 logistic regression of success by maximum likelihood, with McFadden's pseudo-R^2; and the OLS line through the
 success rates, which is what the paper's appendix C tables actually report.</p>
 {no_path}{ignored}"#,
@@ -907,8 +905,21 @@ success rates, which is what the paper's appendix C tables actually report.</p>
         ignored = ignored_note(&study),
         seed = study.file.seed,
         version = env!("CARGO_PKG_VERSION"),
-        resamples = opts.resamples,
-        alpha = ALPHA,
+        bootstrap_note = if bootstrap {
+            format!(
+                "Bootstrap tests: two-sample, pooled\nresampling, statistic = difference of means, {} resamples, two-sided, alpha = {ALPHA} (the paper states\nneither the statistic nor alpha: these are assumptions).",
+                opts.resamples
+            )
+        } else {
+            "The pairwise bootstrap tests are left out of this study ([report] bootstrap = false)."
+                .to_string()
+        },
+        // The survey's ranking matrices, side by side.
+        survey_css = if survey.is_some() {
+            "table.survey { display: inline-table; vertical-align: top; margin-right: 1em; }\n"
+        } else {
+            ""
+        },
     );
     html.push_str(crate::toc::MARK);
     html.push_str(concat!(

@@ -400,39 +400,43 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
         (per column: the same letter, no significant difference; * noise-free runs carried over). Rows in the \
         order of the noise-free ranking. Every rank, interval and pairwise test: \
         <a href=\"tables/survey_ranking.csv\">survey_ranking.csv</a>, <a href=\"tables/survey_pairs.csv\">survey_pairs.csv</a>.</p>\n");
-    for (k, list) in &axes {
+    // One matrix per axis: level 0 (the baseline) and the axis's levels; without a noise
+    // axis, the baseline alone.
+    let matrices: Vec<(&str, Vec<(String, usize)>)> = if axes.is_empty() {
+        vec![("algorithm", vec![("no noise".to_string(), 0)])]
+    } else {
+        axes.iter()
+            .map(|(k, list)| {
+                let columns = std::iter::once(("0".to_string(), 0))
+                    .chain(
+                        list.iter()
+                            .map(|&ci| (format!("{}", conditions[ci].level), ci)),
+                    )
+                    .collect();
+                (AXES[*k], columns)
+            })
+            .collect()
+    };
+    for (label, columns) in &matrices {
         let _ = write!(
             html,
-            "<table class=\"survey\"><thead><tr><th>{}</th><th>0</th>",
-            esc(AXES[*k])
+            "<table class=\"survey\"><thead><tr><th>{}</th>",
+            esc(label)
         );
-        for &ci in list {
-            let _ = write!(html, "<th>{}</th>", conditions[ci].level);
+        for (head, _) in columns {
+            let _ = write!(html, "<th>{head}</th>");
         }
         html.push_str("</tr></thead><tbody>");
         for &a in &base_order {
             let _ = write!(
                 html,
-                "<tr><td style=\"text-align:left\">{}</td><td>{}</td>",
-                algos[a].name,
-                esc(&cell_text(0, a))
+                "<tr><td style=\"text-align:left\">{}</td>",
+                algos[a].name
             );
-            for &ci in list {
+            for &(_, ci) in columns {
                 let _ = write!(html, "<td>{}</td>", esc(&cell_text(ci, a)));
             }
             html.push_str("</tr>");
-        }
-        html.push_str("</tbody></table>\n");
-    }
-    if axes.is_empty() {
-        html.push_str("<table class=\"survey\"><thead><tr><th>algorithm</th><th>no noise</th></tr></thead><tbody>");
-        for &a in &base_order {
-            let _ = write!(
-                html,
-                "<tr><td style=\"text-align:left\">{}</td><td>{}</td></tr>",
-                algos[a].name,
-                esc(&cell_text(0, a))
-            );
         }
         html.push_str("</tbody></table>\n");
     }

@@ -44,3 +44,20 @@ pub fn ok(o: &Output) -> String {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
+
+/// Writes the study `text` into a fresh scratch folder for `name`, sweeps it with the
+/// command and returns the results folder.
+pub fn sweep_text(name: &str, text: &str) -> PathBuf {
+    let dir = tmp(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = dir.join("study-in.toml");
+    std::fs::write(&study, text).unwrap();
+    let out = dir.join("out");
+    ok(&bugnav(&[
+        "sweep",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    out
+}
