@@ -20,7 +20,7 @@ use bugnav_study::row::Row;
 use bugnav_study::study::{AXES, Study};
 
 use crate::charts::{LinePanel, Point, Series, esc, line_panels, scatter};
-use crate::report::{Table, fmt, sweep_axis};
+use crate::report::{Table, fmt};
 use crate::stats::{ALPHA, wilson};
 
 /// The test behind the groups, in words (tables, captions, conclusions).
@@ -205,7 +205,8 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
         };
     };
     let algos: Vec<&'static AlgorithmInfo> = study.experiments[bx].algorithms.clone();
-    // Conditions: the baseline, then every level of every experiment that sweeps one axis.
+    // Conditions: the baseline, then every level of every experiment whose noise is on
+    // one axis (an experiment that mixes noises has no single profile: left out here).
     let mut conditions = vec![Condition {
         experiment: bx,
         cell: 0,
@@ -216,9 +217,10 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
         if x == bx {
             continue;
         }
-        let Some(k) = sweep_axis(e)
-            .or_else(|| (0..AXES.len()).find(|&k| e.cells.iter().any(|c| c.values()[k] > 0.0)))
-        else {
+        let noisy: Vec<usize> = (0..AXES.len())
+            .filter(|&k| e.cells.iter().any(|c| c.values()[k] > 0.0))
+            .collect();
+        let [k] = noisy[..] else {
             continue;
         };
         for (c, cell) in e.cells.iter().enumerate() {
