@@ -250,19 +250,8 @@ pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
         }
         _ => (0..n, 0..0),
     };
-    // Ray `j` seen: `None` if it is unseen too near the bearing.
     let mut visit = |j: usize| -> Option<()> {
-        let off = libm::fabs(wrap_angle(ring.angle(j) - bearing));
-        if off > core::f64::consts::FRAC_PI_2 {
-            return Some(());
-        }
-        let r = match ring.reading(j) {
-            Reading::Hit(r) => r,
-            Reading::Open => MAX_RANGE,
-            Reading::Unseen if off <= unseen_within => return None,
-            Reading::Unseen => return Some(()),
-        };
-        if r < free && within_asin(off, (CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0)) {
+        if let Some(r) = corridor_ray(ring, j, bearing, unseen_within, free)? {
             free = r;
         }
         Some(())
@@ -274,6 +263,76 @@ pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
         visit(j)?;
     }
     Some(free)
+}
+
+/// What ray `j` says of the corridor towards `bearing`: `None` if it is unseen within
+/// `unseen_within` of the bearing (the corridor is then unknown), `Some(Some(r))` if it
+/// meets the corridor at `r`, nearer than `below`, and `Some(None)` otherwise (outside the
+/// corridor, beyond a quarter turn, or not nearer).
+fn corridor_ray(
+    ring: &impl Ring,
+    j: usize,
+    bearing: f64,
+    unseen_within: f64,
+    below: f64,
+) -> Option<Option<f64>> {
+    let off = libm::fabs(wrap_angle(ring.angle(j) - bearing));
+    if off > core::f64::consts::FRAC_PI_2 {
+        return Some(None);
+    }
+    let r = match ring.reading(j) {
+        Reading::Hit(r) => r,
+        Reading::Open => MAX_RANGE,
+        Reading::Unseen if off <= unseen_within => return None,
+        Reading::Unseen => return Some(None),
+    };
+    Some((r < below && within_asin(off, (CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0))).then_some(r))
+}
+
+/// An upper bound of `ring_free_range(ring, bearing).unwrap_or(0.0)` from the two rays
+/// either side of the bearing alone, bit for bit: the free range is the least reading
+/// among the rays in the corridor, so any one of them bounds it, and an unseen one this
+/// near makes it unknown (0). A search that wants a free range of at least some length
+/// can skip the whole ring where this bound already falls short (VisBug-21's shortcut
+/// tests every M-line point in view).
+///
+/// ```
+/// use bugnav_core::{Observation, sensors::Range};
+/// use bugnav_core::algorithms::range::{LiveRing, ring_free_bound, ring_free_range};
+/// let mut ring = [Range::OutOfRange; 120];
+/// ring[0] = Range::Hit(0.7);
+/// let obs = Observation { ring: &ring, ..Observation::empty() };
+/// let live = LiveRing::of(&obs);
+/// assert_eq!(ring_free_bound(&live, 0.0), 0.7);
+/// assert!(ring_free_range(&live, 0.0).unwrap() <= ring_free_bound(&live, 0.0));
+/// assert_eq!(ring_free_bound(&live, 1.0), 2.0); // nothing near that bearing
+/// ```
+pub fn ring_free_bound(ring: &impl Ring, bearing: f64) -> f64 {
+    let n = ring.len();
+    let Some(base) = ring.base_angle() else {
+        return MAX_RANGE;
+    };
+    if n == 0 || !(libm::fabs(bearing - base) < 1e3) {
+        return MAX_RANGE;
+    }
+    let step = core::f64::consts::TAU / n as f64;
+    let unseen_within = CORRIDOR_AT_MAX_RANGE + step;
+    let nearest = (wrap_angle(bearing - base) / step) as i64;
+    let mut bound = MAX_RANGE;
+    for k in [nearest, nearest + 1] {
+        match corridor_ray(
+            ring,
+            k.rem_euclid(n as i64) as usize,
+            bearing,
+            unseen_within,
+            bound,
+        ) {
+            None => return 0.0,
+            Some(Some(r)) => bound = r,
+            Some(None) => {}
+        }
+    }
+    bound
 }
 
 /// `libm::asin(CORRIDOR_HALF_WIDTH / MAX_RANGE)`, folded (a test checks the bits): the
@@ -350,6 +409,12 @@ mod window_tests {
             _ => (rng.next_f64() - 0.5) * 40.0,
         };
         let windowed = ring_free_range(&ring, bearing);
+        // The two rays beside the bearing bound it from above.
+        let bound = ring_free_bound(&ring, bearing);
+        assert!(
+            windowed.unwrap_or(0.0) <= bound,
+            "{bearing}: {windowed:?} > {bound}"
+        );
         ring.says_even = false;
         let whole = ring_free_range(&ring, bearing);
         assert_eq!(

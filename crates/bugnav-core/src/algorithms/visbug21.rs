@@ -34,7 +34,9 @@
 
 use super::common::stream_seeds;
 use super::primitives::{M_LINE_EPSILON, MLineCrossing, StoredPoint, hit_distance, wall_ahead};
-use super::range::{LiveRing, bearing_to, driving, free_towards_target, ring_free_range, steer};
+use super::range::{
+    LiveRing, bearing_to, driving, free_towards_target, ring_free_bound, ring_free_range, steer,
+};
 use super::tangentbug::LEAVE_ROOM;
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -151,11 +153,19 @@ fn dist_ok(x: Vec2, p: Vec2, reach: f64) -> bool {
     (MIN_SHORTCUT..=reach).contains(&d)
 }
 
-/// The corridor from `x` to `p` is seen free, and for `beyond` metres past `p`.
+/// The corridor from `x` to `p` is seen free, and for `beyond` metres past `p`. The two
+/// rays beside the bearing bound the free range from above: where that bound already
+/// falls short, the whole corridor is not searched (the answer is the same, bit for bit,
+/// since rounding keeps `free <= bound` through the sum).
 fn corridor_free(ring: &LiveRing, x: Vec2, p: Vec2, beyond: f64) -> bool {
     let to_p = p - x;
-    let free = ring_free_range(ring, libm::atan2(to_p.y, to_p.x)).unwrap_or(0.0);
-    free + BODY_RADIUS >= to_p.norm() + beyond
+    let bearing = libm::atan2(to_p.y, to_p.x);
+    let need = to_p.norm() + beyond;
+    if ring_free_bound(ring, bearing) + BODY_RADIUS < need {
+        return false;
+    }
+    let free = ring_free_range(ring, bearing).unwrap_or(0.0);
+    free + BODY_RADIUS >= need
 }
 
 impl Controller for VisBug21 {
