@@ -132,9 +132,11 @@ impl RandomBug {
             let rho = v * (seen - CLEARANCE).max(0.0);
             let angle = ring.angle(j);
             let p = x + Vec2::from_angle(angle) * rho;
-            let free = ring_free_range(ring, angle).unwrap_or(0.0);
+            // Only a point nearer than the best so far needs its corridor searched.
             let d = (target - p).norm();
-            if free + BODY_RADIUS >= rho + CLEARANCE && d < best {
+            if d < best
+                && ring_free_range(ring, angle).unwrap_or(0.0) + BODY_RADIUS >= rho + CLEARANCE
+            {
                 best = d;
                 chosen = Some(p);
             }
