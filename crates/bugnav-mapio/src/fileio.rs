@@ -229,6 +229,85 @@ impl WrittenFile {
     }
 }
 
+/// Writes every `(path, bytes)` as [`crate::write_atomic`] writes one, but waits on the
+/// disk once instead of twice a file: the temporary files are written, synced side by
+/// side, renamed into place, and each folder is synced once at the end. Each path holds
+/// its old content or its new one whatever happens, as with one file at a time; a
+/// report of fifty files is written in the time of a few syncs.
+///
+/// ```
+/// use bugnav_mapio::fileio::write_atomic_all;
+/// let dir = std::env::temp_dir().join(format!("bugnav-doc-all-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let files = [(dir.join("a.csv"), b"a\n".to_vec()), (dir.join("b.csv"), b"b\n".to_vec())];
+/// write_atomic_all(&files).unwrap();
+/// assert_eq!(std::fs::read(dir.join("b.csv")).unwrap(), b"b\n");
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// ```
+pub fn write_atomic_all(files: &[(PathBuf, Vec<u8>)]) -> Result<(), EnvError> {
+    let mut written = Vec::with_capacity(files.len());
+    for (path, bytes) in files {
+        let mut w = AtomicWriter::create(path)?;
+        w.write_all(bytes).map_err(|e| {
+            EnvError::new(
+                path.display(),
+                format!("cannot write (temporary file): {e}"),
+            )
+        })?;
+        written.push(w.written()?);
+    }
+    // The syncs, on up to eight threads: the disk can take them together.
+    let chunk = written.len().div_ceil(8).max(1);
+    std::thread::scope(|scope| {
+        let syncs: Vec<_> = written
+            .chunks(chunk)
+            .map(|part| {
+                scope.spawn(move || -> Result<(), EnvError> {
+                    for f in part {
+                        f.file
+                            .as_ref()
+                            .expect("not committed")
+                            .sync_all()
+                            .map_err(|e| {
+                                EnvError::new(
+                                    f.path.display(),
+                                    format!("cannot write (temporary file): {e}"),
+                                )
+                            })?;
+                    }
+                    Ok(())
+                })
+            })
+            .collect();
+        syncs
+            .into_iter()
+            .try_for_each(|h| h.join().expect("a sync does not panic"))
+    })?;
+    let mut dirs: Vec<PathBuf> = Vec::new();
+    for mut f in written {
+        drop(f.file.take());
+        if let Err(e) = std::fs::rename(&f.tmp, &f.path) {
+            let _ = std::fs::remove_file(&f.tmp);
+            return Err(EnvError::new(
+                f.path.display(),
+                format!("cannot write (renaming the temporary file): {e}"),
+            ));
+        }
+        if !dirs.contains(&f.dir) {
+            dirs.push(std::mem::take(&mut f.dir));
+        }
+    }
+    for d in dirs {
+        File::open(&d).and_then(|d| d.sync_all()).map_err(|e| {
+            EnvError::new(
+                d.display(),
+                format!("cannot write (syncing the folder): {e}"),
+            )
+        })?;
+    }
+    Ok(())
+}
+
 impl Drop for WrittenFile {
     fn drop(&mut self) {
         if self.file.take().is_some() {
@@ -263,6 +342,37 @@ mod tests {
         let _ = std::fs::remove_dir_all(&d);
         std::fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    #[test]
+    fn all_files_land_in_several_folders_or_none_and_no_temporary_stays() {
+        let d = dir("all");
+        std::fs::create_dir_all(d.join("sub")).unwrap();
+        std::fs::write(d.join("a.txt"), b"old").unwrap();
+        let files = [
+            (d.join("a.txt"), b"new a".to_vec()),
+            (d.join("sub/b.txt"), b"new b".to_vec()),
+            (d.join("c.txt"), Vec::new()),
+        ];
+        write_atomic_all(&files).unwrap();
+        assert_eq!(std::fs::read(d.join("a.txt")).unwrap(), b"new a");
+        assert_eq!(std::fs::read(d.join("sub/b.txt")).unwrap(), b"new b");
+        assert_eq!(std::fs::read(d.join("c.txt")).unwrap(), b"");
+        // A file that cannot be created: an error naming it, nothing replaced, no
+        // temporary left behind.
+        let bad = [
+            (d.join("a.txt"), b"newer".to_vec()),
+            (d.join("missing/x.txt"), b"x".to_vec()),
+        ];
+        let e = write_atomic_all(&bad).unwrap_err();
+        assert!(e.origin.ends_with("x.txt"), "{e}");
+        assert_eq!(std::fs::read(d.join("a.txt")).unwrap(), b"new a");
+        let names: Vec<String> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+        std::fs::remove_dir_all(&d).unwrap();
     }
 
     #[test]

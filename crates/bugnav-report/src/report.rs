@@ -831,27 +831,29 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
     }
     tables.extend([reg, versus, versus_reg]);
 
-    // Files.
+    // Files: every figure and table, then (below) the page, last.
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     for (file, _, svg) in &figures {
         let p = out.join("figures").join(file);
-        bugnav_mapio::write_atomic(&p, svg.as_bytes()).map_err(|e| ReportError(e.to_string()))?;
         if opts.pdf {
             let pdf = bugnav_viz::pdf::svg_to_pdf(svg)
                 .map_err(|e| ReportError(format!("{file}: {e}")))?;
-            let p = p.with_extension("pdf");
-            bugnav_mapio::write_atomic(&p, &pdf).map_err(|e| ReportError(e.to_string()))?;
+            files.push((p.with_extension("pdf"), pdf));
         }
+        files.push((p, svg.clone().into_bytes()));
     }
     for t in &tables {
         for (ext, text) in [
             ("csv", t.csv()),
             ("md", format!("## {}\n\n{}", t.title, t.markdown())),
         ] {
-            let p = out.join("tables").join(format!("{}.{ext}", t.name));
-            bugnav_mapio::write_atomic(&p, text.as_bytes())
-                .map_err(|e| ReportError(e.to_string()))?;
+            files.push((
+                out.join("tables").join(format!("{}.{ext}", t.name)),
+                text.into_bytes(),
+            ));
         }
     }
+    bugnav_mapio::fileio::write_atomic_all(&files).map_err(|e| ReportError(e.to_string()))?;
     for (file, caption, svg) in &figures {
         // Box plots of successes only start hidden; the page's switch shows them instead.
         let class = if file.ends_with("_length_all.svg") {
