@@ -312,7 +312,9 @@ pub fn ring_free_bound(ring: &impl Ring, bearing: f64) -> f64 {
     let Some(base) = ring.base_angle() else {
         return MAX_RANGE;
     };
-    if n == 0 || !(libm::fabs(bearing - base) < 1e3) {
+    // Far from the base (or NaN), the rays' angles lose their fractions: no bound.
+    let near_base = libm::fabs(bearing - base) < 1e3;
+    if n == 0 || !near_base {
         return MAX_RANGE;
     }
     let step = core::f64::consts::TAU / n as f64;
