@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Benchmark of the whole `bugnav study paper` preset (10 025 episodes): prints the wall
+# Benchmark of a whole `bugnav study PRESET` command, sweep and report: prints the wall
 # time, the peak resident memory, the episode rate and simulated seconds per wall second.
-# Usage: bash bench/study_paper.sh [JOBS]   (default: all cores)
+# Usage: bash bench/study.sh PRESET [JOBS]   (PRESET: paper, smoke, survey-quick, survey;
+# JOBS default: all cores). `bash bench/study_paper.sh [JOBS]` is the paper preset.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q -p bugnav-cli

@@ -199,11 +199,19 @@ fn drop_more(cells: &Cells, a: &str, b: &str) -> Option<(String, f64, Verdict)> 
 /// assert!(bugnav_report::conclusions::test_claims(&study, &[], 100).is_empty());
 /// ```
 pub fn test_claims(study: &Study, rows: &[Row], resamples: u32) -> Vec<Claim> {
+    // An experiment of the paper's name, whose first level is noise-free as the paper's
+    // are (the claims compare against it); one that starts above 0 (the survey's noise
+    // experiments, whose level 0 is another experiment) is left out.
     let find = |name: &str| {
         study
             .experiments
             .iter()
             .find(|e| e.name == name)
+            .filter(|e| {
+                e.cells
+                    .first()
+                    .is_some_and(|c| c.values().iter().all(|v| *v == 0.0))
+            })
             .map(|e| Cells::new(e, rows))
     };
     let mut out = Vec::new();

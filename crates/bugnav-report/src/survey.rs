@@ -8,8 +8,10 @@
 //! survey run the same maps), the p-values of a condition are Holm-corrected together,
 //! and algorithms whose difference is not significant share a letter (a compact letter
 //! display, built by insert-and-absorb). An algorithm that cannot sense a condition's
-//! noise is not run under it: its runs would be its baseline runs bit for bit
-//! (docs/as-run.md section 4.2), so those are carried over and marked.
+//! noise is not run under it: its runs would be its baseline runs over again, with
+//! other seeds only (docs/as-run.md section 4.2: at one seed they are the same bit for
+//! bit), so its baseline runs are carried over, as a sample of the same outcomes, and
+//! marked.
 
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
@@ -77,6 +79,30 @@ struct Ranking {
     pairs: Vec<(usize, usize, u64, u64, f64, f64)>,
 }
 
+impl Ranking {
+    /// The group letters of algorithm `a` ("" if it is not ranked here).
+    fn letters_of(&self, a: usize) -> &str {
+        self.order
+            .iter()
+            .find(|r| r.algorithm == a)
+            .map_or("", |r| r.letters.as_str())
+    }
+}
+
+/// The environments where only `a` reached the goal and where only `b` did, over the
+/// (environment, trial) pairs both ran: the discordant pairs of McNemar's test.
+fn discordant(a: &Sample, b: &Sample) -> (u64, u64) {
+    let (mut only_a, mut only_b) = (0, 0);
+    for (key, ok_a) in &a.outcomes {
+        match (ok_a, b.outcomes.get(key)) {
+            (true, Some(false)) => only_a += 1,
+            (false, Some(true)) => only_b += 1,
+            _ => {}
+        }
+    }
+    (only_a, only_b)
+}
+
 /// The two-sided exact McNemar p-value of `b` and `c` discordant pairs: twice the lower
 /// binomial tail of min(b, c) in b + c fair trials, at most 1 (1 with no discordant
 /// pair).
@@ -93,7 +119,8 @@ pub fn mcnemar_exact(b: u64, c: u64) -> f64 {
         return 1.0;
     }
     let m = b.min(c);
-    // log P(X = k) for X ~ Bin(n, 1/2), summed from k = 0 to m in log space.
+    // P(X = k) for X ~ Bin(n, 1/2), each term from the last in log space (no factorial
+    // overflows), the terms summed as they are.
     let mut lp = -(n as f64) * std::f64::consts::LN_2;
     let mut tail = lp.exp();
     for k in 0..m {
@@ -217,10 +244,7 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
         if x == bx {
             continue;
         }
-        let noisy: Vec<usize> = (0..AXES.len())
-            .filter(|&k| e.cells.iter().any(|c| c.values()[k] > 0.0))
-            .collect();
-        let [k] = noisy[..] else {
+        let Some(k) = e.survey_axis() else {
             continue;
         };
         for (c, cell) in e.cells.iter().enumerate() {
@@ -278,8 +302,7 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
                         return sample(cond.experiment, cond.cell, a);
                     }
                     let named = e.cells[cond.cell].named();
-                    let set = named.iter().filter(|(_, v)| *v > 0.0).count();
-                    (registry::ignored_noise(a, &named).len() == set)
+                    (!registry::reads_any(a, &named))
                         .then(|| sample(bx, 0, a))
                         .flatten()
                         .map(|s| Sample { carried: true, ..s })
@@ -298,7 +321,7 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
          level of every noise experiment. Within a condition, algorithms are ranked by success rate (95 % Wilson \
          intervals); the groups are from {GROUP_TEST} (alpha = {ALPHA}): algorithms that share a letter are not \
          significantly different. An algorithm that cannot sense a condition's noise was not run under it: its \
-         noise-free runs are carried over (marked *), since they would repeat bit for bit.</p>",
+         noise-free runs are carried over (marked *): under it they would be the same runs with other seeds.</p>",
         algos.len(),
         conditions.len(),
         esc(baseline)
@@ -384,16 +407,15 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
             None => axes.push((k, vec![ci])),
         }
     }
+    for (_, list) in axes.iter_mut() {
+        list.sort_by(|a, b| conditions[*a].level.total_cmp(&conditions[*b].level));
+    }
     let base_order: Vec<usize> = rankings[0].order.iter().map(|r| r.algorithm).collect();
     let cell_text = |ci: usize, a: usize| -> String {
         match &samples[ci][a] {
             None => "-".into(),
             Some(s) => {
-                let l = rankings[ci]
-                    .order
-                    .iter()
-                    .find(|r| r.algorithm == a)
-                    .map_or("", |r| r.letters.as_str());
+                let l = rankings[ci].letters_of(a);
                 format!("{:.1} {l}{}", s.rate(), if s.carried { "*" } else { "" })
             }
         }
@@ -433,7 +455,7 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
             let _ = write!(
                 html,
                 "<tr><td style=\"text-align:left\">{}</td>",
-                algos[a].name
+                esc(algos[a].name)
             );
             for &(_, ci) in columns {
                 let _ = write!(html, "<td>{}</td>", esc(&cell_text(ci, a)));
@@ -459,9 +481,7 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
                             .iter()
                             .map(|&ci| samples[ci][a].as_ref().map(Sample::rate))
                             .collect(),
-                        faint: list
-                            .iter()
-                            .all(|&ci| samples[ci][a].as_ref().is_none_or(|s| s.carried)),
+                        faint: !registry::reads_any(algos[a], &[(AXES[*k], 1.0)]),
                     })
                     .collect(),
             }
@@ -555,11 +575,7 @@ pub(crate) fn pages(study: &Study, rows: &[Row], baseline: &str) -> SurveyPages 
         let worst = noisy
             .iter()
             .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)));
-        let letters = rankings[0]
-            .order
-            .iter()
-            .find(|r| r.algorithm == a)
-            .map_or(String::new(), |r| r.letters.clone());
+        let letters = rankings[0].letters_of(a).to_string();
         family.rows.push(vec![
             info.name.into(),
             info.category.into(),
@@ -634,16 +650,7 @@ fn rank(samples: &[Option<Sample>]) -> Ranking {
         for j in i + 1..present.len() {
             let (a, b) = (present[i], present[j]);
             let (sa, sb) = (samples[a].as_ref().unwrap(), samples[b].as_ref().unwrap());
-            let (mut only_a, mut only_b) = (0, 0);
-            for (key, ok_a) in &sa.outcomes {
-                if let Some(ok_b) = sb.outcomes.get(key) {
-                    match (ok_a, ok_b) {
-                        (true, false) => only_a += 1,
-                        (false, true) => only_b += 1,
-                        _ => {}
-                    }
-                }
-            }
+            let (only_a, only_b) = discordant(sa, sb);
             raw.push((i, j, a, b, only_a, only_b, mcnemar_exact(only_a, only_b)));
         }
     }
@@ -679,6 +686,7 @@ fn conclusions(
 ) -> Vec<String> {
     let name = |a: usize| algos[a].name;
     let rate = |ci: usize, a: usize| samples[ci][a].as_ref().map_or(f64::NAN, Sample::rate);
+    let carried = |ci: usize, a: usize| samples[ci][a].as_ref().is_some_and(|s| s.carried);
     let list = |names: &[String]| match names.len() {
         0 => String::new(),
         1 => names[0].clone(),
@@ -718,7 +726,16 @@ fn conclusions(
             None => "Without noise".to_string(),
             Some(k) => format!("Under {} = {}", AXES[k].replace('_', " "), cond.level),
         };
-        let mut sentence = format!("{where_}, {} is best ({:.1} %)", name(top), rate(ci, top));
+        let mut sentence = format!(
+            "{where_}, {} is best ({:.1} %{})",
+            name(top),
+            rate(ci, top),
+            if carried(ci, top) {
+                ", its noise-free runs: it cannot sense this noise"
+            } else {
+                ""
+            }
+        );
         if !level.is_empty() {
             let _ = write!(
                 sentence,
@@ -727,15 +744,18 @@ fn conclusions(
                 if level.len() == 1 { "is" } else { "are" }
             );
         }
-        if beaten.is_empty() {
-            let _ = write!(sentence, "; it beats none of the others significantly");
-        } else {
-            let _ = write!(
-                sentence,
-                "; it beats the other {} significantly (largest Holm-adjusted p {:.2e})",
-                beaten.len(),
-                beaten.iter().fold(0.0_f64, |m, p| m.max(*p))
-            );
+        match beaten.len() {
+            0 if r.order.len() > 1 => {
+                let _ = write!(sentence, "; it beats none of the others significantly");
+            }
+            0 => {}
+            n => {
+                let _ = write!(
+                    sentence,
+                    "; it beats the other {n} significantly (largest Holm-adjusted p {:.2e})",
+                    beaten.iter().fold(0.0_f64, |m, p| m.max(*p))
+                );
+            }
         }
         out.push(format!("{sentence} ({GROUP_TEST})."));
     }
@@ -743,51 +763,59 @@ fn conclusions(
     // who loses most; each change tested against the same algorithm's noise-free runs on
     // the same environments.
     let change = |ci: usize, a: usize| -> f64 {
-        let (Some(base), Some(noisy)) = (samples[0][a].as_ref(), samples[ci][a].as_ref()) else {
-            return f64::NAN;
-        };
-        let (mut lost, mut gained) = (0, 0);
-        for (key, ok) in &base.outcomes {
-            match (ok, noisy.outcomes.get(key)) {
-                (true, Some(false)) => lost += 1,
-                (false, Some(true)) => gained += 1,
-                _ => {}
+        match (samples[0][a].as_ref(), samples[ci][a].as_ref()) {
+            (Some(base), Some(noisy)) => {
+                let (lost, gained) = discordant(base, noisy);
+                mcnemar_exact(lost, gained)
             }
+            _ => f64::NAN,
         }
-        mcnemar_exact(lost, gained)
     };
     for (k, list_ci) in axes {
+        // The lists are sorted by level.
         let Some(&last) = list_ci.last() else {
             continue;
         };
         let sensing: Vec<usize> = (0..algos.len())
-            .filter(|&a| samples[last][a].as_ref().is_some_and(|s| !s.carried))
+            .filter(|&a| registry::reads_any(algos[a], &[(AXES[*k], 1.0)]))
+            .filter(|&a| samples[0][a].is_some() && samples[last][a].is_some())
             .collect();
+        let drop = |a: usize| rate(0, a) - rate(last, a);
         let best = sensing
             .iter()
             .copied()
             .max_by(|x, y| rate(last, *x).total_cmp(&rate(last, *y)).then(y.cmp(x)));
-        let worst = sensing.iter().copied().max_by(|x, y| {
-            (rate(0, *x) - rate(last, *x))
-                .total_cmp(&(rate(0, *y) - rate(last, *y)))
-                .then(y.cmp(x))
-        });
-        if let (Some(b), Some(w)) = (best, worst) {
-            out.push(format!(
-                "At the highest {} ({}), of the {} algorithms that sense it {} succeeds most often ({:.1} %, against {:.1} % without noise; change p = {:.2e}) and {} loses most ({:.1} % to {:.1} %; change p = {:.2e}) (each change: McNemar's exact test against the same algorithm's noise-free runs on the same environments, not corrected).",
-                AXES[*k].replace('_', " "),
-                conditions[last].level,
-                sensing.len(),
-                name(b),
-                rate(last, b),
-                rate(0, b),
-                change(last, b),
+        let worst = sensing
+            .iter()
+            .copied()
+            .max_by(|x, y| drop(*x).total_cmp(&drop(*y)).then(y.cmp(x)));
+        let (Some(b), Some(w)) = (best, worst) else {
+            continue;
+        };
+        let axis = AXES[*k].replace('_', " ");
+        let head = format!(
+            "At the highest {axis} ({}), of the {} algorithms that sense it {} succeeds most often ({:.1} %, against {:.1} % without noise; change p = {:.2e})",
+            conditions[last].level,
+            sensing.len(),
+            name(b),
+            rate(last, b),
+            rate(0, b),
+            change(last, b)
+        );
+        let tail = if drop(w) > 0.0 {
+            format!(
+                " and {} loses most ({:.1} % to {:.1} %; change p = {:.2e})",
                 name(w),
                 rate(0, w),
                 rate(last, w),
                 change(last, w)
-            ));
-        }
+            )
+        } else {
+            " and none of them succeeds less often than without noise".to_string()
+        };
+        out.push(format!(
+            "{head}{tail} (each change: McNemar's exact test against the same algorithm's noise-free runs on the same environments, not corrected)."
+        ));
     }
     out
 }

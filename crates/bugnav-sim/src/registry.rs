@@ -382,6 +382,24 @@ pub fn ignored_noise(algorithm: &AlgorithmInfo, levels: &[(&str, f64)]) -> Vec<&
         .collect()
 }
 
+/// Whether some setting of `levels` above 0 can reach `algorithm`: the opposite of every
+/// non-zero setting being in [`ignored_noise`] (false when none is above 0).
+///
+/// ```
+/// use bugnav_sim::registry::{find, reads_any};
+/// let drift = [("odometry_sigma", 0.1), ("false_positive", 0.0)];
+/// assert!(reads_any(find("bug2").unwrap(), &drift));
+/// assert!(!reads_any(find("pledge").unwrap(), &drift)); // Pledge keeps no position
+/// assert!(!reads_any(find("bug2").unwrap(), &[("odometry_sigma", 0.0)]));
+/// ```
+pub fn reads_any(algorithm: &AlgorithmInfo, levels: &[(&str, f64)]) -> bool {
+    levels
+        .iter()
+        .filter(|(_, level)| *level > 0.0)
+        .filter_map(|(key, _)| noise_setting(key))
+        .any(|s| algorithm.senses.contains(&s.input))
+}
+
 /// The registered behaviours that read `input`, by name.
 pub fn sensing(input: NoiseInput) -> Vec<&'static str> {
     ALGORITHMS

@@ -554,6 +554,29 @@ pub struct Experiment {
 }
 
 impl Experiment {
+    /// The one noise axis this experiment's levels lie on (an index into [`AXES`]), if
+    /// its cells set exactly one axis above 0 between them: such an experiment is a
+    /// robustness profile, a condition per level, in the survey pages of the report.
+    ///
+    /// ```
+    /// let study = bugnav_study::study::Study::from_toml(
+    ///     "name = \"s\"\n[[experiment]]\nname = \"e\"\nalgorithms = [\"alg1\"]\n\
+    ///      environments = { generated = 1 }\nnoise = { false_positive = [0.0, 0.01] }\n",
+    ///     "s.toml",
+    ///     std::path::Path::new("."),
+    /// ).unwrap();
+    /// assert_eq!(study.experiments[0].survey_axis(), Some(3)); // AXES[3] = "false_positive"
+    /// ```
+    pub fn survey_axis(&self) -> Option<usize> {
+        let noisy: Vec<usize> = (0..AXES.len())
+            .filter(|&k| self.cells.iter().any(|c| c.values()[k] > 0.0))
+            .collect();
+        match noisy[..] {
+            [k] => Some(k),
+            _ => None,
+        }
+    }
+
     /// Which noise level a cell stands for, as the `noise_axis` and `noise_level`
     /// columns of `runs.csv` say it: `("none", 0.0)` for a noise-free cell; the axis the
     /// experiment sweeps and the cell's level on it when it sweeps one; otherwise the
@@ -783,13 +806,43 @@ impl Study {
                             .join(", ")
                     )));
                 }
-                Some(e) if e.cells.len() != 1 || e.cells[0].values().iter().any(|v| *v != 0.0) => {
+                Some(e) if e.cells.len() != 1 => {
                     return Err(err(format!(
                         "report.baseline: experiment '{name}' must have one cell without noise (it has {} cells)",
                         e.cells.len()
                     )));
                 }
-                Some(_) => {}
+                Some(e) if e.cells[0].values().iter().any(|v| *v != 0.0) => {
+                    return Err(err(format!(
+                        "report.baseline: experiment '{name}' must have no noise (its one cell has some)"
+                    )));
+                }
+                Some(base) => {
+                    // The survey pairs episodes by environment and carries noise-free runs
+                    // over: its conditions need the baseline's maps, trials and sensors.
+                    for e in experiments.iter().filter(|e| e.survey_axis().is_some()) {
+                        let other = if e.environments != base.environments {
+                            Some("environments")
+                        } else if e.trials != base.trials {
+                            Some("trials")
+                        } else if e.algorithms.iter().zip(&e.sensors).any(|(a, s)| {
+                            base.algorithms
+                                .iter()
+                                .zip(&base.sensors)
+                                .any(|(b, t)| a.name == b.name && s != t)
+                        }) {
+                            Some("sensors")
+                        } else {
+                            None
+                        };
+                        if let Some(what) = other {
+                            return Err(err(format!(
+                                "report.baseline: experiment '{}' has other {what} than '{name}' (the survey pages compare them environment by environment)",
+                                e.name
+                            )));
+                        }
+                    }
+                }
             }
         }
         let relative_folders = file.experiments.iter().any(|e| {
@@ -922,6 +975,10 @@ fn resolve_experiment(
         ));
     }
     let cells = experiment_cells(e, key)?;
+    let asked = match &e.sensor {
+        None => None,
+        Some(s) => Some(SensorConfig::parse(s).map_err(|err| format!("{key}.sensor: {err}"))?),
+    };
     let mut algorithms = Vec::new();
     if e.algorithms.iter().any(|n| n == ALL_ALGORITHMS) {
         if e.algorithms.len() != 1 {
@@ -929,7 +986,13 @@ fn resolve_experiment(
                 "{key}.algorithms: \"{ALL_ALGORITHMS}\" stands for every behaviour and must be alone in the list"
             ));
         }
-        algorithms = reading_any(&cells);
+        algorithms = reading_any(&cells, asked);
+        if algorithms.is_empty() {
+            return Err(format!(
+                "{key}.algorithms: \"{ALL_ALGORITHMS}\" is empty here: no behaviour reads this noise{}",
+                asked.map_or(String::new(), |s| format!(" on the sensor '{s}'"))
+            ));
+        }
     }
     for name in e.algorithms.iter().filter(|n| *n != ALL_ALGORITHMS) {
         let a = registry::find(name).map_err(|err| format!("{key}.algorithms: {err}"))?;
@@ -938,10 +1001,6 @@ fn resolve_experiment(
         }
         algorithms.push(a);
     }
-    let asked = match &e.sensor {
-        None => None,
-        Some(s) => Some(SensorConfig::parse(s).map_err(|err| format!("{key}.sensor: {err}"))?),
-    };
     let mut sensors = Vec::new();
     for a in &algorithms {
         sensors.push(registry::sensor_for(a, asked).map_err(|err| format!("{key}.sensor: {err}"))?);
@@ -987,19 +1046,17 @@ fn resolve_experiment(
 pub const ALL_ALGORITHMS: &str = "all";
 
 /// The built-in behaviours, in registry order, that some non-zero level of `cells` can
-/// reach; all of them when no cell has noise. One that reads none of the levels would
-/// run its noise-free episodes again, bit for bit (docs/as-run.md section 4.2).
-fn reading_any(cells: &[NoiseLevels]) -> Vec<&'static AlgorithmInfo> {
-    let set = |c: &NoiseLevels| c.named().iter().filter(|(_, v)| *v > 0.0).count();
-    let noisy = cells.iter().any(|c| set(c) > 0);
+/// reach (all of them when no cell has noise) and that can run on `sensor` if one is
+/// asked for. One that reads none of the levels would run its noise-free episodes again,
+/// with other seeds only (docs/as-run.md section 4.2).
+fn reading_any(cells: &[NoiseLevels], sensor: Option<SensorConfig>) -> Vec<&'static AlgorithmInfo> {
+    let noisy = cells
+        .iter()
+        .any(|c| c.named().iter().any(|(_, v)| *v > 0.0));
     registry::ALGORITHMS
         .iter()
-        .filter(|a| {
-            !noisy
-                || cells
-                    .iter()
-                    .any(|c| registry::ignored_noise(a, &c.named()).len() < set(c))
-        })
+        .filter(|a| !noisy || cells.iter().any(|c| registry::reads_any(a, &c.named())))
+        .filter(|a| registry::sensor_for(a, sensor).is_ok())
         .collect()
 }
 

@@ -181,6 +181,49 @@ fn all_algorithms_are_those_that_read_the_experiments_noise() {
     // One cell that some algorithm reads is enough.
     let mixed = one("combinations = [{ odometry_sigma = 0.1 }, { range_sigma = 0.1 }]");
     assert_eq!(mixed, every);
+    // With a sensor: those that can run on it.
+    let ring = one("sensor = \"omni\"");
+    assert_eq!(ring.len(), every.len() - 2);
+    assert!(!ring.contains(&"wedgebug") && !ring.contains(&"tangentbug-look"));
+    let wedge = one("sensor = \"wedge\"");
+    for absent in ["tangentbug", "insertbug", "visbug21", "randombug"] {
+        assert!(!wedge.contains(&absent), "{absent}");
+    }
+    assert_eq!(wedge.len(), every.len() - 4);
+}
+
+#[test]
+fn a_survey_baseline_needs_the_same_maps_trials_and_sensors_in_its_conditions() {
+    let base = "name = \"s\"\n[report]\nbaseline = \"p\"\n\
+        [[experiment]]\nname = \"p\"\nalgorithms = [\"com\", \"bug2\"]\nenvironments = { generated = 3 }\n\
+        [[experiment]]\nname = \"n\"\nalgorithms = [\"com\", \"bug2\"]\nenvironments = { generated = 3 }\n\
+        noise = { range_sigma = [0.1] }\n";
+    assert!(study(base).is_ok());
+    for (change, what) in [
+        (
+            base.replacen("generated = 3 }\nnoise", "generated = 4 }\nnoise", 1),
+            "environments",
+        ),
+        (base.replace("noise = {", "trials = 2\nnoise = {"), "trials"),
+        (
+            base.replace("noise = {", "sensor = \"omni\"\nnoise = {"),
+            "sensors",
+        ),
+    ] {
+        let e = study(&change).unwrap_err();
+        assert!(
+            e.contains(&format!(
+                "report.baseline: experiment 'n' has other {what} than 'p'"
+            )),
+            "{what}: {e}"
+        );
+    }
+    // An experiment that mixes two noises is no survey condition: not checked.
+    let mixed = base.replace(
+        "generated = 3 }\nnoise = { range_sigma = [0.1] }",
+        "generated = 4 }\nnoise = { range_sigma = [0.1], odometry_sigma = [0.1] }",
+    );
+    assert!(study(&mixed).is_ok(), "{:?}", study(&mixed).err());
 }
 
 #[test]

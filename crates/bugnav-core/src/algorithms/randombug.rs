@@ -24,11 +24,11 @@
 
 use super::common::stream_seeds;
 use super::primitives::{hit_distance, wall_ahead};
-use super::range::{LiveRing, Reading, Ring, bearing_to, ring_free_range, steer};
+use super::range::{LiveRing, Reading, Ring, bearing_to, corridor_reaches, ring_free_range, steer};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
-use crate::sensors::{BODY_RADIUS, MAX_RANGE, Side};
+use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// Points drawn per decision.
@@ -134,9 +134,7 @@ impl RandomBug {
             let p = x + Vec2::from_angle(angle) * rho;
             // Only a point nearer than the best so far needs its corridor searched.
             let d = (target - p).norm();
-            if d < best
-                && ring_free_range(ring, angle).unwrap_or(0.0) + BODY_RADIUS >= rho + CLEARANCE
-            {
+            if d < best && corridor_reaches(ring, angle, rho + CLEARANCE) {
                 best = d;
                 chosen = Some(p);
             }

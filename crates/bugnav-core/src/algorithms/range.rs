@@ -289,6 +289,28 @@ fn corridor_ray(
     Some((r < below && within_asin(off, (CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0))).then_some(r))
 }
 
+/// Whether the corridor towards `bearing` is seen free for `need` metres from the
+/// robot's centre: `ring_free_range(ring, bearing).unwrap_or(0.0) + BODY_RADIUS >= need`,
+/// the same answer bit for bit, with the whole search skipped where
+/// [`ring_free_bound`] already falls short (rounding keeps `free <= bound` through the
+/// sum). VisBug-21's shortcuts and RandomBug's samples ask it of many points a tick.
+///
+/// ```
+/// use bugnav_core::{Observation, sensors::Range};
+/// use bugnav_core::algorithms::range::{LiveRing, corridor_reaches};
+/// let mut ring = [Range::OutOfRange; 120];
+/// ring[0] = Range::Hit(0.7);
+/// let obs = Observation { ring: &ring, ..Observation::empty() };
+/// assert!(corridor_reaches(&LiveRing::of(&obs), 0.0, 0.7));
+/// assert!(!corridor_reaches(&LiveRing::of(&obs), 0.0, 1.0));
+/// ```
+pub fn corridor_reaches(ring: &impl Ring, bearing: f64, need: f64) -> bool {
+    if ring_free_bound(ring, bearing) + BODY_RADIUS < need {
+        return false;
+    }
+    ring_free_range(ring, bearing).unwrap_or(0.0) + BODY_RADIUS >= need
+}
+
 /// An upper bound of `ring_free_range(ring, bearing).unwrap_or(0.0)` from the two rays
 /// either side of the bearing alone, bit for bit: the free range is the least reading
 /// among the rays in the corridor, so any one of them bounds it, and an unseen one this
@@ -319,7 +341,8 @@ pub fn ring_free_bound(ring: &impl Ring, bearing: f64) -> f64 {
     }
     let step = core::f64::consts::TAU / n as f64;
     let unseen_within = CORRIDOR_AT_MAX_RANGE + step;
-    let nearest = (wrap_angle(bearing - base) / step) as i64;
+    // The rays either side of the bearing (the window below covers them either way).
+    let nearest = libm::floor(wrap_angle(bearing - base) / step) as i64;
     let mut bound = MAX_RANGE;
     for k in [nearest, nearest + 1] {
         match corridor_ray(

@@ -22,7 +22,7 @@
 //! steps for the point P closest to T that lies within the sensor's reach, is closer to
 //! T than H by 0.1 m, and can be reached by a corridor as wide as the robot, free to the
 //! hit distance beyond P
-//! ([`ring_free_range`]); the robot leaves and drives straight to P, then goes on along
+//! ([`ring_free_range`](super::range::ring_free_range)); the robot leaves and drives straight to P, then goes on along
 //! the M-line as Bug2 does. (2) On the M-line, the view showing the line blocked ahead
 //! is the coming hit point: the robot drives on to it. The book's "main semiplane"
 //! condition is left out (the closer-than-H rule alone keeps the targets on Bug2's
@@ -34,9 +34,7 @@
 
 use super::common::stream_seeds;
 use super::primitives::{M_LINE_EPSILON, MLineCrossing, StoredPoint, hit_distance, wall_ahead};
-use super::range::{
-    LiveRing, bearing_to, driving, free_towards_target, ring_free_bound, ring_free_range, steer,
-};
+use super::range::{LiveRing, bearing_to, corridor_reaches, driving, free_towards_target, steer};
 use super::tangentbug::LEAVE_ROOM;
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -153,19 +151,10 @@ fn dist_ok(x: Vec2, p: Vec2, reach: f64) -> bool {
     (MIN_SHORTCUT..=reach).contains(&d)
 }
 
-/// The corridor from `x` to `p` is seen free, and for `beyond` metres past `p`. The two
-/// rays beside the bearing bound the free range from above: where that bound already
-/// falls short, the whole corridor is not searched (the answer is the same, bit for bit,
-/// since rounding keeps `free <= bound` through the sum).
+/// The corridor from `x` to `p` is seen free, and for `beyond` metres past `p`.
 fn corridor_free(ring: &LiveRing, x: Vec2, p: Vec2, beyond: f64) -> bool {
     let to_p = p - x;
-    let bearing = libm::atan2(to_p.y, to_p.x);
-    let need = to_p.norm() + beyond;
-    if ring_free_bound(ring, bearing) + BODY_RADIUS < need {
-        return false;
-    }
-    let free = ring_free_range(ring, bearing).unwrap_or(0.0);
-    free + BODY_RADIUS >= need
+    corridor_reaches(ring, libm::atan2(to_p.y, to_p.x), to_p.norm() + beyond)
 }
 
 impl Controller for VisBug21 {
