@@ -29,8 +29,8 @@ use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
-    HitPoint, MLine, Phase, RecognitionFailures, Reversal, away_from, start_as_hit_point,
-    stream_seeds, turn_towards, wall_nearer,
+    HitPoint, LeaveBearing, MLine, Phase, RecognitionFailures, Reversal, away_from,
+    start_as_hit_point, stream_seeds, turn_towards, wall_nearer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -60,7 +60,7 @@ pub struct Alg1 {
     reversal: Reversal,
     m_line: MLine,
     hit: HitPoint,
-    last_bearing: f64,
+    last_bearing: LeaveBearing,
     events: Events,
 }
 
@@ -81,7 +81,7 @@ impl Alg1 {
             reversal: Reversal::new(failures, recognition),
             m_line: MLine::new(Vec2::new(1.0, 0.0)),
             hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
-            last_bearing: 0.0,
+            last_bearing: LeaveBearing::NONE,
             events: Events::NONE,
         }
     }
@@ -128,7 +128,7 @@ impl Controller for Alg1 {
                     && obs.target.range < self.hit.range
                     && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
                 {
-                    self.last_bearing = obs.target.bearing;
+                    self.last_bearing = LeaveBearing::of(obs.target.bearing);
                     self.follower.restart();
                     self.reversal.remember(self.hit.position);
                     self.events.leave = true;
@@ -152,7 +152,7 @@ impl Controller for Alg1 {
         }
         let side = self.reversal.side();
         match self.phase.state {
-            State::RotateToGoal => turn_towards(&p, self.last_bearing),
+            State::RotateToGoal => turn_towards(&p, self.last_bearing.bearing()),
             State::Forward => Twist::new(p.forward_speed, 0.0),
             State::WallFollowing => self.follower.follow(side, obs),
             State::Rotate180 | State::TurnComp => self.reversal.turn(&p),

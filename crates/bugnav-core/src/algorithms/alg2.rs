@@ -25,8 +25,8 @@ use super::BEARING_TOLERANCE;
 use super::com::{HIT_MARGIN, LEAVE_MARGIN};
 pub use super::common::ReversingState as State;
 use super::common::{
-    CornerTurn, HitPoint, Phase, RecognitionFailures, Reversal, away_from, start_as_hit_point,
-    stream_seeds, wall_nearer,
+    CornerTurn, HitPoint, LeaveBearing, Phase, RecognitionFailures, Reversal, away_from,
+    start_as_hit_point, stream_seeds, wall_nearer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -50,7 +50,7 @@ pub struct Alg2 {
     ransac: Pcg32,
     reversal: Reversal,
     hit: HitPoint,
-    last_bearing: f64,
+    last_bearing: LeaveBearing,
     first_rotation: bool,
     events: Events,
 }
@@ -71,7 +71,7 @@ impl Alg2 {
             ransac: Pcg32::new(ransac),
             reversal: Reversal::new(failures, recognition),
             hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
-            last_bearing: 0.0,
+            last_bearing: LeaveBearing::NONE,
             first_rotation: true,
             events: Events::NONE,
         }
@@ -139,7 +139,7 @@ impl Controller for Alg2 {
                     && obs.target.range < self.hit.range
                     && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
                 {
-                    self.last_bearing = obs.target.bearing;
+                    self.last_bearing = LeaveBearing::of(obs.target.bearing);
                     self.follower.restart();
                     self.reversal.remember(self.hit.position);
                     self.events.leave = true;
@@ -157,8 +157,13 @@ impl Controller for Alg2 {
         match self.phase.state {
             State::RotateToGoal => {
                 let elapsed = self.phase.elapsed(obs.tick);
-                self.corner()
-                    .twist(&p, side, self.first_rotation, self.last_bearing, elapsed)
+                self.corner().twist(
+                    &p,
+                    side,
+                    self.first_rotation,
+                    self.last_bearing.bearing(),
+                    elapsed,
+                )
             }
             State::Forward => Twist::new(p.forward_speed, 0.0),
             State::WallFollowing => self.follower.follow(side, obs),

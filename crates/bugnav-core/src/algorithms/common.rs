@@ -138,8 +138,9 @@ pub const HIT_POINT_CAPACITY: usize = 16;
 ///
 /// When full, a new hit point overwrites the oldest one (a ring buffer): loops are
 /// detected against the most recent obstacles, and memory stays bounded on a
-/// microcontroller. Repeated points are stored once. 16 distinct points cover every run
-/// of the paper's study many times over.
+/// microcontroller. Repeated points are stored once. 16 distinct points cover all but a
+/// few runs of the paper's study: 136 of its 10 025 episodes store 5 or more, 9 fill all
+/// 16 (and some of those overwrite), so a smaller capacity would change its results.
 ///
 /// ```
 /// use bugnav_core::{Vec2, algorithms::common::HitPointList};
@@ -292,6 +293,42 @@ pub fn turn_towards(p: &WallFollowerParams, last_bearing: f64) -> Twist {
     )
 }
 
+/// The sign of the target's bearing when leaving: all that [`turn_towards`] and
+/// [`CornerTurn::twist`] read of the bearing (which side it was on, or neither, for zero
+/// or NaN), in one byte where the bearing takes eight. The bugs over the state budget
+/// keep this; [`LeaveBearing::bearing`] gives those functions a bearing of that sign.
+///
+/// ```
+/// use bugnav_core::algorithms::common::LeaveBearing;
+/// assert_eq!(LeaveBearing::of(0.3).bearing(), 1.0);
+/// assert_eq!(LeaveBearing::of(-2.0).bearing(), -1.0);
+/// assert_eq!(LeaveBearing::of(-0.0).bearing(), 0.0);
+/// assert_eq!(LeaveBearing::NONE.bearing(), 0.0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LeaveBearing(i8);
+
+impl LeaveBearing {
+    /// Neither side: the bearing of 0 that a bug assumes before its first leave.
+    pub const NONE: LeaveBearing = LeaveBearing(0);
+
+    /// The sign of `bearing`.
+    pub fn of(bearing: f64) -> Self {
+        LeaveBearing(if bearing > 0.0 {
+            1
+        } else if bearing < 0.0 {
+            -1
+        } else {
+            0
+        })
+    }
+
+    /// A bearing of this sign (1, -1 or 0), rad.
+    pub fn bearing(self) -> f64 {
+        f64::from(self.0)
+    }
+}
+
 /// How false negatives are drawn (docs/as-run.md section 4): the authors' committed code
 /// changed between the experiments, and the paper's FN data cannot tell which ran.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -332,34 +369,47 @@ impl Default for RecognitionFailures {
 }
 
 /// Recognition of stored hit points, with failures drawn from the bug's own stream.
+///
+/// The failure rates are kept as their two probabilities and the model side by side
+/// rather than as a [`RecognitionFailures`], whose padding would hold nothing: the model
+/// and the segment's flag share one word.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recognition {
-    failures: RecognitionFailures,
+    /// [`RecognitionFailures::false_positive`].
+    false_positive: f64,
+    /// [`RecognitionFailures::false_negative`].
+    false_negative: f64,
     rng: Pcg32,
-    /// The false-negative draw held for the current segment.
-    u_fn: f64,
+    /// [`RecognitionFailures::model`].
+    model: FalseNegativeModel,
+    /// Whether the false-negative draw held for the current segment lets a true match be
+    /// recognised (`u_fn > false_negative`): that comparison is all that is read of the
+    /// draw, and the probability is fixed, so a flag holds it (7 bytes fewer).
+    segment_recognises: bool,
 }
 
 impl Recognition {
     /// Recognition with these failure rates, drawing from a stream seeded by `seed`.
     pub fn new(failures: RecognitionFailures, seed: u64) -> Self {
         Recognition {
-            failures,
+            false_positive: failures.false_positive,
+            false_negative: failures.false_negative,
             rng: Pcg32::new(seed),
-            u_fn: 1.0,
+            model: failures.model,
+            segment_recognises: 1.0 > failures.false_negative, // no segment yet: a draw of 1
         }
     }
 
     /// At a hit: does the robot believe it is at a stored hit point? `matches` is the
     /// truth (the hit point matches a stored one).
     pub fn at_hit(&mut self, matches: bool) -> bool {
-        let f = self.failures;
-        match f.model {
+        match self.model {
             FalseNegativeModel::PerSegment => {
                 let u_fp = self.rng.next_f64();
                 let u_fn = self.rng.next_f64();
-                let recognised = (matches && u_fn > f.false_negative) || u_fp < f.false_positive;
-                self.u_fn = self.rng.next_f64(); // held for the segment that starts here
+                let recognised =
+                    (matches && u_fn > self.false_negative) || u_fp < self.false_positive;
+                self.hold_segment_draw(); // for the segment that starts here
                 recognised
             }
             FalseNegativeModel::PerTick => matches,
@@ -380,21 +430,25 @@ impl Recognition {
     /// assert!(!r.while_following(true)); // this segment's draw (below 0.999999) misses
     /// ```
     pub fn start_segment(&mut self) {
-        match self.failures.model {
-            FalseNegativeModel::PerSegment => self.u_fn = self.rng.next_f64(),
+        match self.model {
+            FalseNegativeModel::PerSegment => self.hold_segment_draw(),
             FalseNegativeModel::PerTick => {}
         }
     }
 
+    /// Draws the false-negative draw the segment holds.
+    fn hold_segment_draw(&mut self) {
+        self.segment_recognises = self.rng.next_f64() > self.false_negative;
+    }
+
     /// During a wall-following tick: the same question, for the current position.
     pub fn while_following(&mut self, matches: bool) -> bool {
-        let f = self.failures;
         let u_fp = self.rng.next_f64();
-        let u_fn = match f.model {
-            FalseNegativeModel::PerSegment => self.u_fn,
-            FalseNegativeModel::PerTick => self.rng.next_f64(),
+        let recognises = match self.model {
+            FalseNegativeModel::PerSegment => self.segment_recognises,
+            FalseNegativeModel::PerTick => self.rng.next_f64() > self.false_negative,
         };
-        (matches && u_fn > f.false_negative) || u_fp < f.false_positive
+        (matches && recognises) || u_fp < self.false_positive
     }
 }
 

@@ -38,8 +38,8 @@ use super::BEARING_TOLERANCE;
 use super::alg1::LEAVE_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
-    HitPoint, Phase, Recognition, RecognitionFailures, away_from, start_as_hit_point, stream_seeds,
-    turn_towards,
+    HitPoint, LeaveBearing, Phase, Recognition, RecognitionFailures, away_from, start_as_hit_point,
+    stream_seeds, turn_towards,
 };
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, Turnaround, arming_latch};
 use super::primitives::{hit_distance, wall_ahead};
@@ -56,8 +56,9 @@ pub const REV_CAPACITY: usize = 8;
 /// used, and the index of the current hit point.
 ///
 /// Each stored point is a [`StoredPoint`](super::primitives::StoredPoint) (a point and its
-/// arming latch) with a side, kept in three arrays rather than as pairs: padded, the
-/// pairs take 256 bytes for what the arrays hold in 144.
+/// arming latch) with a side, kept as an array of points and two bytes of flags (bit `k`
+/// for point `k`) rather than as pairs: padded, the pairs take 256 bytes for what these
+/// hold in 136.
 ///
 /// ```
 /// use bugnav_core::{Side, Vec2, algorithms::rev1::RevMemory};
@@ -70,26 +71,26 @@ pub const REV_CAPACITY: usize = 8;
 #[derive(Clone, Debug, PartialEq)]
 pub struct RevMemory {
     points: [Vec2; REV_CAPACITY],
-    /// The arming latch of each point ([`arming_latch`]).
-    armed: [bool; REV_CAPACITY],
-    /// The side chosen at each point.
-    sides: [Side; REV_CAPACITY],
+    /// The arming latch of each point ([`arming_latch`]), bit `k` for point `k`.
+    armed: u8,
+    /// The side chosen at each point, bit `k` for point `k`: set for the right.
+    right: u8,
     len: u8,
     next: u8,
     current: u8,
     last_side: Side,
 }
 
-// The indices are bytes.
-const _: () = assert!(REV_CAPACITY <= u8::MAX as usize);
+// The flags of the points are the bits of a byte.
+const _: () = assert!(REV_CAPACITY <= u8::BITS as usize);
 
 impl RevMemory {
     /// Nothing stored; the first hit point gets the opposite of `last_side`.
     pub fn new(last_side: Side) -> Self {
         RevMemory {
             points: [Vec2::ZERO; REV_CAPACITY],
-            armed: [false; REV_CAPACITY],
-            sides: [Side::Left; REV_CAPACITY],
+            armed: 0,
+            right: 0,
             len: 0,
             next: 0,
             current: 0,
@@ -112,6 +113,32 @@ impl RevMemory {
         self.last_side
     }
 
+    /// The side stored at point `k`.
+    fn side_at(&self, k: usize) -> Side {
+        if self.right & (1 << k) != 0 {
+            Side::Right
+        } else {
+            Side::Left
+        }
+    }
+
+    /// Stores `side` at point `k`.
+    fn set_side(&mut self, k: usize, side: Side) {
+        match side {
+            Side::Right => self.right |= 1 << k,
+            Side::Left => self.right &= !(1 << k),
+        }
+    }
+
+    /// Sets or clears the arming latch of point `k`.
+    fn set_armed(&mut self, k: usize, armed: bool) {
+        if armed {
+            self.armed |= 1 << k;
+        } else {
+            self.armed &= !(1 << k);
+        }
+    }
+
     /// A hit at `x`: a revisit of a stored hit point (within the match radius) takes
     /// the opposite of its stored side and stores that; a new one takes the opposite of
     /// the last side and is appended. Returns the side to follow.
@@ -129,9 +156,9 @@ impl RevMemory {
         let believed = recognise(stored.is_some());
         let side = match (stored, believed) {
             (Some(k), true) => {
-                let side = self.sides[k].flipped();
-                self.armed[k] = false;
-                self.sides[k] = side;
+                let side = self.side_at(k).flipped();
+                self.set_armed(k, false);
+                self.set_side(k, side);
                 self.current = k as u8;
                 side
             }
@@ -143,8 +170,8 @@ impl RevMemory {
                 };
                 let next = usize::from(self.next);
                 self.points[next] = x;
-                self.armed[next] = false;
-                self.sides[next] = side;
+                self.set_armed(next, false);
+                self.set_side(next, side);
                 self.current = self.next;
                 self.next = ((next + 1) % REV_CAPACITY) as u8;
                 self.len = (self.len() + 1).min(REV_CAPACITY) as u8;
@@ -160,7 +187,10 @@ impl RevMemory {
     pub fn while_following(&mut self, x: Vec2) -> (bool, bool) {
         let (mut other, mut current) = (false, false);
         for k in 0..self.len() {
-            if arming_latch(self.points[k], &mut self.armed[k], x) {
+            let mut armed = self.armed & (1 << k) != 0;
+            let met = arming_latch(self.points[k], &mut armed, x);
+            self.set_armed(k, armed);
+            if met {
                 if k == usize::from(self.current) {
                     current = true;
                 } else {
@@ -176,7 +206,7 @@ impl RevMemory {
     pub fn reverse(&mut self) -> Side {
         let side = self.last_side.flipped();
         if self.len > 0 {
-            self.sides[usize::from(self.current)] = side;
+            self.set_side(usize::from(self.current), side);
         }
         self.last_side = side;
         side
@@ -189,8 +219,9 @@ impl RevMemory {
 pub struct RevCore {
     /// The (hit point, side) list.
     pub memory: RevMemory,
-    /// The turn in progress.
-    pub turn: Turnaround,
+    /// The heading at which the turn in progress began (its side is the memory's, which
+    /// the reversal has just flipped: kept once, see [`RevCore::turn`]).
+    turn_heading: f64,
     /// A reversal has happened in this obstacle segment.
     pub reversed: bool,
     /// The target was concluded unreachable.
@@ -208,7 +239,7 @@ impl RevCore {
     pub fn new(first_side: Side, failures: RecognitionFailures, recognition_seed: u64) -> Self {
         RevCore {
             memory: RevMemory::new(first_side.flipped()),
-            turn: Turnaround::start(first_side.flipped(), 0.0),
+            turn_heading: 0.0,
             reversed: false,
             unreachable: false,
             recognition: Recognition::new(failures, recognition_seed),
@@ -240,10 +271,16 @@ impl RevCore {
         if start {
             self.reversed = true;
             self.returns_left = if current { 1 } else { 2 };
-            self.turn = Turnaround::start(self.memory.side(), heading);
+            self.turn_heading = heading;
             self.memory.reverse();
         }
         start
+    }
+
+    /// The turn in progress: from the side followed before the reversal, at the heading
+    /// where it began.
+    pub fn turn(&self) -> Turnaround {
+        Turnaround::start(self.memory.side().flipped(), self.turn_heading)
     }
 }
 
@@ -266,11 +303,11 @@ pub struct Rev1 {
     core: RevCore,
     m_line: MLineCrossing,
     hit: HitPoint,
-    /// Whether it has left an obstacle yet, and where it last left (a flag and a point
-    /// rather than an `Option`: 8 bytes fewer).
-    has_left: bool,
+    /// Where it last left an obstacle, NaN before its first leave: a NaN point is within
+    /// no distance of the robot, exactly as no leave point is, and saves an `Option`'s 8
+    /// bytes and a flag's 8.
     leave_point: Vec2,
-    last_bearing: f64,
+    last_bearing: LeaveBearing,
     events: Events,
 }
 
@@ -291,9 +328,8 @@ impl Rev1 {
             core: RevCore::new(first_side, failures, recognition),
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
             hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
-            has_left: false,
-            leave_point: Vec2::ZERO,
-            last_bearing: 0.0,
+            leave_point: Vec2::new(f64::NAN, f64::NAN),
+            last_bearing: LeaveBearing::NONE,
             events: Events::NONE,
         }
     }
@@ -327,8 +363,8 @@ impl Controller for Rev1 {
             }
             State::Forward => {
                 if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
-                    let blocked =
-                        self.has_left && (obs.position - self.leave_point).norm() < MATCH_RADIUS;
+                    // False before the first leave (a NaN distance).
+                    let blocked = (obs.position - self.leave_point).norm() < MATCH_RADIUS;
                     if !blocked {
                         self.hit = HitPoint {
                             position: obs.position,
@@ -347,8 +383,7 @@ impl Controller for Rev1 {
                     && obs.target.range < self.hit.range
                     && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
                 {
-                    self.last_bearing = obs.target.bearing;
-                    self.has_left = true;
+                    self.last_bearing = LeaveBearing::of(obs.target.bearing);
                     self.leave_point = obs.position;
                     self.follower.restart();
                     self.events.leave = true;
@@ -363,7 +398,7 @@ impl Controller for Rev1 {
                 }
             }
             State::Rotate180 => {
-                if self.core.turn.complete(obs.heading) {
+                if self.core.turn().complete(obs.heading) {
                     self.phase.enter(State::TurnComp, obs.tick);
                 }
             }
@@ -374,10 +409,10 @@ impl Controller for Rev1 {
         }
         let side = self.core.memory.side();
         match self.phase.state {
-            State::RotateToGoal => turn_towards(&p, self.last_bearing),
+            State::RotateToGoal => turn_towards(&p, self.last_bearing.bearing()),
             State::Forward => Twist::new(p.forward_speed, 0.0),
             State::WallFollowing => self.follower.follow(side, obs),
-            State::Rotate180 | State::TurnComp => self.core.turn.twist(&p),
+            State::Rotate180 | State::TurnComp => self.core.turn().twist(&p),
         }
     }
 

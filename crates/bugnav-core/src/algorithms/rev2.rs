@@ -34,7 +34,8 @@ use super::BEARING_TOLERANCE;
 use super::com::LEAVE_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
-    CornerTurn, HitPoint, Phase, RecognitionFailures, away_from, start_as_hit_point, stream_seeds,
+    CornerTurn, HitPoint, LeaveBearing, Phase, RecognitionFailures, away_from, start_as_hit_point,
+    stream_seeds,
 };
 use super::primitives::free_range;
 use super::primitives::{hit_distance, wall_ahead};
@@ -71,7 +72,7 @@ pub struct Rev2 {
     ransac: Pcg32,
     core: RevCore,
     hit: HitPoint,
-    last_bearing: f64,
+    last_bearing: LeaveBearing,
     first_rotation: bool,
     events: Events,
 }
@@ -92,7 +93,7 @@ impl Rev2 {
             ransac: Pcg32::new(ransac),
             core: RevCore::new(first_side, failures, recognition),
             hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
-            last_bearing: 0.0,
+            last_bearing: LeaveBearing::NONE,
             first_rotation: true,
             events: Events::NONE,
         }
@@ -150,7 +151,7 @@ impl Controller for Rev2 {
                     && obs.target.range < self.hit.range
                     && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
                 {
-                    self.last_bearing = obs.target.bearing;
+                    self.last_bearing = LeaveBearing::of(obs.target.bearing);
                     self.follower.restart();
                     self.events.leave = true;
                     self.phase.enter(State::RotateToGoal, obs.tick);
@@ -164,7 +165,7 @@ impl Controller for Rev2 {
                 }
             }
             State::Rotate180 => {
-                if self.core.turn.complete(obs.heading) {
+                if self.core.turn().complete(obs.heading) {
                     self.phase.enter(State::TurnComp, obs.tick);
                 }
             }
@@ -174,12 +175,17 @@ impl Controller for Rev2 {
         match self.phase.state {
             State::RotateToGoal => {
                 let elapsed = self.phase.elapsed(obs.tick);
-                self.corner()
-                    .twist(&p, side, self.first_rotation, self.last_bearing, elapsed)
+                self.corner().twist(
+                    &p,
+                    side,
+                    self.first_rotation,
+                    self.last_bearing.bearing(),
+                    elapsed,
+                )
             }
             State::Forward => Twist::new(p.forward_speed, 0.0),
             State::WallFollowing => self.follower.follow(side, obs),
-            State::Rotate180 | State::TurnComp => self.core.turn.twist(&p),
+            State::Rotate180 | State::TurnComp => self.core.turn().twist(&p),
         }
     }
 

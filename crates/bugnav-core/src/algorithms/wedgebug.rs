@@ -60,13 +60,32 @@ pub const H_STALL_DECISIONS: f64 = 2.0;
 /// Clearance of the point steered to beside a node, m.
 pub const CLEARANCE: f64 = 0.5;
 
+/// What a decision has seen so far: the decision scan, and how far the robot has turned
+/// since it began. It lives only in the states that look ([`State::FaceTarget`],
+/// [`State::Scanning`]), and the boundary being followed only in
+/// [`State::BoundaryFollowing`]: neither is kept beside the other (40 bytes fewer).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Look {
+    /// The wedges merged so far.
+    pub scan: DecisionScan,
+    /// Turned since the decision began, rad (absolute).
+    turned: f64,
+    /// The heading of the last tick, rad.
+    last_heading: f64,
+}
+
 /// The states.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum State {
     /// Turning in place to face the target (WedgeBug, before its first wedge).
-    FaceTarget,
+    FaceTarget {
+        /// The decision begun here.
+        look: Look,
+    },
     /// Turning in place by `remaining` rad (sign: direction), merging each wedge.
     Scanning {
+        /// The decision being looked for.
+        look: Look,
         /// Turn still to make, rad (anticlockwise positive).
         remaining: f64,
     },
@@ -82,7 +101,10 @@ pub enum State {
     /// Trapped: at T until the wall is close enough to follow.
     ToWall,
     /// Following the blocking obstacle.
-    BoundaryFollowing,
+    BoundaryFollowing {
+        /// `d_followed` and where following began.
+        boundary: Boundary,
+    },
 }
 
 /// WedgeBug (or TangentBug with look-around).
@@ -98,14 +120,10 @@ pub enum State {
 pub struct WedgeBug {
     state: State,
     looking: Looking,
-    scan: DecisionScan,
-    turned: f64,
-    last_heading: f64,
     follower: WallFollower,
     ransac: Pcg32,
     side: Side,
     h: HTracker,
-    boundary: Boundary,
     unreachable: bool,
     events: Events,
 }
@@ -120,16 +138,18 @@ impl WedgeBug {
     /// RANSAC hit test.
     pub fn new(params: FollowerConstants, looking: Looking, seed: u64) -> Self {
         WedgeBug {
-            state: State::FaceTarget,
+            state: State::FaceTarget {
+                look: Look {
+                    scan: DecisionScan::new(Vec2::ZERO),
+                    turned: 0.0,
+                    last_heading: 0.0,
+                },
+            },
             looking,
-            scan: DecisionScan::new(Vec2::ZERO),
-            turned: 0.0,
-            last_heading: 0.0,
             follower: WallFollower::new(params),
             ransac: Pcg32::new(stream_seeds(seed).0),
             side: Side::Left,
             h: HTracker::new(),
-            boundary: Boundary::start(Vec2::ZERO),
             unreachable: false,
             events: Events::NONE,
         }
@@ -142,25 +162,28 @@ impl WedgeBug {
 
     /// Begins a decision here.
     fn look(&mut self, obs: &Observation) {
-        self.scan = DecisionScan::new(obs.position);
-        self.turned = 0.0;
-        self.last_heading = obs.heading;
+        let mut look = Look {
+            scan: DecisionScan::new(obs.position),
+            turned: 0.0,
+            last_heading: obs.heading,
+        };
         self.state = match self.looking {
-            Looking::OnDemand => State::FaceTarget,
+            Looking::OnDemand => State::FaceTarget { look },
             Looking::Full => {
-                self.scan.add(obs);
+                look.scan.add(obs);
                 State::Scanning {
+                    look,
                     remaining: core::f64::consts::TAU,
                 }
             }
         };
     }
 
-    /// The decision on what has been seen, or a further turn to see more.
-    fn decide(&mut self, obs: &Observation) {
+    /// The decision on what `look` has seen, or a further turn to see more.
+    fn decide(&mut self, obs: &Observation, look: Look) {
         let target = obs.position + obs.target.rel;
         let decision = decide(
-            &self.scan,
+            &look.scan,
             target,
             Waypoints::Tangent {
                 clearance: CLEARANCE,
@@ -171,13 +194,14 @@ impl WedgeBug {
             wall_side,
             ..
         } = decision
-            && self.turned < core::f64::consts::TAU - 1e-9
-            && !self.scan.complete()
+            && look.turned < core::f64::consts::TAU - 1e-9
+            && !look.scan.complete()
         {
             // The obstacle may go on out of view: look that way (its free side).
             let sense = wall_side.flipped().sign();
-            let turn = EXTENSION_TURN.min(core::f64::consts::TAU - self.turned);
+            let turn = EXTENSION_TURN.min(core::f64::consts::TAU - look.turned);
             self.state = State::Scanning {
+                look,
                 remaining: sense * turn,
             };
             return;
@@ -202,10 +226,11 @@ impl WedgeBug {
     }
 
     fn follow(&mut self, obs: &Observation) {
-        self.boundary = Boundary::start(obs.position);
         self.follower.restart();
         self.events.hit = true;
-        self.state = State::BoundaryFollowing;
+        self.state = State::BoundaryFollowing {
+            boundary: Boundary::start(obs.position),
+        };
     }
 }
 
@@ -220,26 +245,28 @@ impl Controller for WedgeBug {
         if obs.tick == 0 {
             self.look(obs);
         }
-        match self.state {
-            State::FaceTarget => {
+        match &mut self.state {
+            State::FaceTarget { look } => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
-                    self.scan.add(obs);
-                    self.decide(obs);
+                    look.scan.add(obs);
+                    let look = *look;
+                    self.decide(obs, look);
                 }
             }
-            State::Scanning { remaining } => {
-                let step = wrap_angle(obs.heading - self.last_heading);
-                self.last_heading = obs.heading;
-                self.turned += libm::fabs(step);
-                let left = if remaining > 0.0 {
-                    (remaining - step).max(0.0)
+            State::Scanning { look, remaining } => {
+                let step = wrap_angle(obs.heading - look.last_heading);
+                look.last_heading = obs.heading;
+                look.turned += libm::fabs(step);
+                let left = if *remaining > 0.0 {
+                    (*remaining - step).max(0.0)
                 } else {
-                    (remaining - step).min(0.0)
+                    (*remaining - step).min(0.0)
                 };
-                self.scan.add(obs);
-                self.state = State::Scanning { remaining: left };
-                if left == 0.0 || (self.scan.complete() && self.looking == Looking::Full) {
-                    self.decide(obs);
+                look.scan.add(obs);
+                *remaining = left;
+                if left == 0.0 || (look.scan.complete() && self.looking == Looking::Full) {
+                    let look = *look;
+                    self.decide(obs, look);
                 }
             }
             State::ToGoal => {
@@ -251,7 +278,7 @@ impl Controller for WedgeBug {
                     self.look(obs);
                 }
             }
-            State::GoTo { aim, since } => {
+            &mut State::GoTo { aim, since } => {
                 if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.follow(obs);
                 } else if (aim - obs.position).norm() < ARRIVED
@@ -265,7 +292,7 @@ impl Controller for WedgeBug {
                     self.follow(obs);
                 }
             }
-            State::BoundaryFollowing => match self.boundary.update(obs, d_hit) {
+            State::BoundaryFollowing { boundary } => match boundary.update(obs, d_hit) {
                 BoundaryStep::Follow => {}
                 BoundaryStep::Leave => {
                     self.events.leave = true;
@@ -278,16 +305,16 @@ impl Controller for WedgeBug {
                 }
             },
         }
-        match self.state {
+        match &self.state {
             // Turns in place while the bearing is over 0.035 rad; within it (a decision
             // begun this tick while already facing T) it creeps on towards T.
-            State::FaceTarget => steer(&p, obs.target.bearing * 10.0),
-            State::Scanning { remaining } => {
-                Twist::new(0.0, p.turn_rate * libm::copysign(1.0, remaining))
+            State::FaceTarget { .. } => steer(&p, obs.target.bearing * 10.0),
+            State::Scanning { remaining, .. } => {
+                Twist::new(0.0, p.turn_rate * libm::copysign(1.0, *remaining))
             }
             State::ToGoal | State::ToWall => steer(&p, obs.target.bearing),
-            State::GoTo { aim, .. } => steer(&p, bearing_to(obs, aim)),
-            State::BoundaryFollowing => self.follower.follow(self.side, obs),
+            State::GoTo { aim, .. } => steer(&p, bearing_to(obs, *aim)),
+            State::BoundaryFollowing { .. } => self.follower.follow(self.side, obs),
         }
     }
 
@@ -296,12 +323,12 @@ impl Controller for WedgeBug {
             return "unreachable";
         }
         match self.state {
-            State::FaceTarget => "face_target",
+            State::FaceTarget { .. } => "face_target",
             State::Scanning { .. } => "scanning",
             State::ToGoal => "to_goal",
             State::GoTo { .. } => "to_node",
             State::ToWall => "to_wall",
-            State::BoundaryFollowing => self.follower.state().label(),
+            State::BoundaryFollowing { .. } => self.follower.state().label(),
         }
     }
 
