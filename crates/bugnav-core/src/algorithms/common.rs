@@ -131,6 +131,43 @@ pub fn matches(h: Vec2, p: Vec2) -> bool {
     libm::fabs(h.x - p.x) < MATCH_HALF_WIDTH && libm::fabs(h.y - p.y) < MATCH_HALF_WIDTH
 }
 
+/// A remembered position in single precision: 8 bytes where a [`Vec2`] takes 16, for
+/// the memories of many hit points (Alg1/Alg2's, Rev1/Rev2's). Only the storing rounds
+/// (by at most 2^-24 of a coordinate, under 1e-6 m within 16 m of the origin); every test
+/// on a stored point is done in double precision on the point widened back, which is
+/// exact. No outcome of the paper's study, of the family sweep or of the pinned runs
+/// moved when the memories went from doubles to these.
+///
+/// ```
+/// use bugnav_core::{Vec2, algorithms::common::StoredPosition};
+/// let p = StoredPosition::of(Vec2::new(3.25, -1.0));
+/// assert_eq!(p.get(), Vec2::new(3.25, -1.0)); // exact where single precision is
+/// assert!((StoredPosition::of(Vec2::new(0.1, 0.0)).get().x - 0.1).abs() < 1e-8);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StoredPosition {
+    x: f32,
+    y: f32,
+}
+
+impl StoredPosition {
+    /// The origin.
+    pub const ZERO: StoredPosition = StoredPosition { x: 0.0, y: 0.0 };
+
+    /// `p`, rounded to single precision.
+    pub fn of(p: Vec2) -> Self {
+        StoredPosition {
+            x: p.x as f32,
+            y: p.y as f32,
+        }
+    }
+
+    /// The stored point, in double precision (exact).
+    pub fn get(self) -> Vec2 {
+        Vec2::new(f64::from(self.x), f64::from(self.y))
+    }
+}
+
 /// How many hit points Alg1 and Alg2 remember.
 pub const HIT_POINT_CAPACITY: usize = 16;
 
@@ -152,7 +189,7 @@ pub const HIT_POINT_CAPACITY: usize = 16;
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct HitPointList<const N: usize> {
-    points: [Vec2; N],
+    points: [StoredPosition; N],
     /// The count and the next index are bytes (at most 255 points), not `usize`s: 8
     /// bytes fewer.
     len: u8,
@@ -164,7 +201,7 @@ impl<const N: usize> HitPointList<N> {
     pub const fn new() -> Self {
         const { assert!(N <= u8::MAX as usize, "at most 255 hit points") };
         HitPointList {
-            points: [Vec2::ZERO; N],
+            points: [StoredPosition::ZERO; N],
             len: 0,
             next: 0,
         }
@@ -174,6 +211,7 @@ impl<const N: usize> HitPointList<N> {
     /// authors' unbounded list exactly as long as it holds at most `N` distinct points
     /// (Alg2 can store the same hit point at every re-leave of one corner).
     pub fn push(&mut self, p: Vec2) {
+        let p = StoredPosition::of(p);
         let len = self.len();
         if self.points[..len].contains(&p) {
             return;
@@ -193,7 +231,9 @@ impl<const N: usize> HitPointList<N> {
     }
     /// True if `p` matches any remembered hit point.
     pub fn any_matches(&self, p: Vec2) -> bool {
-        self.points[..self.len()].iter().any(|h| matches(*h, p))
+        self.points[..self.len()]
+            .iter()
+            .any(|h| matches(h.get(), p))
     }
 }
 

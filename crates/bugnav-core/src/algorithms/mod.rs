@@ -70,16 +70,16 @@ pub const BEARING_TOLERANCE: f64 = 0.05;
 /// prints every size). Most behaviours fit in [`STATE_BUDGET`]; the wall follower takes 72
 /// bytes of it (its constants are shared, [`crate::wall_follower::FollowerConstants`]).
 /// Those above it, and why (each is listed, with its size, in the test
-/// `every_controller_state_fits_in_the_budget_or_is_a_known_exception`): Alg1 and Alg2
-/// keep [`common::HIT_POINT_CAPACITY`] hit points of two doubles each (256 bytes alone,
-/// the whole budget; runs of the paper's study fill all 16); Rev1 and Rev2 keep
-/// [`rev1::REV_CAPACITY`] (hit point, latch, side) triples (136 bytes with their flags and
-/// indices) beside the follower, two random streams (32) and the recognition's
-/// probabilities (16), Rev1 also its sign-change M-line test (48); WedgeBug and
-/// TangentBug-with-look-around keep, while they look, the decision scan, 120 bins in
-/// millimetres and its origin (256 bytes alone). Fewer points, positions in single
-/// precision or coarser bins would change results: a mere 1e-6 m moves a match at the
-/// edge of its square.
+/// `every_controller_state_fits_in_the_budget_or_is_a_known_exception`): beside the
+/// follower, Alg1 and Alg2 keep [`common::HIT_POINT_CAPACITY`] hit points (128 bytes in
+/// single precision, [`common::StoredPosition`]; runs of the paper's study fill all 16),
+/// two random streams (32), the current hit point with its range (24) and the
+/// recognition's probabilities (16), Alg1 also its M-line (16); Rev1 keeps
+/// [`rev1::REV_CAPACITY`] (hit point, latch, side) triples (72 bytes with their flags and
+/// indices) and its sign-change M-line test (48); WedgeBug and TangentBug-with-look-around
+/// keep, while they look, the decision scan, 120 bins in millimetres and its origin (256
+/// bytes alone). Fewer points, or positions or bins coarser than these, would change
+/// results.
 pub const MAX_STATE_BYTES: usize = 512;
 
 /// The memory a behaviour's whole state should fit in, bytes: what a small
@@ -160,11 +160,10 @@ mod tests {
 
     /// The behaviours above [`STATE_BUDGET`], with their size on a 64-bit host (see
     /// [`MAX_STATE_BYTES`] for why): none may grow, and any other must fit.
-    const OVER_BUDGET: [(&str, usize); 6] = [
-        ("alg1", 464),
-        ("alg2", 448),
-        ("rev1", 384),
-        ("rev2", 320),
+    const OVER_BUDGET: [(&str, usize); 5] = [
+        ("alg1", 328),
+        ("alg2", 312),
+        ("rev1", 320),
         ("tangentbug-look", 400),
         ("wedgebug", 400),
     ];

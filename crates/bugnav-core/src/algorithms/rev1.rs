@@ -38,8 +38,8 @@ use super::BEARING_TOLERANCE;
 use super::alg1::LEAVE_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
-    HitPoint, LeaveBearing, Phase, Recognition, RecognitionFailures, away_from, start_as_hit_point,
-    stream_seeds, turn_towards,
+    HitPoint, LeaveBearing, Phase, Recognition, RecognitionFailures, StoredPosition, away_from,
+    start_as_hit_point, stream_seeds, turn_towards,
 };
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, Turnaround, arming_latch};
 use super::primitives::{hit_distance, wall_ahead};
@@ -56,9 +56,9 @@ pub const REV_CAPACITY: usize = 8;
 /// used, and the index of the current hit point.
 ///
 /// Each stored point is a [`StoredPoint`](super::primitives::StoredPoint) (a point and its
-/// arming latch) with a side, kept as an array of points and two bytes of flags (bit `k`
-/// for point `k`) rather than as pairs: padded, the pairs take 256 bytes for what these
-/// hold in 136.
+/// arming latch) with a side, kept as an array of points in single precision
+/// ([`StoredPosition`]) and two bytes of flags (bit `k` for point `k`) rather than as
+/// triples: padded, the triples would take 96 bytes for what these hold in 72.
 ///
 /// ```
 /// use bugnav_core::{Side, Vec2, algorithms::rev1::RevMemory};
@@ -70,7 +70,7 @@ pub const REV_CAPACITY: usize = 8;
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct RevMemory {
-    points: [Vec2; REV_CAPACITY],
+    points: [StoredPosition; REV_CAPACITY],
     /// The arming latch of each point ([`arming_latch`]), bit `k` for point `k`.
     armed: u8,
     /// The side chosen at each point, bit `k` for point `k`: set for the right.
@@ -88,7 +88,7 @@ impl RevMemory {
     /// Nothing stored; the first hit point gets the opposite of `last_side`.
     pub fn new(last_side: Side) -> Self {
         RevMemory {
-            points: [Vec2::ZERO; REV_CAPACITY],
+            points: [StoredPosition::ZERO; REV_CAPACITY],
             armed: 0,
             right: 0,
             len: 0,
@@ -152,7 +152,7 @@ impl RevMemory {
     /// point near keeps the last side (the alternation undone, as a revisit of the last
     /// hit point would have it) and is stored as new.
     pub fn at_hit_recognising(&mut self, x: Vec2, recognise: impl FnOnce(bool) -> bool) -> Side {
-        let stored = (0..self.len()).find(|&k| (x - self.points[k]).norm() < MATCH_RADIUS);
+        let stored = (0..self.len()).find(|&k| (x - self.points[k].get()).norm() < MATCH_RADIUS);
         let believed = recognise(stored.is_some());
         let side = match (stored, believed) {
             (Some(k), true) => {
@@ -169,7 +169,7 @@ impl RevMemory {
                     self.last_side.flipped()
                 };
                 let next = usize::from(self.next);
-                self.points[next] = x;
+                self.points[next] = StoredPosition::of(x);
                 self.set_armed(next, false);
                 self.set_side(next, side);
                 self.current = self.next;
@@ -188,7 +188,7 @@ impl RevMemory {
         let (mut other, mut current) = (false, false);
         for k in 0..self.len() {
             let mut armed = self.armed & (1 << k) != 0;
-            let met = arming_latch(self.points[k], &mut armed, x);
+            let met = arming_latch(self.points[k].get(), &mut armed, x);
             self.set_armed(k, armed);
             if met {
                 if k == usize::from(self.current) {
