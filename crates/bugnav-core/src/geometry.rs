@@ -27,7 +27,7 @@ impl Vec2 {
     /// Unit vector at angle `a` (rad, anticlockwise from +x).
     pub fn from_angle(a: f64) -> Self {
         // `sincos` reduces the argument once and gives `cos`'s and `sin`'s bits.
-        let (s, c) = libm::sincos(a);
+        let (s, c) = crate::trig::sincos(a);
         Self::new(c, s)
     }
     /// Dot product.
@@ -48,16 +48,16 @@ impl Vec2 {
     }
     /// This vector rotated by `a` radians anticlockwise.
     pub fn rotated(self, a: f64) -> Self {
-        let (s, c) = libm::sincos(a);
+        let (s, c) = crate::trig::sincos(a);
         self.rotated_sc(s, c)
     }
     /// The vector rotated by the angle whose sine and cosine are `s` and `c`:
     /// [`Vec2::rotated`] for callers that turn several vectors by one angle and take its
-    /// sine and cosine once (`libm::sincos` gives the same bits as `sin` and `cos`).
+    /// sine and cosine once ([`crate::trig::sincos`] gives the same bits as `sin` and `cos`).
     ///
     /// ```
     /// use bugnav_core::geometry::Vec2;
-    /// let (s, c) = libm::sincos(0.3);
+    /// let (s, c) = bugnav_core::trig::sincos(0.3);
     /// assert_eq!(Vec2::new(1.0, 2.0).rotated_sc(s, c), Vec2::new(1.0, 2.0).rotated(0.3));
     /// ```
     pub fn rotated_sc(self, s: f64, c: f64) -> Self {
@@ -182,10 +182,12 @@ mod tests {
         }
     }
 
-    /// The simulator and the controllers take sines and cosines through `libm::sincos`
-    /// where both are needed: it must give `libm::sin`'s and `libm::cos`'s bits, or
-    /// every trajectory would move.
+    /// The simulator takes sines and cosines through `libm::sincos` where both are
+    /// needed: it must give `libm::sin`'s and `libm::cos`'s bits, or every trajectory
+    /// would move (the controllers' `trig::sincos` is checked against all three in
+    /// `trig`'s tests).
     #[test]
+    #[allow(clippy::disallowed_methods)] // libm is what is tested
     fn sincos_gives_sin_s_and_cos_s_bits() {
         let mut rng = Pcg32::new(12);
         for k in 0..300_000u32 {

@@ -14,6 +14,8 @@
 //! - All maths is `f64` through explicit [`libm`] calls, so the host simulation and a
 //!   microcontroller compute bit-identical controller outputs, and so the authors' literal
 //!   double-precision comparisons (docs/as-run.md section 2) keep their exact meaning.
+//!   Sines and cosines go through [`trig`], `libm`'s bits for every angle bugnav meets
+//!   without `libm`'s large-argument reduction (kilobytes of code and tables on a firmware).
 //! - Randomness (the RANSAC fit, later recognition failures) comes from a seeded
 //!   [`rng::Pcg32`] owned by the controller: same seed, same run.
 //!
@@ -36,6 +38,7 @@ pub mod geometry;
 pub mod ransac;
 pub mod rng;
 pub mod sensors;
+pub mod trig;
 pub mod wall_follower;
 
 pub use controller::{BeaconReading, Controller, Events, Observation, TargetReading, Twist};

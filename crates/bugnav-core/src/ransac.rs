@@ -262,7 +262,7 @@ impl WallFit {
         let sum: f64 = (0..n)
             .map(|i| {
                 let theta = RAY_ANGLES[WEDGE_START + usize::from(self.ks[i])];
-                self.ys[i] * libm::cos(self.angle + theta)
+                self.ys[i] * crate::trig::cos(self.angle + theta)
             })
             .sum();
         sum / n as f64
@@ -274,7 +274,7 @@ impl WallFit {
     /// sum by well under 1e-12 m (a few roundings of terms under 2 m, 20 of them), so a
     /// mean more than [`NEAR_LIMIT`] from `limit` decides; nearer, the exact distance does.
     pub fn nearer_than(&self, limit: f64) -> bool {
-        let (s, c) = libm::sincos(self.angle);
+        let (s, c) = crate::trig::sincos(self.angle);
         let mut sum = 0.0;
         for i in 0..self.n {
             let k = usize::from(self.ks[i]);
@@ -413,7 +413,7 @@ mod tests {
     fn wall_scan(d: f64, phi: f64) -> Scan {
         let mut scan = Scan::open();
         for i in WEDGE_START..WEDGE_START + WEDGE_LEN {
-            let c = libm::cos(RAY_ANGLES[i] - phi);
+            let c = crate::trig::cos(RAY_ANGLES[i] - phi);
             if c > 0.0 && d / c <= MAX_RANGE {
                 scan.rays[i] = Range::Hit(d / c);
             }
@@ -422,6 +422,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::disallowed_methods)] // libm's bits are what is checked
     fn the_folded_constants_are_libm_s_bits() {
         assert_eq!(
             LOG_NOM.to_bits(),
@@ -437,6 +438,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::disallowed_methods)] // libm's values are what is checked
     fn the_quick_cosines_are_libm_s_to_within_2e_16() {
         for k in 0..WEDGE_LEN {
             let want = libm::cos(RAY_ANGLES[WEDGE_START + k]);

@@ -78,7 +78,7 @@ impl Pcg32 {
     pub fn next_normal(&mut self) -> f64 {
         let u1 = 1.0 - self.next_f64(); // in (0, 1]: the logarithm stays finite
         let u2 = self.next_f64();
-        libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(2.0 * core::f64::consts::PI * u2)
+        libm::sqrt(-2.0 * libm::log(u1)) * crate::trig::cos(2.0 * core::f64::consts::PI * u2)
     }
 
     /// A uniform integer in `0..n` (n > 0), without modulo bias (Lemire's method).

@@ -188,14 +188,14 @@ impl Scan {
     /// ```
     /// use bugnav_core::sensors::{Scan, Range, WEDGE_START};
     /// let scan = Scan::straight_wall(0.4);
-    /// assert_eq!(scan.rays[WEDGE_START + 10], Range::Hit(0.4 / libm::cos(0.52 / 19.0) - 0.085));
+    /// assert_eq!(scan.rays[WEDGE_START + 10], Range::Hit(0.4 / bugnav_core::trig::cos(0.52 / 19.0) - 0.085));
     /// assert_eq!(scan.rays[0], Range::OutOfRange);
     /// ```
     pub fn straight_wall(d: f64) -> Scan {
         let mut scan = Scan::open();
         let wedge = WEDGE_START..WEDGE_START + WEDGE_LEN;
         for (r, angle) in scan.rays[wedge.clone()].iter_mut().zip(&RAY_ANGLES[wedge]) {
-            *r = Range::Hit(d / libm::cos(*angle) - BODY_RADIUS);
+            *r = Range::Hit(d / crate::trig::cos(*angle) - BODY_RADIUS);
         }
         scan
     }

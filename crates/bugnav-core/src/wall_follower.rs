@@ -376,7 +376,7 @@ impl WallFollower {
                     self.heading_turn = inp.heading + CORNER_TURN;
                     self.aligned = false;
                     self.corner_distance = self.side_lost
-                        * libm::sin(self.heading_turn - self.heading_lost - FRONT_RAY_ANGLE);
+                        * crate::trig::sin(self.heading_turn - self.heading_lost - FRONT_RAY_ANGLE);
                     self.enter(WfState::RotateAroundCorner, inp.tick);
                 }
             }
@@ -475,6 +475,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::disallowed_methods)] // libm's bits are what is checked
     fn the_folded_constants_are_libm_s_bits() {
         assert_eq!(COS_BETA.to_bits(), libm::cos(BETA).to_bits());
         assert_eq!(SIN_BETA.to_bits(), libm::sin(BETA).to_bits());

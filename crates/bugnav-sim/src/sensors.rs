@@ -759,7 +759,7 @@ impl RingSensors {
 
     /// The reference for [`RingSensors::scan`]: every ray against every wall.
     pub fn scan_brute(&self, world: &World, pose: &Pose, out: &mut Vec<Range>) {
-        let (s, c) = libm::sincos(pose.heading);
+        let (s, c) = bugnav_core::trig::sincos(pose.heading);
         let cs = (c, s);
         out.clear();
         out.extend((0..self.dirs.len()).map(|j| {
@@ -777,7 +777,7 @@ mod wedge_cone_tests {
 
     #[test]
     fn the_cone_s_cosine_and_sine_are_its_half_angle_s() {
-        let (s, c) = libm::sincos(WedgeCone::HALF_ANGLE);
+        let (s, c) = bugnav_core::trig::sincos(WedgeCone::HALF_ANGLE);
         assert!((WedgeCone::COS - c).abs() < 1e-15 && (WedgeCone::SIN - s).abs() < 1e-15);
     }
 
@@ -804,7 +804,7 @@ mod coarse_atan2_tests {
         for k in 0..100_000 {
             let a = -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 100_000.0;
             for r in [1e-3, 1.0, 7.5] {
-                let (y, x) = (r * libm::sin(a), r * libm::cos(a));
+                let (y, x) = (r * bugnav_core::trig::sin(a), r * bugnav_core::trig::cos(a));
                 let d = bugnav_core::geometry::wrap_angle(coarse_atan2(y, x) - libm::atan2(y, x));
                 worst = worst.max(d.abs());
             }

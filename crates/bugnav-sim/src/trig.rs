@@ -4,20 +4,27 @@
 //! its rays by the heading, the episode turns the target into the robot's frame by minus
 //! the heading, and the robot's motion needs the heading before and after the tick's
 //! turn (paper section 3.2: the arc of a differential drive), whose second is the next
-//! tick's heading. [`TrigMemo`] keeps the last two angles' `libm::sincos` and gives them
-//! back for the same angle, bit for bit; nothing else changes.
+//! tick's heading. [`TrigMemo`] keeps the last two angles' `sincos` and gives them back
+//! for the same angle, bit for bit; nothing else changes.
+//!
+//! The sines are the controllers' own, [`bugnav_core::trig`], as everywhere in the
+//! simulator (the core's `Vec2::from_angle` and `rotated` take them too, so the scans
+//! turned either way agree for any heading): `libm`'s bits for every angle below
+//! 2^20 pi/2, without its large-argument reduction.
 
-/// The `libm::sincos` of the last two angles asked for, matched by their bits.
+use bugnav_core::trig;
+
+/// The [`trig::sincos`] of the last two angles asked for, matched by their bits.
 ///
 /// ```
 /// use bugnav_sim::trig::TrigMemo;
 /// let mut memo = TrigMemo::default();
 /// assert_eq!(memo.sincos(0.3), libm::sincos(0.3));
-/// assert_eq!(memo.sincos(0.3), libm::sincos(0.3)); // from the memo
+/// assert_eq!(memo.sincos(0.3), bugnav_core::trig::sincos(0.3)); // from the memo
 /// // The angle's negative has the negated sine and the same cosine, bit for bit.
 /// let (s, c) = memo.sincos_of_negative(0.3);
 /// assert_eq!((s.to_bits(), c.to_bits()), {
-///     let (s, c) = libm::sincos(-0.3);
+///     let (s, c) = bugnav_core::trig::sincos(-0.3);
 ///     (s.to_bits(), c.to_bits())
 /// });
 /// ```
@@ -30,7 +37,7 @@ pub struct TrigMemo {
 }
 
 impl TrigMemo {
-    /// `libm::sincos(x)`: from the memo if `x` (its bits) is one of the last two asked.
+    /// `trig::sincos(x)`: from the memo if `x` (its bits) is one of the last two asked.
     #[inline]
     pub fn sincos(&mut self, x: f64) -> (f64, f64) {
         let bits = x.to_bits();
@@ -39,20 +46,20 @@ impl TrigMemo {
                 return *sc;
             }
         }
-        let sc = libm::sincos(x);
+        let sc = trig::sincos(x);
         self.slots[self.next] = Some((bits, sc));
         self.next ^= 1;
         sc
     }
 
-    /// `libm::sincos(-x)`, from `x`'s: `libm`'s sine is odd and its cosine even to the
-    /// bit for every finite angle (its argument reduction is symmetric; a test checks a
-    /// million angles); a NaN or an infinity is passed to `libm` as it is.
+    /// `trig::sincos(-x)`, from `x`'s: the sine is odd and the cosine even to the bit
+    /// for every finite angle (the argument reduction is symmetric, the fallback's `fmod`
+    /// too; a test checks a million angles); a NaN or an infinity is passed on as it is.
     #[inline]
     pub fn sincos_of_negative(&mut self, x: f64) -> (f64, f64) {
         if !x.is_finite() {
             // NaN's signs do not follow the identity: the negative's own.
-            return libm::sincos(-x);
+            return trig::sincos(-x);
         }
         let (s, c) = self.sincos(x);
         (-s, c)
@@ -64,7 +71,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_memo_gives_libm_s_bits_and_its_negative_is_libm_s_too() {
+    fn the_memo_gives_trig_s_bits_and_its_negative_is_trig_s_too() {
         let mut memo = TrigMemo::default();
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
         let mut next = || {
@@ -87,19 +94,19 @@ mod tests {
                 _ => f64::from_bits(next() & !(0x7ffu64 << 52) | ((next() % 0x7ff) << 52)),
             };
             if !x.is_finite() {
-                // The neighbours of 0 below it are NaNs: the negative is libm's own.
+                // The neighbours of 0 below it are NaNs: the negative is trig's own.
                 assert_eq!(
                     bits(memo.sincos_of_negative(x)),
-                    bits(libm::sincos(-x)),
+                    bits(trig::sincos(-x)),
                     "-{x:e}"
                 );
                 continue;
             }
-            assert_eq!(bits(memo.sincos(x)), bits(libm::sincos(x)), "{x:e}");
-            assert_eq!(bits(memo.sincos(x)), bits(libm::sincos(x)), "{x:e} again");
+            assert_eq!(bits(memo.sincos(x)), bits(trig::sincos(x)), "{x:e}");
+            assert_eq!(bits(memo.sincos(x)), bits(trig::sincos(x)), "{x:e} again");
             assert_eq!(
                 bits(memo.sincos_of_negative(x)),
-                bits(libm::sincos(-x)),
+                bits(trig::sincos(-x)),
                 "-{x:e}"
             );
         }
@@ -124,6 +131,6 @@ mod tests {
                 .flatten()
                 .any(|(k, _)| *k == 1f64.to_bits())
         );
-        assert_eq!(memo.sincos(2.0), libm::sincos(2.0));
+        assert_eq!(memo.sincos(2.0), trig::sincos(2.0));
     }
 }
