@@ -322,30 +322,57 @@ const COS_WEDGE: [f64; WEDGE_LEN] = [
 
 /// Steps 1-4: the points, the threshold, the trials and the refit; `None` where
 /// [`estimate_wall`] gives none. It draws what [`estimate_wall`] draws.
+///
+/// Its work is split in two functions kept out of line (`residual_threshold` and
+/// `ransac_slope`) that borrow the ranges: each holds only its own scratch array, so
+/// that no stack frame on the M4F reaches 512 bytes (one function doing it all took
+/// over 1 KB at opt-level z). The operations and the draws are the same.
 pub fn fit_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallFit> {
-    let mut xs = [0.0; WEDGE_LEN];
-    let mut ys = [0.0; WEDGE_LEN];
-    let mut ks = [0u8; WEDGE_LEN];
-    let mut n = 0;
+    // Step 1: the in-range wedge rays, their ranges kept in the fit itself.
+    let mut fit = WallFit {
+        angle: 0.0,
+        n: 0,
+        ys: [0.0; WEDGE_LEN],
+        ks: [0; WEDGE_LEN],
+    };
     for (k, r) in scan.wedge().iter().enumerate() {
         if let Some(d) = r.distance().filter(|d| *d < MAX_RANGE) {
-            xs[n] = d * SIN_WEDGE[k];
-            ys[n] = d;
-            ks[n] = k as u8;
-            n += 1;
+            fit.ys[fit.n] = d;
+            fit.ks[fit.n] = k as u8;
+            fit.n += 1;
         }
     }
-    if n < MIN_RAYS {
+    if fit.n < MIN_RAYS {
         return None;
     }
-    let all_ys = ys;
-    let (xs, ys) = (&xs[..n], &ys[..n]);
+    let (ys, ks) = (&fit.ys[..fit.n], &fit.ks[..fit.n]);
+    let threshold = residual_threshold(ys);
+    fit.angle = libm::atan(ransac_slope(ys, ks, threshold, rng)?);
+    Some(fit)
+}
 
-    // Residual threshold: the median absolute deviation of y.
+/// Step 3's residual threshold: the median absolute deviation of `ys`.
+#[inline(never)]
+fn residual_threshold(ys: &[f64]) -> f64 {
+    let n = ys.len();
     let mut sorted = [0.0; WEDGE_LEN];
     sorted[..n].copy_from_slice(ys);
     let med = median(&mut sorted[..n]);
-    let threshold = median_deviation(&sorted[..n], med);
+    median_deviation(&sorted[..n], med)
+}
+
+/// Steps 2-4 for the in-range rays of ranges `ys` and wedge indices `ks`: the points,
+/// the trials and the least-squares refit on the best trial's inliers; its slope, or
+/// `None` when no trial finds a consensus set.
+#[inline(never)]
+fn ransac_slope(ys: &[f64], ks: &[u8], threshold: f64, rng: &mut Pcg32) -> Option<f64> {
+    let n = ys.len();
+    // Step 2: x_i = r_i sin(theta_i).
+    let mut x = [0.0; WEDGE_LEN];
+    for i in 0..n {
+        x[i] = ys[i] * SIN_WEDGE[usize::from(ks[i])];
+    }
+    let xs = &x[..n];
 
     // The best trial so far: its inlier count, line, inliers (bit k for point k) and,
     // once a tie needs it, its R^2 (computed only then: the same comparisons, fewer
@@ -394,13 +421,7 @@ pub fn fit_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallFit> {
     if best_inliers == 0 {
         return None;
     }
-    let (slope, _) = least_squares(xs, ys, |k| best_mask >> k & 1 == 1);
-    Some(WallFit {
-        angle: libm::atan(slope),
-        n,
-        ys: all_ys,
-        ks,
-    })
+    Some(least_squares(xs, ys, |k| best_mask >> k & 1 == 1).0)
 }
 
 #[cfg(test)]

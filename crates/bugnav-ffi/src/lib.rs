@@ -233,6 +233,9 @@ impl Observation {
     /// assert_eq!(core.target.range, 4.0);
     /// assert_eq!(core.scan, bugnav_core::Scan::open());
     /// ```
+    // Out of line: the converted scan it builds (384 bytes on the Cortex-M4F) stays in
+    // its own frame rather than adding to its caller's, which holds the observation.
+    #[inline(never)]
     pub fn to_core<'a>(&self, ring: &'a [Range]) -> CoreObservation<'a> {
         CoreObservation {
             tick: self.tick,
@@ -332,6 +335,15 @@ pub fn reading(d: f64) -> Range {
     } else {
         Range::OutOfRange
     }
+}
+
+/// One step of `behaviour` on `o` (its ring converted to `ring`), out of line: the
+/// core's observation (472 bytes on the Cortex-M4F, its scan 384) is then most of this
+/// small function's stack frame, not added to the checks' of `bugnav_controller_step`
+/// (docs/embedded.md, "Footprint").
+#[inline(never)]
+fn step_core(behaviour: &mut Behaviour, o: &Observation, ring: &[Range]) -> CoreTwist {
+    behaviour.step(&o.to_core(ring))
 }
 
 /// The `n` doubles at `p` (none if `n` is 0, whatever `p`).
@@ -596,8 +608,7 @@ c_functions! {
         // SAFETY: the caller's block is bugnav_controller_size(capacity) bytes, so
         // `capacity` readings follow the block; n <= capacity; the ring is readable.
         let ring = unsafe { convert_ring(block, o.ring, n) };
-        let observation = o.to_core(ring);
-        let CoreTwist { v, w } = behaviour.step(&observation);
+        let CoreTwist { v, w } = step_core(behaviour, o, ring);
         // SAFETY: non-null and writable by the caller's contract.
         unsafe { *out = Twist { v, w } };
         BUGNAV_OK

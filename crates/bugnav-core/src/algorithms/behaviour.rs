@@ -333,6 +333,15 @@ pub enum Behaviour {
     FuzzyBug(FuzzyBug),
 }
 
+/// One behaviour's step, out of line: a dispatch that inlined every behaviour's step
+/// would have one stack frame as large as all their locals together (696 bytes on the
+/// Cortex-M4F at opt-level 3); so each behaviour's step keeps a frame of its own
+/// (docs/embedded.md, "Footprint"). The call is the same.
+#[inline(never)]
+fn step_apart<C: Controller>(c: &mut C, obs: &Observation) -> Twist {
+    c.step(obs)
+}
+
 /// Calls `$body` with `$c` bound to the behaviour inside `$self`, whichever it is.
 macro_rules! each {
     ($self:expr, $c:ident => $body:expr) => {
@@ -471,7 +480,7 @@ impl Behaviour {
 
 impl Controller for Behaviour {
     fn step(&mut self, obs: &Observation) -> Twist {
-        each!(self, c => c.step(obs))
+        each!(self, c => step_apart(c, obs))
     }
 
     fn state_label(&self) -> &'static str {

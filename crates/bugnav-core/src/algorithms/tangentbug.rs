@@ -33,14 +33,14 @@
 
 use super::primitives::{StoredPoint, hit_distance, wall_ahead};
 use super::range::{
-    Decision, LiveRing, Waypoints, bearing_to, decide, driving, for_each_sensed_reading,
-    free_towards_target, sensed_point, steer,
+    Decision, LiveRing, Waypoints, bearing_to, decide, driving, free_towards_target, sensed_point,
+    steer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::rng::Pcg32;
 use crate::sensors::BODY_RADIUS;
-use crate::sensors::{MAX_RANGE, Side};
+use crate::sensors::{MAX_RANGE, RAY_ANGLES, Range, Side, ring_angle};
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 use super::common::stream_seeds;
@@ -140,19 +140,7 @@ impl Boundary {
     /// One tick of following; the answer says what to do.
     pub fn update(&mut self, obs: &Observation, d_hit: f64) -> BoundaryStep {
         let target = obs.position + obs.target.rel;
-        let mut d_followed = self.d_followed;
-        // A point seen at range d is at least `|T - x| - (radius + d)` from T: where that
-        // is already beyond d_followed (with room for rounding), the point cannot lower
-        // it and its sine and cosine are not taken. The minimum is the same, bit for bit.
-        let from_here = (target - obs.position).norm();
-        let slack = 1e-9 * (1.0 + from_here);
-        for_each_sensed_reading(obs, FOLLOWED_WITHIN, |angle, d| {
-            if from_here - (BODY_RADIUS + d) > d_followed + slack {
-                return;
-            }
-            d_followed = d_followed.min((target - sensed_point(obs, angle, d)).norm());
-        });
-        self.d_followed = d_followed;
+        self.d_followed = nearest_followed(obs, target, self.d_followed);
         if let Some(free) = free_towards_target(obs) {
             let d = obs.target.range;
             let d_reach = if free >= MAX_RANGE.min(d) {
@@ -169,6 +157,49 @@ impl Boundary {
         }
         BoundaryStep::Follow
     }
+}
+
+/// `d_followed` lowered to the least distance to `target` of the wall points sensed
+/// this tick within [`FOLLOWED_WITHIN`] (those of `range::for_each_sensed_reading`, in
+/// its order). Out of line, and the paper's robot's scan walked by reference: a walk by
+/// value copies it (384 bytes on the Cortex-M4F) into the stack frame
+/// (docs/embedded.md, "Footprint").
+#[inline(never)]
+fn nearest_followed(obs: &Observation, target: Vec2, mut d_followed: f64) -> f64 {
+    // A point seen at range d is at least `|T - x| - (radius + d)` from T: where that
+    // is already beyond d_followed (with room for rounding), the point cannot lower
+    // it and its sine and cosine are not taken. The minimum is the same, bit for bit.
+    let from_here = (target - obs.position).norm();
+    let slack = 1e-9 * (1.0 + from_here);
+    let mut visit = |angle: f64, r: Range| {
+        if let Range::Hit(d) = r
+            && d <= FOLLOWED_WITHIN
+        {
+            if from_here - (BODY_RADIUS + d) > d_followed + slack {
+                return;
+            }
+            d_followed = d_followed.min((target - sensed_point(obs, angle, d)).norm());
+        }
+    };
+    if obs.ring.is_empty() {
+        for (angle, r) in RAY_ANGLES.iter().zip(&obs.scan.rays) {
+            visit(*angle, *r);
+        }
+    } else {
+        let n = obs.ring.len();
+        for (j, r) in obs.ring.iter().enumerate() {
+            visit(ring_angle(j, n), *r);
+        }
+    }
+    d_followed
+}
+
+/// [`decide`] on this tick's ring, out of line: its walk of the ring's endpoints keeps
+/// its own frame rather than adding to TangentBug's step's (docs/embedded.md,
+/// "Footprint").
+#[inline(never)]
+fn decide_apart(obs: &Observation, target: Vec2, waypoints: Waypoints) -> Decision {
+    decide(&LiveRing::of(obs), target, waypoints)
 }
 
 /// What [`Boundary::update`] found.
@@ -258,7 +289,7 @@ impl Controller for TangentBug {
                 if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.follow(obs);
                 } else {
-                    let decision = decide(&LiveRing::of(obs), target, self.waypoints);
+                    let decision = decide_apart(obs, target, self.waypoints);
                     let (h, bearing) = match decision {
                         Decision::Goal => (obs.target.range, obs.target.bearing),
                         Decision::Node {
