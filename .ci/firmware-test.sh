@@ -7,8 +7,12 @@
 # replay on this machine, byte for byte, and every recorded behaviour must reproduce
 # the simulator's commands. Then the same from C: tests/c/m4f.c of bugnav-ffi, compiled
 # with arm-none-eabi-gcc against bugnav.h and the bare-metal static library, replays the
-# episodes under QEMU and must reproduce every recording bit for bit. Installs
-# qemu-system-arm and gcc-arm-none-eabi if they are missing.
+# episodes under QEMU and must reproduce every recording bit for bit. Both programs must
+# be free of libm's large-argument reduction (the core's sines are bugnav_core::trig),
+# and no function of the replay firmware or of the footprint program at opt-level z and
+# 3 may have a stack frame of 512 bytes or more (bench/stack_frames.py; the programs'
+# own `main`, which holds the episodes' buffers, left out). Installs qemu-system-arm
+# and gcc-arm-none-eabi if they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # One target directory for the host and the firmware builds (the firmware is a
@@ -31,6 +35,15 @@ cargo run --locked --quiet -p bugnav-ffi --example record -- --long "$out/episod
 echo "-- building the firmware (thumbv7em-none-eabihf, release)"
 (cd firmware && BUGNAV_EPISODES="$out/episodes.bin" cargo build --locked --release --quiet --bin bugnav-firmware)
 elf="$CARGO_TARGET_DIR/thumbv7em-none-eabihf/release/bugnav-firmware"
+
+# large_reduction ELF: true (naming what it found) if ELF links libm's rem_pio2, whose
+# large-argument path rem_pio2_large (Payne-Hanek) the optimiser inlines into it, or the
+# bits of 2/pi of that path's table.
+large_reduction() {
+    arm-none-eabi-nm -C "$1" | grep rem_pio2 >&2 ||
+        LC_ALL=C grep -qaP '\x83\xf9\xa2\x00\x44\x4e\x6e\x00' "$1"
+}
+if large_reduction "$elf"; then echo "FAILED: the firmware links libm's large-argument reduction (rem_pio2_large and its 2/pi table): some sine or cosine calls libm instead of bugnav_core::trig" >&2; exit 1; fi
 
 echo "-- the same replay on this machine"
 cargo run --locked --quiet -p bugnav-ffi --example replay -- "$out/episodes.bin" > "$out/host.txt"
@@ -67,6 +80,17 @@ deepest=$(sed -n 's/^stack .* bytes=\([0-9]*\)$/\1/p' "$out/qemu.txt" | sort -n 
 echo "firmware under QEMU: $lines result lines equal to the host's bit for bit;" \
     "$reproduced of $episodes recordings reproduced; deepest stack ${deepest} bytes"
 
+echo "-- no stack frame of 512 bytes or more (the replay firmware; the footprint program, every behaviour linked, at opt-level z and 3)"
+for profile in size release; do
+    (cd firmware && BUGNAV_ONLY=all BUGNAV_EPISODES="$out/episodes.bin" cargo build --locked --quiet --profile "$profile" --bin footprint)
+    cp "$CARGO_TARGET_DIR/thumbv7em-none-eabihf/$profile/footprint" "$out/footprint-$profile.elf"
+done
+if ! python3 bench/stack_frames.py --limit 512 --exclude '__cortex_m_rt_main$' \
+    "$elf" "$out/footprint-size.elf" "$out/footprint-release.elf"; then
+    echo "FAILED: a stack frame of 512 bytes or more on the M4F (above; docs/embedded.md, \"Footprint\")" >&2
+    exit 1
+fi
+
 echo "-- the C interface from C on the M4F (arm-none-eabi-gcc, the bare-metal static library)"
 cargo build --locked --quiet --release -p bugnav-ffi --target thumbv7em-none-eabihf
 arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -std=c11 -O2 \
@@ -74,6 +98,7 @@ arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -st
     -DEPISODES="\"$out/episodes.bin\"" crates/bugnav-ffi/tests/c/m4f.c \
     "$CARGO_TARGET_DIR/thumbv7em-none-eabihf/release/libbugnav_ffi.a" \
     -T crates/bugnav-ffi/tests/c/m4f.ld -Wl,--gc-sections -Wl,--no-warn-execstack -o "$out/m4f.elf"
+if large_reduction "$out/m4f.elf"; then echo "FAILED: the C program links libm's large-argument reduction (rem_pio2_large and its 2/pi table): some sine or cosine calls libm instead of bugnav_core::trig" >&2; exit 1; fi
 status=0
 timeout 600 qemu-system-arm -machine mps2-an386 -nographic \
     -semihosting-config enable=on,target=native -kernel "$out/m4f.elf" \

@@ -2,18 +2,23 @@
 # What each behaviour costs on a Cortex-M4F (thumbv7em-none-eabihf; docs/embedded.md,
 # "Footprint"): the size of its state; the code (.text) and constants (.rodata) it adds
 # to a firmware that links it alone, at opt-level z and 3; the stack its steps reach;
-# and the instructions per step, mean and worst, under QEMU's mps2-an386 with
-# `-icount shift=6` (deterministic: the same counts on a loaded machine).
+# the instructions per step, mean and worst, under QEMU's mps2-an386 with
+# `-icount shift=6` (deterministic: the same counts on a loaded machine); and each
+# build's largest stack frame, the function and its bytes, read from the disassembly
+# (bench/stack_frames.py; the harness's `main`, which holds the episodes' buffers, is
+# left out).
 #
 # Each behaviour is built into firmware/src/bin/footprint.rs alone (BUGNAV_ONLY=name),
 # and a build with no behaviour (the same harness) is subtracted. The steps are those of
 # the C test's nine episodes, recorded in the simulator first, each behaviour on the
 # episodes of its robot (the seven of the paper's robot, or the two of the ring robot).
 #
-# Usage: bash bench/footprint.sh   (needs qemu-system-arm; 48 firmware builds, ~10 min)
+# Usage: bash bench/footprint.sh   (needs qemu-system-arm and arm-none-eabi-objdump, i.e.
+# Debian's qemu-system-arm and binutils-arm-none-eabi; 50 firmware builds, ~10 min)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v qemu-system-arm > /dev/null || { echo "bench/footprint.sh: qemu-system-arm is not installed" >&2; exit 1; }
+command -v arm-none-eabi-objdump > /dev/null || { echo "bench/footprint.sh: arm-none-eabi-objdump is not installed (binutils-arm-none-eabi)" >&2; exit 1; }
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -50,6 +55,13 @@ build() {
   echo "$CARGO_TARGET_DIR/thumbv7em-none-eabihf/$1/footprint"
 }
 
+# frame ELF: the largest stack frame of ELF's functions but the harness's entry,
+# "BYTES<tab>NAME".
+frame() {
+  python3 bench/stack_frames.py --exclude '__cortex_m_rt_main$' "$1" |
+    sed -n 's/^largest frame: \([0-9]*\) \(.*\)$/\1\t\2/p'
+}
+
 run() {
   timeout 600 qemu-system-arm -machine mps2-an386 -nographic -icount shift=6 \
     -semihosting-config enable=on,target=native -kernel "$1"
@@ -57,14 +69,17 @@ run() {
 
 for only in "" all $algorithms; do
   name=${only:-baseline}
-  z=$(sections "$(build size "$only")")
+  elf_z=$(build size "$only")
+  z=$(sections "$elf_z")
+  frame_z=$(frame "$elf_z")
   elf=$(build release "$only")
   o3=$(sections "$elf")
   echo "size $name $z $o3" >> "$work/sizes"
+  printf '%s\t%s\t%s\n' "$name" "$frame_z" "$(frame "$elf")" >> "$work/frames"
   [ "$only" = all ] || run "$elf" >> "$work/runs"
 done
 
-python3 - "$work/sizes" "$work/runs" <<'PY'
+python3 - "$work/sizes" "$work/runs" "$work/frames" <<'PY'
 import sys
 sizes = {}
 for line in open(sys.argv[1]):
@@ -110,4 +125,12 @@ print()
 print("state: size_of the behaviour on the target, bytes; .text, .rodata: bytes added to the baseline firmware;")
 print("stack: bytes of stack below the harness's deepest; insn/step: instructions per control step, the harness's")
 print("own (the timer reads, the loop) subtracted; worst: the longest step. Opt-level 3 for stack and instructions.")
+print()
+print("Largest stack frame of each build: bytes, function (the harness's main left out; * for 512 bytes or more)")
+print(f"{'build':<16} {'z':>5}  {'function at z':<56} {'3':>5}  function at 3")
+short = lambda f: f.replace("bugnav_core::", "").replace("controller::Controller", "Controller")
+for line in open(sys.argv[3]):
+    name, bz, fz, b3, f3 = line.rstrip("\n").split("\t")
+    mark = lambda b: f"{b}{'*' if int(b) >= 512 else ' '}"
+    print(f"{name:<16} {mark(bz):>6} {short(fz):<56} {mark(b3):>6} {short(f3)}")
 PY

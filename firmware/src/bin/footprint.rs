@@ -139,12 +139,24 @@ fn replay_episode<C: Controller>(mut controller: C, e: &Episode, cost: &mut Cost
         }
         let obs = t.observation.to_core(&ring[..d.len()]);
         let start = now();
-        core::hint::black_box(controller.step(&obs));
+        core::hint::black_box(step_of(&mut controller, &obs));
         let ticks = now() - start;
         cost.steps += 1;
         cost.total += ticks;
         cost.worst = cost.worst.max(ticks);
     }
+}
+
+/// `controller.step(obs)`, out of line, as a firmware's control loop calls it: the step's
+/// frame is then its own, below the painted stack's top (an inlined step's locals would
+/// sit in `main`'s frame, above it, unmeasured) and in bench/footprint.sh's largest-frame
+/// figure (bench/stack_frames.py leaves the harness's `main` out).
+#[inline(never)]
+fn step_of<C: Controller>(
+    controller: &mut C,
+    obs: &bugnav_core::Observation,
+) -> bugnav_core::Twist {
+    controller.step(obs)
 }
 
 /// Stands for no controller: the harness alone.
