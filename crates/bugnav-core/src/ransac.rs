@@ -345,34 +345,39 @@ pub fn fit_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallFit> {
     if fit.n < MIN_RAYS {
         return None;
     }
-    let (ys, ks) = (&fit.ys[..fit.n], &fit.ks[..fit.n]);
-    let threshold = residual_threshold(ys);
-    fit.angle = libm::atan(ransac_slope(ys, ks, threshold, rng)?);
+    let threshold = residual_threshold(&fit.ys, fit.n);
+    fit.angle = libm::atan(ransac_slope(&fit.ys, &fit.ks, fit.n, threshold, rng)?);
     Some(fit)
 }
 
-/// Step 3's residual threshold: the median absolute deviation of `ys`.
+/// Step 3's residual threshold: the median absolute deviation of the first `n` of `ys`.
+/// (The arrays are passed whole, with their count, so that the optimiser knows that
+/// there are at most 20 points.)
 #[inline(never)]
-fn residual_threshold(ys: &[f64]) -> f64 {
-    let n = ys.len();
+fn residual_threshold(ys: &[f64; WEDGE_LEN], n: usize) -> f64 {
     let mut sorted = [0.0; WEDGE_LEN];
-    sorted[..n].copy_from_slice(ys);
+    sorted[..n].copy_from_slice(&ys[..n]);
     let med = median(&mut sorted[..n]);
     median_deviation(&sorted[..n], med)
 }
 
-/// Steps 2-4 for the in-range rays of ranges `ys` and wedge indices `ks`: the points,
-/// the trials and the least-squares refit on the best trial's inliers; its slope, or
-/// `None` when no trial finds a consensus set.
+/// Steps 2-4 for the first `n` in-range rays, of ranges `ys` and wedge indices `ks`: the
+/// points, the trials and the least-squares refit on the best trial's inliers; its
+/// slope, or `None` when no trial finds a consensus set.
 #[inline(never)]
-fn ransac_slope(ys: &[f64], ks: &[u8], threshold: f64, rng: &mut Pcg32) -> Option<f64> {
-    let n = ys.len();
+fn ransac_slope(
+    ys: &[f64; WEDGE_LEN],
+    ks: &[u8; WEDGE_LEN],
+    n: usize,
+    threshold: f64,
+    rng: &mut Pcg32,
+) -> Option<f64> {
     // Step 2: x_i = r_i sin(theta_i).
     let mut x = [0.0; WEDGE_LEN];
     for i in 0..n {
         x[i] = ys[i] * SIN_WEDGE[usize::from(ks[i])];
     }
-    let xs = &x[..n];
+    let (xs, ys) = (&x[..n], &ys[..n]);
 
     // The best trial so far: its inlier count, line, inliers (bit k for point k) and,
     // once a tie needs it, its R^2 (computed only then: the same comparisons, fewer
