@@ -6,17 +6,22 @@
 # `-icount shift=6` (deterministic: the same counts on a loaded machine); and each
 # build's largest stack frame, the function and its bytes, read from the disassembly
 # (bench/stack_frames.py; the harness's `main`, which holds the episodes' buffers, is
-# left out).
+# left out); and beside the M4F's the same steps' instructions on this machine (x86-64),
+# mean and worst, counted by callgrind (the same episodes stepped the same way by
+# crates/bugnav-ffi/examples/step_counts.rs, one callgrind dump per step).
 #
 # Each behaviour is built into firmware/src/bin/footprint.rs alone (BUGNAV_ONLY=name),
 # and a build with no behaviour (the same harness) is subtracted. The steps are those of
 # the C test's nine episodes, recorded in the simulator first, each behaviour on the
 # episodes of its robot (the seven of the paper's robot, or the two of the ring robot).
 #
-# Usage: bash bench/footprint.sh   (needs qemu-system-arm and arm-none-eabi-objdump, i.e.
-# Debian's qemu-system-arm and binutils-arm-none-eabi; 50 firmware builds, ~10 min)
+# Usage: bash bench/footprint.sh   (needs qemu-system-arm, arm-none-eabi-objdump and
+# valgrind, i.e. Debian's qemu-system-arm, binutils-arm-none-eabi and valgrind; 50
+# firmware builds, ~10 min)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source bench/lib.sh
+need_valgrind bench/footprint.sh
 command -v qemu-system-arm > /dev/null || { echo "bench/footprint.sh: qemu-system-arm is not installed" >&2; exit 1; }
 command -v arm-none-eabi-objdump > /dev/null || { echo "bench/footprint.sh: arm-none-eabi-objdump is not installed (binutils-arm-none-eabi)" >&2; exit 1; }
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
@@ -79,7 +84,30 @@ for only in "" all $algorithms; do
   [ "$only" = all ] || run "$elf" >> "$work/runs"
 done
 
-python3 - "$work/sizes" "$work/runs" "$work/frames" <<'PY'
+# The same steps on this machine, each counted on its own by callgrind.
+cargo build --locked --quiet --release -p bugnav-ffi --example step_counts
+host="$CARGO_TARGET_DIR/release/examples/step_counts"
+for name in $algorithms; do
+  valgrind --tool=callgrind --callgrind-out-file="$work/cg" --zero-before='step_counts::step_of' \
+    --dump-after='step_counts::step_of' --combine-dumps=yes --compress-strings=yes --compress-pos=yes \
+    "$host" "$work/episodes.bin" "$name" > "$work/host-steps" 2> /dev/null
+  python3 - "$name" "$work/cg" "$work/host-steps" >> "$work/x86" <<'PY'
+import sys
+name, cg, printed = sys.argv[1:]
+counts, step = [], False
+for line in open(cg):
+    if line.startswith("desc: Trigger:"):
+        step = "--dump-after=" in line
+    elif line.startswith("summary:") and step:
+        counts.append(int(line.split()[1]))
+steps = int(open(printed).read().split("steps=")[1])
+if len(counts) != steps:
+    sys.exit(f"bench/footprint.sh: {name}: {len(counts)} callgrind dumps for {steps} steps")
+print(name, sum(counts) / steps, max(counts))
+PY
+done
+
+python3 - "$work/sizes" "$work/runs" "$work/frames" "$work/x86" <<'PY'
 import sys
 sizes = {}
 for line in open(sys.argv[1]):
@@ -100,6 +128,10 @@ harness0 = int(b0["ticks_total"]) / int(b0["steps"])
 PER_INSN = (calibration[1] - harness0) / calibration[0]
 if abs(PER_INSN - 1.6) > 0.01:
     sys.exit(f"bench/footprint.sh: {PER_INSN:.4f} timer ticks per instruction, not 1.6: is -icount in effect?")
+x86 = {}
+for line in open(sys.argv[4]):
+    name, mean, worst = line.split()
+    x86[name] = (float(mean), int(worst))
 base = sizes["baseline"]
 print(f"calibration: {calibration[0]} instructions took {calibration[1]} timer ticks ({PER_INSN:.4f} per instruction)")
 print(f"baseline firmware (harness, no behaviour): .text {base[0]} / {base[2]} bytes at opt-level z / 3, "
@@ -108,7 +140,7 @@ print(f"every behaviour linked (run-time choice): .text +{sizes['all'][0] - base
       f".rodata +{sizes['all'][1] - base[1]} / +{sizes['all'][3] - base[3]}")
 print()
 print(f"{'behaviour':<16} {'state':>5} {'.text z':>8} {'.rodata z':>9} {'.text 3':>8} {'.rodata 3':>9} "
-      f"{'stack':>6} {'steps':>6} {'insn/step':>9} {'worst':>7}")
+      f"{'stack':>6} {'steps':>6} {'insn/step':>9} {'worst':>7} {'x86 mean':>8} {'x86 worst':>9}")
 for name, s in sizes.items():
     if name in ("baseline", "all"):
         continue
@@ -120,11 +152,12 @@ for name, s in sizes.items():
     worst = (int(r["ticks_worst"]) - harness) / PER_INSN
     stack = int(r["stack"]) - int(b["stack"])
     print(f"{name:<16} {r['state']:>5} {s[0] - base[0]:>8} {s[1] - base[1]:>9} {s[2] - base[2]:>8} "
-          f"{s[3] - base[3]:>9} {stack:>6} {steps:>6} {mean:>9.0f} {worst:>7.0f}")
+          f"{s[3] - base[3]:>9} {stack:>6} {steps:>6} {mean:>9.0f} {worst:>7.0f} {x86[name][0]:>8.0f} {x86[name][1]:>9}")
 print()
 print("state: size_of the behaviour on the target, bytes; .text, .rodata: bytes added to the baseline firmware;")
 print("stack: bytes of stack below the harness's deepest; insn/step: instructions per control step, the harness's")
 print("own (the timer reads, the loop) subtracted; worst: the longest step. Opt-level 3 for stack and instructions.")
+print("x86 mean, x86 worst: the same steps on this machine (release build), instructions counted by callgrind.")
 print()
 print("Largest stack frame of each build: bytes, function (the harness's main left out; * for 512 bytes or more)")
 print(f"{'build':<16} {'z':>5}  {'function at z':<56} {'3':>5}  function at 3")

@@ -92,14 +92,17 @@ fn r2(xs: &[f64], ys: &[f64], line: (f64, f64), mask: impl Fn(usize) -> bool) ->
     }
 }
 
-/// Median of a small slice (sorted in place). Insertion sort: at most 20 values.
+/// Median of a small slice (sorted in place). Insertion sort: at most 20 values, each
+/// held while the larger ones before it shift up one place.
 fn median(v: &mut [f64]) -> f64 {
     for i in 1..v.len() {
+        let key = v[i];
         let mut j = i;
-        while j > 0 && v[j - 1] > v[j] {
-            v.swap(j - 1, j);
+        while j > 0 && v[j - 1] > key {
+            v[j] = v[j - 1];
             j -= 1;
         }
+        v[j] = key;
     }
     let n = v.len();
     if n % 2 == 1 {
@@ -249,7 +252,7 @@ pub struct WallFit {
     pub angle: f64,
     /// How many wedge rays are in range.
     n: usize,
-    /// Their ranges, in wedge order.
+    /// Their ranges, in wedge order; NaN after the `n` of them.
     ys: [f64; WEDGE_LEN],
     /// Their indices in the wedge.
     ks: [u8; WEDGE_LEN],
@@ -328,11 +331,13 @@ const COS_WEDGE: [f64; WEDGE_LEN] = [
 /// that no stack frame on the M4F reaches 512 bytes (one function doing it all took
 /// over 1 KB at opt-level z). The operations and the draws are the same.
 pub fn fit_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallFit> {
-    // Step 1: the in-range wedge rays, their ranges kept in the fit itself.
+    // Step 1: the in-range wedge rays, their ranges kept in the fit itself; the slots
+    // after them NaN, so that a trial may test all 20 ([`TEST_EVERY_SLOT`]) and never
+    // count one of them (a NaN's residual is NaN, never under the threshold).
     let mut fit = WallFit {
         angle: 0.0,
         n: 0,
-        ys: [0.0; WEDGE_LEN],
+        ys: [f64::NAN; WEDGE_LEN],
         ks: [0; WEDGE_LEN],
     };
     for (k, r) in scan.wedge().iter().enumerate() {
@@ -361,6 +366,32 @@ fn residual_threshold(ys: &[f64; WEDGE_LEN], n: usize) -> f64 {
     median_deviation(&sorted[..n], med)
 }
 
+/// Whether a trial tests every one of the wedge's 20 slots, the `n` points in range and
+/// the NaN padding after them, rather than the `n` points alone: the same mask either
+/// way (a NaN slot is never an inlier). On a CPU with vectors of doubles the loop of
+/// fixed length is unrolled into vector compares, a third of the scalar loop's
+/// instructions; without them (the Cortex-M4F, where each double operation is a library
+/// call) the padding would only cost.
+const TEST_EVERY_SLOT: bool = cfg!(any(target_arch = "x86_64", target_arch = "aarch64"));
+
+/// The inliers of `line` among the first `len` points (`xs`, `ys`): bit k set for point k
+/// when its absolute residual is under `threshold` (step 3's test).
+#[inline(always)]
+fn inlier_mask(
+    xs: &[f64; WEDGE_LEN],
+    ys: &[f64; WEDGE_LEN],
+    len: usize,
+    line: (f64, f64),
+    threshold: f64,
+) -> u32 {
+    let mut mask = 0u32;
+    for k in 0..len {
+        let inlier = libm::fabs(ys[k] - (line.0 * xs[k] + line.1)) < threshold;
+        mask |= u32::from(inlier) << k;
+    }
+    mask
+}
+
 /// Steps 2-4 for the first `n` in-range rays, of ranges `ys` and wedge indices `ks`: the
 /// points, the trials and the least-squares refit on the best trial's inliers; its
 /// slope, or `None` when no trial finds a consensus set.
@@ -372,11 +403,13 @@ fn ransac_slope(
     threshold: f64,
     rng: &mut Pcg32,
 ) -> Option<f64> {
-    // Step 2: x_i = r_i sin(theta_i).
+    // Step 2: x_i = r_i sin(theta_i). (The slots of `ys` past the `n` in range are NaN,
+    // [`fit_wall`]'s padding; their x is 0.)
     let mut x = [0.0; WEDGE_LEN];
     for i in 0..n {
         x[i] = ys[i] * SIN_WEDGE[usize::from(ks[i])];
     }
+    let y_pad = ys;
     let (xs, ys) = (&x[..n], &ys[..n]);
 
     // The best trial so far: its inlier count, line, inliers (bit k for point k) and,
@@ -396,14 +429,12 @@ fn ransac_slope(
             j += 1;
         }
         let line = line_through(xs, ys, i, j);
-        let inlier = |k: usize| libm::fabs(ys[k] - (line.0 * xs[k] + line.1)) < threshold;
-        // Counted first (a sum the compiler vectorises); the inliers themselves only for
-        // a trial that is kept or tied, with the same comparisons.
-        let count = (0..n).map(|k| usize::from(inlier(k))).sum::<usize>();
+        let slots = if TEST_EVERY_SLOT { WEDGE_LEN } else { n };
+        let mask = inlier_mask(&x, y_pad, slots, line, threshold);
+        let count = mask.count_ones() as usize;
         if count == 0 || count < best_inliers {
             continue;
         }
-        let mask = (0..n).fold(0u32, |m, k| m | u32::from(inlier(k)) << k);
         let score = if count == best_inliers {
             let score = r2(xs, ys, line, |k| mask >> k & 1 == 1);
             let best = *best_score

@@ -160,27 +160,43 @@ impl WedgeBug {
         self.state
     }
 
-    /// Begins a decision here.
+    /// Begins a decision here. (The look is built in the state itself, and the decision
+    /// reads it there: a decision scan is 256 bytes, and each copy of it on the way
+    /// would be a frame of that much more on a microcontroller's stack.)
     fn look(&mut self, obs: &Observation) {
-        let mut look = Look {
-            scan: DecisionScan::new(obs.position),
-            turned: 0.0,
-            last_heading: obs.heading,
-        };
-        self.state = match self.looking {
-            Looking::OnDemand => State::FaceTarget { look },
-            Looking::Full => {
-                look.scan.add(obs);
-                State::Scanning {
-                    look,
-                    remaining: core::f64::consts::TAU,
+        let (scan, turned, last_heading) = (DecisionScan::new(obs.position), 0.0, obs.heading);
+        match self.looking {
+            Looking::OnDemand => {
+                self.state = State::FaceTarget {
+                    look: Look {
+                        scan,
+                        turned,
+                        last_heading,
+                    },
                 }
             }
-        };
+            Looking::Full => {
+                self.state = State::Scanning {
+                    look: Look {
+                        scan,
+                        turned,
+                        last_heading,
+                    },
+                    remaining: core::f64::consts::TAU,
+                };
+                if let State::Scanning { look, .. } = &mut self.state {
+                    look.scan.add(obs);
+                }
+            }
+        }
     }
 
-    /// The decision on what `look` has seen, or a further turn to see more.
-    fn decide(&mut self, obs: &Observation, look: Look) {
+    /// The decision on what the current state's look has seen, or a further turn to see
+    /// more. Called only in the looking states.
+    fn decide(&mut self, obs: &Observation) {
+        let (State::FaceTarget { look } | State::Scanning { look, .. }) = &self.state else {
+            return;
+        };
         let target = obs.position + obs.target.rel;
         let decision = decide(
             &look.scan,
@@ -200,10 +216,17 @@ impl WedgeBug {
             // The obstacle may go on out of view: look that way (its free side).
             let sense = wall_side.flipped().sign();
             let turn = EXTENSION_TURN.min(core::f64::consts::TAU - look.turned);
-            self.state = State::Scanning {
-                look,
-                remaining: sense * turn,
-            };
+            match &mut self.state {
+                State::Scanning { remaining, .. } => *remaining = sense * turn,
+                State::FaceTarget { look } => {
+                    let look = *look;
+                    self.state = State::Scanning {
+                        look,
+                        remaining: sense * turn,
+                    };
+                }
+                _ => {}
+            }
             return;
         }
         self.state = match decision {
@@ -249,8 +272,7 @@ impl Controller for WedgeBug {
             State::FaceTarget { look } => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     look.scan.add(obs);
-                    let look = *look;
-                    self.decide(obs, look);
+                    self.decide(obs);
                 }
             }
             State::Scanning { look, remaining } => {
@@ -265,8 +287,7 @@ impl Controller for WedgeBug {
                 look.scan.add(obs);
                 *remaining = left;
                 if left == 0.0 || (look.scan.complete() && self.looking == Looking::Full) {
-                    let look = *look;
-                    self.decide(obs, look);
+                    self.decide(obs);
                 }
             }
             State::ToGoal => {
