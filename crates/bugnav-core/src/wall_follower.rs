@@ -266,7 +266,7 @@ impl WfInputs {
 /// assert_eq!(wf.state(), WfState::RotateAroundCorner);
 /// assert!(cmd.v >= 0.0);
 /// ```
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WallFollower {
     constants: FollowerConstants,
     state: WfState,

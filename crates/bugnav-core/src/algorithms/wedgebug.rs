@@ -104,6 +104,11 @@ pub enum State {
     BoundaryFollowing {
         /// `d_followed` and where following began.
         boundary: Boundary,
+        /// The wall follower, in this state only: it is restarted whenever following
+        /// begins, and a restarted follower reads nothing it remembered before (every
+        /// field is written before it is read), so a fresh one is the same follower. It
+        /// shares the bytes of the look (72 fewer).
+        follower: WallFollower,
     },
 }
 
@@ -120,7 +125,9 @@ pub enum State {
 pub struct WedgeBug {
     state: State,
     looking: Looking,
-    follower: WallFollower,
+    /// The follower's constants, for every state (the follower itself lives in
+    /// [`State::BoundaryFollowing`]).
+    constants: FollowerConstants,
     ransac: Pcg32,
     side: Side,
     h: HTracker,
@@ -146,7 +153,7 @@ impl WedgeBug {
                 },
             },
             looking,
-            follower: WallFollower::new(params),
+            constants: params,
             ransac: Pcg32::new(stream_seeds(seed).0),
             side: Side::Left,
             h: HTracker::new(),
@@ -226,17 +233,17 @@ impl WedgeBug {
     }
 
     fn follow(&mut self, obs: &Observation) {
-        self.follower.restart();
         self.events.hit = true;
         self.state = State::BoundaryFollowing {
             boundary: Boundary::start(obs.position),
+            follower: WallFollower::new(self.constants),
         };
     }
 }
 
 impl Controller for WedgeBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = self.follower.params();
+        let p = self.constants.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {
@@ -292,7 +299,7 @@ impl Controller for WedgeBug {
                     self.follow(obs);
                 }
             }
-            State::BoundaryFollowing { boundary } => match boundary.update(obs, d_hit) {
+            State::BoundaryFollowing { boundary, .. } => match boundary.update(obs, d_hit) {
                 BoundaryStep::Follow => {}
                 BoundaryStep::Leave => {
                     self.events.leave = true;
@@ -305,7 +312,7 @@ impl Controller for WedgeBug {
                 }
             },
         }
-        match &self.state {
+        match &mut self.state {
             // Turns in place while the bearing is over 0.035 rad; within it (a decision
             // begun this tick while already facing T) it creeps on towards T.
             State::FaceTarget { .. } => steer(&p, obs.target.bearing * 10.0),
@@ -314,7 +321,7 @@ impl Controller for WedgeBug {
             }
             State::ToGoal | State::ToWall => steer(&p, obs.target.bearing),
             State::GoTo { aim, .. } => steer(&p, bearing_to(obs, *aim)),
-            State::BoundaryFollowing { .. } => self.follower.follow(self.side, obs),
+            State::BoundaryFollowing { follower, .. } => follower.follow(self.side, obs),
         }
     }
 
@@ -322,13 +329,13 @@ impl Controller for WedgeBug {
         if self.unreachable {
             return "unreachable";
         }
-        match self.state {
+        match &self.state {
             State::FaceTarget { .. } => "face_target",
             State::Scanning { .. } => "scanning",
             State::ToGoal => "to_goal",
             State::GoTo { .. } => "to_node",
             State::ToWall => "to_wall",
-            State::BoundaryFollowing { .. } => self.follower.state().label(),
+            State::BoundaryFollowing { follower, .. } => follower.state().label(),
         }
     }
 
