@@ -636,15 +636,22 @@ pub fn free_towards_target(obs: &Observation) -> Option<f64> {
 
 /// Bins of a [`DecisionScan`]: 120, a 3 degree step, like the default ring.
 pub const LOOK_BINS: usize = 120;
+/// Bits of one bin: a range in steps of 2 mm ([`BIN_STEPS_PER_METRE`]) up to 2.042 m, or one of the two
+/// marks below.
+const BIN_BITS: usize = 10;
+/// Range steps of a bin per metre: steps of 2 mm, still far finer than the sensor's
+/// noise.
+pub const BIN_STEPS_PER_METRE: f64 = 500.0;
 /// A bin not seen yet.
-const UNSEEN: u16 = u16::MAX;
+const UNSEEN: u16 = (1 << BIN_BITS) - 1;
 /// A bin seen open.
-const OPEN: u16 = u16::MAX - 1;
+const OPEN: u16 = UNSEEN - 1;
 
 /// The wedge robot's ring, built by turning in place (P10): bin `k` looks along the world
 /// angle `2 pi k / 120` from where the turn began; each tick's wedge fills the bins it
-/// spans, read from its rays by angle. Ranges are kept in millimetres (240 bytes for
-/// the whole ring), far finer than the sensor's noise.
+/// spans, read from its rays by angle. Ranges are kept in steps of 2 mm, 10 bits a bin
+/// (150 bytes for the whole ring): in millimetres (11 bits) the scan would not fit the
+/// state budget beside what WedgeBug keeps.
 ///
 /// ```
 /// use bugnav_core::{Observation, sensors::{Range, Scan}};
@@ -661,7 +668,7 @@ const OPEN: u16 = u16::MAX - 1;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DecisionScan {
     origin: Vec2,
-    bins: [u16; LOOK_BINS],
+    bins: PackedBins,
 }
 
 impl DecisionScan {
@@ -669,27 +676,63 @@ impl DecisionScan {
     pub fn new(origin: Vec2) -> Self {
         DecisionScan {
             origin,
-            bins: [UNSEEN; LOOK_BINS],
+            bins: PackedBins::all(UNSEEN),
         }
     }
 
     /// Merges this tick's wedge, seen at the observation's heading.
     pub fn add(&mut self, obs: &Observation) {
         let step = core::f64::consts::TAU / LOOK_BINS as f64;
-        for (k, bin) in self.bins.iter_mut().enumerate() {
+        for k in 0..LOOK_BINS {
             let rel = wrap_angle(k as f64 * step - obs.heading);
             if let Some(r) = wedge_reading_at(&obs.scan, rel) {
-                *bin = match r {
-                    Range::Hit(d) => libm::round(d * 1000.0).clamp(0.0, (OPEN - 1) as f64) as u16,
-                    Range::OutOfRange => OPEN,
-                };
+                self.bins.set(
+                    k,
+                    match r {
+                        Range::Hit(d) => {
+                            libm::round(d * BIN_STEPS_PER_METRE).clamp(0.0, (OPEN - 1) as f64) as u16
+                        }
+                        Range::OutOfRange => OPEN,
+                    },
+                );
             }
         }
     }
 
     /// True once every bin has been seen.
     pub fn complete(&self) -> bool {
-        self.bins.iter().all(|&b| b != UNSEEN)
+        (0..LOOK_BINS).all(|k| self.bins.get(k) != UNSEEN)
+    }
+}
+
+/// The [`LOOK_BINS`] bins of a [`DecisionScan`], [`BIN_BITS`] bits each, end to end
+/// (bin `k` in bits `10 k ..` of the bytes, low bits first).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct PackedBins([u8; LOOK_BINS * BIN_BITS / 8]);
+
+impl PackedBins {
+    /// Every bin holding `value`.
+    fn all(value: u16) -> Self {
+        let mut bins = PackedBins([0; LOOK_BINS * BIN_BITS / 8]);
+        for k in 0..LOOK_BINS {
+            bins.set(k, value);
+        }
+        bins
+    }
+
+    /// Bin `k`: a 10-bit field starting at an even bit, so always within two bytes.
+    fn get(&self, k: usize) -> u16 {
+        let (byte, shift) = (k * BIN_BITS / 8, k * BIN_BITS % 8);
+        let word = u16::from_le_bytes([self.0[byte], self.0[byte + 1]]);
+        (word >> shift) & UNSEEN
+    }
+
+    /// Sets bin `k` to `value` (below 2^10).
+    fn set(&mut self, k: usize, value: u16) {
+        let (byte, shift) = (k * BIN_BITS / 8, k * BIN_BITS % 8);
+        let word = u16::from_le_bytes([self.0[byte], self.0[byte + 1]]);
+        let word = (word & !(UNSEEN << shift)) | (value << shift);
+        [self.0[byte], self.0[byte + 1]] = word.to_le_bytes();
     }
 }
 
@@ -698,10 +741,10 @@ impl Ring for DecisionScan {
         LOOK_BINS
     }
     fn reading(&self, j: usize) -> Reading {
-        match self.bins[j] {
+        match self.bins.get(j) {
             UNSEEN => Reading::Unseen,
             OPEN => Reading::Open,
-            mm => Reading::Hit(f64::from(mm) / 1000.0),
+            steps => Reading::Hit(f64::from(steps) / BIN_STEPS_PER_METRE),
         }
     }
     fn angle(&self, j: usize) -> f64 {
