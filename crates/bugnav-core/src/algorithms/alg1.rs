@@ -29,8 +29,8 @@ use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
-    HitPoint, LeaveBearing, MLine, Phase, RecognitionFailures, Reversal, away_from,
-    start_as_hit_point, stream_seeds, turn_towards, wall_nearer,
+    HitPoint, LeaveBearing, MLine, RecognitionFailures, Reversal, away_from, start_as_hit_point,
+    stream_seeds, turn_towards, wall_nearer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
@@ -54,7 +54,9 @@ pub const LEAVE_MARGIN: f64 = 0.5;
 /// ```
 #[derive(Clone, Debug)]
 pub struct Alg1 {
-    phase: Phase<State>,
+    /// The state: no timer beside it (the code's `t0`), which Alg1 never reads (Alg2
+    /// does, for its corner turn).
+    state: State,
     follower: WallFollower,
     ransac: Pcg32,
     reversal: Reversal,
@@ -75,7 +77,7 @@ impl Alg1 {
     pub fn new(params: FollowerConstants, failures: RecognitionFailures, seed: u64) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         Alg1 {
-            phase: Phase::new(State::RotateToGoal),
+            state: State::RotateToGoal,
             follower: WallFollower::new(params),
             ransac: Pcg32::new(ransac),
             reversal: Reversal::new(failures, recognition),
@@ -88,7 +90,7 @@ impl Alg1 {
 
     /// The current state.
     pub fn state(&self) -> State {
-        self.phase.state
+        self.state
     }
 
     /// The side of the wall being followed (the local direction).
@@ -105,11 +107,11 @@ impl Controller for Alg1 {
             self.m_line = MLine::new(obs.target.rel);
             self.hit = start_as_hit_point(obs.position, obs.target.range);
         }
-        match self.phase.state {
+        match self.state {
             State::RotateToGoal => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.reversal.new_segment();
-                    self.phase.enter(State::Forward, obs.tick);
+                    self.state = State::Forward;
                 }
             }
             State::Forward => {
@@ -120,7 +122,7 @@ impl Controller for Alg1 {
                     };
                     self.events.hit = true;
                     self.events.reversal = self.reversal.at_hit(obs.position);
-                    self.phase.enter(State::WallFollowing, obs.tick);
+                    self.state = State::WallFollowing;
                 }
             }
             State::WallFollowing => {
@@ -132,7 +134,7 @@ impl Controller for Alg1 {
                     self.follower.restart();
                     self.reversal.remember(self.hit.position);
                     self.events.leave = true;
-                    self.phase.enter(State::RotateToGoal, obs.tick);
+                    self.state = State::RotateToGoal;
                 }
                 if self
                     .reversal
@@ -140,18 +142,18 @@ impl Controller for Alg1 {
                 {
                     self.follower.restart();
                     self.events.reversal = true;
-                    self.phase.enter(State::Rotate180, obs.tick);
+                    self.state = State::Rotate180;
                 }
             }
             State::Rotate180 => {
                 if self.reversal.turn_complete(obs.heading) {
-                    self.phase.enter(State::TurnComp, obs.tick);
+                    self.state = State::TurnComp;
                 }
             }
-            State::TurnComp => self.phase.enter(State::WallFollowing, obs.tick),
+            State::TurnComp => self.state = State::WallFollowing,
         }
         let side = self.reversal.side();
-        match self.phase.state {
+        match self.state {
             State::RotateToGoal => turn_towards(&p, self.last_bearing.bearing()),
             State::Forward => Twist::new(p.forward_speed, 0.0),
             State::WallFollowing => self.follower.follow(side, obs),
@@ -160,7 +162,7 @@ impl Controller for Alg1 {
     }
 
     fn state_label(&self) -> &'static str {
-        self.phase.state.label(&self.follower)
+        self.state.label(&self.follower)
     }
 
     fn events(&self) -> Events {

@@ -168,6 +168,69 @@ impl StoredPosition {
     }
 }
 
+/// A remembered position in 16-bit fixed point: 4 bytes where a [`StoredPosition`] takes
+/// 8, for the lists of many hit points (Alg1/Alg2's 16, Rev1/Rev2's 8), which would not
+/// fit the state budget in single precision.
+///
+/// Each coordinate is kept in steps of 2^-10 m (just under a millimetre: the stored point
+/// is within 0.49 mm of the true one on each axis), modulo [`CompactPosition::PERIOD`]
+/// (64 m), so that it works the same anywhere in the world frame: a stored point is read
+/// back as the point nearest the robot among it and its copies 64 m apart
+/// ([`CompactPosition::near`]), which is the stored point itself whenever the robot is
+/// within 32 m of it on each axis (every map of the paper's size), and exact in double
+/// precision, where every test on it is done. The price of the period: a robot about 64
+/// m (or a multiple) from a stored point on one axis and at it on the other would match
+/// it too. Unlike single precision the rounding changes results, rarely: a robot that
+/// crosses the edge of a match square can be found inside it one tick earlier or later
+/// (README, "Memory", counts the paper study's runs this moved).
+///
+/// ```
+/// use bugnav_core::{Vec2, algorithms::common::CompactPosition};
+/// let here = Vec2::new(3.0, -1.0);
+/// let p = CompactPosition::of(Vec2::new(3.25, -1.0));
+/// assert_eq!(p.near(here), Vec2::new(3.25, -1.0)); // exact on the grid
+/// let q = CompactPosition::of(Vec2::new(0.1, 0.0)).near(here);
+/// assert!((q.x - 0.1).abs() <= 0.5 / 1024.0);
+/// // Far from the origin, the same:
+/// let far = Vec2::new(1000.0, 250.0);
+/// assert_eq!(CompactPosition::of(far + Vec2::new(0.25, 0.0)).near(far), far + Vec2::new(0.25, 0.0));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CompactPosition {
+    x: i16,
+    y: i16,
+}
+
+impl CompactPosition {
+    /// Steps of a coordinate per metre.
+    pub const STEPS_PER_METRE: f64 = 1024.0;
+    /// The period of the stored coordinates, m: 2^16 steps.
+    pub const PERIOD: f64 = 65536.0 / Self::STEPS_PER_METRE;
+
+    /// The origin.
+    pub const ZERO: CompactPosition = CompactPosition { x: 0, y: 0 };
+
+    /// `p`, rounded to the nearest step, modulo the period.
+    pub fn of(p: Vec2) -> Self {
+        // The float-to-integer cast saturates (NaN to 0), the integer one wraps.
+        let steps = |v: f64| (libm::round(v * Self::STEPS_PER_METRE) as i64) as i16;
+        CompactPosition {
+            x: steps(p.x),
+            y: steps(p.y),
+        }
+    }
+
+    /// The stored point as seen from `p`: of it and its copies a period apart, the one
+    /// nearest `p` on each axis, in double precision (exact).
+    pub fn near(self, p: Vec2) -> Vec2 {
+        let nearest = |steps: i16, v: f64| {
+            let stored = f64::from(steps) / Self::STEPS_PER_METRE;
+            stored + Self::PERIOD * libm::round((v - stored) / Self::PERIOD)
+        };
+        Vec2::new(nearest(self.x, p.x), nearest(self.y, p.y))
+    }
+}
+
 /// How many hit points Alg1 and Alg2 remember.
 pub const HIT_POINT_CAPACITY: usize = 16;
 
@@ -175,7 +238,7 @@ pub const HIT_POINT_CAPACITY: usize = 16;
 ///
 /// When full, a new hit point overwrites the oldest one (a ring buffer): loops are
 /// detected against the most recent obstacles, and memory stays bounded on a
-/// microcontroller. Repeated points are stored once. 16 distinct points cover all but a
+/// microcontroller. Repeated points (the same in [`CompactPosition`]) are stored once. 16 distinct points cover all but a
 /// few runs of the paper's study: 136 of its 10 025 episodes store 5 or more, 9 fill all
 /// 16 (and some of those overwrite), so a smaller capacity would change its results.
 ///
@@ -189,7 +252,7 @@ pub const HIT_POINT_CAPACITY: usize = 16;
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct HitPointList<const N: usize> {
-    points: [StoredPosition; N],
+    points: [CompactPosition; N],
     /// The count and the next index are bytes (at most 255 points), not `usize`s: 8
     /// bytes fewer.
     len: u8,
@@ -201,7 +264,7 @@ impl<const N: usize> HitPointList<N> {
     pub const fn new() -> Self {
         const { assert!(N <= u8::MAX as usize, "at most 255 hit points") };
         HitPointList {
-            points: [StoredPosition::ZERO; N],
+            points: [CompactPosition::ZERO; N],
             len: 0,
             next: 0,
         }
@@ -211,7 +274,7 @@ impl<const N: usize> HitPointList<N> {
     /// authors' unbounded list exactly as long as it holds at most `N` distinct points
     /// (Alg2 can store the same hit point at every re-leave of one corner).
     pub fn push(&mut self, p: Vec2) {
-        let p = StoredPosition::of(p);
+        let p = CompactPosition::of(p);
         let len = self.len();
         if self.points[..len].contains(&p) {
             return;
@@ -233,7 +296,7 @@ impl<const N: usize> HitPointList<N> {
     pub fn any_matches(&self, p: Vec2) -> bool {
         self.points[..self.len()]
             .iter()
-            .any(|h| matches(h.get(), p))
+            .any(|h| matches(h.near(p), p))
     }
 }
 

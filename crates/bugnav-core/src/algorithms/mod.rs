@@ -66,26 +66,33 @@ pub mod wf;
 /// Rotation towards the goal ends when the bearing is within this, rad (as-run 3.1).
 pub const BEARING_TOLERANCE: f64 = 0.05;
 
-/// The most memory any behaviour's whole state may take, bytes (checked by a test that
-/// prints every size). Most behaviours fit in [`STATE_BUDGET`]; the wall follower takes 72
-/// bytes of it (its constants are shared, [`crate::wall_follower::FollowerConstants`]).
-/// Those above it, and why (each is listed, with its size, in the test
-/// `every_controller_state_fits_in_the_budget_or_is_a_known_exception`): beside the
-/// follower, Alg1 and Alg2 keep [`common::HIT_POINT_CAPACITY`] hit points (128 bytes in
-/// single precision, [`common::StoredPosition`]; runs of the paper's study fill all 16),
-/// two random streams (32), the current hit point with its range (24) and the
-/// recognition's probabilities (16), Alg1 also its M-line (16); Rev1 keeps
-/// [`rev1::REV_CAPACITY`] (hit point, latch, side) triples (72 bytes with their flags and
-/// indices) and its sign-change M-line test (48); WedgeBug and TangentBug-with-look-around
-/// keep, while they look, the decision scan, 120 bins in millimetres and its origin (256
-/// bytes alone). Fewer points, or positions or bins coarser than these, would change
-/// results.
-pub const MAX_STATE_BYTES: usize = 512;
-
-/// The memory a behaviour's whole state should fit in, bytes: what a small
-/// microcontroller can spare for one controller (see [`MAX_STATE_BYTES`] for those that
-/// do not).
+/// The memory a behaviour's whole state fits in, bytes: what a small microcontroller can
+/// spare for one controller. Every behaviour fits (a test prints every size and checks
+/// it); the wall follower takes 72 bytes of it (its constants are shared,
+/// [`crate::wall_follower::FollowerConstants`]).
+///
+/// The largest five, and how they fit:
+///
+/// - Alg1 (256) and Alg2 (248) keep, beside the follower, [`common::HIT_POINT_CAPACITY`]
+///   hit points in 16-bit fixed point ([`common::CompactPosition`], 64 bytes: in single
+///   precision they took 128, and runs of the paper's study fill all 16), two random
+///   streams (32), the current hit point with its range (24) and the recognition's
+///   probabilities (16); Alg1 also its M-line (16), and no timer (it never reads one).
+/// - Rev1 (256) keeps [`rev1::REV_CAPACITY`] (hit point, latch, side) triples (38 bytes,
+///   the points in fixed point), its sign-change M-line test (48), and its current hit
+///   point and leave point in single precision.
+/// - WedgeBug and TangentBug-with-look-around (256 each) keep, while they look, the
+///   decision scan ([`range::DecisionScan`]: 120 bins of 10 bits in steps of 2 mm, and
+///   its origin, 168 bytes), and the wall follower only while they follow a boundary,
+///   in the same bytes.
+///
+/// The fixed-point hit points and the 2 mm bins change results, rarely (README, "Memory");
+/// the other savings change none.
 pub const STATE_BUDGET: usize = 256;
+
+/// The most memory any behaviour's whole state may take, bytes: [`STATE_BUDGET`], which
+/// every behaviour now fits.
+pub const MAX_STATE_BYTES: usize = STATE_BUDGET;
 
 /// The size of each behaviour's whole state, bytes, by registered name: the memory it
 /// needs on a robot (`bugnav algos` prints it; a test keeps it under
@@ -158,31 +165,13 @@ mod tests {
         }
     }
 
-    /// The behaviours above [`STATE_BUDGET`], with their size on a 64-bit host (see
-    /// [`MAX_STATE_BYTES`] for why): none may grow, and any other must fit.
-    const OVER_BUDGET: [(&str, usize); 5] = [
-        ("alg1", 328),
-        ("alg2", 312),
-        ("rev1", 320),
-        ("tangentbug-look", 400),
-        ("wedgebug", 400),
-    ];
-
     #[test]
-    fn every_controller_state_fits_in_the_budget_or_is_a_known_exception() {
+    fn every_controller_state_fits_in_the_budget() {
         for &(name, bytes) in STATE_BYTES {
-            match OVER_BUDGET.iter().find(|(n, _)| *n == name) {
-                Some(&(_, known)) => {
-                    assert!(bytes <= known, "{name}: {bytes} bytes, up from {known}")
-                }
-                None => assert!(
-                    bytes <= STATE_BUDGET,
-                    "{name}: {bytes} bytes, over the budget of {STATE_BUDGET}"
-                ),
-            }
-        }
-        for (name, _) in OVER_BUDGET {
-            assert!(state_bytes(name).is_some(), "{name} is not a behaviour");
+            assert!(
+                bytes <= STATE_BUDGET,
+                "{name}: {bytes} bytes, over the budget of {STATE_BUDGET}"
+            );
         }
         let parts = [
             size_of::<crate::wall_follower::WallFollower>(),

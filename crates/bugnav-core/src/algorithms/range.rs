@@ -689,9 +689,9 @@ impl DecisionScan {
                 self.bins.set(
                     k,
                     match r {
-                        Range::Hit(d) => {
-                            libm::round(d * BIN_STEPS_PER_METRE).clamp(0.0, (OPEN - 1) as f64) as u16
-                        }
+                        Range::Hit(d) => libm::round(d * BIN_STEPS_PER_METRE)
+                            .clamp(0.0, (OPEN - 1) as f64)
+                            as u16,
                         Range::OutOfRange => OPEN,
                     },
                 );

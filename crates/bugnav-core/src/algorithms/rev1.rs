@@ -38,8 +38,8 @@ use super::BEARING_TOLERANCE;
 use super::alg1::LEAVE_MARGIN;
 pub use super::common::ReversingState as State;
 use super::common::{
-    HitPoint, LeaveBearing, Phase, Recognition, RecognitionFailures, StoredPosition, away_from,
-    start_as_hit_point, stream_seeds, turn_towards,
+    CompactPosition, LeaveBearing, Recognition, RecognitionFailures, StoredPosition, away_from,
+    stream_seeds, turn_towards,
 };
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, Turnaround, arming_latch};
 use super::primitives::{hit_distance, wall_ahead};
@@ -56,9 +56,9 @@ pub const REV_CAPACITY: usize = 8;
 /// used, and the index of the current hit point.
 ///
 /// Each stored point is a [`StoredPoint`](super::primitives::StoredPoint) (a point and its
-/// arming latch) with a side, kept as an array of points in single precision
-/// ([`StoredPosition`]) and two bytes of flags (bit `k` for point `k`) rather than as
-/// triples: padded, the triples would take 96 bytes for what these hold in 72.
+/// arming latch) with a side, kept as an array of points in 16-bit fixed point
+/// ([`CompactPosition`]) and two bytes of flags (bit `k` for point `k`) rather than as
+/// triples: padded, the triples would take 96 bytes for what these hold in 38.
 ///
 /// ```
 /// use bugnav_core::{Side, Vec2, algorithms::rev1::RevMemory};
@@ -70,7 +70,7 @@ pub const REV_CAPACITY: usize = 8;
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct RevMemory {
-    points: [StoredPosition; REV_CAPACITY],
+    points: [CompactPosition; REV_CAPACITY],
     /// The arming latch of each point ([`arming_latch`]), bit `k` for point `k`.
     armed: u8,
     /// The side chosen at each point, bit `k` for point `k`: set for the right.
@@ -88,7 +88,7 @@ impl RevMemory {
     /// Nothing stored; the first hit point gets the opposite of `last_side`.
     pub fn new(last_side: Side) -> Self {
         RevMemory {
-            points: [StoredPosition::ZERO; REV_CAPACITY],
+            points: [CompactPosition::ZERO; REV_CAPACITY],
             armed: 0,
             right: 0,
             len: 0,
@@ -152,7 +152,7 @@ impl RevMemory {
     /// point near keeps the last side (the alternation undone, as a revisit of the last
     /// hit point would have it) and is stored as new.
     pub fn at_hit_recognising(&mut self, x: Vec2, recognise: impl FnOnce(bool) -> bool) -> Side {
-        let stored = (0..self.len()).find(|&k| (x - self.points[k].get()).norm() < MATCH_RADIUS);
+        let stored = (0..self.len()).find(|&k| (x - self.points[k].near(x)).norm() < MATCH_RADIUS);
         let believed = recognise(stored.is_some());
         let side = match (stored, believed) {
             (Some(k), true) => {
@@ -169,7 +169,7 @@ impl RevMemory {
                     self.last_side.flipped()
                 };
                 let next = usize::from(self.next);
-                self.points[next] = StoredPosition::of(x);
+                self.points[next] = CompactPosition::of(x);
                 self.set_armed(next, false);
                 self.set_side(next, side);
                 self.current = self.next;
@@ -188,7 +188,7 @@ impl RevMemory {
         let (mut other, mut current) = (false, false);
         for k in 0..self.len() {
             let mut armed = self.armed & (1 << k) != 0;
-            let met = arming_latch(self.points[k].get(), &mut armed, x);
+            let met = arming_latch(self.points[k].near(x), &mut armed, x);
             self.set_armed(k, armed);
             if met {
                 if k == usize::from(self.current) {
@@ -222,16 +222,19 @@ pub struct RevCore {
     /// The heading at which the turn in progress began (its side is the memory's, which
     /// the reversal has just flipped: kept once, see [`RevCore::turn`]).
     turn_heading: f64,
-    /// A reversal has happened in this obstacle segment.
-    pub reversed: bool,
     /// The target was concluded unreachable.
     pub unreachable: bool,
     recognition: Recognition,
-    /// Returns to the current hit point, after the reversal, that mean it has been
-    /// all the way round: 1 if it reversed at the hit point, 2 if at another stored
-    /// point (it passes the hit point once on the way back).
+    /// Returns to the current hit point, after this obstacle segment's reversal, that
+    /// mean it has been all the way round: 1 if it reversed at the hit point, 2 if at
+    /// another stored point (it passes the hit point once on the way back);
+    /// [`NOT_REVERSED`] before the segment's reversal. One byte for what a flag and a
+    /// count held: with the flag, the state of Rev1 would not fit in 256 bytes.
     returns_left: u8,
 }
+
+/// [`RevCore`]'s count of returns while the segment has not reversed.
+const NOT_REVERSED: u8 = u8::MAX;
 
 impl RevCore {
     /// Nothing stored; `first_side` is the side of the first hit point; recognition
@@ -240,16 +243,15 @@ impl RevCore {
         RevCore {
             memory: RevMemory::new(first_side.flipped()),
             turn_heading: 0.0,
-            reversed: false,
             unreachable: false,
             recognition: Recognition::new(failures, recognition_seed),
-            returns_left: 0,
+            returns_left: NOT_REVERSED,
         }
     }
 
     /// A hit at `x` starting a new segment. Returns the side to follow.
     pub fn at_hit(&mut self, x: Vec2) -> Side {
-        self.reversed = false;
+        self.returns_left = NOT_REVERSED;
         let recognition = &mut self.recognition;
         self.memory
             .at_hit_recognising(x, |revisit| recognition.at_hit(revisit))
@@ -262,14 +264,14 @@ impl RevCore {
         let (other, current) = self.memory.while_following(x);
         let other = self.recognition.while_following(other);
         let current = self.recognition.while_following(current);
-        if current && self.reversed {
+        let reversed = self.returns_left != NOT_REVERSED;
+        if current && reversed {
             self.returns_left = self.returns_left.saturating_sub(1);
             self.unreachable |= self.returns_left == 0;
             return false;
         }
-        let start = !self.reversed && (current || (other && away_from(hit, x, LEAVE_MARGIN)));
+        let start = !reversed && (current || (other && away_from(hit, x, LEAVE_MARGIN)));
         if start {
-            self.reversed = true;
             self.returns_left = if current { 1 } else { 2 };
             self.turn_heading = heading;
             self.memory.reverse();
@@ -297,16 +299,21 @@ impl RevCore {
 /// ```
 #[derive(Clone, Debug)]
 pub struct Rev1 {
-    phase: Phase<State>,
+    /// The state: no timer beside it (the code's `t0`), which Rev1 never reads.
+    state: State,
     follower: WallFollower,
     ransac: Pcg32,
     core: RevCore,
     m_line: MLineCrossing,
-    hit: HitPoint,
-    /// Where it last left an obstacle, NaN before its first leave: a NaN point is within
-    /// no distance of the robot, exactly as no leave point is, and saves an `Option`'s 8
-    /// bytes and a flag's 8.
-    leave_point: Vec2,
+    /// The current hit point H, in single precision like the stored ones (8 bytes
+    /// fewer; the box test on it is done on the point widened back).
+    hit: StoredPosition,
+    /// The range to the target at H, `r_H`, m.
+    hit_range: f64,
+    /// Where it last left an obstacle, in single precision, NaN before its first leave: a
+    /// NaN point is within no distance of the robot, exactly as no leave point is, and
+    /// saves an `Option`'s 8 bytes and a flag's 8.
+    leave_point: StoredPosition,
     last_bearing: LeaveBearing,
     events: Events,
 }
@@ -322,13 +329,14 @@ impl Rev1 {
     ) -> Self {
         let (ransac, recognition) = stream_seeds(seed);
         Rev1 {
-            phase: Phase::new(State::RotateToGoal),
+            state: State::RotateToGoal,
             follower: WallFollower::new(params),
             ransac: Pcg32::new(ransac),
             core: RevCore::new(first_side, failures, recognition),
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
-            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
-            leave_point: Vec2::new(f64::NAN, f64::NAN),
+            hit: StoredPosition::ZERO,
+            hit_range: f64::INFINITY,
+            leave_point: StoredPosition::of(Vec2::new(f64::NAN, f64::NAN)),
             last_bearing: LeaveBearing::NONE,
             events: Events::NONE,
         }
@@ -336,7 +344,7 @@ impl Rev1 {
 
     /// The current state.
     pub fn state(&self) -> State {
-        self.phase.state
+        self.state
     }
 
     /// The side followed (or last followed).
@@ -352,63 +360,63 @@ impl Controller for Rev1 {
         if obs.tick == 0 {
             let target = obs.position + obs.target.rel;
             self.m_line = MLineCrossing::new(obs.position, target, M_LINE_EPSILON);
-            self.hit = start_as_hit_point(obs.position, obs.target.range);
+            // The start as the hit point before the first hit, as `start_as_hit_point`.
+            self.hit = StoredPosition::of(obs.position);
+            self.hit_range = obs.target.range;
         }
         let d_hit = hit_distance(&p);
-        match self.phase.state {
+        match self.state {
             State::RotateToGoal => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
-                    self.phase.enter(State::Forward, obs.tick);
+                    self.state = State::Forward;
                 }
             }
             State::Forward => {
                 if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     // False before the first leave (a NaN distance).
-                    let blocked = (obs.position - self.leave_point).norm() < MATCH_RADIUS;
+                    let blocked = (obs.position - self.leave_point.get()).norm() < MATCH_RADIUS;
                     if !blocked {
-                        self.hit = HitPoint {
-                            position: obs.position,
-                            range: obs.target.range,
-                        };
+                        self.hit = StoredPosition::of(obs.position);
+                        self.hit_range = obs.target.range;
                         self.core.at_hit(obs.position);
                         self.events.hit = true;
                     }
                     self.m_line.reset();
-                    self.phase.enter(State::WallFollowing, obs.tick);
+                    self.state = State::WallFollowing;
                 }
             }
             State::WallFollowing => {
                 let on_m_line = self.m_line.update(obs.position);
                 if on_m_line
-                    && obs.target.range < self.hit.range
-                    && away_from(self.hit.position, obs.position, LEAVE_MARGIN)
+                    && obs.target.range < self.hit_range
+                    && away_from(self.hit.get(), obs.position, LEAVE_MARGIN)
                 {
                     self.last_bearing = LeaveBearing::of(obs.target.bearing);
-                    self.leave_point = obs.position;
+                    self.leave_point = StoredPosition::of(obs.position);
                     self.follower.restart();
                     self.events.leave = true;
-                    self.phase.enter(State::RotateToGoal, obs.tick);
+                    self.state = State::RotateToGoal;
                 } else if self
                     .core
-                    .while_following(obs.position, self.hit.position, obs.heading)
+                    .while_following(obs.position, self.hit.get(), obs.heading)
                 {
                     self.follower.restart();
                     self.events.reversal = true;
-                    self.phase.enter(State::Rotate180, obs.tick);
+                    self.state = State::Rotate180;
                 }
             }
             State::Rotate180 => {
                 if self.core.turn().complete(obs.heading) {
-                    self.phase.enter(State::TurnComp, obs.tick);
+                    self.state = State::TurnComp;
                 }
             }
             State::TurnComp => {
                 self.m_line.reset();
-                self.phase.enter(State::WallFollowing, obs.tick);
+                self.state = State::WallFollowing;
             }
         }
         let side = self.core.memory.side();
-        match self.phase.state {
+        match self.state {
             State::RotateToGoal => turn_towards(&p, self.last_bearing.bearing()),
             State::Forward => Twist::new(p.forward_speed, 0.0),
             State::WallFollowing => self.follower.follow(side, obs),
@@ -417,7 +425,7 @@ impl Controller for Rev1 {
     }
 
     fn state_label(&self) -> &'static str {
-        self.phase.state.label(&self.follower)
+        self.state.label(&self.follower)
     }
 
     fn events(&self) -> Events {
