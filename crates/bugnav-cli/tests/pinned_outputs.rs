@@ -235,8 +235,11 @@ fn omni_study_pins(env: &[(&str, &str)]) {
 
 /// runs.csv and trajectories of `sweep tests/data/omni_pin.toml --trajectories`, taken
 /// from a release build of the commit before the batched ring scan (issue 13), and
-/// taken again for the move to `libm` (issue 15).
-const PINNED_OMNI: [u64; 2] = [0xcf29_a0d7_532b_12a3, 0x2ac0_eac7_4fed_8074];
+/// taken again for the move to `libm` (issue 15), and again when the decision scan's bins
+/// went from millimetres to steps of 2 mm (to fit WedgeBug and TangentBug-look in the
+/// state budget): 23 of the 260 rows change, all of them `tangentbug-look` and `wedgebug`
+/// runs of the `wedge` experiment, one of those from success to time limit.
+const PINNED_OMNI: [u64; 2] = [0xc679_5438_56c2_1c6d, 0xd83c_5430_68f0_139a];
 
 /// trajectory.csv and run.svg of `run --map M --algo A --seed 7` over the pairs of
 /// [`every_other_wedge_robot_run_is_unchanged`].
