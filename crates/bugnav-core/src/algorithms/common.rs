@@ -132,11 +132,12 @@ pub fn matches(h: Vec2, p: Vec2) -> bool {
 }
 
 /// A remembered position in single precision: 8 bytes where a [`Vec2`] takes 16, for
-/// the memories of many hit points (Alg1/Alg2's, Rev1/Rev2's). Only the storing rounds
-/// (by at most 2^-24 of a coordinate, under 1e-6 m within 16 m of the origin); every test
-/// on a stored point is done in double precision on the point widened back, which is
-/// exact. No outcome of the paper's study, of the family sweep or of the pinned runs
-/// moved when the memories went from doubles to these.
+/// single points kept beside a list (Rev1's current hit point and leave point; the lists
+/// themselves are [`CompactPosition`]s). Only the storing rounds (by at most 2^-24 of a
+/// coordinate, under 1e-6 m within 16 m of the origin); every test on a stored point is
+/// done in double precision on the point widened back, which is exact. No outcome of the
+/// paper's study, of the family sweep or of the pinned runs moved when the hit-point
+/// memories went from doubles to these.
 ///
 /// ```
 /// use bugnav_core::{Vec2, algorithms::common::StoredPosition};
@@ -398,7 +399,7 @@ pub fn turn_towards(p: &WallFollowerParams, last_bearing: f64) -> Twist {
 
 /// The sign of the target's bearing when leaving: all that [`turn_towards`] and
 /// [`CornerTurn::twist`] read of the bearing (which side it was on, or neither, for zero
-/// or NaN), in one byte where the bearing takes eight. The bugs over the state budget
+/// or NaN), in one byte where the bearing takes eight. The bugs with the largest states
 /// keep this; [`LeaveBearing::bearing`] gives those functions a bearing of that sign.
 ///
 /// ```

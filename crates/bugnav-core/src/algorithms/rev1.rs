@@ -305,8 +305,8 @@ pub struct Rev1 {
     ransac: Pcg32,
     core: RevCore,
     m_line: MLineCrossing,
-    /// The current hit point H, in single precision like the stored ones (8 bytes
-    /// fewer; the box test on it is done on the point widened back).
+    /// The current hit point H, in single precision (8 bytes fewer than a [`Vec2`]; the
+    /// box test on it is done on the point widened back, in double precision).
     hit: StoredPosition,
     /// The range to the target at H, `r_H`, m.
     hit_range: f64,

@@ -104,10 +104,11 @@ pub enum State {
     BoundaryFollowing {
         /// `d_followed` and where following began.
         boundary: Boundary,
-        /// The wall follower, in this state only: it is restarted whenever following
-        /// begins, and a restarted follower reads nothing it remembered before (every
-        /// field is written before it is read), so a fresh one is the same follower. It
-        /// shares the bytes of the look (72 fewer).
+        /// The wall follower, in this state only: it would be restarted whenever
+        /// following begins, and a restarted follower reads nothing it remembered before
+        /// (it writes every field before reading it), so a fresh one is the same
+        /// follower. It shares the bytes of the look (56 bytes fewer; only its 16 bytes
+        /// of constants are kept beside the state).
         follower: WallFollower,
     },
 }
