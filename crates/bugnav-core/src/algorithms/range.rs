@@ -636,14 +636,16 @@ pub fn free_towards_target(obs: &Observation) -> Option<f64> {
 
 /// Bins of a [`DecisionScan`]: 120, a 3 degree step, like the default ring.
 pub const LOOK_BINS: usize = 120;
-/// Bits of one bin: a range in steps of 2 mm ([`BIN_STEPS_PER_METRE`]) up to 2.042 m, or one of the two
-/// marks below.
+/// Bits of one bin: a range in steps of 2 mm ([`BIN_STEPS_PER_METRE`]) up to 2.042 m,
+/// or one of the two marks below.
 const BIN_BITS: usize = 10;
+/// The bits of one bin.
+const BIN_MASK: u16 = (1 << BIN_BITS) - 1;
 /// Range steps of a bin per metre: steps of 2 mm, still far finer than the sensor's
 /// noise.
 pub const BIN_STEPS_PER_METRE: f64 = 500.0;
-/// A bin not seen yet.
-const UNSEEN: u16 = (1 << BIN_BITS) - 1;
+/// A bin not seen yet: every bit set.
+const UNSEEN: u16 = BIN_MASK;
 /// A bin seen open.
 const OPEN: u16 = UNSEEN - 1;
 
@@ -676,7 +678,7 @@ impl DecisionScan {
     pub fn new(origin: Vec2) -> Self {
         DecisionScan {
             origin,
-            bins: PackedBins::all(UNSEEN),
+            bins: PackedBins::UNSEEN,
         }
     }
 
@@ -711,28 +713,54 @@ impl DecisionScan {
 struct PackedBins([u8; LOOK_BINS * BIN_BITS / 8]);
 
 impl PackedBins {
-    /// Every bin holding `value`.
-    fn all(value: u16) -> Self {
-        let mut bins = PackedBins([0; LOOK_BINS * BIN_BITS / 8]);
-        for k in 0..LOOK_BINS {
-            bins.set(k, value);
-        }
-        bins
-    }
+    /// Every bin unseen: every bit set.
+    const UNSEEN: PackedBins = PackedBins([u8::MAX; LOOK_BINS * BIN_BITS / 8]);
 
     /// Bin `k`: a 10-bit field starting at an even bit, so always within two bytes.
     fn get(&self, k: usize) -> u16 {
         let (byte, shift) = (k * BIN_BITS / 8, k * BIN_BITS % 8);
         let word = u16::from_le_bytes([self.0[byte], self.0[byte + 1]]);
-        (word >> shift) & UNSEEN
+        (word >> shift) & BIN_MASK
     }
 
-    /// Sets bin `k` to `value` (below 2^10).
+    /// Sets bin `k` to `value` (at most [`BIN_MASK`]).
     fn set(&mut self, k: usize, value: u16) {
         let (byte, shift) = (k * BIN_BITS / 8, k * BIN_BITS % 8);
         let word = u16::from_le_bytes([self.0[byte], self.0[byte + 1]]);
-        let word = (word & !(UNSEEN << shift)) | (value << shift);
+        let word = (word & !(BIN_MASK << shift)) | (value << shift);
         [self.0[byte], self.0[byte + 1]] = word.to_le_bytes();
+    }
+}
+
+#[cfg(test)]
+mod packed_bins_tests {
+    use super::*;
+
+    /// A different value in every bin and round, over the whole range of 10 bits.
+    fn pattern(k: usize, round: usize) -> u16 {
+        ((k * 37 + round * 101) % (BIN_MASK as usize + 1)) as u16
+    }
+
+    #[test]
+    fn every_bin_keeps_its_own_ten_bits() {
+        let mut bins = PackedBins::UNSEEN;
+        assert!((0..LOOK_BINS).all(|k| bins.get(k) == UNSEEN));
+        for round in 0..3 {
+            for k in 0..LOOK_BINS {
+                bins.set(k, pattern(k, round));
+            }
+            for k in 0..LOOK_BINS {
+                assert_eq!(bins.get(k), pattern(k, round), "bin {k}, round {round}");
+            }
+        }
+        for value in [0, 1, 999, OPEN - 1, OPEN, UNSEEN] {
+            bins.set(57, value);
+            assert_eq!(bins.get(57), value);
+            assert_eq!(
+                (bins.get(56), bins.get(58)),
+                (pattern(56, 2), pattern(58, 2))
+            );
+        }
     }
 }
 

@@ -168,7 +168,11 @@ impl WedgeBug {
         self.state
     }
 
-    /// Begins a decision here.
+    /// Begins a decision here. Out of line, as [`WedgeBug::decide`] is: each builds a
+    /// look or a state of some 200 bytes, and inlined at their several calls in
+    /// [`Controller::step`] they made its stack frame 536 bytes on the Cortex-M4F (the
+    /// limit is 512; docs/embedded.md, "Footprint").
+    #[inline(never)]
     fn look(&mut self, obs: &Observation) {
         let mut look = Look {
             scan: DecisionScan::new(obs.position),
@@ -187,7 +191,9 @@ impl WedgeBug {
         };
     }
 
-    /// The decision on what `look` has seen, or a further turn to see more.
+    /// The decision on what `look` has seen, or a further turn to see more (out of line,
+    /// see [`WedgeBug::look`]).
+    #[inline(never)]
     fn decide(&mut self, obs: &Observation, look: Look) {
         let target = obs.position + obs.target.rel;
         let decision = decide(
