@@ -104,6 +104,12 @@ pub enum State {
     BoundaryFollowing {
         /// `d_followed` and where following began.
         boundary: Boundary,
+        /// The wall follower, in this state only: it would be restarted whenever
+        /// following begins, and a restarted follower reads nothing it remembered before
+        /// (it writes every field before reading it), so a fresh one is the same
+        /// follower. It shares the bytes of the look (56 bytes fewer; only its 16 bytes
+        /// of constants are kept beside the state).
+        follower: WallFollower,
     },
 }
 
@@ -120,7 +126,9 @@ pub enum State {
 pub struct WedgeBug {
     state: State,
     looking: Looking,
-    follower: WallFollower,
+    /// The follower's constants, for every state (the follower itself lives in
+    /// [`State::BoundaryFollowing`]).
+    constants: FollowerConstants,
     ransac: Pcg32,
     side: Side,
     h: HTracker,
@@ -146,7 +154,7 @@ impl WedgeBug {
                 },
             },
             looking,
-            follower: WallFollower::new(params),
+            constants: params,
             ransac: Pcg32::new(stream_seeds(seed).0),
             side: Side::Left,
             h: HTracker::new(),
@@ -160,43 +168,33 @@ impl WedgeBug {
         self.state
     }
 
-    /// Begins a decision here. (The look is built in the state itself, and the decision
-    /// reads it there: a decision scan is 256 bytes, and each copy of it on the way
-    /// would be a frame of that much more on a microcontroller's stack.)
+    /// Begins a decision here. Out of line, as [`WedgeBug::decide`] is: each builds a
+    /// look or a state of some 200 bytes, and inlined at their several calls in
+    /// [`Controller::step`] they made its stack frame 536 bytes on the Cortex-M4F (the
+    /// limit is 512; docs/embedded.md, "Footprint").
+    #[inline(never)]
     fn look(&mut self, obs: &Observation) {
-        let (scan, turned, last_heading) = (DecisionScan::new(obs.position), 0.0, obs.heading);
-        match self.looking {
-            Looking::OnDemand => {
-                self.state = State::FaceTarget {
-                    look: Look {
-                        scan,
-                        turned,
-                        last_heading,
-                    },
-                }
-            }
+        let mut look = Look {
+            scan: DecisionScan::new(obs.position),
+            turned: 0.0,
+            last_heading: obs.heading,
+        };
+        self.state = match self.looking {
+            Looking::OnDemand => State::FaceTarget { look },
             Looking::Full => {
-                self.state = State::Scanning {
-                    look: Look {
-                        scan,
-                        turned,
-                        last_heading,
-                    },
+                look.scan.add(obs);
+                State::Scanning {
+                    look,
                     remaining: core::f64::consts::TAU,
-                };
-                if let State::Scanning { look, .. } = &mut self.state {
-                    look.scan.add(obs);
                 }
             }
-        }
+        };
     }
 
-    /// The decision on what the current state's look has seen, or a further turn to see
-    /// more. Called only in the looking states.
-    fn decide(&mut self, obs: &Observation) {
-        let (State::FaceTarget { look } | State::Scanning { look, .. }) = &self.state else {
-            return;
-        };
+    /// The decision on what `look` has seen, or a further turn to see more (out of line,
+    /// see [`WedgeBug::look`]).
+    #[inline(never)]
+    fn decide(&mut self, obs: &Observation, look: Look) {
         let target = obs.position + obs.target.rel;
         let decision = decide(
             &look.scan,
@@ -216,17 +214,10 @@ impl WedgeBug {
             // The obstacle may go on out of view: look that way (its free side).
             let sense = wall_side.flipped().sign();
             let turn = EXTENSION_TURN.min(core::f64::consts::TAU - look.turned);
-            match &mut self.state {
-                State::Scanning { remaining, .. } => *remaining = sense * turn,
-                State::FaceTarget { look } => {
-                    let look = *look;
-                    self.state = State::Scanning {
-                        look,
-                        remaining: sense * turn,
-                    };
-                }
-                _ => {}
-            }
+            self.state = State::Scanning {
+                look,
+                remaining: sense * turn,
+            };
             return;
         }
         self.state = match decision {
@@ -249,17 +240,17 @@ impl WedgeBug {
     }
 
     fn follow(&mut self, obs: &Observation) {
-        self.follower.restart();
         self.events.hit = true;
         self.state = State::BoundaryFollowing {
             boundary: Boundary::start(obs.position),
+            follower: WallFollower::new(self.constants),
         };
     }
 }
 
 impl Controller for WedgeBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = self.follower.params();
+        let p = self.constants.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {
@@ -272,7 +263,8 @@ impl Controller for WedgeBug {
             State::FaceTarget { look } => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     look.scan.add(obs);
-                    self.decide(obs);
+                    let look = *look;
+                    self.decide(obs, look);
                 }
             }
             State::Scanning { look, remaining } => {
@@ -287,7 +279,8 @@ impl Controller for WedgeBug {
                 look.scan.add(obs);
                 *remaining = left;
                 if left == 0.0 || (look.scan.complete() && self.looking == Looking::Full) {
-                    self.decide(obs);
+                    let look = *look;
+                    self.decide(obs, look);
                 }
             }
             State::ToGoal => {
@@ -313,7 +306,7 @@ impl Controller for WedgeBug {
                     self.follow(obs);
                 }
             }
-            State::BoundaryFollowing { boundary } => match boundary.update(obs, d_hit) {
+            State::BoundaryFollowing { boundary, .. } => match boundary.update(obs, d_hit) {
                 BoundaryStep::Follow => {}
                 BoundaryStep::Leave => {
                     self.events.leave = true;
@@ -326,7 +319,7 @@ impl Controller for WedgeBug {
                 }
             },
         }
-        match &self.state {
+        match &mut self.state {
             // Turns in place while the bearing is over 0.035 rad; within it (a decision
             // begun this tick while already facing T) it creeps on towards T.
             State::FaceTarget { .. } => steer(&p, obs.target.bearing * 10.0),
@@ -335,7 +328,7 @@ impl Controller for WedgeBug {
             }
             State::ToGoal | State::ToWall => steer(&p, obs.target.bearing),
             State::GoTo { aim, .. } => steer(&p, bearing_to(obs, *aim)),
-            State::BoundaryFollowing { .. } => self.follower.follow(self.side, obs),
+            State::BoundaryFollowing { follower, .. } => follower.follow(self.side, obs),
         }
     }
 
@@ -343,13 +336,13 @@ impl Controller for WedgeBug {
         if self.unreachable {
             return "unreachable";
         }
-        match self.state {
+        match &self.state {
             State::FaceTarget { .. } => "face_target",
             State::Scanning { .. } => "scanning",
             State::ToGoal => "to_goal",
             State::GoTo { .. } => "to_node",
             State::ToWall => "to_wall",
-            State::BoundaryFollowing { .. } => self.follower.state().label(),
+            State::BoundaryFollowing { follower, .. } => follower.state().label(),
         }
     }
 
