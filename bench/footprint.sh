@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # What each behaviour costs on a Cortex-M4F (thumbv7em-none-eabihf; docs/embedded.md,
 # "Footprint"): the size of its state; the code (.text) and constants (.rodata) it adds
-# to a firmware that links it alone, at opt-level z and 3; the stack its steps reach;
+# to a firmware that links it alone, at opt-level z and 3; the most stack one step takes
+# (the stack below the step's call painted before each step);
 # the instructions per step, mean and worst, under QEMU's mps2-an386 with
 # `-icount shift=6` (deterministic: the same counts on a loaded machine); and each
 # build's largest stack frame, the function and its bytes, read from the disassembly
 # (bench/stack_frames.py; the harness's `main`, which holds the episodes' buffers, is
 # left out); and beside the M4F's the same steps' instructions on this machine (x86-64),
 # mean and worst, counted by callgrind (the same episodes stepped the same way by
-# crates/bugnav-ffi/examples/step_counts.rs, one callgrind dump per step).
+# crates/bugnav-ffi/examples/step_counts.rs, one callgrind dump per step). Last, the same
+# figures as the README's table ("On a microcontroller") in Markdown.
 #
 # Each behaviour is built into firmware/src/bin/footprint.rs alone (BUGNAV_ONLY=name),
 # and a build with no behaviour (the same harness) is subtracted. The steps are those of
@@ -141,6 +143,7 @@ print(f"every behaviour linked (run-time choice): .text +{sizes['all'][0] - base
 print()
 print(f"{'behaviour':<16} {'state':>5} {'.text z':>8} {'.rodata z':>9} {'.text 3':>8} {'.rodata 3':>9} "
       f"{'stack':>6} {'steps':>6} {'insn/step':>9} {'worst':>7} {'x86 mean':>8} {'x86 worst':>9}")
+rows = []
 for name, s in sizes.items():
     if name in ("baseline", "all"):
         continue
@@ -150,20 +153,35 @@ for name, s in sizes.items():
     harness = int(b["ticks_total"]) / int(b["steps"])
     mean = (int(r["ticks_total"]) / steps - harness) / PER_INSN
     worst = (int(r["ticks_worst"]) - harness) / PER_INSN
-    stack = int(r["stack"]) - int(b["stack"])
+    stack = int(r["stack"])
+    rows.append((name, int(r["state"]), s[0] - base[0], s[1] - base[1], s[2] - base[2], stack, mean, worst,
+                 x86[name][0], x86[name][1]))
     print(f"{name:<16} {r['state']:>5} {s[0] - base[0]:>8} {s[1] - base[1]:>9} {s[2] - base[2]:>8} "
           f"{s[3] - base[3]:>9} {stack:>6} {steps:>6} {mean:>9.0f} {worst:>7.0f} {x86[name][0]:>8.0f} {x86[name][1]:>9}")
 print()
 print("state: size_of the behaviour on the target, bytes; .text, .rodata: bytes added to the baseline firmware;")
-print("stack: bytes of stack below the harness's deepest; insn/step: instructions per control step, the harness's")
-print("own (the timer reads, the loop) subtracted; worst: the longest step. Opt-level 3 for stack and instructions.")
+print("stack: the most stack one step took, from the stack pointer at its call; insn/step: instructions per")
+print("control step, the harness's own (the timer reads, the loop) subtracted; worst: the longest step. Opt-level 3")
+print("for stack and instructions.")
 print("x86 mean, x86 worst: the same steps on this machine (release build), instructions counted by callgrind.")
 print()
 print("Largest stack frame of each build: bytes, function (the harness's main left out; * for 512 bytes or more)")
 print(f"{'build':<16} {'z':>5}  {'function at z':<56} {'3':>5}  function at 3")
 short = lambda f: f.replace("bugnav_core::", "").replace("controller::Controller", "Controller")
+frames = {}
 for line in open(sys.argv[3]):
     name, bz, fz, b3, f3 = line.rstrip("\n").split("\t")
     mark = lambda b: f"{b}{'*' if int(b) >= 512 else ' '}"
     print(f"{name:<16} {mark(bz):>6} {short(fz):<56} {mark(b3):>6} {short(f3)}")
+    frames[name] = max(int(bz), int(b3))
+
+# The README's table (section "On a microcontroller"), as it is pasted there.
+n = lambda v: f"{round(v):,}".replace(",", " ")
+print()
+print("| behaviour | state (B) | .text / .rodata at `z` (B) | .text at 3 (B) | stack (B) | largest frame (B) "
+      "| M4F instructions per step, mean / worst | x86-64, mean / worst |")
+print("|---|---:|---:|---:|---:|---:|---:|---:|")
+for name, state, tz, rz, t3, stack, mean, worst, xm, xw in rows:
+    print(f"| `{name}` | {state} | {n(tz)} / {n(rz)} | {n(t3)} | {n(stack)} | {frames[name]} | {n(mean)} / {n(worst)} "
+          f"| {n(xm)} / {n(xw)} |")
 PY

@@ -69,8 +69,37 @@ pub fn stack_pointer() -> usize {
 /// function's own stack pointer).
 #[inline(never)]
 pub fn paint(top: usize) {
-    let low = top - PAINT_DEPTH;
-    let high = stack_pointer() - PAINT_GAP;
+    paint_range(top - PAINT_DEPTH, stack_pointer() - PAINT_GAP);
+}
+
+/// Bytes of stack below `top` that were written since [`paint`]: from the lowest word
+/// that no longer holds the pattern.
+pub fn high_water(top: usize) -> usize {
+    top - lowest_written(top - PAINT_DEPTH, top)
+}
+
+/// How deep below the caller's stack pointer [`paint_below`] paints, bytes: well beyond
+/// the deepest control step (about 1 KiB).
+pub const STEP_PAINT_DEPTH: usize = 8 * 1024;
+
+/// Paints the [`STEP_PAINT_DEPTH`] bytes below `sp`, the caller's stack pointer, for
+/// [`written_below`] to measure the stack of what the caller calls next. Inlined, so that
+/// no frame of its own sits in them (nothing is kept below the stack pointer on a
+/// Cortex-M; an interrupt's frame there is stack that a call may meet as well).
+#[inline(always)]
+pub fn paint_below(sp: usize) {
+    paint_range(sp - STEP_PAINT_DEPTH, sp);
+}
+
+/// The bytes below `sp` written since [`paint_below`]`(sp)`.
+#[inline(always)]
+pub fn written_below(sp: usize) -> usize {
+    sp - lowest_written(sp - STEP_PAINT_DEPTH, sp)
+}
+
+/// Writes the pattern on the words from `low` up to `high` (word-aligned, unused stack).
+#[inline(always)]
+fn paint_range(low: usize, high: usize) {
     let mut a = low;
     while a < high {
         // SAFETY: unused stack (below every live frame), word-aligned, in RAM.
@@ -79,13 +108,14 @@ pub fn paint(top: usize) {
     }
 }
 
-/// Bytes of stack below `top` that were written since [`paint`]: from the lowest word
-/// that no longer holds the pattern.
-pub fn high_water(top: usize) -> usize {
-    let mut a = top - PAINT_DEPTH;
-    // SAFETY: the painted words, word-aligned, in RAM.
-    while a < top && unsafe { core::ptr::read_volatile(a as *const u32) } == PAINT {
+/// The lowest address from `low` up to `high` whose word no longer holds the pattern
+/// (`high` if none).
+#[inline(always)]
+fn lowest_written(low: usize, high: usize) -> usize {
+    let mut a = low;
+    // SAFETY: painted words, word-aligned, in RAM.
+    while a < high && unsafe { core::ptr::read_volatile(a as *const u32) } == PAINT {
         a += 4;
     }
-    top - a
+    a
 }

@@ -24,6 +24,7 @@ use bugnav_ffi::replay::{algorithms_for, run, write_line};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::debug;
 
+#[allow(dead_code)] // the footprint program's per-step stack measure is not used here
 mod harness;
 use harness::{Line, high_water, paint, stack_pointer};
 

@@ -1,10 +1,10 @@
 //! What one behaviour costs on a Cortex-M4F (bench/footprint.sh): built with
 //! `BUGNAV_ONLY=<name>`, this program links that behaviour alone (chosen by a constant,
 //! so the others' code is left out) and steps it through every embedded episode of its
-//! robot, calling the core directly; it prints its state's size, the stack its steps
-//! reached and the instructions per step. Built with `BUGNAV_ONLY` empty it is the
-//! baseline (the same harness, no controller), whose code and stack the script
-//! subtracts; `BUGNAV_ONLY=all` links every behaviour behind the enum's dispatch, as the C
+//! robot, calling the core directly; it prints its state's size, the most stack a step
+//! took (the stack below the step's call is painted before each step) and the
+//! instructions per step. Built with `BUGNAV_ONLY` empty it is the baseline (the same
+//! harness, no controller), whose code and timer reads the script subtracts; `BUGNAV_ONLY=all` links every behaviour behind the enum's dispatch, as the C
 //! interface does, for the size of the whole table.
 //!
 //! Instructions are counted with the SysTick timer under QEMU's `-icount shift=6`, where
@@ -25,8 +25,9 @@ use cortex_m_rt::{entry, exception};
 use cortex_m_semihosting::debug;
 
 #[path = "../harness.rs"]
+#[allow(dead_code)] // the replay firmware's whole-run stack measure is not used here
 mod harness;
-use harness::{Line, high_water, paint, stack_pointer};
+use harness::{Line, paint_below, stack_pointer, written_below};
 
 include!(concat!(env!("OUT_DIR"), "/only.rs"));
 
@@ -123,6 +124,8 @@ struct Cost {
     steps: u64,
     total: u64,
     worst: u64,
+    /// The most stack one step took, bytes, from the stack pointer at its call.
+    stack: usize,
 }
 
 /// Steps `controller` through the ticks of `e`, timing each step.
@@ -138,9 +141,12 @@ fn replay_episode<C: Controller>(mut controller: C, e: &Episode, cost: &mut Cost
             *r = bugnav_ffi::reading(x);
         }
         let obs = t.observation.to_core(&ring[..d.len()]);
+        let sp = stack_pointer() & !3;
+        paint_below(sp);
         let start = now();
         core::hint::black_box(step_of(&mut controller, &obs));
         let ticks = now() - start;
+        cost.stack = cost.stack.max(written_below(sp));
         cost.steps += 1;
         cost.total += ticks;
         cost.worst = cost.worst.max(ticks);
@@ -231,7 +237,6 @@ fn main() -> ! {
         halt()
     };
     start_timer();
-    let top = stack_pointer();
     if BUILD == Build::Baseline {
         calibrate(&mut line);
     }
@@ -240,14 +245,13 @@ fn main() -> ! {
             // Opaque, so that the loop is not unrolled into one copy of the harness
             // per robot (the baseline's code must be the harness's once).
             for &ring_robot in core::hint::black_box(&[false, true]) {
-                measure(&mut line, top, None, ring_robot, &episodes);
+                measure(&mut line, None, ring_robot, &episodes);
             }
         }
-        Build::One(a) => measure(&mut line, top, Some(a), a.needs_ring(), &episodes),
+        Build::One(a) => measure(&mut line, Some(a), a.needs_ring(), &episodes),
         // The run-time choice keeps every behaviour linked; the first is stepped.
         Build::All => measure(
             &mut line,
-            top,
             Algorithm::from_id(core::hint::black_box(0)),
             false,
             &episodes,
@@ -291,14 +295,11 @@ fn calibrate(line: &mut Line) {
 #[inline(always)]
 fn measure(
     line: &mut Line,
-    top: usize,
     algorithm: Option<Algorithm>,
     ring_robot: bool,
     episodes: &Episodes,
 ) {
-    paint(top);
     let cost = replay(algorithm, ring_robot, episodes);
-    let stack = high_water(top);
     let name = match BUILD {
         Build::Baseline => "baseline",
         Build::All => "all",
@@ -310,11 +311,12 @@ fn measure(
     line.clear();
     let _ = writeln!(
         line,
-        "footprint algorithm={name} ring={} steps={} ticks_total={} ticks_worst={} stack={stack} state={state}",
+        "footprint algorithm={name} ring={} steps={} ticks_total={} ticks_worst={} stack={} state={state}",
         u8::from(ring_robot),
         cost.steps,
         cost.total,
-        cost.worst
+        cost.worst,
+        cost.stack
     );
     line.flush();
 }

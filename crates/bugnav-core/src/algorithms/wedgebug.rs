@@ -191,10 +191,15 @@ impl WedgeBug {
         };
     }
 
-    /// The decision on what `look` has seen, or a further turn to see more (out of line,
-    /// see [`WedgeBug::look`]).
+    /// The decision on what the current state's look has seen, or a further turn to see
+    /// more (out of line, see [`WedgeBug::look`]). It reads the look where it is, in the
+    /// state: a copy handed to it would sit in the caller's frame. Called only in the
+    /// looking states.
     #[inline(never)]
-    fn decide(&mut self, obs: &Observation, look: Look) {
+    fn decide(&mut self, obs: &Observation) {
+        let (State::FaceTarget { look } | State::Scanning { look, .. }) = &self.state else {
+            return;
+        };
         let target = obs.position + obs.target.rel;
         let decision = decide(
             &look.scan,
@@ -214,10 +219,17 @@ impl WedgeBug {
             // The obstacle may go on out of view: look that way (its free side).
             let sense = wall_side.flipped().sign();
             let turn = EXTENSION_TURN.min(core::f64::consts::TAU - look.turned);
-            self.state = State::Scanning {
-                look,
-                remaining: sense * turn,
-            };
+            match &mut self.state {
+                State::Scanning { remaining, .. } => *remaining = sense * turn,
+                State::FaceTarget { look } => {
+                    let look = *look;
+                    self.state = State::Scanning {
+                        look,
+                        remaining: sense * turn,
+                    };
+                }
+                _ => {}
+            }
             return;
         }
         self.state = match decision {
@@ -239,6 +251,9 @@ impl WedgeBug {
         };
     }
 
+    /// Begins following the obstacle ahead (out of line, see [`WedgeBug::look`]: the
+    /// state it builds holds a wall follower and the boundary).
+    #[inline(never)]
     fn follow(&mut self, obs: &Observation) {
         self.events.hit = true;
         self.state = State::BoundaryFollowing {
@@ -263,8 +278,7 @@ impl Controller for WedgeBug {
             State::FaceTarget { look } => {
                 if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     look.scan.add(obs);
-                    let look = *look;
-                    self.decide(obs, look);
+                    self.decide(obs);
                 }
             }
             State::Scanning { look, remaining } => {
@@ -279,8 +293,7 @@ impl Controller for WedgeBug {
                 look.scan.add(obs);
                 *remaining = left;
                 if left == 0.0 || (look.scan.complete() && self.looking == Looking::Full) {
-                    let look = *look;
-                    self.decide(obs, look);
+                    self.decide(obs);
                 }
             }
             State::ToGoal => {
