@@ -1,5 +1,6 @@
 //! The one interface every behaviour implements and the simulator drives.
 
+use crate::real::Real;
 use crate::geometry::Vec2;
 use crate::sensors::{Range, Scan};
 
@@ -11,16 +12,16 @@ use crate::sensors::{Range, Scan};
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Twist {
     /// Forward speed, twist units (1.0 = the authors' MAX_FORWARD_SPEED).
-    pub v: f64,
+    pub v: Real,
     /// Turn rate, twist units, anticlockwise positive.
-    pub w: f64,
+    pub w: Real,
 }
 
 impl Twist {
     /// Standing still.
     pub const STOP: Twist = Twist { v: 0.0, w: 0.0 };
     /// A command of forward speed `v` and turn rate `w`.
-    pub const fn new(v: f64, w: f64) -> Self {
+    pub const fn new(v: Real, w: Real) -> Self {
         Self { v, w }
     }
 }
@@ -33,9 +34,9 @@ pub struct TargetReading {
     pub rel: Vec2,
     /// Distance to the target as the controller perceives it, m (may carry
     /// distance-to-target noise).
-    pub range: f64,
+    pub range: Real,
     /// Bearing of the target relative to the heading, rad, in (-pi, pi].
-    pub bearing: f64,
+    pub bearing: Real,
 }
 
 /// A beacon at the target, as IBug senses it (docs/survey.md, "IBug"): a signal
@@ -47,10 +48,10 @@ pub struct TargetReading {
 pub struct BeaconReading {
     /// Signal strength, [`BeaconReading::intensity_at`] of the (possibly noisy) true
     /// range: strictly decreasing in the range, 1 at the beacon.
-    pub intensity: f64,
+    pub intensity: Real,
     /// Bearing of the beacon relative to the heading, rad, in (-pi, pi], from the true
     /// position (a tower-orientation sensor).
-    pub bearing: f64,
+    pub bearing: Real,
 }
 
 impl BeaconReading {
@@ -61,7 +62,7 @@ impl BeaconReading {
     /// assert_eq!(BeaconReading::intensity_at(0.0), 1.0);
     /// assert!(BeaconReading::intensity_at(2.0) < BeaconReading::intensity_at(1.0));
     /// ```
-    pub fn intensity_at(range: f64) -> f64 {
+    pub fn intensity_at(range: Real) -> Real {
         let d = range.max(0.0);
         1.0 / (1.0 + d * d)
     }
@@ -85,7 +86,7 @@ pub struct Observation<'a> {
     pub ring: &'a [Range],
     /// Heading, rad, in (-pi, pi]. The authors read it from ARGoS's positioning
     /// sensor, i.e. noise-free.
-    pub heading: f64,
+    pub heading: Real,
     /// Estimated position (dead reckoning), world frame, m.
     pub position: Vec2,
     /// The target, relative to the estimated position.

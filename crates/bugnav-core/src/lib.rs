@@ -36,6 +36,7 @@ pub mod algorithms;
 pub mod controller;
 pub mod geometry;
 pub mod ransac;
+pub mod real;
 pub mod rng;
 pub mod sensors;
 pub mod trig;

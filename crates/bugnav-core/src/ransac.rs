@@ -22,6 +22,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops over parallel fixed-size arrays read clearer here
 
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, RAY_ANGLES, Scan, WEDGE_LEN, WEDGE_START};
 
@@ -30,21 +31,21 @@ pub const MIN_RAYS: usize = 6;
 /// scikit-learn's default `max_trials`.
 pub const MAX_TRIALS: u32 = 100;
 /// scikit-learn's default `stop_probability`.
-pub const STOP_PROBABILITY: f64 = 0.99;
+pub const STOP_PROBABILITY: Real = 0.99;
 
 /// The wall in front, as estimated from the wedge.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WallEstimate {
     /// The estimated perpendicular distance `d_hat` to the wall, m.
-    pub distance: f64,
+    pub distance: Real,
     /// The fitted wall angle `alpha = atan(slope)`, rad.
-    pub angle: f64,
+    pub angle: Real,
 }
 
 /// Least-squares line through points, as scikit-learn's `LinearRegression` (with an
 /// intercept) computes it: returns (slope, intercept). With no spread in x the
 /// minimum-norm solution is slope 0 through the mean of y.
-fn least_squares(xs: &[f64], ys: &[f64], mask: impl Fn(usize) -> bool) -> (f64, f64) {
+fn least_squares(xs: &[Real], ys: &[Real], mask: impl Fn(usize) -> bool) -> (Real, Real) {
     let (mut n, mut sx, mut sy) = (0.0, 0.0, 0.0);
     for i in 0..xs.len() {
         if mask(i) {
@@ -68,7 +69,7 @@ fn least_squares(xs: &[f64], ys: &[f64], mask: impl Fn(usize) -> bool) -> (f64, 
 
 /// R^2 of the line on the masked points, with scikit-learn's conventions for zero
 /// variance (1 for a perfect fit, else 0).
-fn r2(xs: &[f64], ys: &[f64], line: (f64, f64), mask: impl Fn(usize) -> bool) -> f64 {
+fn r2(xs: &[Real], ys: &[Real], line: (Real, Real), mask: impl Fn(usize) -> bool) -> Real {
     let (mut n, mut sy) = (0.0, 0.0);
     for i in 0..xs.len() {
         if mask(i) {
@@ -93,7 +94,7 @@ fn r2(xs: &[f64], ys: &[f64], line: (f64, f64), mask: impl Fn(usize) -> bool) ->
 }
 
 /// Median of a small slice (sorted in place). Insertion sort: at most 20 values.
-fn median(v: &mut [f64]) -> f64 {
+fn median(v: &mut [Real]) -> Real {
     for i in 1..v.len() {
         let mut j = i;
         while j > 0 && v[j - 1] > v[j] {
@@ -113,15 +114,15 @@ fn median(v: &mut [f64]) -> f64 {
 /// [`median`] of those deviations gives it, without sorting them: below `med` they fall
 /// as `y` rises and above it they rise (rounding is monotone), so the sorted deviations
 /// are the two runs merged, and only the merge's first half is needed.
-fn median_deviation(sorted: &[f64], med: f64) -> f64 {
+fn median_deviation(sorted: &[Real], med: Real) -> Real {
     let n = sorted.len();
     // The runs: down from the last element under `med`, and up from the first at or
     // above it; `lo` counts the elements left in the first.
     let mut lo = sorted.partition_point(|&y| y < med);
     let mut hi = lo;
     let mut next = || {
-        let below = (lo > 0).then(|| libm::fabs(sorted[lo - 1] - med));
-        let above = (hi < n).then(|| libm::fabs(sorted[hi] - med));
+        let below = (lo > 0).then(|| crate::real::fabs(sorted[lo - 1] - med));
+        let above = (hi < n).then(|| crate::real::fabs(sorted[hi] - med));
         match (below, above) {
             // On a tie either is the same value.
             (Some(b), Some(a)) if b < a => {
@@ -150,12 +151,12 @@ fn median_deviation(sorted: &[f64], med: f64) -> f64 {
     }
 }
 
-/// `libm::log(1 - STOP_PROBABILITY)`, folded (a test checks the bits).
-const LOG_NOM: f64 = -4.60517018598809;
+/// `real::log(1 - STOP_PROBABILITY)`, folded (a test checks the bits).
+const LOG_NOM: Real = -4.60517018598809;
 
 /// `libm::sin` of each wedge ray's angle (`RAY_ANGLES[WEDGE_START + k]`), folded: the
 /// points' x of step 2 without 20 sines a call (a test checks the bits).
-const SIN_WEDGE: [f64; WEDGE_LEN] = [
+const SIN_WEDGE: [Real; WEDGE_LEN] = [
     -0.49688013784373675,
     -0.44865800211728984,
     -0.39909196792299434,
@@ -179,22 +180,22 @@ const SIN_WEDGE: [f64; WEDGE_LEN] = [
 ];
 
 /// scikit-learn's `_dynamic_max_trials` for 2-point samples.
-fn dynamic_max_trials(n_inliers: usize, n_samples: usize) -> f64 {
-    let inlier_ratio = n_inliers as f64 / n_samples as f64;
+fn dynamic_max_trials(n_inliers: usize, n_samples: usize) -> Real {
+    let inlier_ratio = n_inliers as Real / n_samples as Real;
     let denom = 1.0 - inlier_ratio * inlier_ratio;
     if denom == 1.0 {
-        f64::INFINITY
+        Real::INFINITY
     } else if denom == 0.0 {
         1.0
     } else {
-        libm::ceil(LOG_NOM / libm::log(denom)).abs()
+        crate::real::ceil(LOG_NOM / crate::real::log(denom)).abs()
     }
 }
 
 /// [`least_squares`] through the two points `i` and `j`, operation for operation (the
 /// sums start from 0 and run in index order), without the passes over every point: a
 /// RANSAC trial's line.
-fn line_through(xs: &[f64], ys: &[f64], i: usize, j: usize) -> (f64, f64) {
+fn line_through(xs: &[Real], ys: &[Real], i: usize, j: usize) -> (Real, Real) {
     let (lo, hi) = (i.min(j), i.max(j));
     let (xa, ya, xb, yb) = (xs[lo], ys[lo], xs[hi], ys[hi]);
     let n = (0.0 + 1.0) + 1.0;
@@ -246,26 +247,26 @@ pub fn estimate_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallEstimate> {
 #[derive(Clone, Copy, Debug)]
 pub struct WallFit {
     /// `alpha = atan(slope)`, rad.
-    pub angle: f64,
+    pub angle: Real,
     /// How many wedge rays are in range.
     n: usize,
     /// Their ranges, in wedge order.
-    ys: [f64; WEDGE_LEN],
+    ys: [Real; WEDGE_LEN],
     /// Their indices in the wedge.
     ks: [u8; WEDGE_LEN],
 }
 
 impl WallFit {
     /// Step 5: the mean of `r_i cos(alpha + theta_i)`, [`WallEstimate::distance`].
-    pub fn distance(&self) -> f64 {
+    pub fn distance(&self) -> Real {
         let n = self.n;
-        let sum: f64 = (0..n)
+        let sum: Real = (0..n)
             .map(|i| {
                 let theta = RAY_ANGLES[WEDGE_START + usize::from(self.ks[i])];
-                self.ys[i] * crate::trig::cos(self.angle + theta)
+                self.ys[i] * crate::real::cos(self.angle + theta)
             })
             .sum();
-        sum / n as f64
+        sum / n as Real
     }
 
     /// `self.distance() < limit`, mostly without its cosines: the sum is first taken
@@ -273,14 +274,14 @@ impl WallFit {
     /// `sincos`, and the wedge's folded cosines and sines). That differs from the exact
     /// sum by well under 1e-12 m (a few roundings of terms under 2 m, 20 of them), so a
     /// mean more than [`NEAR_LIMIT`] from `limit` decides; nearer, the exact distance does.
-    pub fn nearer_than(&self, limit: f64) -> bool {
-        let (s, c) = crate::trig::sincos(self.angle);
+    pub fn nearer_than(&self, limit: Real) -> bool {
+        let (s, c) = crate::real::sincos(self.angle);
         let mut sum = 0.0;
         for i in 0..self.n {
             let k = usize::from(self.ks[i]);
             sum += self.ys[i] * (c * COS_WEDGE[k] - s * SIN_WEDGE[k]);
         }
-        let near = sum / self.n as f64;
+        let near = sum / self.n as Real;
         if near + NEAR_LIMIT < limit {
             true
         } else if near - NEAR_LIMIT >= limit {
@@ -293,11 +294,11 @@ impl WallFit {
 
 /// How near [`WallFit::nearer_than`]'s quick mean must come to the limit before the
 /// exact distance is taken, m: a thousand times its error bound.
-const NEAR_LIMIT: f64 = 1e-9;
+const NEAR_LIMIT: Real = 1e-9;
 
 /// `libm::cos` of each wedge ray's angle, for the quick sum only (a test checks them to
 /// within 2e-16; the exact distance never reads them).
-const COS_WEDGE: [f64; WEDGE_LEN] = [
+const COS_WEDGE: [Real; WEDGE_LEN] = [
     0.8678191796776499,
     0.8937035286582021,
     0.9169109014180994,
@@ -346,7 +347,7 @@ pub fn fit_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallFit> {
         return None;
     }
     let threshold = residual_threshold(&fit.ys, fit.n);
-    fit.angle = libm::atan(ransac_slope(&fit.ys, &fit.ks, fit.n, threshold, rng)?);
+    fit.angle = crate::real::atan(ransac_slope(&fit.ys, &fit.ks, fit.n, threshold, rng)?);
     Some(fit)
 }
 
@@ -354,7 +355,7 @@ pub fn fit_wall(scan: &Scan, rng: &mut Pcg32) -> Option<WallFit> {
 /// (The arrays are passed whole, with their count, so that the optimiser knows that
 /// there are at most 20 points.)
 #[inline(never)]
-fn residual_threshold(ys: &[f64; WEDGE_LEN], n: usize) -> f64 {
+fn residual_threshold(ys: &[Real; WEDGE_LEN], n: usize) -> Real {
     let mut sorted = [0.0; WEDGE_LEN];
     sorted[..n].copy_from_slice(&ys[..n]);
     let med = median(&mut sorted[..n]);
@@ -366,12 +367,12 @@ fn residual_threshold(ys: &[f64; WEDGE_LEN], n: usize) -> f64 {
 /// slope, or `None` when no trial finds a consensus set.
 #[inline(never)]
 fn ransac_slope(
-    ys: &[f64; WEDGE_LEN],
+    ys: &[Real; WEDGE_LEN],
     ks: &[u8; WEDGE_LEN],
     n: usize,
-    threshold: f64,
+    threshold: Real,
     rng: &mut Pcg32,
-) -> Option<f64> {
+) -> Option<Real> {
     // Step 2: x_i = r_i sin(theta_i).
     let mut x = [0.0; WEDGE_LEN];
     for i in 0..n {
@@ -385,10 +386,10 @@ fn ransac_slope(
     let mut best_inliers = 0usize;
     let mut best_line = (0.0, 0.0);
     let mut best_mask = 0u32;
-    let mut best_score: Option<f64> = None;
-    let mut max_trials = MAX_TRIALS as f64;
+    let mut best_score: Option<Real> = None;
+    let mut max_trials = MAX_TRIALS as Real;
     let mut trial = 0u32;
-    while (trial as f64) < max_trials {
+    while (trial as Real) < max_trials {
         trial += 1;
         let i = rng.below(n as u32) as usize;
         let mut j = rng.below(n as u32 - 1) as usize;
@@ -396,7 +397,7 @@ fn ransac_slope(
             j += 1;
         }
         let line = line_through(xs, ys, i, j);
-        let inlier = |k: usize| libm::fabs(ys[k] - (line.0 * xs[k] + line.1)) < threshold;
+        let inlier = |k: usize| crate::real::fabs(ys[k] - (line.0 * xs[k] + line.1)) < threshold;
         // Counted first (a sum the compiler vectorises); the inliers themselves only for
         // a trial that is kept or tied, with the same comparisons.
         let count = (0..n).map(|k| usize::from(inlier(k))).sum::<usize>();
@@ -436,10 +437,10 @@ mod tests {
 
     /// A scan of an infinite straight wall at perpendicular distance `d` from the ring
     /// origin, turned by `phi` (0 = square ahead), seen from the wedge rays' origin.
-    fn wall_scan(d: f64, phi: f64) -> Scan {
+    fn wall_scan(d: Real, phi: Real) -> Scan {
         let mut scan = Scan::open();
         for i in WEDGE_START..WEDGE_START + WEDGE_LEN {
-            let c = crate::trig::cos(RAY_ANGLES[i] - phi);
+            let c = crate::real::cos(RAY_ANGLES[i] - phi);
             if c > 0.0 && d / c <= MAX_RANGE {
                 scan.rays[i] = Range::Hit(d / c);
             }
@@ -452,7 +453,7 @@ mod tests {
     fn the_folded_constants_are_libm_s_bits() {
         assert_eq!(
             LOG_NOM.to_bits(),
-            libm::log(1.0 - STOP_PROBABILITY).to_bits()
+            crate::real::log(1.0 - STOP_PROBABILITY).to_bits()
         );
         for k in 0..WEDGE_LEN {
             assert_eq!(
@@ -478,12 +479,12 @@ mod tests {
         let mut fits = 0;
         for case in 0..20_000u32 {
             // Walls at any distance and slant, some rays dropped or noisy.
-            let d = 0.1 + rng.next_f64() * 1.5;
-            let mut scan = wall_scan(d, (rng.next_f64() - 0.5) * 1.2);
+            let d = 0.1 + rng.next_real() * 1.5;
+            let mut scan = wall_scan(d, (rng.next_real() - 0.5) * 1.2);
             for r in scan.rays.iter_mut() {
                 match rng.below(8) {
                     0 => *r = Range::OutOfRange,
-                    1 => *r = Range::Hit(rng.next_f64() * MAX_RANGE),
+                    1 => *r = Range::Hit(rng.next_real() * MAX_RANGE),
                     _ => {}
                 }
             }
@@ -496,11 +497,11 @@ mod tests {
             // The limit at the distance itself and its neighbours, and anywhere.
             for limit in [
                 exact,
-                f64::from_bits(exact.to_bits() + 1),
-                f64::from_bits(exact.to_bits() - 1),
+                Real::from_bits(exact.to_bits() + 1),
+                Real::from_bits(exact.to_bits() - 1),
                 exact + 5e-10,
                 exact - 5e-10,
-                rng.next_f64() * 2.0,
+                rng.next_real() * 2.0,
             ] {
                 assert_eq!(fit.nearer_than(limit), exact < limit, "{exact} {limit}");
             }
@@ -517,15 +518,15 @@ mod tests {
             for y in ys[..n].iter_mut() {
                 // Ties and repeats as well as spread values.
                 *y = match rng.below(4) {
-                    0 => f64::from(rng.below(4)) * 0.5,
-                    _ => rng.next_f64() * 2.0,
+                    0 => Real::from(rng.below(4)) * 0.5,
+                    _ => rng.next_real() * 2.0,
                 };
             }
             let mut sorted = ys;
             let med = median(&mut sorted[..n]);
             let mut dev = [0.0; WEDGE_LEN];
             for i in 0..n {
-                dev[i] = libm::fabs(ys[i] - med);
+                dev[i] = crate::real::fabs(ys[i] - med);
             }
             let want = median(&mut dev[..n]);
             let got = median_deviation(&sorted[..n], med);
@@ -537,8 +538,8 @@ mod tests {
     fn a_trial_s_line_is_the_least_squares_line_through_its_two_points() {
         let mut rng = Pcg32::new(8);
         for _ in 0..10_000 {
-            let xs: [f64; 4] = core::array::from_fn(|_| rng.next_f64() * 2.0 - 1.0);
-            let mut ys: [f64; 4] = core::array::from_fn(|_| rng.next_f64() * 2.0);
+            let xs: [Real; 4] = core::array::from_fn(|_| rng.next_real() * 2.0 - 1.0);
+            let mut ys: [Real; 4] = core::array::from_fn(|_| rng.next_real() * 2.0);
             let mut xs = xs;
             if rng.below(4) == 0 {
                 // Signed zeros, and points one above the other.

@@ -72,6 +72,14 @@ impl Pcg32 {
         let lo = (self.next_u32() >> 6) as u64; // 26 bits
         ((hi << 26) | lo) as f64 * (1.0 / (1u64 << 53) as f64)
     }
+    /// A uniform draw in [0, 1) as the controllers' [`Real`](crate::real::Real):
+    /// [`Pcg32::next_f64`] itself in the default build; under the feature `f32` the same
+    /// draw (the same two words consumed, so that the streams stay aligned with the default
+    /// build's) rounded to `f32`, and kept below 1 where the rounding reaches it.
+    pub fn next_real(&mut self) -> crate::real::Real {
+        let u = crate::real::from_f64(self.next_f64());
+        if u < 1.0 { u } else { crate::real::ONE_BELOW }
+    }
     /// A standard normal draw (mean 0, standard deviation 1), by the Box-Muller
     /// transform of two uniform draws (no cached second value, so every call consumes
     /// exactly two draws).

@@ -15,6 +15,8 @@
 //! Index 23 (+0.52) is `range_front_left` and index 4 (-0.52) `range_front_right`: the
 //! "front" ray of the wall follower is the wedge ray on the wall's side, at about 30 degrees.
 
+use crate::real::{Real, from_f64};
+
 /// Number of range readings in one scan.
 pub const NUM_RAYS: usize = 24;
 /// Index of the first of the 20 wedge rays.
@@ -22,12 +24,12 @@ pub const WEDGE_START: usize = 4;
 /// Number of rays in the front wedge.
 pub const WEDGE_LEN: usize = 20;
 /// Half-angle of the front wedge, rad.
-pub const WEDGE_HALF_ANGLE: f64 = 0.52;
+pub const WEDGE_HALF_ANGLE: Real = from_f64(double::WEDGE_HALF_ANGLE);
 /// Maximum range of every ray, m: a longer distance reads [`Range::OutOfRange`].
-pub const MAX_RANGE: f64 = 2.0;
+pub const MAX_RANGE: Real = from_f64(double::MAX_RANGE);
 /// The value the authors' code substitutes for an out-of-range reading. The as-run
 /// controllers compute with it (e.g. the two-ray wall distance), so it is kept for them.
-pub const AS_RUN_OUT_OF_RANGE: f64 = 1000.0;
+pub const AS_RUN_OUT_OF_RANGE: Real = 1000.0;
 
 /// Index of the side ray.
 pub const LEFT: usize = 1;
@@ -38,29 +40,20 @@ pub const FRONT_LEFT: usize = 23;
 /// Index of the -0.52 rad wedge ray (front ray for a wall on the right).
 pub const FRONT_RIGHT: usize = 4;
 
-/// Angle of ray `i` relative to the robot's heading, rad, anticlockwise positive.
+/// Angle of ray `i` relative to the robot's heading, rad, anticlockwise positive: the
+/// layout's [`double::ray_angle`] as a [`Real`].
 ///
 /// ```
 /// use bugnav_core::sensors::{ray_angle, LEFT, FRONT_LEFT};
-/// assert_eq!(ray_angle(LEFT), core::f64::consts::FRAC_PI_2);
-/// assert!((ray_angle(FRONT_LEFT) - 0.52).abs() < 1e-12);
+/// assert_eq!(ray_angle(LEFT), bugnav_core::real::consts::FRAC_PI_2);
+/// assert!((ray_angle(FRONT_LEFT) - 0.52).abs() < 1e-6);
 /// ```
-pub const fn ray_angle(i: usize) -> f64 {
-    use core::f64::consts::{FRAC_PI_2, PI};
-    match i {
-        0 => 0.0,
-        1 => FRAC_PI_2,
-        2 => PI,
-        3 => -FRAC_PI_2,
-        _ => {
-            let k = (i - WEDGE_START) as f64;
-            -WEDGE_HALF_ANGLE + k * (2.0 * WEDGE_HALF_ANGLE / (WEDGE_LEN as f64 - 1.0))
-        }
-    }
+pub const fn ray_angle(i: usize) -> Real {
+    from_f64(double::ray_angle(i))
 }
 
 /// All 24 ray angles, in index order.
-pub const RAY_ANGLES: [f64; NUM_RAYS] = {
+pub const RAY_ANGLES: [Real; NUM_RAYS] = {
     let mut a = [0.0; NUM_RAYS];
     let mut i = 0;
     while i < NUM_RAYS {
@@ -73,7 +66,7 @@ pub const RAY_ANGLES: [f64; NUM_RAYS] = {
 /// Body radius of the FootBot the layouts are written for, m: every ray starts on the
 /// body's surface, so a point seen at range `r` along a ray of world angle `a` lies at
 /// `position + (BODY_RADIUS + r) * (cos a, sin a)`.
-pub const BODY_RADIUS: f64 = 0.085;
+pub const BODY_RADIUS: Real = from_f64(double::BODY_RADIUS);
 
 /// Rays of the omnidirectional ring unless the run says otherwise: 120, a 3 degree step,
 /// about the wedge's 3.14 (docs/survey.md, "The two sensors").
@@ -89,11 +82,67 @@ pub const OMNI_MAX_RAYS: usize = 3600;
 /// ```
 /// use bugnav_core::sensors::ring_angle;
 /// assert_eq!(ring_angle(0, 120), 0.0);
-/// assert!((ring_angle(30, 120) - core::f64::consts::FRAC_PI_2).abs() < 1e-12);
-/// assert!((ring_angle(90, 120) + core::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// assert!((ring_angle(30, 120) - bugnav_core::real::consts::FRAC_PI_2).abs() < 1e-6);
+/// assert!((ring_angle(90, 120) + bugnav_core::real::consts::FRAC_PI_2).abs() < 1e-6);
 /// ```
-pub fn ring_angle(j: usize, n: usize) -> f64 {
-    crate::geometry::wrap_angle(core::f64::consts::TAU * j as f64 / n as f64)
+pub fn ring_angle(j: usize, n: usize) -> Real {
+    crate::geometry::wrap_angle(crate::real::consts::TAU * j as Real / n as Real)
+}
+
+/// The layout in `f64`, for the simulator, whose world stays double precision whatever
+/// the controllers compute in ([`crate::real`]): the rays are cast at these angles from a
+/// body of this radius. The [`Real`] constants above are these, converted.
+pub mod double {
+    use super::{NUM_RAYS, WEDGE_LEN, WEDGE_START};
+
+    /// Half-angle of the front wedge, rad.
+    pub const WEDGE_HALF_ANGLE: f64 = 0.52;
+    /// Maximum range of every ray, m.
+    pub const MAX_RANGE: f64 = 2.0;
+    /// Body radius of the FootBot, m ([`super::BODY_RADIUS`]).
+    pub const BODY_RADIUS: f64 = 0.085;
+
+    /// Angle of ray `i` relative to the robot's heading, rad, anticlockwise positive.
+    ///
+    /// ```
+    /// use bugnav_core::sensors::{double::ray_angle, LEFT, FRONT_LEFT};
+    /// assert_eq!(ray_angle(LEFT), core::f64::consts::FRAC_PI_2);
+    /// assert!((ray_angle(FRONT_LEFT) - 0.52).abs() < 1e-12);
+    /// ```
+    pub const fn ray_angle(i: usize) -> f64 {
+        use core::f64::consts::{FRAC_PI_2, PI};
+        match i {
+            0 => 0.0,
+            1 => FRAC_PI_2,
+            2 => PI,
+            3 => -FRAC_PI_2,
+            _ => {
+                let k = (i - WEDGE_START) as f64;
+                -WEDGE_HALF_ANGLE + k * (2.0 * WEDGE_HALF_ANGLE / (WEDGE_LEN as f64 - 1.0))
+            }
+        }
+    }
+
+    /// All 24 ray angles, in index order.
+    pub const RAY_ANGLES: [f64; NUM_RAYS] = {
+        let mut a = [0.0; NUM_RAYS];
+        let mut i = 0;
+        while i < NUM_RAYS {
+            a[i] = ray_angle(i);
+            i += 1;
+        }
+        a
+    };
+
+    /// Angle of ray `j` of an omnidirectional ring of `n` rays ([`super::ring_angle`]).
+    ///
+    /// ```
+    /// use bugnav_core::sensors::double::ring_angle;
+    /// assert!((ring_angle(30, 120) - core::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    /// ```
+    pub fn ring_angle(j: usize, n: usize) -> f64 {
+        crate::geometry::double::wrap_angle(core::f64::consts::TAU * j as f64 / n as f64)
+    }
 }
 
 /// One range reading: a distance from the robot's surface to the first wall along the
@@ -101,21 +150,21 @@ pub fn ring_angle(j: usize, n: usize) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Range {
     /// A wall at this distance, m (0 <= d <= 2).
-    Hit(f64),
+    Hit(Real),
     /// Nothing within the sensor's range.
     OutOfRange,
 }
 
 impl Range {
     /// The distance, or `None` when out of range.
-    pub fn distance(self) -> Option<f64> {
+    pub fn distance(self) -> Option<Real> {
         match self {
             Range::Hit(d) => Some(d),
             Range::OutOfRange => None,
         }
     }
     /// The reading as the authors' code saw it: out of range becomes 1000.
-    pub fn as_run(self) -> f64 {
+    pub fn as_run(self) -> Real {
         match self {
             Range::Hit(d) => d,
             Range::OutOfRange => AS_RUN_OUT_OF_RANGE,
@@ -138,7 +187,7 @@ pub enum Side {
 
 impl Side {
     /// The code's `direction`: +1 for left, -1 for right.
-    pub const fn sign(self) -> f64 {
+    pub const fn sign(self) -> Real {
         match self {
             Side::Left => 1.0,
             Side::Right => -1.0,
@@ -191,11 +240,11 @@ impl Scan {
     /// assert_eq!(scan.rays[WEDGE_START + 10], Range::Hit(0.4 / bugnav_core::trig::cos(0.52 / 19.0) - 0.085));
     /// assert_eq!(scan.rays[0], Range::OutOfRange);
     /// ```
-    pub fn straight_wall(d: f64) -> Scan {
+    pub fn straight_wall(d: Real) -> Scan {
         let mut scan = Scan::open();
         let wedge = WEDGE_START..WEDGE_START + WEDGE_LEN;
         for (r, angle) in scan.rays[wedge.clone()].iter_mut().zip(&RAY_ANGLES[wedge]) {
-            *r = Range::Hit(d / crate::trig::cos(*angle) - BODY_RADIUS);
+            *r = Range::Hit(d / crate::real::cos(*angle) - BODY_RADIUS);
         }
         scan
     }
@@ -205,8 +254,8 @@ impl Scan {
         &self.rays[WEDGE_START..WEDGE_START + WEDGE_LEN]
     }
     /// `closest_obstacle` of the authors' code: the smallest wedge reading, 1000 if none.
-    pub fn closest_in_wedge(&self) -> f64 {
-        // `fold(1000, f64::min)` written out: a reading replaces the least so far only
+    pub fn closest_in_wedge(&self) -> Real {
+        // `fold(1000, Real::min)` written out: a reading replaces the least so far only
         // where strictly less (readings are never NaN; a tie keeps the same value), which
         // compiles to a branch-free loop.
         let mut least = AS_RUN_OUT_OF_RANGE;
@@ -217,11 +266,11 @@ impl Scan {
         least
     }
     /// Side ray reading (as-run value) for the given wall side.
-    pub fn side(&self, side: Side) -> f64 {
+    pub fn side(&self, side: Side) -> Real {
         self.rays[side.side_ray()].as_run()
     }
     /// Front (+/-30 degree) ray reading (as-run value) for the given wall side.
-    pub fn front(&self, side: Side) -> f64 {
+    pub fn front(&self, side: Side) -> Real {
         self.rays[side.front_ray()].as_run()
     }
 
@@ -247,10 +296,10 @@ impl Scan {
         if n == 0 {
             return scan;
         }
-        let step = core::f64::consts::TAU / n as f64;
+        let step = crate::real::consts::TAU / n as Real;
         for (r, angle) in scan.rays.iter_mut().zip(RAY_ANGLES) {
             let a = if angle < 0.0 {
-                angle + core::f64::consts::TAU
+                angle + crate::real::consts::TAU
             } else {
                 angle
             };
@@ -259,7 +308,7 @@ impl Scan {
             let k = u as usize;
             let j0 = k % n;
             let j1 = (j0 + 1) % n;
-            let f = u - k as f64;
+            let f = u - k as Real;
             *r = match (ring[j0], ring[j1]) {
                 _ if f < 1e-9 => ring[j0],
                 (Range::Hit(a), Range::Hit(b)) => Range::Hit(a + f * (b - a)),
@@ -283,15 +332,15 @@ mod closest_tests {
             for r in scan.rays.iter_mut() {
                 *r = match rng.below(4) {
                     0 => Range::OutOfRange,
-                    1 => Range::Hit(f64::from(rng.below(3)) * 0.5),
-                    _ => Range::Hit(rng.next_f64() * MAX_RANGE),
+                    1 => Range::Hit(Real::from(rng.below(3)) * 0.5),
+                    _ => Range::Hit(rng.next_real() * MAX_RANGE),
                 };
             }
             let want = scan
                 .wedge()
                 .iter()
                 .map(|r| r.as_run())
-                .fold(AS_RUN_OUT_OF_RANGE, f64::min);
+                .fold(AS_RUN_OUT_OF_RANGE, Real::min);
             assert_eq!(scan.closest_in_wedge().to_bits(), want.to_bits());
         }
     }

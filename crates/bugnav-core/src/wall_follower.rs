@@ -27,6 +27,7 @@
 //! A follower does not copy them: it carries [`FollowerConstants`], a reference to the
 //! (static) set and its own tick rate, so that every controller's state stays small.
 
+use crate::real::Real;
 use crate::controller::{Observation, Twist};
 use crate::sensors::{Scan, Side};
 
@@ -34,33 +35,33 @@ use crate::sensors::{Scan, Side};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WallFollowerParams {
     /// Preferred distance from the wall, `d_ref`, m.
-    pub d_ref: f64,
+    pub d_ref: Real,
     /// Straight run before arcing around an outer corner, `d90`, m.
-    pub d90: f64,
+    pub d90: Real,
     /// Band around `d_ref` inside which the follower only fine-tunes alignment (`t_d`), m.
-    pub band: f64,
+    pub band: Real,
     /// Tolerance of the alignment test `r_s ~ r_f cos(beta)`, m.
-    pub align_tolerance: f64,
+    pub align_tolerance: Real,
     /// "Too close" margin: a wall ahead within `d_ref + margin` starts a turn, m.
-    pub obstacle_margin: f64,
+    pub obstacle_margin: Real,
     /// Forward speed `c_v`.
-    pub forward_speed: f64,
+    pub forward_speed: Real,
     /// Turn-in-place rate `c_omega`.
-    pub turn_rate: f64,
+    pub turn_rate: Real,
     /// Alignment and distance-keeping turn rate.
-    pub correction_rate: f64,
+    pub correction_rate: Real,
     /// The speed the manoeuvre timers assume, m/s (the code's 0.35).
-    pub assumed_speed: f64,
+    pub assumed_speed: Real,
     /// Control ticks per second the controller runs at. The authors' timers counted
     /// ticks of their 10 Hz loop ([`AS_RUN_TICKS_PER_SECOND`]); bugnav states them in
     /// time and converts with this, so that a manoeuvre lasts as long at any tick rate
     /// (docs/as-run.md section 4.1). Set it to the simulator's tick rate.
-    pub ticks_per_second: f64,
+    pub ticks_per_second: Real,
 }
 
 /// The control rate the authors ran, and counted their timers in, Hz (docs/as-run.md
 /// section 1.1).
-pub const AS_RUN_TICKS_PER_SECOND: f64 = 10.0;
+pub const AS_RUN_TICKS_PER_SECOND: Real = 10.0;
 
 impl WallFollowerParams {
     /// The bugs' constants as they ran (after `init()`): d_ref 0.4 m, d90 0.805 m.
@@ -85,7 +86,7 @@ impl WallFollowerParams {
     };
 
     /// These constants for a controller running at `ticks_per_second` Hz.
-    pub const fn at_tick_rate(self, ticks_per_second: f64) -> Self {
+    pub const fn at_tick_rate(self, ticks_per_second: Real) -> Self {
         WallFollowerParams {
             ticks_per_second,
             ..self
@@ -101,11 +102,11 @@ impl WallFollowerParams {
     /// assert_eq!(WallFollowerParams::BUGS.as_run_ticks(23), 23.0);
     /// assert_eq!(WallFollowerParams::BUGS.at_tick_rate(20.0).as_run_ticks(23), 46.0);
     /// ```
-    pub fn as_run_ticks(&self, n: u32) -> f64 {
+    pub fn as_run_ticks(&self, n: u32) -> Real {
         if self.ticks_per_second == AS_RUN_TICKS_PER_SECOND {
-            n as f64
+            n as Real
         } else {
-            n as f64 * (self.ticks_per_second / AS_RUN_TICKS_PER_SECOND)
+            n as Real * (self.ticks_per_second / AS_RUN_TICKS_PER_SECOND)
         }
     }
 }
@@ -130,7 +131,7 @@ impl WallFollowerParams {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FollowerConstants {
     set: &'static WallFollowerParams,
-    ticks_per_second: f64,
+    ticks_per_second: Real,
 }
 
 impl FollowerConstants {
@@ -143,7 +144,7 @@ impl FollowerConstants {
 
     /// The set `set` at `ticks_per_second` Hz (the set's own `ticks_per_second` is
     /// ignored).
-    pub const fn new(set: &'static WallFollowerParams, ticks_per_second: f64) -> Self {
+    pub const fn new(set: &'static WallFollowerParams, ticks_per_second: Real) -> Self {
         FollowerConstants {
             set,
             ticks_per_second,
@@ -151,7 +152,7 @@ impl FollowerConstants {
     }
 
     /// The same set at `ticks_per_second` Hz.
-    pub const fn at_tick_rate(self, ticks_per_second: f64) -> Self {
+    pub const fn at_tick_rate(self, ticks_per_second: Real) -> Self {
         FollowerConstants::new(self.set, ticks_per_second)
     }
 
@@ -169,32 +170,32 @@ impl From<&'static WallFollowerParams> for FollowerConstants {
 }
 
 /// `close(a, b, m)` of the authors' code: `b - m < a < b + m`, strict.
-fn close(a: f64, b: f64, m: f64) -> bool {
+fn close(a: Real, b: Real, m: Real) -> bool {
     b - m < a && a < b + m
 }
 
 /// The angle between the side ray and the front ray, as the code used it (60 degrees;
 /// the geometric angle of the layout is 60.2 degrees).
 #[cfg_attr(not(test), allow(dead_code))] // kept as the source of the two below
-const BETA: f64 = core::f64::consts::FRAC_PI_3;
+const BETA: Real = crate::real::consts::FRAC_PI_3;
 /// `libm::cos(BETA)`, folded: the step needs it every tick (a test checks the bits).
-const COS_BETA: f64 = 0.4999999999999999;
+const COS_BETA: Real = 0.4999999999999999;
 /// `libm::sin(BETA)`, folded likewise.
-const SIN_BETA: f64 = 0.8660254037844387;
+const SIN_BETA: Real = 0.8660254037844387;
 /// "Front lost": the front ray reads more than this (i.e. out of range), m.
-const FRONT_LOST: f64 = 2.0;
+const FRONT_LOST: Real = 2.0;
 /// In distance mode, a front ray beyond this means "no wall ahead on that side", m.
-const FRONT_FAR: f64 = 1.8;
+const FRONT_FAR: Real = 1.8;
 /// Heading offset of the corner manoeuvre, rad.
-const CORNER_TURN: f64 = 1.5;
+const CORNER_TURN: Real = 1.5;
 /// The angle of the front ray used in the corner distance `D`, rad.
-const FRONT_RAY_ANGLE: f64 = 0.52;
+const FRONT_RAY_ANGLE: Real = 0.52;
 /// Extra arc radius around an outer corner, m.
-const ARC_EXTRA: f64 = 0.3;
+const ARC_EXTRA: Real = 0.3;
 /// Subtracted from the side range when the front is lost while aligning, m.
-const LOST_SIDE_SHRINK: f64 = 0.2;
+const LOST_SIDE_SHRINK: Real = 0.2;
 /// A stored side range above this was "out of range" (1000 in the code).
-const SIDE_WAS_OUT: f64 = 999.0;
+const SIDE_WAS_OUT: Real = 999.0;
 
 /// The follower's states (paper Fig. 10g), named as in the code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -225,20 +226,20 @@ impl WfState {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WfInputs {
     /// Side ray on the wall's side, `r_s` (as-run value: 1000 when out of range).
-    pub side: f64,
+    pub side: Real,
     /// Front (+/-30 degree) ray on the wall's side, `r_f`.
-    pub front: f64,
+    pub front: Real,
     /// Closest wedge reading, `r_min`.
-    pub closest: f64,
+    pub closest: Real,
     /// Raw heading, rad.
-    pub heading: f64,
+    pub heading: Real,
     /// Tick counter.
     pub tick: u32,
 }
 
 impl WfInputs {
     /// The inputs for `side` from a scan.
-    pub fn from_scan(scan: &Scan, side: Side, heading: f64, tick: u32) -> Self {
+    pub fn from_scan(scan: &Scan, side: Side, heading: Real, tick: u32) -> Self {
         WfInputs {
             side: scan.side(side),
             front: scan.front(side),
@@ -276,15 +277,15 @@ pub struct WallFollower {
     /// the first call (one flag for both, which are always written together).
     has_previous: bool,
     /// Side range and heading of the previous call (0 before the first).
-    prev_side: f64,
-    prev_heading: f64,
+    prev_side: Real,
+    prev_heading: Real,
     /// Corner manoeuvre memory: side range and heading when the wall was lost, the
     /// turn reference heading, the straight distance `D`, and whether the rotate phase
     /// is over.
-    side_lost: f64,
-    heading_lost: f64,
-    heading_turn: f64,
-    corner_distance: f64,
+    side_lost: Real,
+    heading_lost: Real,
+    heading_turn: Real,
+    corner_distance: Real,
     aligned: bool,
 }
 
@@ -333,12 +334,12 @@ impl WallFollower {
     }
 
     /// Ticks the corner manoeuvre drives straight for distance `d`.
-    fn straight_ticks(&self, d: f64) -> f64 {
+    fn straight_ticks(&self, d: Real) -> Real {
         let p = self.params();
         d / p.assumed_speed * p.ticks_per_second
     }
 
-    fn turn_in_corner(&self, s: f64) -> Twist {
+    fn turn_in_corner(&self, s: Real) -> Twist {
         Twist::new(0.0, -self.params().turn_rate * s)
     }
 
@@ -376,7 +377,7 @@ impl WallFollower {
                     self.heading_turn = inp.heading + CORNER_TURN;
                     self.aligned = false;
                     self.corner_distance = self.side_lost
-                        * crate::trig::sin(self.heading_turn - self.heading_lost - FRONT_RAY_ANGLE);
+                        * crate::real::sin(self.heading_turn - self.heading_lost - FRONT_RAY_ANGLE);
                     self.enter(WfState::RotateAroundCorner, inp.tick);
                 }
             }
@@ -420,14 +421,14 @@ impl WallFollower {
     }
 
     /// `twistWallFollowing`: full speed, bang-bang turn to hold `d_ref` and alignment.
-    fn along_wall(&self, s: f64, inp: WfInputs) -> Twist {
+    fn along_wall(&self, s: Real, inp: WfInputs) -> Twist {
         let p = self.params();
         let (rs, rf) = (inp.side, inp.front);
         // Paper eq. (1): perpendicular distance from the two rays.
-        let h = rs * rf * SIN_BETA / libm::sqrt(rs * rs + rf * rf - 2.0 * rs * rf * COS_BETA);
+        let h = rs * rf * SIN_BETA / crate::real::sqrt(rs * rs + rf * rf - 2.0 * rs * rf * COS_BETA);
         let r_eq = rf * COS_BETA;
         let c = p.correction_rate;
-        let w = if libm::fabs(h - p.d_ref) < p.band {
+        let w = if crate::real::fabs(h - p.d_ref) < p.band {
             // Alignment mode: turned towards the wall means r_s > r_eq; turn away.
             if rs > r_eq - 0.05 { -c * s } else { c * s }
         } else if h > p.d_ref {
@@ -443,7 +444,7 @@ impl WallFollower {
     }
 
     /// The ROTATE_AROUND_CORNER action (docs/as-run.md section 2, steps 1-5).
-    fn around_corner(&mut self, s: f64, inp: WfInputs) -> Twist {
+    fn around_corner(&mut self, s: Real, inp: WfInputs) -> Twist {
         let p = self.params();
         let mut cmd = Twist::STOP;
         // Literal IEEE comparison of the code; see the module docs.
@@ -455,7 +456,7 @@ impl WallFollower {
             self.state_start = inp.tick;
         }
         let d = self.corner_distance.min(p.d90);
-        let elapsed = (inp.tick - self.state_start) as f64;
+        let elapsed = (inp.tick - self.state_start) as Real;
         let bound = self.straight_ticks(d);
         if elapsed < bound {
             cmd = Twist::new(p.forward_speed, 0.0);
@@ -481,7 +482,7 @@ mod tests {
         assert_eq!(SIN_BETA.to_bits(), libm::sin(BETA).to_bits());
     }
 
-    fn inputs(side: f64, front: f64, closest: f64, heading: f64, tick: u32) -> WfInputs {
+    fn inputs(side: Real, front: Real, closest: Real, heading: Real, tick: u32) -> WfInputs {
         WfInputs {
             side,
             front,
@@ -527,7 +528,7 @@ mod tests {
         let mut l = WallFollower::new(FollowerConstants::BUGS);
         let mut r = WallFollower::new(FollowerConstants::BUGS);
         for k in 0..40 {
-            let (side, front) = (0.3 + 0.01 * k as f64, if k < 20 { 0.9 } else { 1000.0 });
+            let (side, front) = (0.3 + 0.01 * k as Real, if k < 20 { 0.9 } else { 1000.0 });
             let a = l.step(Side::Left, inputs(side, front, 0.8, 0.1, k));
             let b = r.step(Side::Right, inputs(side, front, 0.8, -0.1, k));
             assert_eq!(a.v, b.v);
@@ -566,7 +567,7 @@ mod tests {
     /// some headings above, depending on rounding.
     #[test]
     fn rotate_phase_keeps_the_literal_double_comparison() {
-        let enter_from_align = |psi: f64| {
+        let enter_from_align = |psi: Real| {
             let mut wf = WallFollower::new(FollowerConstants::BUGS);
             wf.step(Side::Left, inputs(0.5, 0.5, 0.45, psi, 0)); // -> RotateToAlignWall
             // Front lost while aligning -> RotateAroundCorner, not yet aligned.
@@ -574,15 +575,15 @@ mod tests {
             assert_eq!(wf.state(), WfState::RotateAroundCorner);
             c
         };
-        let quirk = |psi: f64| psi - (psi + 1.5) > -1.5;
+        let quirk = |psi: Real| psi - (psi + 1.5) > -1.5;
         for k in 0..500 {
-            let psi = k as f64 * 0.001;
+            let psi = k as Real * 0.001;
             assert!(!quirk(psi));
             assert_ne!(enter_from_align(psi), Twist::new(0.0, -2.5), "psi {psi}");
         }
         let turning = || {
             (0..1000)
-                .map(|k| 1.5 + k as f64 * 0.0005)
+                .map(|k| 1.5 + k as Real * 0.0005)
                 .filter(|p| quirk(*p))
         };
         // Evaluated directly, about a fifth of the headings in [1.5, 2) make the test true

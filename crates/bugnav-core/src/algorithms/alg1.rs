@@ -25,6 +25,7 @@
 //! old side's rays to the follower together with the new side; here the follower always
 //! gets the rays of the side it follows.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
 pub use super::common::ReversingState as State;
@@ -39,9 +40,9 @@ use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// M-line tolerance, rad (the code's slope tolerance 0.02).
-pub const M_LINE_TOLERANCE: f64 = 0.01;
+pub const M_LINE_TOLERANCE: Real = 0.01;
 /// The leave test's "away from H" margin, m.
-pub const LEAVE_MARGIN: f64 = 0.5;
+pub const LEAVE_MARGIN: Real = 0.5;
 
 /// Alg1.
 ///
@@ -80,7 +81,7 @@ impl Alg1 {
             ransac: Pcg32::new(ransac),
             reversal: Reversal::new(failures, recognition),
             m_line: MLine::new(Vec2::new(1.0, 0.0)),
-            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
+            hit: start_as_hit_point(Vec2::ZERO, Real::INFINITY),
             last_bearing: LeaveBearing::NONE,
             events: Events::NONE,
         }
@@ -107,7 +108,7 @@ impl Controller for Alg1 {
         }
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.reversal.new_segment();
                     self.phase.enter(State::Forward, obs.tick);
                 }

@@ -21,6 +21,7 @@
 //! the start of the tick; the turn back to the target is Com's corner logic with an arc
 //! of d_ref + 0.3. The reversal machinery is Alg1's: see [`Reversal`].
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::com::{HIT_MARGIN, LEAVE_MARGIN};
 pub use super::common::ReversingState as State;
@@ -70,7 +71,7 @@ impl Alg2 {
             follower: WallFollower::new(params),
             ransac: Pcg32::new(ransac),
             reversal: Reversal::new(failures, recognition),
-            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
+            hit: start_as_hit_point(Vec2::ZERO, Real::INFINITY),
             last_bearing: LeaveBearing::NONE,
             first_rotation: true,
             events: Events::NONE,
@@ -105,7 +106,7 @@ impl Controller for Alg2 {
         }
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.first_rotation = false;
                     self.reversal.new_segment();
                     self.phase.enter(State::Forward, obs.tick);

@@ -8,6 +8,7 @@
 //! a heap: its size is that of the largest behaviour ([`super::MAX_STATE_BYTES`] at most),
 //! so that a caller can reserve one block for any of them.
 
+use crate::real::Real;
 use crate::algorithms::common::RecognitionFailures;
 use crate::algorithms::{
     alg1::Alg1,
@@ -197,7 +198,7 @@ pub struct BuildParams {
     pub recognition: RecognitionFailures,
     /// Control ticks per second: the follower's timers, stated for the authors' 10 Hz,
     /// are converted to this rate ([`FollowerConstants::at_tick_rate`]).
-    pub tick_rate: f64,
+    pub tick_rate: Real,
 }
 
 impl BuildParams {
@@ -218,7 +219,7 @@ impl BuildParams {
     /// assert_eq!(p.check(), Err(BadParameter::TickRate));
     /// ```
     pub fn check(&self) -> Result<(), BadParameter> {
-        let probability = |p: f64| (0.0..=1.0).contains(&p);
+        let probability = |p: Real| (0.0..=1.0).contains(&p);
         if !(self.tick_rate.is_finite() && self.tick_rate > 0.0) {
             return Err(BadParameter::TickRate);
         }
@@ -530,7 +531,7 @@ mod tests {
     fn bad_parameters_are_refused() {
         let nan = BuildParams {
             recognition: RecognitionFailures {
-                false_negative: f64::NAN,
+                false_negative: Real::NAN,
                 ..RecognitionFailures::NONE
             },
             ..BuildParams::AS_RUN
@@ -547,7 +548,7 @@ mod tests {
             Behaviour::new("alg2", &fp).unwrap_err(),
             BuildError::BadParameter(BadParameter::FalsePositive)
         );
-        for rate in [f64::INFINITY, -10.0, f64::NAN] {
+        for rate in [Real::INFINITY, -10.0, Real::NAN] {
             let p = BuildParams {
                 tick_rate: rate,
                 ..BuildParams::AS_RUN

@@ -37,6 +37,7 @@
 //! robot goes round once more (the latch is spent) and closes the loop the next time.
 //! The false-negative draw is held from the hit, as Alg1's per-segment model has it.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
 use super::primitives::{Arclength, Turnaround, arming_latch};
@@ -49,14 +50,14 @@ use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// A hit this close to the leave point Q, on the way out, means the straight line from
 /// Q towards the target enters the obstacle: the reachability test fails, m.
-pub const BLOCKED_PROBE: f64 = 0.5;
+pub const BLOCKED_PROBE: Real = 0.5;
 /// On the way back to Q, the robot looks for Q from this much before the arclength
 /// says it is there, m: the loop was closed up to the match radius before H itself.
-pub const RETURN_EARLY: f64 = 0.6;
+pub const RETURN_EARLY: Real = 0.6;
 /// ... and gives up looking this much after, leaving where it is, m.
-pub const RETURN_LATE: f64 = 0.8;
+pub const RETURN_LATE: Real = 0.8;
 /// "At Q": the distance to the target within this of Q's, m.
-pub const AT_Q_TOLERANCE: f64 = 0.05;
+pub const AT_Q_TOLERANCE: Real = 0.05;
 
 /// Bug1's states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -97,15 +98,15 @@ struct Registers {
     arclength: Arclength,
     /// The point Q of the loop closest to the target, and its distance to the target.
     q: Vec2,
-    q_range: f64,
+    q_range: Real,
     /// The arclength to Q from where `arclength` counts: from H while going round; once
     /// the loop is closed, the length to go back to Q the shorter way. One register for
     /// both, since the first is spent by the decision that sets the second.
-    q_arclength: f64,
+    q_arclength: Real,
 }
 
 impl Registers {
-    fn at_hit(x: Vec2, range: f64) -> Self {
+    fn at_hit(x: Vec2, range: Real) -> Self {
         Registers {
             hit: x,
             arclength: Arclength::starting_at(x),
@@ -134,7 +135,7 @@ pub struct Bug1 {
     side: Side,
     /// The heading at which the turnaround in progress started (its side is `side`,
     /// set when it starts: a [`Turnaround`] without its own copy of the side).
-    turn_heading: f64,
+    turn_heading: Real,
     registers: Registers,
     /// The latch of the hit point H (see [`arming_latch`]).
     hit_armed: bool,
@@ -142,7 +143,7 @@ pub struct Bug1 {
     /// `leave_point` (a flag and a point rather than an `Option`: 8 bytes fewer).
     leaving: bool,
     leave_point: Vec2,
-    last_bearing: f64,
+    last_bearing: Real,
     unreachable: bool,
     events: Events,
 }
@@ -164,7 +165,7 @@ impl Bug1 {
             recognition: Recognition::new(failures, recognition),
             side: Side::Left,
             turn_heading: 0.0,
-            registers: Registers::at_hit(Vec2::ZERO, f64::INFINITY),
+            registers: Registers::at_hit(Vec2::ZERO, Real::INFINITY),
             hit_armed: false,
             leaving: false,
             leave_point: Vec2::ZERO,
@@ -180,7 +181,7 @@ impl Bug1 {
     }
 
     /// The leave point Q of the current obstacle so far, and its distance to the target.
-    pub fn closest_point(&self) -> (Vec2, f64) {
+    pub fn closest_point(&self) -> (Vec2, Real) {
         (self.registers.q, self.registers.q_range)
     }
 
@@ -211,7 +212,7 @@ impl Controller for Bug1 {
         let x = obs.position;
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     // The reachability test, right after turning towards the target at Q.
                     if self.leaving && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                         self.give_up();

@@ -17,6 +17,7 @@
 //! 0.1, i.e. 0.05 rad (see [`super::common::MLine`] for the one fix: the authors' slope
 //! test was only correct for a diagonal M-line).
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 pub use super::common::State;
 use super::common::{
@@ -29,9 +30,9 @@ use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// M-line tolerance, rad (the code's slope tolerance 0.1).
-pub const M_LINE_TOLERANCE: f64 = 0.05;
+pub const M_LINE_TOLERANCE: Real = 0.05;
 /// The leave test's "away from H" margin, m.
-pub const LEAVE_MARGIN: f64 = 0.5;
+pub const LEAVE_MARGIN: Real = 0.5;
 
 /// Bug2.
 ///
@@ -48,7 +49,7 @@ pub struct Bug2 {
     ransac: Pcg32,
     m_line: MLine,
     hit: HitPoint,
-    last_bearing: f64,
+    last_bearing: Real,
     events: Events,
 }
 
@@ -65,7 +66,7 @@ impl Bug2 {
             follower: WallFollower::new(params),
             ransac: Pcg32::new(stream_seeds(seed).0),
             m_line: MLine::new(Vec2::new(1.0, 0.0)),
-            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
+            hit: start_as_hit_point(Vec2::ZERO, Real::INFINITY),
             last_bearing: 0.0,
             events: Events::NONE,
         }
@@ -88,7 +89,7 @@ impl Controller for Bug2 {
         }
         match self.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.state = State::Forward;
                 }
             }

@@ -34,6 +34,7 @@
 //! robot goes round once more (the latch is spent). The false-negative draw is held from
 //! the hit, as Alg1's per-segment model has it.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint};
@@ -87,12 +88,12 @@ pub struct Bug2Original {
     recognition: Recognition,
     m_line: MLineCrossing,
     hit: StoredPoint,
-    hit_range: f64,
+    hit_range: Real,
     /// Whether a leave check on this obstacle found the way blocked, and where the last
     /// one did (a flag and a point rather than an `Option`: 8 bytes fewer).
     blocked: bool,
     blocked_at: Vec2,
-    last_bearing: f64,
+    last_bearing: Real,
     unreachable: bool,
     events: Events,
 }
@@ -114,7 +115,7 @@ impl Bug2Original {
             recognition: Recognition::new(failures, recognition),
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
             hit: StoredPoint::new(Vec2::ZERO),
-            hit_range: f64::INFINITY,
+            hit_range: Real::INFINITY,
             blocked: false,
             blocked_at: Vec2::ZERO,
             last_bearing: 0.0,
@@ -144,7 +145,7 @@ impl Controller for Bug2Original {
         }
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.phase.enter(State::Forward, obs.tick);
                 }
             }
@@ -176,7 +177,7 @@ impl Controller for Bug2Original {
                 }
             }
             State::CheckLeave => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.follower.restart();
                     if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                         // The line towards the target enters the obstacle here: keep

@@ -37,6 +37,7 @@
 //! where the wedge or a side ray sees that direction (0 elsewhere), counted from the
 //! hit threshold.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds, turn_towards};
 use super::distbug::range_leave;
@@ -48,10 +49,10 @@ use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// The first excursion's arclength budget, m (reconstruction).
-pub const B0: f64 = 1.0;
+pub const B0: Real = 1.0;
 /// Budgets stop doubling once they exceed this, m (so a budget stays below twice the
 /// cap; with [`B0`] = 1 m, at most 1024 m).
-pub const BUDGET_CAP: f64 = 1000.0;
+pub const BUDGET_CAP: Real = 1000.0;
 
 /// The arclength budget of excursion `k`, m: `b_0 = `[`B0`], doubled each excursion
 /// until it exceeds [`BUDGET_CAP`].
@@ -63,7 +64,7 @@ pub const BUDGET_CAP: f64 = 1000.0;
 /// assert_eq!(excursion_budget(10), 1024.0);
 /// assert_eq!(excursion_budget(u32::MAX), 1024.0); // capped
 /// ```
-pub fn excursion_budget(k: u32) -> f64 {
+pub fn excursion_budget(k: u32) -> Real {
     let mut b = B0;
     for _ in 0..k {
         if b > BUDGET_CAP {
@@ -111,19 +112,19 @@ struct Search {
     /// The excursion's number.
     k: u32,
     /// Its outgoing budget, `b_k`, m.
-    budget: f64,
+    budget: Real,
     /// The way back to H before it, `b_{k-1}` (0 for the first), m.
-    back: f64,
+    back: Real,
     /// Arclength since H or the last turnaround.
     arclength: Arclength,
     /// H with its latch, during the outgoing part only: the loop test.
     closure: Option<StoredPoint>,
     /// The least range to the target since H, m.
-    d_min: f64,
+    d_min: Real,
 }
 
 impl Search {
-    fn at_hit(x: Vec2, range: f64) -> Self {
+    fn at_hit(x: Vec2, range: Real) -> Self {
         let arclength = Arclength::starting_at(x);
         Search {
             hit: x,
@@ -154,7 +155,7 @@ pub struct CautiousBug {
     side: Side,
     turnaround: Turnaround,
     search: Search,
-    last_bearing: f64,
+    last_bearing: Real,
     unreachable: bool,
     events: Events,
 }
@@ -173,7 +174,7 @@ impl CautiousBug {
             ransac: Pcg32::new(stream_seeds(seed).0),
             side: Side::Left,
             turnaround: Turnaround::start(Side::Right, 0.0),
-            search: Search::at_hit(Vec2::ZERO, f64::INFINITY),
+            search: Search::at_hit(Vec2::ZERO, Real::INFINITY),
             last_bearing: 0.0,
             unreachable: false,
             events: Events::NONE,
@@ -196,7 +197,7 @@ impl CautiousBug {
     }
 
     /// The current excursion's outgoing budget `b_k`, m.
-    pub fn budget(&self) -> f64 {
+    pub fn budget(&self) -> Real {
         self.search.budget
     }
 }
@@ -213,7 +214,7 @@ impl Controller for CautiousBug {
         let d = obs.target.range;
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.phase.enter(State::Forward, obs.tick);
                 }
             }
@@ -304,7 +305,7 @@ mod tests {
     }
 
     /// The wall ahead, the target 10 m away behind it (never closer: no leave).
-    fn obs(tick: u32, x: f64, y: f64, heading: f64) -> Observation<'static> {
+    fn obs(tick: u32, x: Real, y: Real, heading: Real) -> Observation<'static> {
         Observation {
             tick,
             position: Vec2::new(x, y),
@@ -321,12 +322,12 @@ mod tests {
 
     /// Feeds positions along x from `from` to `to` in 5 cm steps; the number of
     /// reversals seen.
-    fn drive(b: &mut CautiousBug, tick: &mut u32, from: f64, to: f64) -> u32 {
-        let n = libm::round(libm::fabs(to - from) / 0.05) as u32;
+    fn drive(b: &mut CautiousBug, tick: &mut u32, from: Real, to: Real) -> u32 {
+        let n = crate::real::round(crate::real::fabs(to - from) / 0.05) as u32;
         let mut reversals = 0;
         for i in 1..=n {
             *tick += 1;
-            let x = from + (to - from) * i as f64 / n as f64;
+            let x = from + (to - from) * i as Real / n as Real;
             b.step(&obs(*tick, x, 0.0, 0.0));
             reversals += u32::from(b.events().reversal);
             if b.state() != State::Excursion {
@@ -348,7 +349,7 @@ mod tests {
     }
 
     /// Completes a turnaround: the heading turned by pi.
-    fn turn_about(b: &mut CautiousBug, tick: &mut u32, at: f64) {
+    fn turn_about(b: &mut CautiousBug, tick: &mut u32, at: Real) {
         assert_eq!(b.state(), State::Turnaround);
         *tick += 1;
         b.step(&obs(*tick, at, 0.0, 3.1));

@@ -17,6 +17,7 @@
 //! RANSAC while turning back sends the robot straight back to wall following.
 //! Com has no memory: in the trap of the paper's Fig. 3(a) it circles forever.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 pub use super::common::State;
 use super::common::{
@@ -28,9 +29,9 @@ use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// The leave test's "away from H" margin, m.
-pub const LEAVE_MARGIN: f64 = 0.05;
+pub const LEAVE_MARGIN: Real = 0.05;
 /// The hit threshold above `d_ref`: hit when `d_hat < d_ref + 0.1`.
-pub const HIT_MARGIN: f64 = 0.1;
+pub const HIT_MARGIN: Real = 0.1;
 
 /// Which of the two algorithms this is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -56,7 +57,7 @@ pub struct Com {
     follower: WallFollower,
     ransac: Pcg32,
     hit: HitPoint,
-    last_bearing: f64,
+    last_bearing: Real,
     first_rotation: bool,
     events: Events,
 }
@@ -74,7 +75,7 @@ impl Com {
             phase: Phase::new(State::RotateToGoal),
             follower: WallFollower::new(params),
             ransac: Pcg32::new(stream_seeds(seed).0),
-            hit: start_as_hit_point(Default::default(), f64::INFINITY),
+            hit: start_as_hit_point(Default::default(), Real::INFINITY),
             last_bearing: 0.0,
             first_rotation: true,
             events: Events::NONE,
@@ -114,7 +115,7 @@ impl Controller for Com {
         match self.phase.state {
             State::RotateToGoal => {
                 let mut next = None;
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     next = Some(State::Forward);
                 }
                 if wall_nearer(&obs.scan, &mut self.ransac, p.d_ref + HIT_MARGIN) {

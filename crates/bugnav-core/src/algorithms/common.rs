@@ -2,6 +2,7 @@
 //! points and the authors' box tests on them, the M-line, the two ways of turning back
 //! to the target, and the recognition failures of Alg1/Alg2 (docs/as-run.md section 3.1).
 
+use crate::real::Real;
 use crate::controller::Twist;
 use crate::geometry::Vec2;
 use crate::ransac::fit_wall;
@@ -94,7 +95,7 @@ impl<S> Phase<S> {
 /// assert!(wall_nearer(&Scan::straight_wall(0.4), &mut Pcg32::new(1), 0.5));
 /// assert!(!wall_nearer(&Scan::open(), &mut Pcg32::new(1), 0.5));
 /// ```
-pub fn wall_nearer(scan: &Scan, rng: &mut Pcg32, limit: f64) -> bool {
+pub fn wall_nearer(scan: &Scan, rng: &mut Pcg32, limit: Real) -> bool {
     fit_wall(scan, rng).map_or(AS_RUN_OUT_OF_RANGE < limit, |fit| fit.nearer_than(limit))
 }
 
@@ -113,22 +114,22 @@ pub struct HitPoint {
     /// Estimated position at the hit, m.
     pub position: Vec2,
     /// Perceived range to the target at the hit, `r_H`, m.
-    pub range: f64,
+    pub range: Real,
 }
 
 /// "Away from H by m" of the authors' code: outside the axis-aligned square of
 /// half-width `m` around `h` (`|dx| >= m` or `|dy| >= m`).
-pub fn away_from(h: Vec2, p: Vec2, m: f64) -> bool {
-    libm::fabs(h.x - p.x) >= m || libm::fabs(h.y - p.y) >= m
+pub fn away_from(h: Vec2, p: Vec2, m: Real) -> bool {
+    crate::real::fabs(h.x - p.x) >= m || crate::real::fabs(h.y - p.y) >= m
 }
 
 /// Half-width of the square in which a position "matches" a stored hit point, m (the
 /// wall follower's `location_precision`).
-pub const MATCH_HALF_WIDTH: f64 = 0.5;
+pub const MATCH_HALF_WIDTH: Real = 0.5;
 
 /// "Matches a stored hit point": inside the 1 m x 1 m square around it.
 pub fn matches(h: Vec2, p: Vec2) -> bool {
-    libm::fabs(h.x - p.x) < MATCH_HALF_WIDTH && libm::fabs(h.y - p.y) < MATCH_HALF_WIDTH
+    crate::real::fabs(h.x - p.x) < MATCH_HALF_WIDTH && crate::real::fabs(h.y - p.y) < MATCH_HALF_WIDTH
 }
 
 /// A remembered position in single precision: 8 bytes where a [`Vec2`] takes 16, for
@@ -164,7 +165,7 @@ impl StoredPosition {
 
     /// The stored point, in double precision (exact).
     pub fn get(self) -> Vec2 {
-        Vec2::new(f64::from(self.x), f64::from(self.y))
+        Vec2::new(Real::from(self.x), Real::from(self.y))
     }
 }
 
@@ -273,13 +274,13 @@ impl MLine {
     }
     /// Angle between the line and the direction from the robot to the target, rad
     /// (`rel` = target minus robot). Zero on the line.
-    pub fn angle_off(&self, rel: Vec2) -> f64 {
-        libm::atan2(self.dir.cross(rel), self.dir.dot(rel))
+    pub fn angle_off(&self, rel: Vec2) -> Real {
+        crate::real::atan2(self.dir.cross(rel), self.dir.dot(rel))
     }
     /// True if the robot (target at `rel` from it) is on the line within `tolerance`
     /// rad, on the start's side of the target.
-    pub fn contains(&self, rel: Vec2, tolerance: f64) -> bool {
-        self.dir.dot(rel) > 0.0 && libm::fabs(self.angle_off(rel)) < tolerance
+    pub fn contains(&self, rel: Vec2, tolerance: Real) -> bool {
+        self.dir.dot(rel) > 0.0 && crate::real::fabs(self.angle_off(rel)) < tolerance
     }
 }
 
@@ -295,7 +296,7 @@ pub struct CornerTurn {
     /// that the straight run is as long at any tick rate; docs/as-run.md section 4.1).
     pub straight_ticks: u32,
     /// Radius of the arc around the corner, m.
-    pub arc_radius: f64,
+    pub arc_radius: Real,
 }
 
 impl CornerTurn {
@@ -305,14 +306,14 @@ impl CornerTurn {
         p: &WallFollowerParams,
         side: Side,
         first_rotation: bool,
-        last_bearing: f64,
+        last_bearing: Real,
         elapsed: u32,
     ) -> Twist {
         let s = side.sign();
         let target_on_open_side = last_bearing * s < 0.0;
         if first_rotation || target_on_open_side {
             Twist::new(0.0, -p.turn_rate * s)
-        } else if (elapsed as f64) < p.as_run_ticks(self.straight_ticks) {
+        } else if (elapsed as Real) < p.as_run_ticks(self.straight_ticks) {
             Twist::new(p.forward_speed, 0.0)
         } else {
             Twist::new(p.forward_speed, s / self.arc_radius)
@@ -322,7 +323,7 @@ impl CornerTurn {
 
 /// Bug2 and Alg1's way back to the target: turn in place towards the side the target
 /// was on when leaving (clockwise if it was straight ahead or behind, as at the start).
-pub fn turn_towards(p: &WallFollowerParams, last_bearing: f64) -> Twist {
+pub fn turn_towards(p: &WallFollowerParams, last_bearing: Real) -> Twist {
     Twist::new(
         0.0,
         if last_bearing > 0.0 {
@@ -353,7 +354,7 @@ impl LeaveBearing {
     pub const NONE: LeaveBearing = LeaveBearing(0);
 
     /// The sign of `bearing`.
-    pub fn of(bearing: f64) -> Self {
+    pub fn of(bearing: Real) -> Self {
         LeaveBearing(if bearing > 0.0 {
             1
         } else if bearing < 0.0 {
@@ -364,8 +365,8 @@ impl LeaveBearing {
     }
 
     /// A bearing of this sign (1, -1 or 0), rad.
-    pub fn bearing(self) -> f64 {
-        f64::from(self.0)
+    pub fn bearing(self) -> Real {
+        Real::from(self.0)
     }
 }
 
@@ -386,9 +387,9 @@ pub enum FalseNegativeModel {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RecognitionFailures {
     /// Probability of a false positive: per wall-following tick, and at each hit.
-    pub false_positive: f64,
+    pub false_positive: Real,
     /// Probability that a true match is missed (per segment or per tick, see `model`).
-    pub false_negative: f64,
+    pub false_negative: Real,
     /// How false negatives are drawn.
     pub model: FalseNegativeModel,
 }
@@ -416,9 +417,9 @@ impl Default for RecognitionFailures {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recognition {
     /// [`RecognitionFailures::false_positive`].
-    false_positive: f64,
+    false_positive: Real,
     /// [`RecognitionFailures::false_negative`].
-    false_negative: f64,
+    false_negative: Real,
     rng: Pcg32,
     /// [`RecognitionFailures::model`].
     model: FalseNegativeModel,
@@ -445,8 +446,8 @@ impl Recognition {
     pub fn at_hit(&mut self, matches: bool) -> bool {
         match self.model {
             FalseNegativeModel::PerSegment => {
-                let u_fp = self.rng.next_f64();
-                let u_fn = self.rng.next_f64();
+                let u_fp = self.rng.next_real();
+                let u_fn = self.rng.next_real();
                 let recognised =
                     (matches && u_fn > self.false_negative) || u_fp < self.false_positive;
                 self.hold_segment_draw(); // for the segment that starts here
@@ -478,15 +479,15 @@ impl Recognition {
 
     /// Draws the false-negative draw the segment holds.
     fn hold_segment_draw(&mut self) {
-        self.segment_recognises = self.rng.next_f64() > self.false_negative;
+        self.segment_recognises = self.rng.next_real() > self.false_negative;
     }
 
     /// During a wall-following tick: the same question, for the current position.
     pub fn while_following(&mut self, matches: bool) -> bool {
-        let u_fp = self.rng.next_f64();
+        let u_fp = self.rng.next_real();
         let recognises = match self.model {
             FalseNegativeModel::PerSegment => self.segment_recognises,
-            FalseNegativeModel::PerTick => self.rng.next_f64() > self.false_negative,
+            FalseNegativeModel::PerTick => self.rng.next_real() > self.false_negative,
         };
         (matches && recognises) || u_fp < self.false_positive
     }
@@ -495,17 +496,17 @@ impl Recognition {
 /// The hit point a bug assumes before its first real hit: the start, at the start's
 /// range (the authors' code left these unset; a leave test before any hit then compares
 /// against the start).
-pub fn start_as_hit_point(position: Vec2, range: f64) -> HitPoint {
+pub fn start_as_hit_point(position: Vec2, range: Real) -> HitPoint {
     HitPoint { position, range }
 }
 
 /// Alg1/Alg2's reversal turn ends once the heading has changed by more than this, rad
 /// (the code's 3.04; the paper's "18 degrees" is a typo for 180).
-pub const REVERSAL_ANGLE: f64 = 3.04;
+pub const REVERSAL_ANGLE: Real = 3.04;
 
 /// A reversal while following needs the robot this far from the current hit point
 /// (the axis-aligned box test), m.
-pub const REVERSAL_MARGIN: f64 = 0.5;
+pub const REVERSAL_MARGIN: Real = 0.5;
 
 /// What Alg1 and Alg2 add to Bug2 and Com1: the local direction, a memory of hit
 /// points, and the reversal of the direction at a stored one (docs/as-run.md section 3.2).
@@ -524,7 +525,7 @@ pub struct Reversal {
     recognition: Recognition,
     hit_points: HitPointList<HIT_POINT_CAPACITY>,
     reversed_in_segment: bool,
-    start_heading: f64,
+    start_heading: Real,
 }
 
 impl Reversal {
@@ -560,7 +561,7 @@ impl Reversal {
     /// A wall-following tick at `position` (current hit point `hit`, heading `heading`):
     /// starts a turnaround and flips the side if a stored hit point is recognised, once
     /// per segment and away from `hit`. Returns whether it did.
-    pub fn while_following(&mut self, position: Vec2, hit: Vec2, heading: f64) -> bool {
+    pub fn while_following(&mut self, position: Vec2, hit: Vec2, heading: Real) -> bool {
         let recognised = self
             .recognition
             .while_following(self.hit_points.any_matches(position));
@@ -574,9 +575,9 @@ impl Reversal {
     }
 
     /// True once the turnaround is complete (then no more reversals in this segment).
-    pub fn turn_complete(&mut self, heading: f64) -> bool {
+    pub fn turn_complete(&mut self, heading: Real) -> bool {
         let done =
-            libm::fabs(crate::geometry::wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE;
+            crate::real::fabs(crate::geometry::wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE;
         self.reversed_in_segment |= done;
         done
     }
@@ -616,11 +617,11 @@ mod tests {
             let events: u32 = (0..runs * 3000)
                 .map(|_| u32::from(r.while_following(false)))
                 .sum();
-            let per_run = events as f64 / runs as f64;
+            let per_run = events as Real / runs as Real;
             let expected = 3000.0 * p;
             // Poisson: sd of the mean over 2000 runs is sqrt(expected / 2000).
             assert!(
-                (per_run - expected).abs() < 4.0 * (expected / runs as f64).sqrt(),
+                (per_run - expected).abs() < 4.0 * (expected / runs as Real).sqrt(),
                 "p {p}: {per_run} per 3000 ticks"
             );
         }
@@ -646,7 +647,7 @@ mod tests {
             );
             missed += usize::from(!first);
         }
-        let share = missed as f64 / segments as f64;
+        let share = missed as Real / segments as Real;
         assert!((share - p_fn).abs() < 0.015, "missed {share} of segments");
     }
 
@@ -660,7 +661,7 @@ mod tests {
         let mut r = Recognition::new(f, 5);
         let n = 100_000;
         let missed = (0..n).filter(|_| !r.while_following(true)).count();
-        assert!((missed as f64 / n as f64 - 0.4).abs() < 0.01);
+        assert!((missed as Real / n as Real - 0.4).abs() < 0.01);
         // And at a hit a true match is always recognised (no test there in this model).
         assert!((0..1000).all(|_| r.at_hit(true)));
     }

@@ -36,6 +36,7 @@
 //! robot goes round once more (the latch is spent). The false-negative draw is held from
 //! the hit, as Alg1's per-segment model has it.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
 use super::primitives::hit_distance;
@@ -51,7 +52,7 @@ pub use super::common::State;
 
 /// The least progress a leave must promise over the best point of this boundary, m
 /// (reconstruction).
-pub const STEP: f64 = 0.5;
+pub const STEP: Real = 0.5;
 
 /// The local direction at a hit, from the wall's fitted angle `alpha` (the RANSAC
 /// estimate: the wall's slope in the frame of the rays, 0 when square to the heading)
@@ -68,10 +69,10 @@ pub const STEP: f64 = 0.5;
 /// assert_eq!(choose_side(0.5, 0.0), Side::Right);
 /// assert_eq!(choose_side(0.0, 0.0), Side::Left);
 /// ```
-pub fn choose_side(alpha: f64, bearing: f64) -> Side {
-    let half_pi = core::f64::consts::FRAC_PI_2;
-    let left = libm::fabs(wrap_angle(half_pi - alpha - bearing));
-    let right = libm::fabs(wrap_angle(-half_pi - alpha - bearing));
+pub fn choose_side(alpha: Real, bearing: Real) -> Side {
+    let half_pi = crate::real::consts::FRAC_PI_2;
+    let left = crate::real::fabs(wrap_angle(half_pi - alpha - bearing));
+    let right = crate::real::fabs(wrap_angle(-half_pi - alpha - bearing));
     if left < right {
         Side::Right
     } else {
@@ -91,7 +92,7 @@ pub fn choose_side(alpha: f64, bearing: f64) -> Side {
 /// assert!(range_leave(&obs, 0.5, 12.0)); // d - F = 10 - 1.5 <= 12 - 0.5
 /// assert!(!range_leave(&obs, 0.5, 8.0)); // 8.5 > 8 - 0.5
 /// ```
-pub fn range_leave(obs: &Observation, d_hit: f64, d_min: f64) -> bool {
+pub fn range_leave(obs: &Observation, d_hit: Real, d_min: Real) -> bool {
     let d = obs.target.range;
     let free = free_range(&obs.scan, obs.target.bearing).map_or(0.0, |f| (f - d_hit).max(0.0));
     d - free <= 0.0 || d - free <= d_min - STEP
@@ -114,8 +115,8 @@ pub struct DistBug {
     recognition: Recognition,
     side: Side,
     hit: StoredPoint,
-    d_min: f64,
-    last_bearing: f64,
+    d_min: Real,
+    last_bearing: Real,
     unreachable: bool,
     events: Events,
 }
@@ -137,7 +138,7 @@ impl DistBug {
             recognition: Recognition::new(failures, recognition),
             side: Side::Left,
             hit: StoredPoint::new(Vec2::ZERO),
-            d_min: f64::INFINITY,
+            d_min: Real::INFINITY,
             last_bearing: 0.0,
             unreachable: false,
             events: Events::NONE,
@@ -167,7 +168,7 @@ impl Controller for DistBug {
         let d = obs.target.range;
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.phase.enter(State::Forward, obs.tick);
                 }
             }

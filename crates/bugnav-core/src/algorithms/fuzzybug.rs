@@ -41,6 +41,7 @@
 //!      +------ leave: free range towards T >= min(2 m, d(x, T)), |x - H| >= 0.5 m -----+
 //! ```
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds, turn_towards};
 use super::primitives::{free_range, hit_distance, wall_ahead};
@@ -54,10 +55,10 @@ pub use super::common::State;
 
 /// A leave needs the robot at least this far from the hit point (Euclidean), m
 /// (reconstruction).
-pub const LEAVE_DISTANCE: f64 = 0.5;
+pub const LEAVE_DISTANCE: Real = 0.5;
 
 /// A reading as the fuzzy inputs take it: clamped to [0, 2] m, out of range as 2 m.
-fn input(r: Range) -> f64 {
+fn input(r: Range) -> Real {
     match r {
         Range::Hit(d) => d.clamp(0.0, MAX_RANGE),
         Range::OutOfRange => MAX_RANGE,
@@ -66,7 +67,7 @@ fn input(r: Range) -> f64 {
 
 /// The triangular membership (a, b, c): 0 outside [a, c], 1 at b, linear between; a
 /// shoulder (a = b or b = c) is 1 on its flat end.
-fn triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
+fn triangle(x: Real, a: Real, b: Real, c: Real) -> Real {
     if x < a || x > c {
         0.0
     } else if x <= b {
@@ -79,7 +80,7 @@ fn triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
 }
 
 /// The memberships of one input: (NEAR, MEDIUM, FAR).
-fn fuzzify(x: f64) -> (f64, f64, f64) {
+fn fuzzify(x: Real) -> (Real, Real, Real) {
     (
         triangle(x, 0.0, 0.0, 1.0),
         triangle(x, 0.5, 1.0, 1.5),
@@ -100,7 +101,7 @@ fn fuzzify(x: f64) -> (f64, f64, f64) {
 /// // Near on both sides, the target to the left: go round to the left, wall on the right.
 /// assert!(steering(Range::Hit(0.3), Range::Hit(0.3), 0.5) < 0.0);
 /// ```
-pub fn steering(r_left: Range, r_right: Range, target_bearing: f64) -> f64 {
+pub fn steering(r_left: Range, r_right: Range, target_bearing: Real) -> Real {
     let (l_near, l_medium, l_far) = fuzzify(input(r_left));
     let (r_near, r_medium, r_far) = fuzzify(input(r_right));
     let both_near = if target_bearing > 0.0 { -1.0 } else { 1.0 };
@@ -111,7 +112,7 @@ pub fn steering(r_left: Range, r_right: Range, target_bearing: f64) -> f64 {
         (l_medium.min(r_far), 0.5),
         (l_far.min(r_medium), -0.5),
     ];
-    let strongest = rules.iter().fold(0.0f64, |m, &(w, _)| m.max(w));
+    let strongest = rules.iter().fold(0.0, |m: Real, &(w, _)| m.max(w));
     let otherwise = (1.0 - strongest).max(0.0);
     let (num, den) = rules
         .iter()
@@ -133,7 +134,7 @@ pub fn steering(r_left: Range, r_right: Range, target_bearing: f64) -> f64 {
 /// // Nothing near: the default.
 /// assert_eq!(choose_side(Range::OutOfRange, Range::OutOfRange, 0.5), Side::Left);
 /// ```
-pub fn choose_side(r_left: Range, r_right: Range, target_bearing: f64) -> Side {
+pub fn choose_side(r_left: Range, r_right: Range, target_bearing: Real) -> Side {
     if steering(r_left, r_right, target_bearing) < 0.0 {
         Side::Right
     } else {
@@ -157,7 +158,7 @@ pub struct FuzzyBug {
     ransac: Pcg32,
     side: Side,
     hit: Vec2,
-    last_bearing: f64,
+    last_bearing: Real,
     events: Events,
 }
 
@@ -198,7 +199,7 @@ impl Controller for FuzzyBug {
         let x = obs.position;
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.phase.enter(State::Forward, obs.tick);
                 }
             }
@@ -308,7 +309,7 @@ mod tests {
             if i == 25 {
                 Range::OutOfRange
             } else {
-                Range::Hit(i as f64 * 0.1 - 0.2)
+                Range::Hit(i as Real * 0.1 - 0.2)
             }
         };
         for i in 0..=25 {

@@ -26,6 +26,7 @@
 //! side); the contact is the wall estimate `d_hat < d_ref + 0.1`; wall following is
 //! left-handed, always.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds};
 use super::primitives::{hit_distance, wall_ahead};
@@ -46,7 +47,7 @@ pub enum State {
 }
 
 /// The median of three.
-fn median3(a: f64, b: f64, c: f64) -> f64 {
+fn median3(a: Real, b: Real, c: Real) -> Real {
     a.max(b).min(a.min(b).max(c))
 }
 
@@ -65,10 +66,10 @@ pub struct IBug {
     follower: WallFollower,
     ransac: Pcg32,
     /// Intensity at the current hit, i_H.
-    hit_intensity: f64,
+    hit_intensity: Real,
     /// The last three raw samples (oldest first) and the last two medians.
-    raw: [f64; 3],
-    smoothed: [f64; 2],
+    raw: [Real; 3],
+    smoothed: [Real; 2],
     samples: u32,
     events: Events,
 }
@@ -94,12 +95,12 @@ impl IBug {
     }
 
     /// The intensity at the current (last) hit, i_H.
-    pub fn hit_intensity(&self) -> f64 {
+    pub fn hit_intensity(&self) -> Real {
         self.hit_intensity
     }
 
     /// Starts following at intensity `i`: i_H := i, a fresh sample history.
-    fn hit(&mut self, i: f64, tick: u32) {
+    fn hit(&mut self, i: Real, tick: u32) {
         self.hit_intensity = i;
         self.samples = 0;
         self.events.hit = true;
@@ -107,7 +108,7 @@ impl IBug {
     }
 
     /// Feeds one sample; true at a local maximum of the smoothed intensity.
-    fn local_maximum(&mut self, i: f64) -> bool {
+    fn local_maximum(&mut self, i: Real) -> bool {
         self.raw = [self.raw[1], self.raw[2], i];
         self.samples += 1;
         if self.samples < 3 {
@@ -128,7 +129,7 @@ impl Controller for IBug {
         let d_hit = hit_distance(&p);
         match self.phase.state {
             State::FaceBeacon => {
-                if libm::fabs(obs.beacon.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.beacon.bearing) < BEARING_TOLERANCE {
                     self.phase.enter(State::Go, obs.tick);
                 } else if obs.tick > 0 && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.hit(i, obs.tick);

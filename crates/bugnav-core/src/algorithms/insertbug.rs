@@ -10,12 +10,13 @@
 //! leave and loop tests are TangentBug's ([`super::tangentbug`]). Runs on the
 //! omnidirectional robot.
 
+use crate::real::Real;
 use super::range::Waypoints;
 use super::tangentbug::TangentBug;
 use crate::wall_follower::FollowerConstants;
 
 /// The safety margin `d_s`: the wall follower's `d_ref`, m.
-pub const SAFETY_MARGIN: f64 = 0.4;
+pub const SAFETY_MARGIN: Real = 0.4;
 
 /// InsertBug.
 ///

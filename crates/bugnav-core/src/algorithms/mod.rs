@@ -35,6 +35,8 @@
 //! [`common`] holds what they share, written once; [`primitives`] and [`range`] the
 //! survey's building blocks.
 
+use crate::real::Real;
+
 pub mod alg1;
 pub mod alg2;
 pub mod behaviour;
@@ -64,7 +66,7 @@ pub mod wedgebug;
 pub mod wf;
 
 /// Rotation towards the goal ends when the bearing is within this, rad (as-run 3.1).
-pub const BEARING_TOLERANCE: f64 = 0.05;
+pub const BEARING_TOLERANCE: Real = 0.05;
 
 /// The most memory any behaviour's whole state may take, bytes (checked by a test that
 /// prints every size). Most behaviours fit in [`STATE_BUDGET`]; the wall follower takes 72

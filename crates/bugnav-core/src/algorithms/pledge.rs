@@ -27,6 +27,7 @@
 //! leave test itself is the original's: the unwrapped counter back at 0 relative to the
 //! heading at the hit, so the spiral and G traps are escaped as before.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds};
 use super::primitives::free_range;
@@ -38,9 +39,9 @@ use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// The counter must be within this of zero to leave, rad (5 degrees).
-pub const LEAVE_TOLERANCE: f64 = 5.0 * core::f64::consts::PI / 180.0;
+pub const LEAVE_TOLERANCE: Real = 5.0 * crate::real::consts::PI / 180.0;
 /// The way along the preferred heading must be free beyond d_hit by this, m.
-pub const CLEAR_MARGIN: f64 = 0.2;
+pub const CLEAR_MARGIN: Real = 0.2;
 
 /// Pledge's states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,10 +70,10 @@ pub struct Pledge {
     follower: WallFollower,
     ransac: Pcg32,
     /// The preferred heading theta_p, world frame, rad.
-    preferred: f64,
+    preferred: Real,
     /// The unwrapped total turning since the last hit, rad (left positive).
-    turned: f64,
-    last_heading: f64,
+    turned: Real,
+    last_heading: Real,
     events: Events,
 }
 
@@ -96,13 +97,13 @@ impl Pledge {
     }
 
     /// The turn counter: unwrapped turning since the last hit, rad (0 outside walls).
-    pub fn turned(&self) -> f64 {
+    pub fn turned(&self) -> Real {
         self.turned
     }
 
     /// The preferred heading, rad: the beacon's bearing at the start, then at the last
     /// leave.
-    pub fn preferred_heading(&self) -> f64 {
+    pub fn preferred_heading(&self) -> Real {
         self.preferred
     }
 }
@@ -118,7 +119,7 @@ impl Controller for Pledge {
         let d_hit = hit_distance(&p);
         match self.phase.state {
             State::TurnToHeading => {
-                if libm::fabs(off) < BEARING_TOLERANCE {
+                if crate::real::fabs(off) < BEARING_TOLERANCE {
                     self.phase.enter(State::Go, obs.tick);
                 }
             }
@@ -134,7 +135,7 @@ impl Controller for Pledge {
                 self.turned += wrap_angle(obs.heading - self.last_heading);
                 self.last_heading = obs.heading;
                 let clear = free_range(&obs.scan, off).is_some_and(|f| f > d_hit + CLEAR_MARGIN);
-                if libm::fabs(self.turned) < LEAVE_TOLERANCE && clear {
+                if crate::real::fabs(self.turned) < LEAVE_TOLERANCE && clear {
                     // Adaptation: aim again at the beacon (see the module doc).
                     self.preferred = wrap_angle(obs.heading + obs.beacon.bearing);
                     self.follower.restart();

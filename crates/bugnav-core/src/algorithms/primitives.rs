@@ -8,6 +8,7 @@
 //! follow their original papers, adapted to the robot as documented in each file.
 //! Heap-free and `no_std`, like the rest of the core.
 
+use crate::real::Real;
 use super::com::HIT_MARGIN;
 use super::common::{REVERSAL_ANGLE, wall_nearer};
 use crate::controller::Twist;
@@ -20,7 +21,7 @@ use crate::sensors::{
 use crate::wall_follower::WallFollowerParams;
 
 /// Default tolerance of [`MLineCrossing`] around the line itself, m.
-pub const M_LINE_EPSILON: f64 = 0.1;
+pub const M_LINE_EPSILON: Real = 0.1;
 
 /// The M-line (start to target) and whether the robot meets it, by sign change.
 ///
@@ -40,11 +41,11 @@ pub const M_LINE_EPSILON: f64 = 0.1;
 pub struct MLineCrossing {
     start: Vec2,
     target: Vec2,
-    epsilon: f64,
+    epsilon: Real,
     /// The last tick's offset, NaN when there is none (before the first tick, after a
     /// reset): a NaN makes the sign-change test `last * e <= 0` false, exactly as no last
     /// offset does, and saves an `Option`'s 8 bytes.
-    last_offset: f64,
+    last_offset: Real,
 }
 
 impl PartialEq for MLineCrossing {
@@ -61,23 +62,23 @@ impl PartialEq for MLineCrossing {
 
 impl MLineCrossing {
     /// The M-line from `start` to `target`, met within `epsilon` metres.
-    pub fn new(start: Vec2, target: Vec2, epsilon: f64) -> Self {
+    pub fn new(start: Vec2, target: Vec2, epsilon: Real) -> Self {
         MLineCrossing {
             start,
             target,
             epsilon,
-            last_offset: f64::NAN,
+            last_offset: Real::NAN,
         }
     }
 
     /// The signed lateral offset of `x` from the line, m (positive to the left of S -> T).
-    pub fn offset(&self, x: Vec2) -> f64 {
+    pub fn offset(&self, x: Vec2) -> Real {
         let d = self.target - self.start;
         d.cross(x - self.start) / d.norm().max(1e-12)
     }
 
     /// Where `x` projects onto the line: 0 at the start, 1 at the target.
-    pub fn progress(&self, x: Vec2) -> f64 {
+    pub fn progress(&self, x: Vec2) -> Real {
         let d = self.target - self.start;
         d.dot(x - self.start) / d.norm2().max(1e-24)
     }
@@ -111,14 +112,14 @@ impl MLineCrossing {
     /// assert!(m.update(Vec2::new(3.4, 0.5))); // this one counts
     /// ```
     pub fn reset(&mut self) {
-        self.last_offset = f64::NAN;
+        self.last_offset = Real::NAN;
     }
 }
 
 /// Radius within which a position matches a stored point, m.
-pub const MATCH_RADIUS: f64 = 0.5;
+pub const MATCH_RADIUS: Real = 0.5;
 /// How far the robot must have been from a stored point before a match counts, m.
-pub const ARM_RADIUS: f64 = 1.0;
+pub const ARM_RADIUS: Real = 1.0;
 
 /// A stored point (a hit point, say) and whether the robot is back at it, with an
 /// arming latch: a match counts only once the robot has been farther than
@@ -193,7 +194,7 @@ pub fn arming_latch(point: Vec2, armed: &mut bool, x: Vec2) -> bool {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Arclength {
     /// Metres since the anchor.
-    pub length: f64,
+    pub length: Real,
     last: Vec2,
 }
 
@@ -218,7 +219,7 @@ impl Arclength {
 }
 
 /// Half-width of the corridor [`free_range`] keeps clear: the body's radius plus 5 cm, m.
-pub const CORRIDOR_HALF_WIDTH: f64 = 0.085 + 0.05;
+pub const CORRIDOR_HALF_WIDTH: Real = 0.085 + 0.05;
 
 /// The free distance towards a bearing (relative to the heading), measured from the
 /// body's surface, for a corridor as wide as the robot: the smallest reading among the
@@ -235,7 +236,7 @@ pub const CORRIDOR_HALF_WIDTH: f64 = 0.085 + 0.05;
 /// assert_eq!(free_range(&scan, 0.0), Some(0.7));
 /// assert_eq!(free_range(&scan, 2.5), None); // behind: not visible
 /// ```
-pub fn free_range(scan: &Scan, bearing: f64) -> Option<f64> {
+pub fn free_range(scan: &Scan, bearing: Real) -> Option<Real> {
     let reading = |i: usize| match scan.rays[i] {
         Range::Hit(d) => d,
         Range::OutOfRange => MAX_RANGE,
@@ -249,14 +250,14 @@ pub fn free_range(scan: &Scan, bearing: f64) -> Option<f64> {
             .take(WEDGE_LEN);
         for (i, angle) in wedge {
             let r = reading(i);
-            let half = libm::asin((CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0));
+            let half = crate::real::asin((CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0));
             if (angle - bearing).abs() <= half {
                 free = free.min(r);
             }
         }
         return Some(free);
     }
-    let side = 3f64.to_radians();
+    let side = Real::to_radians(3.0);
     [crate::sensors::LEFT, crate::sensors::RIGHT]
         .into_iter()
         .find(|&i| (RAY_ANGLES[i] - bearing).abs() <= side)
@@ -279,12 +280,12 @@ pub fn free_range(scan: &Scan, bearing: f64) -> Option<f64> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Turnaround {
     side: Side,
-    start_heading: f64,
+    start_heading: Real,
 }
 
 impl Turnaround {
     /// Starts turning about from following `side` at `heading`.
-    pub fn start(side: Side, heading: f64) -> Self {
+    pub fn start(side: Side, heading: Real) -> Self {
         Turnaround {
             side: side.flipped(),
             start_heading: heading,
@@ -295,8 +296,8 @@ impl Turnaround {
         self.side
     }
     /// True once the heading has turned by more than [`REVERSAL_ANGLE`].
-    pub fn complete(&self, heading: f64) -> bool {
-        libm::fabs(wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE
+    pub fn complete(&self, heading: Real) -> bool {
+        crate::real::fabs(wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE
     }
     /// The command: in place, in the turn-away sense of the old side (as Alg1's).
     pub fn twist(&self, p: &WallFollowerParams) -> Twist {
@@ -306,7 +307,7 @@ impl Turnaround {
 
 /// The hit threshold of the survey's bugs, m: one for all of them, the paper bugs' d_ref
 /// plus their 0.1 m margin (docs/survey.md, "Hit").
-pub fn hit_distance(params: &WallFollowerParams) -> f64 {
+pub fn hit_distance(params: &WallFollowerParams) -> Real {
     params.d_ref + HIT_MARGIN
 }
 
@@ -321,6 +322,6 @@ pub fn hit_distance(params: &WallFollowerParams) -> f64 {
 /// // A straight wall 0.4 m ahead of the body's centre, across the wedge.
 /// assert!(wall_ahead(&Scan::straight_wall(0.4), &mut Pcg32::new(1), 0.5));
 /// ```
-pub fn wall_ahead(scan: &Scan, rng: &mut Pcg32, d_hit: f64) -> bool {
+pub fn wall_ahead(scan: &Scan, rng: &mut Pcg32, d_hit: Real) -> bool {
     wall_nearer(scan, rng, d_hit)
 }

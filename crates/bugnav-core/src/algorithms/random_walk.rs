@@ -20,6 +20,7 @@
 //! clear, else it draws again, at most 8 times, then turns pi. The draws come from a
 //! [`Pcg32`] seeded from the controller's seed.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds};
 use super::primitives::hit_distance;
@@ -27,10 +28,10 @@ use crate::controller::{Controller, Observation, Twist};
 use crate::geometry::wrap_angle;
 use crate::rng::Pcg32;
 use crate::wall_follower::FollowerConstants;
-use core::f64::consts::PI;
+use crate::real::consts::PI;
 
 /// After the turn the nearest wedge reading must exceed d_hit by this, m.
-pub const CLEAR_MARGIN: f64 = 0.2;
+pub const CLEAR_MARGIN: Real = 0.2;
 /// Draws per hit before falling back to a half turn.
 pub const MAX_DRAWS: u32 = 8;
 
@@ -58,7 +59,7 @@ pub struct RandomWalk {
     params: FollowerConstants,
     rng: Pcg32,
     /// The heading the current turn ends at, world frame, rad.
-    goal_heading: f64,
+    goal_heading: Real,
     draws: u32,
 }
 
@@ -82,9 +83,9 @@ impl RandomWalk {
 
     /// Draws the next turn from `heading`: uniform in [pi/4, 7pi/4], or pi once
     /// [`MAX_DRAWS`] have failed.
-    fn draw(&mut self, heading: f64) {
+    fn draw(&mut self, heading: Real) {
         let turn = if self.draws < MAX_DRAWS {
-            PI / 4.0 + self.rng.next_f64() * (1.5 * PI)
+            PI / 4.0 + self.rng.next_real() * (1.5 * PI)
         } else {
             PI
         };
@@ -107,7 +108,7 @@ impl Controller for RandomWalk {
                 }
             }
             State::Turn => {
-                if libm::fabs(wrap_angle(self.goal_heading - obs.heading)) < BEARING_TOLERANCE {
+                if crate::real::fabs(wrap_angle(self.goal_heading - obs.heading)) < BEARING_TOLERANCE {
                     if nearest > d_hit + CLEAR_MARGIN || self.draws > MAX_DRAWS {
                         self.phase.enter(State::Forward, obs.tick);
                     } else {

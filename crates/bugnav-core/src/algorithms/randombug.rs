@@ -22,6 +22,7 @@
 //! to it is free; the choice is by `d(p, T)`; the fall-back when sampling makes no
 //! progress is Com1's wall following. Its random stream is seeded (same seed, same path).
 
+use crate::real::Real;
 use super::common::stream_seeds;
 use super::primitives::{hit_distance, wall_ahead};
 use super::range::{LiveRing, Reading, Ring, bearing_to, corridor_reaches, ring_free_range, steer};
@@ -36,11 +37,11 @@ pub const SAMPLES: u32 = 50;
 /// Ticks of the authors' 10 Hz loop between decisions: 0.5 s.
 pub const DECISION_TICKS: u32 = 5;
 /// Clearance of a drawn point beyond the body, m.
-pub const CLEARANCE: f64 = 0.1;
+pub const CLEARANCE: Real = 0.1;
 /// Ticks (at 10 Hz) without 0.1 m of progress after which sampling gives up: 20 s.
 pub const STALL_TICKS: u32 = 200;
 /// The progress that resets the stall timer, m.
-pub const PROGRESS: f64 = 0.1;
+pub const PROGRESS: Real = 0.1;
 
 /// The states.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,7 +60,7 @@ pub enum State {
     /// Fall-back: Com1's wall following from a hit at this range to T.
     WallFollowing {
         /// Range to T at the hit, m.
-        hit_range: f64,
+        hit_range: Real,
     },
 }
 
@@ -78,7 +79,7 @@ pub struct RandomBug {
     follower: WallFollower,
     ransac: Pcg32,
     draws: Pcg32,
-    best: f64,
+    best: Real,
     best_tick: u32,
     events: Events,
 }
@@ -98,7 +99,7 @@ impl RandomBug {
             follower: WallFollower::new(params),
             ransac: Pcg32::new(ransac),
             draws: Pcg32::new(draws),
-            best: f64::INFINITY,
+            best: Real::INFINITY,
             best_tick: 0,
             events: Events::NONE,
         }
@@ -120,9 +121,9 @@ impl RandomBug {
         let mut best = (target - x).norm();
         let mut chosen = None;
         for _ in 0..SAMPLES {
-            let u = self.draws.next_f64();
-            let v = self.draws.next_f64();
-            let j = ((u * n as f64) as usize).min(n - 1);
+            let u = self.draws.next_real();
+            let v = self.draws.next_real();
+            let j = ((u * n as Real) as usize).min(n - 1);
             let seen = match ring.reading(j) {
                 Reading::Hit(r) => r,
                 Reading::Open => MAX_RANGE,
@@ -157,7 +158,7 @@ impl Controller for RandomBug {
         let ring = LiveRing::of(obs);
         let way_free = ring_free_range(&ring, obs.heading + obs.target.bearing)
             .is_some_and(|f| f >= MAX_RANGE.min(d));
-        let stalled = f64::from(obs.tick - self.best_tick) > p.as_run_ticks(STALL_TICKS);
+        let stalled = (obs.tick - self.best_tick) as Real > p.as_run_ticks(STALL_TICKS);
         match self.state {
             State::ToGoal | State::Sampling { .. } if stalled => self.state = State::ToWall,
             State::ToGoal => {
@@ -174,7 +175,7 @@ impl Controller for RandomBug {
             State::Sampling { since, .. } => {
                 if way_free {
                     self.state = State::ToGoal;
-                } else if f64::from(obs.tick - since) >= p.as_run_ticks(DECISION_TICKS) {
+                } else if (obs.tick - since) as Real >= p.as_run_ticks(DECISION_TICKS) {
                     self.state = match self.draw(&ring, target) {
                         Some(aim) => State::Sampling {
                             aim,

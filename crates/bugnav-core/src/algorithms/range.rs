@@ -10,6 +10,7 @@
 //! [`LiveRing`], read afresh every tick; the wedge robot builds a [`DecisionScan`] by
 //! turning in place. Heap-free and `no_std`.
 
+use crate::real::Real;
 use crate::controller::{Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
 use crate::sensors::{
@@ -22,7 +23,7 @@ use super::primitives::CORRIDOR_HALF_WIDTH;
 
 /// Two neighbouring rays whose ranges differ by more than this are a discontinuity, m
 /// (P9's delta_d: more than a robot's diameter).
-pub const DISCONTINUITY: f64 = 0.5;
+pub const DISCONTINUITY: Real = 0.5;
 
 /// What one ray of a ring shows.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,7 +33,7 @@ pub enum Reading {
     /// Nothing within the sensor's range.
     Open,
     /// A wall at this range from the body's surface, m.
-    Hit(f64),
+    Hit(Real),
 }
 
 impl Reading {
@@ -56,16 +57,16 @@ pub trait Ring {
     /// The reading of ray `j`.
     fn reading(&self, j: usize) -> Reading;
     /// World angle of ray `j`, rad.
-    fn angle(&self, j: usize) -> f64;
+    fn angle(&self, j: usize) -> Real;
     /// Where the rays start from (the robot's centre), world frame.
     fn origin(&self) -> Vec2;
     /// The world point seen by ray `j` at range `r` (from the body's surface).
-    fn point(&self, j: usize, r: f64) -> Vec2 {
+    fn point(&self, j: usize, r: Real) -> Vec2 {
         self.origin() + Vec2::from_angle(self.angle(j)) * (BODY_RADIUS + r)
     }
     /// `Some(b)` if ray `j`'s angle is `b + ring_angle(j, len)` (evenly spaced rays, ray
     /// 0 at `b`): a search about a bearing can then visit only the rays near it.
-    fn base_angle(&self) -> Option<f64> {
+    fn base_angle(&self) -> Option<Real> {
         None
     }
 }
@@ -74,7 +75,7 @@ pub trait Ring {
 #[derive(Clone, Copy, Debug)]
 pub struct LiveRing<'a> {
     ranges: &'a [Range],
-    heading: f64,
+    heading: Real,
     origin: Vec2,
 }
 
@@ -101,13 +102,13 @@ impl Ring for LiveRing<'_> {
     fn reading(&self, j: usize) -> Reading {
         Reading::of(self.ranges[j])
     }
-    fn angle(&self, j: usize) -> f64 {
+    fn angle(&self, j: usize) -> Real {
         self.heading + ring_angle(j, self.ranges.len())
     }
     fn origin(&self) -> Vec2 {
         self.origin
     }
-    fn base_angle(&self) -> Option<f64> {
+    fn base_angle(&self) -> Option<Real> {
         Some(self.heading)
     }
 }
@@ -141,7 +142,7 @@ impl Endpoint {
     /// The point `d` metres from the endpoint, square to its ray, on the free side: where
     /// to aim so as to pass the wall's end with clearance (TangentBug's clearance point,
     /// InsertBug's inserted waypoint).
-    pub fn beside(&self, ring: &impl Ring, d: f64) -> Vec2 {
+    pub fn beside(&self, ring: &impl Ring, d: Real) -> Vec2 {
         let across = Vec2::from_angle(ring.angle(self.ray)).perp();
         self.point + across * (d * self.free_side.sign())
     }
@@ -159,11 +160,12 @@ impl Endpoint {
 ///
 /// ```
 /// use bugnav_core::{Vec2, algorithms::range::{Ring, Reading, EndpointKind, for_each_endpoint}};
+/// use bugnav_core::real::Real;
 /// struct Four([Reading; 4]);
 /// impl Ring for Four {
 ///     fn len(&self) -> usize { 4 }
 ///     fn reading(&self, j: usize) -> Reading { self.0[j] }
-///     fn angle(&self, j: usize) -> f64 { j as f64 * core::f64::consts::FRAC_PI_2 }
+///     fn angle(&self, j: usize) -> Real { j as Real * bugnav_core::real::consts::FRAC_PI_2 }
 ///     fn origin(&self) -> Vec2 { Vec2::ZERO }
 /// }
 /// let ring = Four([Reading::Hit(1.0), Reading::Open, Reading::Hit(1.2), Reading::Hit(1.3)]);
@@ -176,7 +178,7 @@ pub fn for_each_endpoint(ring: &impl Ring, mut f: impl FnMut(Endpoint)) {
     if n < 2 {
         return;
     }
-    let mut emit = |j: usize, r: f64, kind, free_side| {
+    let mut emit = |j: usize, r: Real, kind, free_side| {
         f(Endpoint {
             ray: j,
             point: ring.point(j, r),
@@ -187,7 +189,7 @@ pub fn for_each_endpoint(ring: &impl Ring, mut f: impl FnMut(Endpoint)) {
     for j in 0..n {
         let k = (j + 1) % n;
         match (ring.reading(j), ring.reading(k)) {
-            (Reading::Hit(a), Reading::Hit(b)) if libm::fabs(a - b) > DISCONTINUITY => {
+            (Reading::Hit(a), Reading::Hit(b)) if crate::real::fabs(a - b) > DISCONTINUITY => {
                 if a < b {
                     emit(j, a, EndpointKind::Discontinuity, Side::Left);
                 } else {
@@ -219,12 +221,12 @@ pub fn for_each_endpoint(ring: &impl Ring, mut f: impl FnMut(Endpoint)) {
 /// let obs = Observation { ring: &ring, ..Observation::empty() };
 /// assert_eq!(ring_free_range(&LiveRing::of(&obs), 0.0), Some(0.6));
 /// ```
-pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
+pub fn ring_free_range(ring: &impl Ring, bearing: Real) -> Option<Real> {
     let n = ring.len();
     if n == 0 {
         return None;
     }
-    let step = core::f64::consts::TAU / n as f64;
+    let step = crate::real::consts::TAU / n as Real;
     let unseen_within = CORRIDOR_AT_MAX_RANGE + step;
     let mut free = MAX_RANGE;
     // Only rays within a quarter turn of the bearing count. On evenly spaced rays those
@@ -238,7 +240,7 @@ pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
     // their fractions) gets the whole ring.
     let window = n / 4 + 3;
     let (lower, upper) = match ring.base_angle() {
-        Some(base) if 2 * window + 1 < n && libm::fabs(bearing - base) < 1e3 => {
+        Some(base) if 2 * window + 1 < n && crate::real::fabs(bearing - base) < 1e3 => {
             let nearest = (wrap_angle(bearing - base) / step) as i64;
             let first = (nearest - window as i64).rem_euclid(n as i64) as usize;
             let end = first + 2 * window + 1;
@@ -272,12 +274,12 @@ pub fn ring_free_range(ring: &impl Ring, bearing: f64) -> Option<f64> {
 fn corridor_ray(
     ring: &impl Ring,
     j: usize,
-    bearing: f64,
-    unseen_within: f64,
-    below: f64,
-) -> Option<Option<f64>> {
-    let off = libm::fabs(wrap_angle(ring.angle(j) - bearing));
-    if off > core::f64::consts::FRAC_PI_2 {
+    bearing: Real,
+    unseen_within: Real,
+    below: Real,
+) -> Option<Option<Real>> {
+    let off = crate::real::fabs(wrap_angle(ring.angle(j) - bearing));
+    if off > crate::real::consts::FRAC_PI_2 {
         return Some(None);
     }
     let r = match ring.reading(j) {
@@ -304,7 +306,7 @@ fn corridor_ray(
 /// assert!(corridor_reaches(&LiveRing::of(&obs), 0.0, 0.7));
 /// assert!(!corridor_reaches(&LiveRing::of(&obs), 0.0, 1.0));
 /// ```
-pub fn corridor_reaches(ring: &impl Ring, bearing: f64, need: f64) -> bool {
+pub fn corridor_reaches(ring: &impl Ring, bearing: Real, need: Real) -> bool {
     if ring_free_bound(ring, bearing) + BODY_RADIUS < need {
         return false;
     }
@@ -329,20 +331,20 @@ pub fn corridor_reaches(ring: &impl Ring, bearing: f64, need: f64) -> bool {
 /// assert!(ring_free_range(&live, 0.0).unwrap() <= ring_free_bound(&live, 0.0));
 /// assert_eq!(ring_free_bound(&live, 1.0), 2.0); // nothing near that bearing
 /// ```
-pub fn ring_free_bound(ring: &impl Ring, bearing: f64) -> f64 {
+pub fn ring_free_bound(ring: &impl Ring, bearing: Real) -> Real {
     let n = ring.len();
     let Some(base) = ring.base_angle() else {
         return MAX_RANGE;
     };
     // Far from the base (or NaN), the rays' angles lose their fractions: no bound.
-    let near_base = libm::fabs(bearing - base) < 1e3;
+    let near_base = crate::real::fabs(bearing - base) < 1e3;
     if n == 0 || !near_base {
         return MAX_RANGE;
     }
-    let step = core::f64::consts::TAU / n as f64;
+    let step = crate::real::consts::TAU / n as Real;
     let unseen_within = CORRIDOR_AT_MAX_RANGE + step;
     // The rays either side of the bearing (the window below covers them either way).
-    let nearest = libm::floor(wrap_angle(bearing - base) / step) as i64;
+    let nearest = crate::real::floor(wrap_angle(bearing - base) / step) as i64;
     let mut bound = MAX_RANGE;
     for k in [nearest, nearest + 1] {
         match corridor_ray(
@@ -360,22 +362,22 @@ pub fn ring_free_bound(ring: &impl Ring, bearing: f64) -> f64 {
     bound
 }
 
-/// `libm::asin(CORRIDOR_HALF_WIDTH / MAX_RANGE)`, folded (a test checks the bits): the
+/// `real::asin(CORRIDOR_HALF_WIDTH / MAX_RANGE)`, folded (a test checks the bits): the
 /// half angle of the corridor at the rays' reach.
-const CORRIDOR_AT_MAX_RANGE: f64 = 0.06755136319294247;
+const CORRIDOR_AT_MAX_RANGE: Real = 0.06755136319294247;
 
-/// `angle <= libm::asin(x)` for `x` in [0, 1], mostly without the arc sine: `asin x` is
+/// `angle <= real::asin(x)` for `x` in [0, 1], mostly without the arc sine: `asin x` is
 /// at least `x` there and, being convex with `asin 1 = pi/2`, at most `x pi/2` (`libm`'s
 /// within an ulp of it, far inside the margin), so only an angle between the two needs
 /// it. The same answer, bit for bit (a test compares the two on a million pairs).
 #[inline]
-fn within_asin(angle: f64, x: f64) -> bool {
+fn within_asin(angle: Real, x: Real) -> bool {
     if angle <= x {
         true
-    } else if angle > x * core::f64::consts::FRAC_PI_2 * (1.0 + 1e-12) {
+    } else if angle > x * crate::real::consts::FRAC_PI_2 * (1.0 + 1e-12) {
         false
     } else {
-        angle <= libm::asin(x)
+        angle <= crate::real::asin(x)
     }
 }
 
@@ -386,7 +388,7 @@ mod window_tests {
     /// Evenly spaced rays (ray 0 at `base`), saying so or not.
     struct Even<const N: usize> {
         readings: [Reading; N],
-        base: f64,
+        base: Real,
         says_even: bool,
     }
 
@@ -397,13 +399,13 @@ mod window_tests {
         fn reading(&self, j: usize) -> Reading {
             self.readings[j]
         }
-        fn angle(&self, j: usize) -> f64 {
+        fn angle(&self, j: usize) -> Real {
             self.base + ring_angle(j, N)
         }
         fn origin(&self) -> Vec2 {
             Vec2::ZERO
         }
-        fn base_angle(&self) -> Option<f64> {
+        fn base_angle(&self) -> Option<Real> {
             self.says_even.then_some(self.base)
         }
     }
@@ -411,7 +413,7 @@ mod window_tests {
     fn check<const N: usize>(rng: &mut crate::rng::Pcg32) {
         let mut ring = Even::<N> {
             readings: [Reading::Open; N],
-            base: (rng.next_f64() - 0.5) * 40.0,
+            base: (rng.next_real() - 0.5) * 40.0,
             says_even: true,
         };
         for r in ring.readings.iter_mut() {
@@ -422,16 +424,16 @@ mod window_tests {
                 4 => Reading::Hit(0.0),
                 5 => Reading::Hit(-0.0),
                 6 => Reading::Hit(0.5),
-                _ => Reading::Hit(rng.next_f64() * MAX_RANGE),
+                _ => Reading::Hit(rng.next_real() * MAX_RANGE),
             };
         }
         let bearing = match rng.below(4) {
             // On a ray, and a quarter turn from one: where the window's edges are.
-            0 => ring.base + core::f64::consts::TAU * f64::from(rng.below(N as u32)) / N as f64,
-            1 => ring.angle(rng.below(N as u32) as usize) + core::f64::consts::FRAC_PI_2,
+            0 => ring.base + crate::real::consts::TAU * Real::from(rng.below(N as u32)) / N as Real,
+            1 => ring.angle(rng.below(N as u32) as usize) + crate::real::consts::FRAC_PI_2,
             // Far from the base, where the whole ring is searched.
-            2 => (rng.next_f64() - 0.5) * 1e16,
-            _ => (rng.next_f64() - 0.5) * 40.0,
+            2 => (rng.next_real() - 0.5) * 1e16,
+            _ => (rng.next_real() - 0.5) * 40.0,
         };
         let windowed = ring_free_range(&ring, bearing);
         // The two rays beside the bearing bound it from above.
@@ -443,8 +445,8 @@ mod window_tests {
         ring.says_even = false;
         let whole = ring_free_range(&ring, bearing);
         assert_eq!(
-            windowed.map(f64::to_bits),
-            whole.map(f64::to_bits),
+            windowed.map(Real::to_bits),
+            whole.map(Real::to_bits),
             "{bearing}"
         );
     }
@@ -463,11 +465,13 @@ mod window_tests {
 
 #[cfg(test)]
 mod folded_tests {
+    use crate::real::Real;
+
     #[test]
     fn the_corridor_s_folded_arc_sine_is_libm_s() {
         assert_eq!(
             super::CORRIDOR_AT_MAX_RANGE.to_bits(),
-            libm::asin(super::CORRIDOR_HALF_WIDTH / super::MAX_RANGE).to_bits()
+            crate::real::asin(super::CORRIDOR_HALF_WIDTH / super::MAX_RANGE).to_bits()
         );
     }
 
@@ -477,22 +481,22 @@ mod folded_tests {
         for k in 0..1_000_000 {
             let x = match k % 4 {
                 0 => 1.0,
-                1 => rng.next_f64() * 0.01,
-                _ => rng.next_f64(),
+                1 => rng.next_real() * 0.01,
+                _ => rng.next_real(),
             };
             // Angles on each bound and beside the arc sine itself, and anywhere.
-            let near_asin = libm::asin(x)
+            let near_asin = crate::real::asin(x)
                 .to_bits()
-                .wrapping_add(u64::from(rng.below(3)));
+                .wrapping_add(rng.below(3).into());
             let angle = match k % 5 {
                 0 => x,
-                1 => x * core::f64::consts::FRAC_PI_2,
-                2 => f64::from_bits(near_asin.wrapping_sub(1)),
-                _ => rng.next_f64() * core::f64::consts::FRAC_PI_2,
+                1 => x * crate::real::consts::FRAC_PI_2,
+                2 => Real::from_bits(near_asin.wrapping_sub(1)),
+                _ => rng.next_real() * crate::real::consts::FRAC_PI_2,
             };
             assert_eq!(
                 super::within_asin(angle, x),
-                angle <= libm::asin(x),
+                angle <= crate::real::asin(x),
                 "{angle:e} {x:e}"
             );
         }
@@ -509,7 +513,7 @@ pub enum Decision {
         /// Where to steer: the endpoint's clearance point (or inserted waypoint).
         aim: Vec2,
         /// Its heuristic distance `d(x, O) + d(O, T)`, m.
-        h: f64,
+        h: Real,
         /// The side the wall will be on when the robot goes round it.
         wall_side: Side,
         /// The endpoint is a field-of-view edge (the wall may go on out of view).
@@ -526,13 +530,13 @@ pub enum Waypoints {
     /// `clearance` metres beside it, square to the ray, on the free side [ADAPT].
     Tangent {
         /// Metres beside the endpoint.
-        clearance: f64,
+        clearance: Real,
     },
     /// InsertBug: the node is replaced by a waypoint `margin` metres beside the
     /// endpoint; `h` is taken at the waypoint and the robot steers to it [R].
     Inserted {
         /// The safety margin `d_s`, m.
-        margin: f64,
+        margin: Real,
     },
 }
 
@@ -555,14 +559,14 @@ pub fn decide(ring: &impl Ring, target: Vec2, waypoints: Waypoints) -> Decision 
     let x = ring.origin();
     let to_target = target - x;
     let d = to_target.norm();
-    let bearing = libm::atan2(to_target.y, to_target.x);
+    let bearing = crate::real::atan2(to_target.y, to_target.x);
     if let Some(free) = ring_free_range(ring, bearing)
         && free >= MAX_RANGE.min(d)
     {
         return Decision::Goal;
     }
     let mut best = Decision::Blocked;
-    let mut best_h = f64::INFINITY;
+    let mut best_h = Real::INFINITY;
     for_each_endpoint(ring, |e| {
         let (node, aim) = match waypoints {
             Waypoints::Tangent { clearance } => (e.point, e.beside(ring, clearance)),
@@ -588,7 +592,7 @@ pub fn decide(ring: &impl Ring, target: Vec2, waypoints: Waypoints) -> Decision 
 /// Every wall point the robot senses this tick within `within` metres of its surface
 /// (the ring's on the omnidirectional robot, the layout's 24 rays on the paper's),
 /// world frame, from the estimated pose: for TangentBug's `d_followed`.
-pub fn for_each_sensed_point(obs: &Observation, within: f64, mut f: impl FnMut(Vec2)) {
+pub fn for_each_sensed_point(obs: &Observation, within: Real, mut f: impl FnMut(Vec2)) {
     for_each_sensed_reading(obs, within, |angle, d| {
         f(sensed_point(obs, angle, d));
     });
@@ -596,15 +600,15 @@ pub fn for_each_sensed_point(obs: &Observation, within: f64, mut f: impl FnMut(V
 
 /// The wall point seen at range `d` along the ray at `angle` from the heading: that of
 /// [`for_each_sensed_point`].
-pub fn sensed_point(obs: &Observation, angle: f64, d: f64) -> Vec2 {
+pub fn sensed_point(obs: &Observation, angle: Real, d: Real) -> Vec2 {
     obs.position + Vec2::from_angle(obs.heading + angle) * (BODY_RADIUS + d)
 }
 
 /// [`for_each_sensed_point`] before the point is worked out: each reading's ray angle
 /// from the heading and range, for a caller that can rule a point out from its range
 /// alone (and so skip the sine and cosine).
-pub fn for_each_sensed_reading(obs: &Observation, within: f64, mut f: impl FnMut(f64, f64)) {
-    let mut visit = |angle: f64, r: Range| {
+pub fn for_each_sensed_reading(obs: &Observation, within: Real, mut f: impl FnMut(Real, Real)) {
+    let mut visit = |angle: Real, r: Range| {
         if let Range::Hit(d) = r
             && d <= within
         {
@@ -626,7 +630,7 @@ pub fn for_each_sensed_reading(obs: &Observation, within: f64, mut f: impl FnMut
 /// The free range towards the target from what the robot sees this tick: the ring's on
 /// the omnidirectional robot; on the paper's robot the wedge's or a side ray's
 /// ([`super::primitives::free_range`]), `None` where it cannot see.
-pub fn free_towards_target(obs: &Observation) -> Option<f64> {
+pub fn free_towards_target(obs: &Observation) -> Option<Real> {
     if obs.ring.is_empty() {
         super::primitives::free_range(&obs.scan, obs.target.bearing)
     } else {
@@ -675,12 +679,12 @@ impl DecisionScan {
 
     /// Merges this tick's wedge, seen at the observation's heading.
     pub fn add(&mut self, obs: &Observation) {
-        let step = core::f64::consts::TAU / LOOK_BINS as f64;
+        let step = crate::real::consts::TAU / LOOK_BINS as Real;
         for (k, bin) in self.bins.iter_mut().enumerate() {
-            let rel = wrap_angle(k as f64 * step - obs.heading);
+            let rel = wrap_angle(k as Real * step - obs.heading);
             if let Some(r) = wedge_reading_at(&obs.scan, rel) {
                 *bin = match r {
-                    Range::Hit(d) => libm::round(d * 1000.0).clamp(0.0, (OPEN - 1) as f64) as u16,
+                    Range::Hit(d) => crate::real::round(d * 1000.0).clamp(0.0, (OPEN - 1) as Real) as u16,
                     Range::OutOfRange => OPEN,
                 };
             }
@@ -701,30 +705,30 @@ impl Ring for DecisionScan {
         match self.bins[j] {
             UNSEEN => Reading::Unseen,
             OPEN => Reading::Open,
-            mm => Reading::Hit(f64::from(mm) / 1000.0),
+            mm => Reading::Hit(Real::from(mm) / 1000.0),
         }
     }
-    fn angle(&self, j: usize) -> f64 {
+    fn angle(&self, j: usize) -> Real {
         ring_angle(j, LOOK_BINS)
     }
     fn origin(&self) -> Vec2 {
         self.origin
     }
-    fn base_angle(&self) -> Option<f64> {
+    fn base_angle(&self) -> Option<Real> {
         Some(0.0)
     }
 }
 
 /// The wedge's reading at `rel` rad from the heading, if the wedge spans it: the two
 /// neighbouring wedge rays interpolated by angle when both see a wall, else the nearer.
-fn wedge_reading_at(scan: &Scan, rel: f64) -> Option<Range> {
-    if libm::fabs(rel) > WEDGE_HALF_ANGLE {
+fn wedge_reading_at(scan: &Scan, rel: Real) -> Option<Range> {
+    if crate::real::fabs(rel) > WEDGE_HALF_ANGLE {
         return None;
     }
-    let spacing = 2.0 * WEDGE_HALF_ANGLE / (WEDGE_LEN as f64 - 1.0);
-    let u = ((rel + WEDGE_HALF_ANGLE) / spacing).clamp(0.0, (WEDGE_LEN - 1) as f64);
-    let k0 = (libm::floor(u) as usize).min(WEDGE_LEN - 2);
-    let f = u - k0 as f64;
+    let spacing = 2.0 * WEDGE_HALF_ANGLE / (WEDGE_LEN as Real - 1.0);
+    let u = ((rel + WEDGE_HALF_ANGLE) / spacing).clamp(0.0, (WEDGE_LEN - 1) as Real);
+    let k0 = (crate::real::floor(u) as usize).min(WEDGE_LEN - 2);
+    let f = u - k0 as Real;
     let (a, b) = (scan.rays[WEDGE_START + k0], scan.rays[WEDGE_START + k0 + 1]);
     Some(match (a, b) {
         (Range::Hit(ra), Range::Hit(rb)) => Range::Hit(ra + f * (rb - ra)),
@@ -734,13 +738,13 @@ fn wedge_reading_at(scan: &Scan, rel: f64) -> Option<Range> {
 }
 
 /// [`steer`] turns in place while the bearing is more than this off, rad.
-pub const TURN_IN_PLACE: f64 = 0.35;
+pub const TURN_IN_PLACE: Real = 0.35;
 
 /// True if [`steer`] drives (rather than turns in place) towards `bearing`: the range
 /// bugs apply their hit test only then, so that a robot turning away from the wall it
 /// has just left does not "hit" it again.
-pub fn driving(bearing: f64) -> bool {
-    libm::fabs(bearing) <= TURN_IN_PLACE
+pub fn driving(bearing: Real) -> bool {
+    crate::real::fabs(bearing) <= TURN_IN_PLACE
 }
 
 /// Steering to a world bearing, `bearing` relative to the heading: turn in place while
@@ -752,9 +756,9 @@ pub fn driving(bearing: f64) -> bool {
 /// assert_eq!(steer(&p, 0.0).w, 0.0);
 /// assert_eq!(steer(&p, 1.0).v, 0.0);
 /// ```
-pub fn steer(p: &WallFollowerParams, bearing: f64) -> Twist {
+pub fn steer(p: &WallFollowerParams, bearing: Real) -> Twist {
     if !driving(bearing) {
-        Twist::new(0.0, p.turn_rate * libm::copysign(1.0, bearing))
+        Twist::new(0.0, p.turn_rate * crate::real::copysign(1.0, bearing))
     } else {
         Twist::new(
             p.forward_speed,
@@ -764,7 +768,7 @@ pub fn steer(p: &WallFollowerParams, bearing: f64) -> Twist {
 }
 
 /// The bearing of world point `p` relative to the robot's estimated pose, rad.
-pub fn bearing_to(obs: &Observation, p: Vec2) -> f64 {
+pub fn bearing_to(obs: &Observation, p: Vec2) -> Real {
     let rel = p - obs.position;
-    wrap_angle(libm::atan2(rel.y, rel.x) - obs.heading)
+    wrap_angle(crate::real::atan2(rel.y, rel.x) - obs.heading)
 }

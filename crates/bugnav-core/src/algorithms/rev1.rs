@@ -34,6 +34,7 @@
 //! back — a reconstruction); while following, the meeting of another stored point (a
 //! reversal) and the return to the current one (a reversal, or the unreachable verdict).
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::alg1::LEAVE_MARGIN;
 pub use super::common::ReversingState as State;
@@ -221,7 +222,7 @@ pub struct RevCore {
     pub memory: RevMemory,
     /// The heading at which the turn in progress began (its side is the memory's, which
     /// the reversal has just flipped: kept once, see [`RevCore::turn`]).
-    turn_heading: f64,
+    turn_heading: Real,
     /// A reversal has happened in this obstacle segment.
     pub reversed: bool,
     /// The target was concluded unreachable.
@@ -258,7 +259,7 @@ impl RevCore {
     /// A following tick at `x` with heading `heading`, current hit point `hit`: true if
     /// a reversal starts (sets [`RevCore::unreachable`] instead when back at the hit
     /// point after a reversal).
-    pub fn while_following(&mut self, x: Vec2, hit: Vec2, heading: f64) -> bool {
+    pub fn while_following(&mut self, x: Vec2, hit: Vec2, heading: Real) -> bool {
         let (other, current) = self.memory.while_following(x);
         let other = self.recognition.while_following(other);
         let current = self.recognition.while_following(current);
@@ -327,8 +328,8 @@ impl Rev1 {
             ransac: Pcg32::new(ransac),
             core: RevCore::new(first_side, failures, recognition),
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
-            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
-            leave_point: Vec2::new(f64::NAN, f64::NAN),
+            hit: start_as_hit_point(Vec2::ZERO, Real::INFINITY),
+            leave_point: Vec2::new(Real::NAN, Real::NAN),
             last_bearing: LeaveBearing::NONE,
             events: Events::NONE,
         }
@@ -357,7 +358,7 @@ impl Controller for Rev1 {
         let d_hit = hit_distance(&p);
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.phase.enter(State::Forward, obs.tick);
                 }
             }

@@ -30,6 +30,7 @@
 //! pocket, where the alternation and a reversal sent it round the whole arena border
 //! until the time limit (docs/survey.md, "Rev1 and Rev2").
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::com::LEAVE_MARGIN;
 pub use super::common::ReversingState as State;
@@ -92,7 +93,7 @@ impl Rev2 {
             follower: WallFollower::new(params),
             ransac: Pcg32::new(ransac),
             core: RevCore::new(first_side, failures, recognition),
-            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
+            hit: start_as_hit_point(Vec2::ZERO, Real::INFINITY),
             last_bearing: LeaveBearing::NONE,
             first_rotation: true,
             events: Events::NONE,
@@ -128,7 +129,7 @@ impl Controller for Rev2 {
         let d_hit = hit_distance(&p);
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.first_rotation = false;
                     self.phase.enter(State::Forward, obs.tick);
                 } else if !self.first_rotation && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {

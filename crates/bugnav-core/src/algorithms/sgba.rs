@@ -41,27 +41,28 @@
 //! It reads odometry (position, bearing) and the range sensors, never the range to the
 //! target, and has no test of unreachability.
 
+use crate::real::Real;
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
 use crate::sensors::{RAY_ANGLES, Scan, Side, WEDGE_LEN, WEDGE_START};
 use crate::wall_follower::{FollowerConstants, WallFollower, WfState};
 
 /// A wall ahead nearer than `d_ref` plus this starts wall following, m.
-pub const HIT_MARGIN: f64 = 0.2;
+pub const HIT_MARGIN: Real = 0.2;
 /// Leaving needs the front clear beyond `d_ref` plus this, m.
-pub const LEAVE_CLEARANCE: f64 = 0.4;
+pub const LEAVE_CLEARANCE: Real = 0.4;
 /// The goal-side check: the wanted heading within this of the heading, on the open side, rad.
-pub const GOAL_SIDE_WINDOW: f64 = 1.5;
+pub const GOAL_SIDE_WINDOW: Real = 1.5;
 /// The rotation to the wanted heading ends within this, rad (SGBA's 0.1).
-pub const ROTATE_TOLERANCE: f64 = 0.1;
+pub const ROTATE_TOLERANCE: Real = 0.1;
 /// The loop test: within this of straight behind the hit point, rad.
-pub const BEHIND_WINDOW: f64 = 1.0;
+pub const BEHIND_WINDOW: Real = 1.0;
 /// The loop test's distance gate from the hit point, m [ADAPT: from the Python prototype].
-pub const LOOP_GATE: f64 = 1.0;
+pub const LOOP_GATE: Real = 1.0;
 /// Wedge rays within this of straight ahead make up "front", rad [ADAPT] (5 degrees).
-pub const FRONT_HALF_ANGLE: f64 = 5.0 * core::f64::consts::PI / 180.0;
+pub const FRONT_HALF_ANGLE: Real = 5.0 * crate::real::consts::PI / 180.0;
 /// A side ray sees a wall if it reads less than this, m (SGBA's 2 m, the range).
-pub const SIDE_SEES: f64 = 2.0;
+pub const SIDE_SEES: Real = 2.0;
 
 /// SGBA's states (its MOVE_OUT_OF_WAY, for other drones, is dropped).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,11 +87,11 @@ pub enum State {
 /// scan.rays[4] = Range::Hit(0.1);  // the wedge's right edge: not "front"
 /// assert_eq!(front(&scan), 0.5);
 /// ```
-pub fn front(scan: &Scan) -> f64 {
+pub fn front(scan: &Scan) -> Real {
     (WEDGE_START..WEDGE_START + WEDGE_LEN)
         .filter(|&i| RAY_ANGLES[i].abs() <= FRONT_HALF_ANGLE)
         .filter_map(|i| scan.rays[i].distance())
-        .fold(crate::sensors::MAX_RANGE, f64::min)
+        .fold(crate::sensors::MAX_RANGE, Real::min)
 }
 
 /// SGBA's choice of the wall side at a hit, from the side rays (`None` when out of
@@ -105,12 +106,12 @@ pub fn front(scan: &Scan) -> f64 {
 /// assert_eq!(choose_side(Some(0.5), None, Side::Right, true), Side::Left); // flag: flip
 /// assert_eq!(choose_side(Some(0.5), Some(0.5), Side::Left, false), Side::Left); // tie
 /// ```
-pub fn choose_side(left: Option<f64>, right: Option<f64>, previous: Side, flag: bool) -> Side {
+pub fn choose_side(left: Option<Real>, right: Option<Real>, previous: Side, flag: bool) -> Side {
     if flag {
         return previous.flipped();
     }
-    let l = left.unwrap_or(f64::INFINITY);
-    let r = right.unwrap_or(f64::INFINITY);
+    let l = left.unwrap_or(Real::INFINITY);
+    let r = right.unwrap_or(Real::INFINITY);
     if l < r && l < SIDE_SEES {
         Side::Left
     } else if (r < l && r < SIDE_SEES) || (l >= SIDE_SEES && r >= SIDE_SEES) {
@@ -132,7 +133,7 @@ pub fn choose_side(left: Option<f64>, right: Option<f64>, previous: Side, flag: 
 /// assert!(goal_on_open_side(Side::Right, 1.2));
 /// assert!(!goal_on_open_side(Side::Right, 1.6));
 /// ```
-pub fn goal_on_open_side(side: Side, bearing: f64) -> bool {
+pub fn goal_on_open_side(side: Side, bearing: Real) -> bool {
     match side {
         Side::Left => bearing > -GOAL_SIDE_WINDOW && bearing < 0.0,
         Side::Right => bearing > 0.0 && bearing < GOAL_SIDE_WINDOW,
@@ -150,13 +151,13 @@ pub fn goal_on_open_side(side: Side, bearing: f64) -> bool {
 /// assert!(!behind_hit_point(h, 0.0, Vec2::new(-0.5, 0.0))); // too near H
 /// assert!(!behind_hit_point(h, 0.0, Vec2::new(0.0, 2.0)));  // beside, not behind
 /// ```
-pub fn behind_hit_point(hit: Vec2, wanted_at_hit: f64, position: Vec2) -> bool {
+pub fn behind_hit_point(hit: Vec2, wanted_at_hit: Real, position: Vec2) -> bool {
     let d = position - hit;
     if d.norm() <= LOOP_GATE {
         return false;
     }
-    let lambda = libm::atan2(d.y, d.x);
-    libm::fabs(wrap_angle(wanted_at_hit + core::f64::consts::PI - lambda)) < BEHIND_WINDOW
+    let lambda = crate::real::atan2(d.y, d.x);
+    crate::real::fabs(wrap_angle(wanted_at_hit + crate::real::consts::PI - lambda)) < BEHIND_WINDOW
 }
 
 /// SGBA in bearing mode, on one robot.
@@ -174,7 +175,7 @@ pub struct Sgba {
     follower: WallFollower,
     side: Side,
     hit: Vec2,
-    wanted_at_hit: f64,
+    wanted_at_hit: Real,
     overwrite_and_reverse: bool,
     cannot_go_to_goal: bool,
     events: Events,
@@ -221,7 +222,7 @@ impl Controller for Sgba {
         let p = self.follower.params();
         self.events = Events::NONE;
         let rel = obs.target.rel;
-        let wanted = libm::atan2(rel.y, rel.x);
+        let wanted = crate::real::atan2(rel.y, rel.x);
         let b = wrap_angle(wanted - obs.heading);
         let front = front(&obs.scan);
         match self.state {
@@ -231,7 +232,7 @@ impl Controller for Sgba {
                     self.start_following();
                 }
                 // Second, so that it wins, as in SGBA.
-                if libm::fabs(b) < ROTATE_TOLERANCE {
+                if crate::real::fabs(b) < ROTATE_TOLERANCE {
                     self.state = State::Forward;
                 }
             }
@@ -353,11 +354,11 @@ mod tests {
         let mut c = Sgba::new(FollowerConstants::BUGS);
         let mut obs = Observation::empty();
         obs.target.rel = Vec2::new(0.0, 10.0); // target to the left
-        obs.target.bearing = core::f64::consts::FRAC_PI_2;
+        obs.target.bearing = crate::real::consts::FRAC_PI_2;
         let t = c.step(&obs);
         assert_eq!(c.state(), State::RotateToGoal);
         assert!(t.v == 0.0 && t.w > 0.0);
-        obs.heading = core::f64::consts::FRAC_PI_2 - 0.05;
+        obs.heading = crate::real::consts::FRAC_PI_2 - 0.05;
         let t = c.step(&obs);
         assert_eq!(c.state(), State::Forward);
         assert!(t.w == 0.0 && t.v > 0.0);

@@ -31,6 +31,7 @@
 //!   1 m of the body. The loop test is the survey's stored-point match (0.5 m, armed
 //!   1 m away).
 
+use crate::real::Real;
 use super::primitives::{StoredPoint, hit_distance, wall_ahead};
 use super::range::{
     Decision, LiveRing, Waypoints, bearing_to, decide, driving, free_towards_target, sensed_point,
@@ -46,16 +47,16 @@ use crate::wall_follower::{FollowerConstants, WallFollower};
 use super::common::stream_seeds;
 
 /// Hysteresis of the "h rises" test, m.
-pub const H_HYSTERESIS: f64 = 0.05;
+pub const H_HYSTERESIS: Real = 0.05;
 /// Ticks in a row h must stay above its minimum plus the hysteresis.
 pub const H_RISE_TICKS: u8 = 3;
 /// Ticks of the authors' 10 Hz loop without a new minimum of h (by the hysteresis) after
 /// which h has "stopped decreasing": 3 s.
 pub const H_STALL_TICKS: u32 = 30;
 /// Wall points within this of the body count as the followed obstacle's, m.
-pub const FOLLOWED_WITHIN: f64 = 1.0;
+pub const FOLLOWED_WITHIN: Real = 1.0;
 /// The least free range towards T a leave needs beyond the hit distance, m: room to move.
-pub const LEAVE_ROOM: f64 = 0.1;
+pub const LEAVE_ROOM: Real = 0.1;
 
 /// The states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -71,7 +72,7 @@ pub enum State {
 /// Running minimum of h with the rise and stall tests.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HTracker {
-    min: f64,
+    min: Real,
     rises: u8,
     since_min: u32,
 }
@@ -80,7 +81,7 @@ impl HTracker {
     /// Nothing seen yet.
     pub const fn new() -> Self {
         HTracker {
-            min: f64::INFINITY,
+            min: Real::INFINITY,
             rises: 0,
             since_min: 0,
         }
@@ -96,7 +97,7 @@ impl HTracker {
     /// assert!(!h.trapped(4.1, 30.0) && !h.trapped(4.1, 30.0));
     /// assert!(h.trapped(4.1, 30.0)); // three rises in a row
     /// ```
-    pub fn trapped(&mut self, h: f64, stall: f64) -> bool {
+    pub fn trapped(&mut self, h: Real, stall: Real) -> bool {
         if h < self.min - H_HYSTERESIS {
             self.min = h;
             self.since_min = 0;
@@ -109,7 +110,7 @@ impl HTracker {
         } else {
             self.rises = 0;
         }
-        self.rises >= H_RISE_TICKS || f64::from(self.since_min) >= stall
+        self.rises >= H_RISE_TICKS || self.since_min as Real >= stall
     }
 }
 
@@ -124,7 +125,7 @@ impl Default for HTracker {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Boundary {
     /// Least distance to T of the followed wall's points since following began, m.
-    pub d_followed: f64,
+    pub d_followed: Real,
     anchor: StoredPoint,
 }
 
@@ -132,13 +133,13 @@ impl Boundary {
     /// Following begins at `x`.
     pub fn start(x: Vec2) -> Self {
         Boundary {
-            d_followed: f64::INFINITY,
+            d_followed: Real::INFINITY,
             anchor: StoredPoint::new(x),
         }
     }
 
     /// One tick of following; the answer says what to do.
-    pub fn update(&mut self, obs: &Observation, d_hit: f64) -> BoundaryStep {
+    pub fn update(&mut self, obs: &Observation, d_hit: Real) -> BoundaryStep {
         let target = obs.position + obs.target.rel;
         self.d_followed = nearest_followed(obs, target, self.d_followed);
         if let Some(free) = free_towards_target(obs) {
@@ -165,13 +166,13 @@ impl Boundary {
 /// value copies it (384 bytes on the Cortex-M4F) into the stack frame
 /// (docs/embedded.md, "Footprint").
 #[inline(never)]
-fn nearest_followed(obs: &Observation, target: Vec2, mut d_followed: f64) -> f64 {
+fn nearest_followed(obs: &Observation, target: Vec2, mut d_followed: Real) -> Real {
     // A point seen at range d is at least `|T - x| - (radius + d)` from T: where that
     // is already beyond d_followed (with room for rounding), the point cannot lower
     // it and its sine and cosine are not taken. The minimum is the same, bit for bit.
     let from_here = (target - obs.position).norm();
     let slack = 1e-9 * (1.0 + from_here);
-    let mut visit = |angle: f64, r: Range| {
+    let mut visit = |angle: Real, r: Range| {
         if let Range::Hit(d) = r
             && d <= FOLLOWED_WITHIN
         {
@@ -298,7 +299,7 @@ impl Controller for TangentBug {
                             self.side = wall_side;
                             (h, bearing_to(obs, aim))
                         }
-                        Decision::Blocked => (f64::INFINITY, obs.target.bearing),
+                        Decision::Blocked => (Real::INFINITY, obs.target.bearing),
                     };
                     if self.h.trapped(h, p.as_run_ticks(H_STALL_TICKS)) {
                         self.state = State::ToWall;

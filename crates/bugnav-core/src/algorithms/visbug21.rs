@@ -32,6 +32,7 @@
 //! segments, is not implemented: the steps of its procedure are not in the sources we
 //! could read.
 
+use crate::real::Real;
 use super::common::stream_seeds;
 use super::primitives::{M_LINE_EPSILON, MLineCrossing, StoredPoint, hit_distance, wall_ahead};
 use super::range::{LiveRing, bearing_to, corridor_reaches, driving, free_towards_target, steer};
@@ -43,13 +44,13 @@ use crate::sensors::{BODY_RADIUS, MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// Step of the search along the M-line, m.
-pub const M_LINE_STEP: f64 = 0.1;
+pub const M_LINE_STEP: Real = 0.1;
 /// How much closer to T than H a shortcut's point must be, m.
-pub const CLOSER_BY: f64 = 0.1;
+pub const CLOSER_BY: Real = 0.1;
 /// A shortcut's point is reached within this, m.
-pub const ARRIVED: f64 = 0.2;
+pub const ARRIVED: Real = 0.2;
 /// A shortcut leads at least this far, m: nearer M-line points are Bug2's own leave.
-pub const MIN_SHORTCUT: f64 = 0.5;
+pub const MIN_SHORTCUT: Real = 0.5;
 
 /// The states.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,7 +81,7 @@ pub struct VisBug21 {
     ransac: Pcg32,
     m_line: Option<MLineCrossing>,
     hit: StoredPoint,
-    hit_range: f64,
+    hit_range: Real,
     unreachable: bool,
     events: Events,
 }
@@ -99,7 +100,7 @@ impl VisBug21 {
             ransac: Pcg32::new(stream_seeds(seed).0),
             m_line: None,
             hit: StoredPoint::new(Vec2::ZERO),
-            hit_range: f64::INFINITY,
+            hit_range: Real::INFINITY,
             unreachable: false,
             events: Events::NONE,
         }
@@ -114,7 +115,7 @@ impl VisBug21 {
     /// [`CLOSER_BY`] (rule 1), if any: the corridor to it must be free to `d_hit` beyond
     /// it, and the M-line seen free from it towards T for `d_hit` + 0.1 m (so that it
     /// lies past the obstacle, not in front of it).
-    pub fn shortcut(&self, obs: &Observation, d_hit: f64) -> Option<Vec2> {
+    pub fn shortcut(&self, obs: &Observation, d_hit: Real) -> Option<Vec2> {
         let (s, t) = self.m_line?.endpoints();
         let ring = LiveRing::of(obs);
         let x = obs.position;
@@ -146,15 +147,15 @@ impl VisBug21 {
 }
 
 /// A shortcut's point lies within the sensor's reach and at least [`MIN_SHORTCUT`] away.
-fn dist_ok(x: Vec2, p: Vec2, reach: f64) -> bool {
+fn dist_ok(x: Vec2, p: Vec2, reach: Real) -> bool {
     let d = (p - x).norm();
     (MIN_SHORTCUT..=reach).contains(&d)
 }
 
 /// The corridor from `x` to `p` is seen free, and for `beyond` metres past `p`.
-fn corridor_free(ring: &LiveRing, x: Vec2, p: Vec2, beyond: f64) -> bool {
+fn corridor_free(ring: &LiveRing, x: Vec2, p: Vec2, beyond: Real) -> bool {
     let to_p = p - x;
-    corridor_reaches(ring, libm::atan2(to_p.y, to_p.x), to_p.norm() + beyond)
+    corridor_reaches(ring, crate::real::atan2(to_p.y, to_p.x), to_p.norm() + beyond)
 }
 
 impl Controller for VisBug21 {

@@ -27,6 +27,7 @@
 //! following); h is compared between decisions (two in a row without a new minimum
 //! means it stopped decreasing); a waypoint is abandoned for a new decision after 15 s.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::stream_seeds;
 use super::primitives::{free_range, hit_distance, wall_ahead};
@@ -49,16 +50,16 @@ pub enum Looking {
 }
 
 /// One wedge's width, the scan-extension turn, rad.
-pub const EXTENSION_TURN: f64 = core::f64::consts::FRAC_PI_3;
+pub const EXTENSION_TURN: Real = crate::real::consts::FRAC_PI_3;
 /// A waypoint is reached within this, m.
-pub const ARRIVED: f64 = 0.25;
+pub const ARRIVED: Real = 0.25;
 /// Seconds (at the authors' 10 Hz: ticks / 10) after which a waypoint not reached is
 /// given up for a new decision.
 pub const GOTO_TICKS: u32 = 150;
 /// Decisions without a new minimum of h after which it has stopped decreasing.
-pub const H_STALL_DECISIONS: f64 = 2.0;
+pub const H_STALL_DECISIONS: Real = 2.0;
 /// Clearance of the point steered to beside a node, m.
-pub const CLEARANCE: f64 = 0.5;
+pub const CLEARANCE: Real = 0.5;
 
 /// What a decision has seen so far: the decision scan, and how far the robot has turned
 /// since it began. It lives only in the states that look ([`State::FaceTarget`],
@@ -69,9 +70,9 @@ pub struct Look {
     /// The wedges merged so far.
     pub scan: DecisionScan,
     /// Turned since the decision began, rad (absolute).
-    turned: f64,
+    turned: Real,
     /// The heading of the last tick, rad.
-    last_heading: f64,
+    last_heading: Real,
 }
 
 /// The states.
@@ -87,7 +88,7 @@ pub enum State {
         /// The decision being looked for.
         look: Look,
         /// Turn still to make, rad (anticlockwise positive).
-        remaining: f64,
+        remaining: Real,
     },
     /// Straight at T.
     ToGoal,
@@ -173,7 +174,7 @@ impl WedgeBug {
                 look.scan.add(obs);
                 State::Scanning {
                     look,
-                    remaining: core::f64::consts::TAU,
+                    remaining: crate::real::consts::TAU,
                 }
             }
         };
@@ -194,12 +195,12 @@ impl WedgeBug {
             wall_side,
             ..
         } = decision
-            && look.turned < core::f64::consts::TAU - 1e-9
+            && look.turned < crate::real::consts::TAU - 1e-9
             && !look.scan.complete()
         {
             // The obstacle may go on out of view: look that way (its free side).
             let sense = wall_side.flipped().sign();
-            let turn = EXTENSION_TURN.min(core::f64::consts::TAU - look.turned);
+            let turn = EXTENSION_TURN.min(crate::real::consts::TAU - look.turned);
             self.state = State::Scanning {
                 look,
                 remaining: sense * turn,
@@ -247,7 +248,7 @@ impl Controller for WedgeBug {
         }
         match &mut self.state {
             State::FaceTarget { look } => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     look.scan.add(obs);
                     let look = *look;
                     self.decide(obs, look);
@@ -256,7 +257,7 @@ impl Controller for WedgeBug {
             State::Scanning { look, remaining } => {
                 let step = wrap_angle(obs.heading - look.last_heading);
                 look.last_heading = obs.heading;
-                look.turned += libm::fabs(step);
+                look.turned += crate::real::fabs(step);
                 let left = if *remaining > 0.0 {
                     (*remaining - step).max(0.0)
                 } else {
@@ -282,7 +283,7 @@ impl Controller for WedgeBug {
                 if wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
                     self.follow(obs);
                 } else if (aim - obs.position).norm() < ARRIVED
-                    || f64::from(obs.tick - since) > p.as_run_ticks(GOTO_TICKS)
+                    || (obs.tick - since) as Real > p.as_run_ticks(GOTO_TICKS)
                 {
                     self.look(obs);
                 }
@@ -310,7 +311,7 @@ impl Controller for WedgeBug {
             // begun this tick while already facing T) it creeps on towards T.
             State::FaceTarget { .. } => steer(&p, obs.target.bearing * 10.0),
             State::Scanning { remaining, .. } => {
-                Twist::new(0.0, p.turn_rate * libm::copysign(1.0, *remaining))
+                Twist::new(0.0, p.turn_rate * crate::real::copysign(1.0, *remaining))
             }
             State::ToGoal | State::ToWall => steer(&p, obs.target.bearing),
             State::GoTo { aim, .. } => steer(&p, bearing_to(obs, *aim)),

@@ -83,7 +83,7 @@ impl Controller for WallFollowOnly {
         let s = self.side.sign();
         match self.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.state = State::Forward;
                 }
             }
