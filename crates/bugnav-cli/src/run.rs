@@ -9,7 +9,8 @@ use serde::Serialize;
 
 use bugnav_core::Range;
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
-use bugnav_core::{Events, Vec2};
+use bugnav_core::Events;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_sim::episode::{
     EpisodeConfig, EpisodeResult, MAX_TICKS_PER_EPISODE, Sample, run_episode_seen,
 };
@@ -185,8 +186,8 @@ impl RunSpec<'_> {
     /// The hit-point recognition failures the controller draws.
     pub fn recognition(&self) -> RecognitionFailures {
         RecognitionFailures {
-            false_positive: self.levels.false_positive,
-            false_negative: self.levels.false_negative,
+            false_positive: bugnav_core::real::from_f64(self.levels.false_positive),
+            false_negative: bugnav_core::real::from_f64(self.levels.false_negative),
             model: self.fn_model,
         }
     }

@@ -12,7 +12,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use bugnav_core::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_mapio::Grid;
 use bugnav_mapio::error::compact;
 use bugnav_sim::Map;

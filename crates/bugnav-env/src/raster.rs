@@ -12,7 +12,7 @@
 //! resolution and origin gives the grid back, cell for cell (the round-trip tests rely
 //! on it).
 
-use bugnav_core::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_mapio::error::compact;
 use bugnav_mapio::grid::{GridTooLarge, check_size};
 use bugnav_mapio::{Cell, Endpoints, Grid};

@@ -1,6 +1,6 @@
 //! A* against an independent brute-force Dijkstra, and against geometry.
 
-use bugnav_core::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_env::astar::{AStarOptions, grid_path_length, path_between, shortest_path};
 use bugnav_env::generator::{GeneratorParams, generate};
 use bugnav_mapio::{Cell, Grid};

@@ -62,6 +62,7 @@ use bugnav_core::sensors::{NUM_RAYS, OMNI_MAX_RAYS, OMNI_MIN_RAYS, Range, Scan};
 use bugnav_core::{
     BeaconReading, Controller, Events, Observation as CoreObservation, TargetReading,
 };
+use bugnav_core::real::{from_f64, to_f64};
 use bugnav_core::{Vec2, controller::Twist as CoreTwist};
 
 use abi::{CStruct, c_consts, c_functions, c_struct};
@@ -172,11 +173,11 @@ impl Params {
         let p = BuildParams {
             seed: self.seed,
             recognition: RecognitionFailures {
-                false_positive: self.false_positive,
-                false_negative: self.false_negative,
+                false_positive: from_f64(self.false_positive),
+                false_negative: from_f64(self.false_negative),
                 model,
             },
-            tick_rate: self.tick_rate,
+            tick_rate: from_f64(self.tick_rate),
         };
         p.check().map_err(|_| BUGNAV_E_BAD_PARAMETER)?;
         Ok(p)
@@ -243,16 +244,16 @@ impl Observation {
                 rays: self.scan.map(reading),
             },
             ring,
-            heading: self.heading,
-            position: Vec2::new(self.position_x, self.position_y),
+            heading: from_f64(self.heading),
+            position: Vec2::new(from_f64(self.position_x), from_f64(self.position_y)),
             target: TargetReading {
-                rel: Vec2::new(self.target_rel_x, self.target_rel_y),
-                range: self.target_range,
-                bearing: self.target_bearing,
+                rel: Vec2::new(from_f64(self.target_rel_x), from_f64(self.target_rel_y)),
+                range: from_f64(self.target_range),
+                bearing: from_f64(self.target_bearing),
             },
             beacon: BeaconReading {
-                intensity: self.beacon_intensity,
-                bearing: self.beacon_bearing,
+                intensity: from_f64(self.beacon_intensity),
+                bearing: from_f64(self.beacon_bearing),
             },
         }
     }
@@ -330,6 +331,9 @@ const _: () = assert!(!core::mem::needs_drop::<Block>());
 /// assert_eq!(bugnav_ffi::reading(f64::NAN), Range::OutOfRange);
 /// ```
 pub fn reading(d: f64) -> Range {
+    // In the controllers' `Real`: under the feature `f32`, a double beyond `f32`'s range
+    // rounds to infinity, nothing within range as well.
+    let d = from_f64(d);
     if d.is_finite() {
         Range::Hit(d)
     } else {
@@ -591,7 +595,10 @@ c_functions! {
             o.beacon_intensity,
             o.beacon_bearing,
         ];
-        if !ring_ok || !scalars.iter().all(|x| x.is_finite()) || o.scan.iter().any(|&d| d < 0.0) {
+        // Finite as the controllers' `Real` (under the feature `f32`, a double beyond
+        // `f32`'s range is refused too; the same test as `is_finite` otherwise).
+        let finite = scalars.iter().all(|&x| from_f64(x).is_finite());
+        if !ring_ok || !finite || o.scan.iter().any(|&d| d < 0.0) {
             return BUGNAV_E_BAD_OBSERVATION;
         }
         // SAFETY: non-null (or n = 0) and ring_len doubles by the caller's contract.
@@ -610,7 +617,12 @@ c_functions! {
         let ring = unsafe { convert_ring(block, o.ring, n) };
         let CoreTwist { v, w } = step_core(behaviour, o, ring);
         // SAFETY: non-null and writable by the caller's contract.
-        unsafe { *out = Twist { v, w } };
+        unsafe {
+            *out = Twist {
+                v: to_f64(v),
+                w: to_f64(w),
+            }
+        };
         BUGNAV_OK
     }
 
@@ -746,7 +758,7 @@ c_functions! {
         let scan = Scan::from_ring(readings);
         for (i, r) in scan.rays.iter().enumerate() {
             // SAFETY: i < 24 writable doubles.
-            unsafe { *out.add(i) = r.distance().unwrap_or(f64::INFINITY) };
+            unsafe { *out.add(i) = r.distance().map_or(f64::INFINITY, to_f64) };
         }
         BUGNAV_OK
     }

@@ -5,7 +5,7 @@
 //! origin.y + (j + 1) * res)`; `i` grows along +x, `j` along +y. Image files store rows
 //! top-down; the readers and writers in [`crate::image` and `crate::mapserver`] do that flip.
 
-use bugnav_core::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use thiserror::Error;
 
 use crate::error::compact;
@@ -80,7 +80,7 @@ impl Cell {
 /// let mut g = Grid::new(4, 3, 0.5, [-1.0, -1.0]);
 /// g.set(2, 1, Cell::Occupied);
 /// assert_eq!(g.get(2, 1), Cell::Occupied);
-/// assert_eq!(g.cell_of(bugnav_core::Vec2::new(0.1, -0.4)), Some((2, 1)));
+/// assert_eq!(g.cell_of(bugnav_core::geometry::double::Vec2::new(0.1, -0.4)), Some((2, 1)));
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {

@@ -2,7 +2,7 @@
 
 mod common;
 
-use bugnav_core::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_mapio::image::{read_image, write_pgm, write_png};
 use bugnav_mapio::mapserver::{read_map_server, write_map_server};
 use bugnav_mapio::{Cell, Endpoints, Grid, ImageOptions};

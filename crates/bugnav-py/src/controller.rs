@@ -12,6 +12,7 @@ use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, OnceLock};
 
+use bugnav_core::real::{from_f64, to_f64};
 use bugnav_core::{Controller, Events, Observation, Range, Twist};
 use bugnav_sim::registry::{
     AlgorithmInfo, BoxedController, Builder, ControllerParams, EXTERNAL_PREFIX, ExternalBuilder,
@@ -174,7 +175,7 @@ impl PyController {
             o.ring
         };
         self.values
-            .extend(rays.iter().map(|r| r.distance().unwrap_or(f64::INFINITY)));
+            .extend(rays.iter().map(|r| r.distance().map_or(f64::INFINITY, to_f64)));
         if self.obs.is_none() {
             let numpy = py.import(intern!(py, "numpy"))?;
             let ranges = numpy.call_method1(intern!(py, "zeros"), (self.values.len(),))?;
@@ -218,15 +219,15 @@ impl PyController {
         {
             let mut b = bound.borrow_mut();
             b.tick = o.tick;
-            b.target_range = o.target.range;
-            b.target_bearing = o.target.bearing;
-            b.target_dx = o.target.rel.x;
-            b.target_dy = o.target.rel.y;
-            b.x = o.position.x;
-            b.y = o.position.y;
-            b.heading = o.heading;
-            b.beacon_intensity = o.beacon.intensity;
-            b.beacon_bearing = o.beacon.bearing;
+            b.target_range = to_f64(o.target.range);
+            b.target_bearing = to_f64(o.target.bearing);
+            b.target_dx = to_f64(o.target.rel.x);
+            b.target_dy = to_f64(o.target.rel.y);
+            b.x = to_f64(o.position.x);
+            b.y = to_f64(o.position.y);
+            b.heading = to_f64(o.heading);
+            b.beacon_intensity = to_f64(o.beacon.intensity);
+            b.beacon_bearing = to_f64(o.beacon.bearing);
         }
         Ok(bound)
     }
@@ -248,7 +249,7 @@ impl PyController {
             )));
         }
         self.read_attributes(py, &obj)?;
-        Ok(Twist::new(v / TWIST_UNIT, omega / TWIST_UNIT))
+        Ok(Twist::new(from_f64(v / TWIST_UNIT), from_f64(omega / TWIST_UNIT)))
     }
 
     /// The optional attribute `name` of the controller: from the instance's `__dict__`

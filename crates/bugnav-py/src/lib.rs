@@ -8,6 +8,7 @@ use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
 
 use bugnav_core::algorithms::common::FalseNegativeModel;
+use bugnav_core::real::to_f64;
 use bugnav_sim::registry;
 use bugnav_sim::sensors::SensorConfig;
 use bugnav_sim::{Map, World};
@@ -224,7 +225,7 @@ fn run<'py>(
     let res = released(py, || {
         spec.run(true, &mut |_, seen| {
             readings.extend(
-                (0..rays).map(|j| seen.get(j).and_then(|r| r.distance()).unwrap_or(f64::NAN)),
+                (0..rays).map(|j| seen.get(j).and_then(|r| r.distance()).map_or(f64::NAN, to_f64)),
             )
         })
     })?;
@@ -256,8 +257,8 @@ fn run<'py>(
     }
     cols.set_item("state", PyList::new(py, t.iter().map(|p| p.state))?)?;
     cols.set_item("events", PyList::new(py, t.iter().map(events_text))?)?;
-    cols.set_item("v_cmd", PyBytes::new(py, &floats(&|p| p.cmd.v)))?;
-    cols.set_item("w_cmd", PyBytes::new(py, &floats(&|p| p.cmd.w)))?;
+    cols.set_item("v_cmd", PyBytes::new(py, &floats(&|p| to_f64(p.cmd.v))))?;
+    cols.set_item("w_cmd", PyBytes::new(py, &floats(&|p| to_f64(p.cmd.w))))?;
     cols.set_item(
         "blocked",
         PyBytes::new(py, &ints(&|p| i64::from(p.blocked))),

@@ -15,7 +15,8 @@
 //!    carries the same distance error, and returns a command;
 //! 5. the robot moves for one tick, blocked by walls.
 
-use bugnav_core::geometry::wrap_angle;
+use bugnav_core::geometry::double::wrap_angle;
+use bugnav_core::real::{from_f64, to_f64};
 use bugnav_core::{BeaconReading, Controller, Events, Observation, Range, TargetReading, Twist};
 
 use crate::geometry::Vec2;
@@ -313,28 +314,32 @@ fn episode<C: Controller + ?Sized>(
         // reaches it; the distance error of this tick does, as it does the range.
         let true_local = (target - pose.position).rotated_sc(sin_h, cos_h);
         let target_bearing = libm::atan2(local.y, local.x);
+        // The observation in the controllers' `Real`: what the simulator computed in
+        // `f64`, rounded to `f32` under the feature `f32` (the same bits otherwise).
         let obs = Observation {
             tick,
             scan,
             ring: &ring,
-            heading: pose.heading,
-            position: odo.position,
+            heading: from_f64(pose.heading),
+            position: odo.position.to_real(),
             target: TargetReading {
-                rel,
-                range: rel.norm() + distance_error,
-                bearing: target_bearing,
+                rel: rel.to_real(),
+                range: from_f64(rel.norm() + distance_error),
+                bearing: from_f64(target_bearing),
             },
             beacon: BeaconReading {
-                intensity: BeaconReading::intensity_at(distance + distance_error),
+                intensity: BeaconReading::intensity_at(from_f64(distance + distance_error)),
                 // Where the estimate is the true position, it is the target's own
                 // bearing (the same bits: a signed zero would change atan2's answer).
-                bearing: if (true_local.x.to_bits(), true_local.y.to_bits())
-                    == (local.x.to_bits(), local.y.to_bits())
-                {
-                    target_bearing
-                } else {
-                    libm::atan2(true_local.y, true_local.x)
-                },
+                bearing: from_f64(
+                    if (true_local.x.to_bits(), true_local.y.to_bits())
+                        == (local.x.to_bits(), local.y.to_bits())
+                    {
+                        target_bearing
+                    } else {
+                        libm::atan2(true_local.y, true_local.x)
+                    },
+                ),
             },
         };
         let cmd = controller.step(&obs);
@@ -351,7 +356,7 @@ fn episode<C: Controller + ?Sized>(
                 time: f64::from(tick) / cfg.tick_rate,
                 pose,
                 estimate: odo.position,
-                range: obs.target.range,
+                range: to_f64(obs.target.range),
                 events,
                 state: controller.state_label(),
                 cmd,

@@ -1,7 +1,9 @@
 //! Shapes and the exact geometric queries on them: ray casts, distances, and the swept
 //! disc test used for collisions. Plain data and free functions, in the spirit of parry.
 
-pub use bugnav_core::Vec2;
+/// The simulator's vector: always `f64`, whatever the controllers compute in
+/// (`bugnav_core::real`); converted at the controller's boundary.
+pub use bugnav_core::geometry::double::Vec2;
 
 /// A wall segment from `a` to `b`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -33,6 +33,11 @@
 //! rule: the match only starts its last stretch to H, which it ends on H's curve
 //! parameter.
 //!
+//! The harness computes in the core's own [`Real`] and vectors ([`Vec2`]), since what it
+//! drives are the core's primitives: `f64` in the default build, where its bounds are
+//! asserted; only the range casts go through the simulator's `f64` geometry. (Under the
+//! feature `f32` it builds, but its tolerances of 1e-9 m are below `f32`'s resolution.)
+//!
 //! [`MATCH_RADIUS`]: bugnav_core::algorithms::primitives::MATCH_RADIUS
 //! [`ARM_RADIUS`]: bugnav_core::algorithms::primitives::ARM_RADIUS
 
@@ -40,25 +45,26 @@ use bugnav_core::algorithms::primitives::{Arclength, MLineCrossing, StoredPoint}
 use bugnav_core::algorithms::range::{Decision, LiveRing, Waypoints, decide};
 use bugnav_core::algorithms::tangentbug::{Boundary, BoundaryStep, HTracker};
 use bugnav_core::sensors::{BODY_RADIUS, MAX_RANGE, ring_angle};
+use bugnav_core::real::{self, Real, from_f64};
 use bugnav_core::{Observation, Range, Side, TargetReading, Vec2};
 
 use crate::geometry::{Ray, Segment, ray_segment};
 
 /// A point within this distance of a followed curve is on it, m (the harness's points
 /// are on it to rounding, about 1e-15 m).
-pub const ON_CURVE: f64 = 1e-9;
+pub const ON_CURVE: Real = 1e-9;
 /// A direction within this angle of a curve's tangent grazes it, rad.
-pub const GRAZE: f64 = 1e-12;
+pub const GRAZE: Real = 1e-12;
 
 /// A convex obstacle: a convex polygon and the distance `d_ref` at which it is followed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Obstacle {
     /// Vertices, anticlockwise.
     vertices: Vec<Vec2>,
-    d_ref: f64,
+    d_ref: Real,
     /// Curve parameter at the start of each edge piece; the arc at vertex i+1 follows it.
-    edge_start: Vec<f64>,
-    length: f64,
+    edge_start: Vec<Real>,
+    length: Real,
 }
 
 impl Obstacle {
@@ -72,10 +78,10 @@ impl Obstacle {
     /// assert!((sq.curve_length() - (4.0 + core::f64::consts::PI)).abs() < 1e-12);
     /// assert!((sq.point_at(0.0) - Vec2::new(0.0, -0.5)).norm() < 1e-12);
     /// ```
-    pub fn new(mut vertices: Vec<Vec2>, d_ref: f64) -> Self {
+    pub fn new(mut vertices: Vec<Vec2>, d_ref: Real) -> Self {
         assert!(vertices.len() >= 3 && d_ref >= 0.0);
         let n = vertices.len();
-        let area: f64 = (0..n)
+        let area: Real = (0..n)
             .map(|i| vertices[i].cross(vertices[(i + 1) % n]))
             .sum();
         if area < 0.0 {
@@ -98,7 +104,7 @@ impl Obstacle {
     }
 
     /// A `size` rectangle centred at `center`, turned by `angle`, followed at `d_ref`.
-    pub fn rectangle(center: Vec2, size: [f64; 2], angle: f64, d_ref: f64) -> Self {
+    pub fn rectangle(center: Vec2, size: [Real; 2], angle: Real, d_ref: Real) -> Self {
         let (hx, hy) = (size[0] / 2.0, size[1] / 2.0);
         let v = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
             .map(|(x, y)| center + Vec2::new(x, y).rotated(angle));
@@ -120,13 +126,13 @@ impl Obstacle {
         Vec2::new(e.y, -e.x) * (1.0 / e.norm())
     }
     /// Exterior angle at vertex i+1 (between the normals of edges i and i+1), rad.
-    fn turn(&self, i: usize) -> f64 {
+    fn turn(&self, i: usize) -> Real {
         let (a, b) = (self.normal(i), self.normal(i + 1));
-        libm::atan2(a.cross(b), a.dot(b))
+        real::atan2(a.cross(b), a.dot(b))
     }
 
     /// The length of the followed curve, `p_i` of the bounds: perimeter + 2 pi d_ref.
-    pub fn curve_length(&self) -> f64 {
+    pub fn curve_length(&self) -> Real {
         self.length
     }
 
@@ -136,13 +142,13 @@ impl Obstacle {
     }
 
     /// The followed distance from the polygon.
-    pub fn d_ref(&self) -> f64 {
+    pub fn d_ref(&self) -> Real {
         self.d_ref
     }
 
     /// The point of the followed curve at arclength `s` (any real; taken modulo the
     /// length), anticlockwise from the start of the offset of edge 0.
-    pub fn point_at(&self, s: f64) -> Vec2 {
+    pub fn point_at(&self, s: Real) -> Vec2 {
         let s = s.rem_euclid(self.length);
         let i = self
             .edge_start
@@ -164,9 +170,9 @@ impl Obstacle {
     /// anticlockwise), stopping at the next vertex or arc end so that every step lies on
     /// one piece of the curve (its chord is then its arclength, to rounding) and the
     /// vertices are visited.
-    pub fn advance(&self, s: f64, sense: f64, step: f64) -> f64 {
+    pub fn advance(&self, s: Real, sense: Real, step: Real) -> Real {
         let u = s.rem_euclid(self.length);
-        let mut breaks: Vec<f64> = Vec::with_capacity(2 * self.n() + 1);
+        let mut breaks: Vec<Real> = Vec::with_capacity(2 * self.n() + 1);
         for i in 0..self.n() {
             breaks.push(self.edge_start[i]);
             breaks.push(self.edge_start[i] + self.edge(i).norm());
@@ -183,19 +189,19 @@ impl Obstacle {
                 }
             }))
             .filter(|&r| r > 1e-12)
-            .fold(f64::INFINITY, f64::min);
+            .fold(Real::INFINITY, Real::min);
         s + sense * step.min(room)
     }
 
     /// Signed distance from the followed curve: negative inside the followed region.
-    pub fn signed_distance(&self, x: Vec2) -> f64 {
+    pub fn signed_distance(&self, x: Vec2) -> Real {
         let n = self.n();
         let seg = |i: usize| {
             let (a, e) = (self.v(i), self.edge(i));
             let u = (e.dot(x - a) / e.norm2()).clamp(0.0, 1.0);
             (x - (a + e * u)).norm()
         };
-        let nearest = (0..n).map(seg).fold(f64::INFINITY, f64::min);
+        let nearest = (0..n).map(seg).fold(Real::INFINITY, Real::min);
         let inside = (0..n).all(|i| self.edge(i).cross(x - self.v(i)) > 0.0);
         if inside {
             -nearest - self.d_ref
@@ -208,10 +214,10 @@ impl Obstacle {
     /// outward normal at `x`, and the nearest point's curve parameter: one piece inside
     /// an edge or an arc, two where they meet (one normal for `d_ref > 0`, where the
     /// curve is smooth; the two edges' normals at a vertex of the bare polygon).
-    fn pieces_at(&self, x: Vec2) -> (Vec<Vec2>, Option<(f64, f64)>) {
+    fn pieces_at(&self, x: Vec2) -> (Vec<Vec2>, Option<(Real, Real)>) {
         let mut normals = Vec::new();
-        let mut nearest: Option<(f64, f64)> = None;
-        let mut offer = |dist: f64, s: f64, n: Vec2, normals: &mut Vec<Vec2>| {
+        let mut nearest: Option<(Real, Real)> = None;
+        let mut offer = |dist: Real, s: Real, n: Vec2, normals: &mut Vec<Vec2>| {
             if dist <= ON_CURVE {
                 normals.push(n);
             }
@@ -228,7 +234,7 @@ impl Obstacle {
             if self.d_ref > 0.0 {
                 let c = self.v(i + 1);
                 let w = x - c;
-                let ang = libm::atan2(n.cross(w), n.dot(w)).clamp(0.0, self.turn(i));
+                let ang = real::atan2(n.cross(w), n.dot(w)).clamp(0.0, self.turn(i));
                 let radial = n.rotated(ang);
                 let dist = (x - (c + radial * self.d_ref)).norm();
                 offer(
@@ -282,7 +288,7 @@ impl Obstacle {
     /// let (t, s) = sq.entry(Vec2::new(0.5, -1.0), Vec2::new(0.5, 1.0)).unwrap();
     /// assert!((t - 0.5).abs() < 1e-12 && (s - 0.5).abs() < 1e-12);
     /// ```
-    pub fn entry(&self, a: Vec2, b: Vec2) -> Option<(f64, f64)> {
+    pub fn entry(&self, a: Vec2, b: Vec2) -> Option<(Real, Real)> {
         let dir = b - a;
         let (normals, nearest) = self.pieces_at(a);
         if !normals.is_empty() {
@@ -290,8 +296,8 @@ impl Obstacle {
                 .enters_at(a, dir)
                 .then(|| (0.0, nearest.map_or(0.0, |n| n.1)));
         }
-        let mut best: Option<(f64, f64)> = None;
-        let mut offer = |t: f64, s: f64| {
+        let mut best: Option<(Real, Real)> = None;
+        let mut offer = |t: Real, s: Real| {
             if (0.0..=1.0).contains(&t) && best.is_none_or(|(bt, _)| t < bt) {
                 best = Some((t, s));
             }
@@ -325,7 +331,7 @@ impl Obstacle {
                     let t = (-qb - disc.sqrt()) / (2.0 * qa);
                     let w = (a + dir * t - c) * (1.0 / self.d_ref);
                     let from = self.normal(i);
-                    let ang = libm::atan2(from.cross(w), from.dot(w));
+                    let ang = real::atan2(from.cross(w), from.dot(w));
                     if ang >= 0.0 && ang <= self.turn(i) {
                         offer(t, self.edge_start[i] + e.norm() + ang * self.d_ref);
                     }
@@ -342,7 +348,7 @@ impl Obstacle {
     }
 
     /// The length of the segment `a`-`b` inside the followed region, m.
-    pub fn chord(&self, a: Vec2, b: Vec2) -> f64 {
+    pub fn chord(&self, a: Vec2, b: Vec2) -> Real {
         match (self.entry(a, b), self.entry(b, a)) {
             (Some((t0, _)), Some((t1, _))) => ((1.0 - t1 - t0) * (b - a).norm()).max(0.0),
             _ => 0.0,
@@ -379,29 +385,29 @@ pub struct Run {
     /// How it ended.
     pub outcome: Outcome,
     /// Total path length, m.
-    pub path_length: f64,
+    pub path_length: Real,
     /// Each hit: (obstacle index, hit point).
     pub hits: Vec<(usize, Vec2)>,
     /// Each leave point.
     pub leaves: Vec<Vec2>,
     /// Arclength moved along each obstacle's curve, m (index as in the scene).
-    pub followed: Vec<f64>,
+    pub followed: Vec<Real>,
     /// Bug1: for each hit, the smallest d(x, T) seen on its full loop.
-    pub loop_minimum: Vec<f64>,
+    pub loop_minimum: Vec<Real>,
     /// Each straight leg towards T, (from, to): the moves that hit detection guards.
     pub legs: Vec<(Vec2, Vec2)>,
 }
 
 /// The straight move towards T: steps of at most `ds` until T or a hit. Returns the
 /// obstacle hit and its curve parameter, or None at T.
-fn to_target(scene: &Scene, x: &mut Vec2, ds: f64, run: &mut Run) -> Option<(usize, f64)> {
+fn to_target(scene: &Scene, x: &mut Vec2, ds: Real, run: &mut Run) -> Option<(usize, Real)> {
     let from = *x;
     let hit = straight_until_hit(scene, x, ds, run);
     run.legs.push((from, *x));
     hit
 }
 
-fn straight_until_hit(scene: &Scene, x: &mut Vec2, ds: f64, run: &mut Run) -> Option<(usize, f64)> {
+fn straight_until_hit(scene: &Scene, x: &mut Vec2, ds: Real, run: &mut Run) -> Option<(usize, Real)> {
     let t = scene.target;
     while (t - *x).norm() > 0.0 {
         let rest = (t - *x).norm();
@@ -464,7 +470,7 @@ const MAX_HITS: usize = 100;
 /// // 8 m of straight legs, once round the 8 m square, then 3 m on to Q = (1, 0).
 /// assert!((run.path_length - (8.0 + 8.0 + 3.0)).abs() < 0.03);
 /// ```
-pub fn bug1(scene: &Scene, ds: f64) -> Run {
+pub fn bug1(scene: &Scene, ds: Real) -> Run {
     let mut run = new_run(scene);
     let mut x = scene.start;
     let d = |p: Vec2| (scene.target - p).norm();
@@ -482,7 +488,7 @@ pub fn bug1(scene: &Scene, ds: f64) -> Run {
         // Once the match fires: the curve parameter of H itself, unwrapped, so that
         // arriving there is `s == s_end` and not a modulo that rounding can flip from
         // "just before H" (0) to "just past H" (a whole loop more).
-        let mut s_end: Option<f64> = None;
+        let mut s_end: Option<Real> = None;
         let s_h = s;
         loop {
             // The match says "near H" (within MATCH_RADIUS); the original's "back at H"
@@ -543,7 +549,7 @@ pub fn bug1(scene: &Scene, ds: f64) -> Run {
 
 /// The curve parameter in `[s0, s1]` where the M-line's offset changes sign (it does, or
 /// is 0 at an end): bisection, to rounding.
-fn crossing(m_line: &MLineCrossing, o: &Obstacle, mut s0: f64, mut s1: f64) -> f64 {
+fn crossing(m_line: &MLineCrossing, o: &Obstacle, mut s0: Real, mut s1: Real) -> Real {
     let e0 = m_line.offset(o.point_at(s0));
     if e0 == 0.0 {
         return s0;
@@ -577,7 +583,7 @@ fn crossing(m_line: &MLineCrossing, o: &Obstacle, mut s0: f64, mut s1: f64) -> f
 /// // Down 0.5 m, across 2 m, up 0.5 m to the M-line at (1, 0).
 /// assert!((run.path_length - (8.0 + 3.0)).abs() < 0.03);
 /// ```
-pub fn bug2(scene: &Scene, ds: f64) -> Run {
+pub fn bug2(scene: &Scene, ds: Real) -> Run {
     let mut run = new_run(scene);
     let mut x = scene.start;
     let d = |p: Vec2| (scene.target - p).norm();
@@ -632,7 +638,7 @@ fn mtg_aim(
     scene: &Scene,
     x: Vec2,
     step: u32,
-    d_ref: f64,
+    d_ref: Real,
     h: &mut HTracker,
     trapped: &mut bool,
     side: &mut Side,
@@ -674,7 +680,7 @@ fn mtg_aim(
 }
 
 /// Steps without a new minimum of h after which it has stopped decreasing.
-const H_STALL_STEPS: f64 = 30.0;
+const H_STALL_STEPS: Real = 30.0;
 
 /// Rays of the idealised TangentBug's ring: 360, a degree apart.
 pub const TANGENT_RAYS: usize = 360;
@@ -687,17 +693,21 @@ fn ring_at(scene: &Scene, x: Vec2) -> Vec<Range> {
     (0..TANGENT_RAYS)
         .map(|j| {
             let dir = Vec2::from_angle(ring_angle(j, TANGENT_RAYS));
-            let ray = Ray { origin: x, dir };
+            // Cast in the simulator's geometry (f64), the reading in the core's `Real`.
+            let ray = Ray {
+                origin: x.into(),
+                dir: dir.into(),
+            };
             let t = scene
                 .obstacles
                 .iter()
                 .flat_map(|o| {
                     let v = o.vertices();
-                    (0..v.len()).map(move |i| Segment::new(v[i], v[(i + 1) % v.len()]))
+                    (0..v.len()).map(move |i| Segment::new(v[i].into(), v[(i + 1) % v.len()].into()))
                 })
                 .filter_map(|seg| ray_segment(&ray, &seg))
                 .fold(f64::INFINITY, f64::min);
-            let r = t - BODY_RADIUS;
+            let r = from_f64(t) - BODY_RADIUS;
             if r <= MAX_RANGE {
                 Range::Hit(r.max(0.0))
             } else {
@@ -718,7 +728,7 @@ fn observe<'a>(scene: &Scene, x: Vec2, ring: &'a [Range], step: u32) -> Observat
         target: TargetReading {
             rel,
             range: rel.norm(),
-            bearing: libm::atan2(rel.y, rel.x),
+            bearing: real::atan2(rel.y, rel.x),
         },
         ..Observation::empty()
     }
@@ -742,7 +752,7 @@ fn observe<'a>(scene: &Scene, x: Vec2, ring: &'a [Range], step: u32) -> Observat
 /// assert_eq!(run.outcome, Outcome::Reached);
 /// assert!(run.path_length < 10.0 + 2.0 * scene.obstacles[0].curve_length());
 /// ```
-pub fn tangentbug(scene: &Scene, ds: f64) -> Run {
+pub fn tangentbug(scene: &Scene, ds: Real) -> Run {
     let mut run = new_run(scene);
     let mut x = scene.start;
     let d_ref = scene.obstacles.first().map_or(0.4, Obstacle::d_ref);

@@ -34,6 +34,7 @@
 //! it is read at. Its effect on a run does depend on the rate (more readings a second,
 //! more chances of a low range reading below r_H), as it would on a real robot.
 
+use bugnav_core::real::{from_f64, to_f64};
 use bugnav_core::rng::Pcg32;
 use bugnav_core::{Range, Twist};
 
@@ -216,7 +217,7 @@ impl NoiseStreams {
     ) -> Vec2 {
         match self.model.odometry {
             OdometryNoise::AsCoded { sigma_per_tick } => {
-                let mut step = step_per_unit * previous.v;
+                let mut step = step_per_unit * to_f64(previous.v);
                 if sigma_per_tick > 0.0 {
                     step += random_walk_sigma(sigma_per_tick, dt) * self.odometry.next_normal();
                 }
@@ -227,7 +228,7 @@ impl NoiseStreams {
                 sigma_heading_rate,
             } => {
                 let assumed_speed = step_per_unit / dt; // 0.35 m/s per unit
-                let mut speed = assumed_speed * previous.v;
+                let mut speed = assumed_speed * to_f64(previous.v);
                 if sigma_speed > 0.0 {
                     speed += white_noise_sigma(sigma_speed, dt) * self.odometry.next_normal();
                 }
@@ -263,9 +264,9 @@ impl NoiseStreams {
             if dropout > 0.0 && self.ranges.next_f64() < dropout {
                 *r = Range::OutOfRange;
             } else if let (Range::Hit(d), true) = (*r, sigma > 0.0) {
-                let noisy = (d + sigma * self.ranges.next_normal()).max(0.0);
+                let noisy = (to_f64(d) + sigma * self.ranges.next_normal()).max(0.0);
                 *r = if noisy <= max_range {
-                    Range::Hit(noisy)
+                    Range::Hit(from_f64(noisy))
                 } else {
                     Range::OutOfRange
                 };

@@ -29,7 +29,8 @@ pub const AS_RUN_STEP_PER_UNIT: f64 = 0.035;
 ///
 /// ```
 /// use bugnav_sim::{odometry::DeadReckoning, noise::{NoiseModel, NoiseStreams}};
-/// use bugnav_core::{Twist, Vec2};
+/// use bugnav_core::Twist;
+/// use bugnav_sim::geometry::Vec2;
 /// let mut odo = DeadReckoning::new(Vec2::ZERO);
 /// let mut noise = NoiseStreams::new(NoiseModel::default(), 0);
 /// odo.update(Twist::new(1.0, 0.0), 0.0, &mut noise, 0.1);

@@ -12,6 +12,7 @@
 //! ignores, so that front ends can warn instead of silently running a level that
 //! changes nothing.
 
+use bugnav_core::real::{from_f64, to_f64};
 use bugnav_core::Controller;
 use bugnav_core::algorithms::behaviour::{Algorithm, Behaviour, BuildParams};
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
@@ -71,10 +72,14 @@ impl ControllerParams {
         let r = self.recognition;
         let dt = 1.0 / self.tick_rate;
         RecognitionFailures {
-            false_positive: rate_per_tick(r.false_positive, dt),
+            // Converted in f64, as the simulator's other rates, then given to the
+            // controller in its `Real`.
+            false_positive: from_f64(rate_per_tick(to_f64(r.false_positive), dt)),
             false_negative: match r.model {
                 FalseNegativeModel::PerSegment => r.false_negative,
-                FalseNegativeModel::PerTick => miss_per_tick(r.false_negative, dt),
+                FalseNegativeModel::PerTick => {
+                    from_f64(miss_per_tick(to_f64(r.false_negative), dt))
+                }
             },
             model: r.model,
         }
@@ -94,7 +99,7 @@ impl ControllerParams {
         BuildParams {
             seed: self.seed,
             recognition: self.recognition_per_tick(),
-            tick_rate: self.tick_rate,
+            tick_rate: from_f64(self.tick_rate),
         }
     }
 }

@@ -1,8 +1,9 @@
 //! The robot: a disc with differential drive, as the authors ran the ARGoS FootBot
 //! (docs/as-run.md section 1.1), moved kinematically and blocked by walls (section 1.4).
 
+use bugnav_core::real::to_f64;
 use bugnav_core::Twist;
-use bugnav_core::geometry::wrap_angle;
+use bugnav_core::geometry::double::wrap_angle;
 
 use crate::geometry::{Vec2, sweep_disc_circle, sweep_disc_segment};
 use crate::map::FOOTBOT_RADIUS;
@@ -101,8 +102,8 @@ impl RobotParams {
         dt: f64,
         scratch: &mut QueryScratch,
     ) -> Motion {
-        let v = cmd.v * self.twist_unit;
-        let w = cmd.w * self.twist_unit;
+        let v = to_f64(cmd.v) * self.twist_unit;
+        let w = to_f64(cmd.w) * self.twist_unit;
         let heading = wrap_angle(pose.heading + w * dt);
         let mut delta = arc_displacement_with(pose.heading, v, w, dt, &mut scratch.trig);
         let start = pose.position;

@@ -2,10 +2,9 @@
 //! 2 m from the body surface (docs/as-run.md section 1.2), or an omnidirectional ring of N
 //! (docs/survey.md, "The two sensors").
 
-use bugnav_core::sensors::{
-    MAX_RANGE, NUM_RAYS, OMNI_DEFAULT_RAYS, OMNI_MAX_RAYS, OMNI_MIN_RAYS, RAY_ANGLES,
-    WEDGE_HALF_ANGLE, WEDGE_LEN, WEDGE_START, ring_angle,
-};
+use bugnav_core::real::from_f64;
+use bugnav_core::sensors::double::{MAX_RANGE, RAY_ANGLES, WEDGE_HALF_ANGLE, ring_angle};
+use bugnav_core::sensors::{NUM_RAYS, OMNI_DEFAULT_RAYS, OMNI_MAX_RAYS, OMNI_MIN_RAYS, WEDGE_LEN, WEDGE_START};
 use bugnav_core::{Range, Scan};
 
 #[cfg(target_arch = "x86_64")]
@@ -382,7 +381,7 @@ fn runs(lo: usize, count: usize, n: usize) -> [std::ops::Range<usize>; 2] {
 /// The reading of a ray whose nearest hit is at `t` (infinity if none).
 fn reading(t: f64, max_range: f64) -> Range {
     if t <= max_range {
-        Range::Hit(t)
+        Range::Hit(from_f64(t))
     } else {
         Range::OutOfRange
     }
@@ -673,7 +672,7 @@ impl RingSensors {
             } else {
                 let (a, b) = (seg.a - p, seg.b - p);
                 let (aa, ab) = (coarse_atan2(a.y, a.x), coarse_atan2(b.y, b.x));
-                let span = bugnav_core::geometry::wrap_angle(ab - aa);
+                let span = bugnav_core::geometry::double::wrap_angle(ab - aa);
                 Self::arc(n, if span >= 0.0 { aa } else { ab }, span.abs(), heading)
             };
             if count > 2 * edge && world.solid_side(i as usize).faces_away(seg, p) {
@@ -783,8 +782,8 @@ mod wedge_cone_tests {
 
     #[test]
     fn a_wall_across_the_wedge_is_inside_and_one_beside_or_behind_is_not() {
-        let cone = WedgeCone::new(bugnav_core::geometry::Vec2::new(0.0, 1.0)); // facing +y
-        let v = bugnav_core::geometry::Vec2::new;
+        let cone = WedgeCone::new(bugnav_core::geometry::double::Vec2::new(0.0, 1.0)); // facing +y
+        let v = bugnav_core::geometry::double::Vec2::new;
         assert!(!cone.misses(v(-1.0, 1.0), v(1.0, 1.0))); // across, ahead
         assert!(!cone.misses(v(-0.1, 1.0), v(-0.1, 2.0))); // along the heading, inside
         assert!(!cone.misses(v(-5.0, -0.1), v(5.0, 1.0))); // ends outside, crossing it
@@ -805,7 +804,7 @@ mod coarse_atan2_tests {
             let a = -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 100_000.0;
             for r in [1e-3, 1.0, 7.5] {
                 let (y, x) = (r * bugnav_core::trig::sin(a), r * bugnav_core::trig::cos(a));
-                let d = bugnav_core::geometry::wrap_angle(coarse_atan2(y, x) - libm::atan2(y, x));
+                let d = bugnav_core::geometry::double::wrap_angle(coarse_atan2(y, x) - libm::atan2(y, x));
                 worst = worst.max(d.abs());
             }
         }

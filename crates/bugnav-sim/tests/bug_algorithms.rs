@@ -86,7 +86,7 @@ fn com_circles_in_the_cup_forever_while_the_others_escape() {
 fn bug2_and_alg1_leave_only_on_the_m_line_closer_than_the_hit() {
     for map in ["one_wall", "com_trap", "reversal", "room_box"] {
         let w = world(map);
-        let m_line = MLine::new(w.map.target_position() - w.map.start_position());
+        let m_line = MLine::new((w.map.target_position() - w.map.start_position()).to_real());
         for (algo, tolerance) in [
             ("bug2", bug2::M_LINE_TOLERANCE),
             ("alg1", alg1::M_LINE_TOLERANCE),
@@ -95,7 +95,7 @@ fn bug2_and_alg1_leave_only_on_the_m_line_closer_than_the_hit() {
             let pairs = leaves_with_hits(&res);
             assert!(!pairs.is_empty(), "{algo} in {map}: no leave");
             for (leave, hit) in pairs {
-                let rel = w.map.target_position() - leave.estimate;
+                let rel = (w.map.target_position() - leave.estimate).to_real();
                 let off = m_line.angle_off(rel).abs();
                 assert!(
                     off < tolerance,
@@ -160,13 +160,13 @@ fn alg1_and_alg2_reverse_at_a_stored_hit_point_and_win() {
             if s.events.reversal {
                 reversals += 1;
                 assert!(
-                    stored.iter().any(|h| matches(*h, s.estimate)),
+                    stored.iter().any(|h| matches(*h, s.estimate.to_real())),
                     "{algo}: reversal at {:?}, not at a stored hit point {stored:?}",
                     s.estimate
                 );
             }
             if s.events.hit {
-                current_hit = Some(s.estimate);
+                current_hit = Some(s.estimate.to_real());
             }
             if s.events.leave {
                 stored.push(current_hit.unwrap());

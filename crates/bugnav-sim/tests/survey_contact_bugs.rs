@@ -141,7 +141,11 @@ fn bug1_goes_round_the_whole_wall_before_leaving_at_its_closest_point() {
 fn bug2_original_leaves_only_on_the_m_line_closer_than_the_hit() {
     for map in ["one_wall", "u_trap", "com_trap"] {
         let w = world(map);
-        let m = MLineCrossing::new(w.map.start_position(), w.map.target_position(), 0.0);
+        let m = MLineCrossing::new(
+            w.map.start_position().to_real(),
+            w.map.target_position().to_real(),
+            0.0,
+        );
         let res = run(&w, "bug2-original");
         assert_eq!(res.outcome, Outcome::ReachedGoal, "{map}: {}", res.reason);
         let mut hit_range = f64::INFINITY;
@@ -153,7 +157,7 @@ fn bug2_original_leaves_only_on_the_m_line_closer_than_the_hit() {
             if s.events.leave {
                 leaves += 1;
                 // Within epsilon of the line, plus one tick of travel (a sign change).
-                let off = m.offset(s.estimate).abs();
+                let off = m.offset(s.estimate.to_real()).abs();
                 assert!(
                     off < M_LINE_EPSILON + 0.05,
                     "{map}: left {off:.3} m off the M-line"

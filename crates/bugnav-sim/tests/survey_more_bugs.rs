@@ -1,7 +1,7 @@
 //! Scenario tests of Rev1, Rev2, Pledge, the random walker and IBug on the full robot
 //! (docs/survey.md), on the maps in `examples/maps/`.
 
-use bugnav_core::geometry::wrap_angle;
+use bugnav_core::geometry::double::wrap_angle;
 use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, Outcome, run_episode};
 use bugnav_sim::noise::{NoiseModel, OdometryNoise};
 use bugnav_sim::registry::{ControllerParams, find};

@@ -6,7 +6,7 @@
 
 use bugnav_core::Twist;
 use bugnav_core::algorithms::common::{FalseNegativeModel, Recognition, RecognitionFailures};
-use bugnav_core::geometry::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_sim::episode::{EpisodeConfig, EpisodeResult, Outcome, run_episode};
 use bugnav_sim::noise::{NoiseModel, NoiseStreams, OdometryNoise};
 use bugnav_sim::odometry::{AS_RUN_STEP_PER_UNIT, DeadReckoning};

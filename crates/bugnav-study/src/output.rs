@@ -17,6 +17,7 @@ use std::sync::Arc;
 use arrow_array::{ArrayRef, BooleanArray, Float64Array, Int64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
 use bugnav_core::Range;
+use bugnav_core::real::to_f64;
 use bugnav_mapio::fileio::{AtomicWriter, WrittenFile};
 use bugnav_sim::episode::{EpisodeResult, Sample};
 use parquet::arrow::ArrowWriter;
@@ -428,7 +429,7 @@ fn push_trajectory_fields(out: &mut Vec<u8>, p: &Sample) {
     push_events(out, p);
     for x in [p.cmd.v, p.cmd.w] {
         out.push(b',');
-        push_float_field(out, x);
+        push_float_field(out, to_f64(x));
     }
     out.extend_from_slice(if p.blocked { b",1" } else { b",0" });
 }
@@ -534,7 +535,7 @@ fn push_ray_fields(out: &mut Vec<u8>, n: usize, readings: &[Range]) {
     for j in 0..n {
         out.push(b',');
         if let Some(Range::Hit(d)) = readings.get(j) {
-            push_float_field(out, *d);
+            push_float_field(out, to_f64(*d));
         }
     }
 }
@@ -572,8 +573,8 @@ fn trajectory_batch(
         Arc::new(StringArray::from_iter_values(
             samples.iter().map(events_text),
         )),
-        float(|p| p.cmd.v),
-        float(|p| p.cmd.w),
+        float(|p| to_f64(p.cmd.v)),
+        float(|p| to_f64(p.cmd.w)),
         Arc::new(Int64Array::from_iter_values(
             samples.iter().map(|p| i64::from(p.blocked)),
         )),
@@ -676,7 +677,7 @@ impl TrajectorySink {
                 rays,
             } => {
                 pending.push(*sample);
-                readings.extend((0..*rays).map(|j| seen.get(j).and_then(|r| r.distance())));
+                readings.extend((0..*rays).map(|j| seen.get(j).and_then(|r| r.distance().map(to_f64))));
                 if pending.len() == BATCH {
                     writer
                         .write(&trajectory_batch(pending, readings, *rays, schema))

@@ -955,8 +955,8 @@ impl Study {
         let e = &self.experiments[key.experiment];
         let l = e.cells[key.cell];
         RecognitionFailures {
-            false_positive: l.false_positive,
-            false_negative: l.false_negative,
+            false_positive: bugnav_core::real::from_f64(l.false_positive),
+            false_negative: bugnav_core::real::from_f64(l.false_negative),
             model: e.fn_model,
         }
     }

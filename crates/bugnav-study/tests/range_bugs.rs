@@ -2,9 +2,10 @@
 //! idealised harness, the endpoint detection against brute force on random maps, and
 //! the survey's scenes on the full robot (the ring around the target, a corridor).
 
-use bugnav_core::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_core::algorithms::range::{DISCONTINUITY, EndpointKind, LiveRing, for_each_endpoint};
-use bugnav_core::sensors::{BODY_RADIUS, Range, Side, ring_angle};
+use bugnav_core::sensors::double::{BODY_RADIUS, ring_angle};
+use bugnav_core::sensors::{Range, Side};
 use bugnav_core::{Observation, Range as R};
 use bugnav_env::generator::{GeneratorParams, generate};
 use bugnav_sim::episode::{EpisodeConfig, Outcome as EpisodeOutcome, run_episode};
@@ -28,8 +29,10 @@ proptest! {
         w in 0.6..3.0f64, h in 0.6..3.0f64, angle in -3.2..3.2f64,
         along in 0.35..0.65f64, across in -0.4..0.4f64,
     ) {
-        let (start, target) = (Vec2::new(-5.0, 0.0), Vec2::new(5.0, 0.0));
-        let center = Vec2::new(-5.0 + 10.0 * along, across);
+        // The idealised harness works in the core's vectors.
+        let v = bugnav_core::Vec2::new;
+        let (start, target) = (v(-5.0, 0.0), v(5.0, 0.0));
+        let center = v(-5.0 + 10.0 * along, across);
         let o = Obstacle::rectangle(center, [w, h], angle, 0.4);
         prop_assume!(o.signed_distance(start) > 0.5 && o.signed_distance(target) > 0.5);
         prop_assume!(o.blocks(start, target) || o.entry(start, target).is_some());
@@ -46,8 +49,8 @@ proptest! {
 #[test]
 fn tangentbug_goes_straight_in_an_empty_scene() {
     let scene = Scene {
-        start: Vec2::new(-5.0, 0.0),
-        target: Vec2::new(5.0, 0.0),
+        start: bugnav_core::Vec2::new(-5.0, 0.0),
+        target: bugnav_core::Vec2::new(5.0, 0.0),
         obstacles: vec![],
     };
     let run = tangentbug(&scene, DS);
@@ -111,7 +114,7 @@ fn endpoints_match_brute_force_on_random_generated_maps() {
             );
             let obs = Observation {
                 ring: &fast,
-                position: p,
+                position: p.to_real(),
                 heading: pose.heading,
                 ..Observation::empty()
             };
@@ -128,6 +131,7 @@ fn endpoints_match_brute_force_on_random_generated_maps() {
             assert_eq!(got.len(), want.len(), "seed {seed}: endpoint count");
             for ((gj, gp, gs), (wj, wp, ws)) in got.iter().zip(&want) {
                 assert_eq!((gj, gs), (wj, ws));
+                let gp = &Vec2::from(*gp);
                 assert!((*gp - *wp).norm() < 1e-9, "{gp:?} vs {wp:?}");
                 // Every endpoint lies on a wall.
                 assert!(

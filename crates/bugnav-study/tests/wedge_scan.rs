@@ -6,7 +6,7 @@
 //! and AVX) is checked, and the kernels' readings are compared bit for bit.
 
 use bugnav_core::rng::Pcg32;
-use bugnav_core::sensors::BODY_RADIUS;
+use bugnav_core::sensors::double::BODY_RADIUS;
 use bugnav_core::{Range, Scan};
 use bugnav_env::generator::{GeneratorParams, generate};
 use bugnav_sim::batch::Kernel;

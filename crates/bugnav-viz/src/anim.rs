@@ -4,7 +4,7 @@
 //! A tiny rasteriser is enough for what is drawn: filled convex polygons (walls), thick
 //! lines (segment walls, rays, the path) and discs (the robot, its estimate, events).
 
-use bugnav_core::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_sim::map::{Map, Wall};
 
 use crate::replay::{NO_READING, NOTHING, Replay};
@@ -201,7 +201,7 @@ impl Replay {
     ///
     /// ```
     /// use bugnav_sim::{Map, World, episode::{run_episode_seen, EpisodeConfig}};
-    /// use bugnav_core::{algorithms::wf::WallFollowOnly, sensors::RAY_ANGLES};
+    /// use bugnav_core::{algorithms::wf::WallFollowOnly, sensors::double::RAY_ANGLES};
     /// use bugnav_viz::replay::Replay;
     /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
     /// let world = World::new(Map::load(path).unwrap());

@@ -23,7 +23,7 @@ pub mod replay;
 
 use std::fmt::Write;
 
-use bugnav_core::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_sim::map::{Map, Wall};
 
 /// Pixels per metre.
@@ -61,7 +61,7 @@ pub struct Track {
 ///
 /// ```
 /// use bugnav_viz::{Picture, Track};
-/// use bugnav_core::Vec2;
+/// use bugnav_core::geometry::double::Vec2;
 /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
 /// let map = bugnav_sim::Map::load(path).unwrap();
 /// let mut pic = Picture::new(&map, "demo");

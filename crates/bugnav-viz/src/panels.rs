@@ -10,7 +10,7 @@
 
 use std::fmt::Write;
 
-use bugnav_core::Vec2;
+use bugnav_core::geometry::double::Vec2;
 use bugnav_sim::map::Map;
 
 /// Pixels per metre in a panel (a 14 m arena is 280 px wide).
@@ -61,7 +61,7 @@ pub struct Panel {
 ///
 /// ```
 /// use bugnav_viz::panels::{EventKind, Panel, SmallMultiples};
-/// use bugnav_core::Vec2;
+/// use bugnav_core::geometry::double::Vec2;
 /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
 /// let map = bugnav_sim::Map::load(path).unwrap();
 /// let panel = |t: &str| Panel {

@@ -56,7 +56,7 @@ impl Replay {
     ///
     /// ```
     /// use bugnav_sim::{Map, World, episode::{run_episode_seen, EpisodeConfig}};
-    /// use bugnav_core::{algorithms::wf::WallFollowOnly, sensors::RAY_ANGLES};
+    /// use bugnav_core::{algorithms::wf::WallFollowOnly, sensors::double::RAY_ANGLES};
     /// use bugnav_viz::replay::Replay;
     /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/maps/room_box.toml");
     /// let world = World::new(Map::load(path).unwrap());
@@ -278,7 +278,7 @@ const PAGE: &str = include_str!("replay.html");
 #[cfg(test)]
 mod tests {
     use super::*;
-    use bugnav_core::sensors::RAY_ANGLES;
+    use bugnav_core::sensors::double::RAY_ANGLES;
     use bugnav_core::{Events, Twist};
     use bugnav_sim::robot::Pose;
 
@@ -302,7 +302,7 @@ mod tests {
         }
     }
 
-    use bugnav_core::Vec2;
+    use bugnav_core::geometry::double::Vec2;
 
     /// A long run keeps at most the frame limit, every event and its last tick, whatever
     /// its length; a short one keeps every tick.

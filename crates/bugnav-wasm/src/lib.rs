@@ -148,8 +148,8 @@ pub fn run(r: &Request) -> Result<String, String> {
     let mut controller = algo.build(&ControllerParams {
         seed: derive(r.seed, Purpose::Controller, &[]),
         recognition: RecognitionFailures {
-            false_positive: r.false_positive,
-            false_negative: r.false_negative,
+            false_positive: bugnav_core::real::from_f64(r.false_positive),
+            false_negative: bugnav_core::real::from_f64(r.false_negative),
             model: FalseNegativeModel::PerSegment,
         },
         tick_rate: cfg.tick_rate,
