@@ -7,9 +7,9 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde::Serialize;
 
+use bugnav_core::Events;
 use bugnav_core::Range;
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
-use bugnav_core::Events;
 use bugnav_core::geometry::double::Vec2;
 use bugnav_sim::episode::{
     EpisodeConfig, EpisodeResult, MAX_TICKS_PER_EPISODE, Sample, run_episode_seen,

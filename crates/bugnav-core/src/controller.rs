@@ -1,7 +1,7 @@
 //! The one interface every behaviour implements and the simulator drives.
 
-use crate::real::Real;
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::sensors::{Range, Scan};
 
 /// A motion command in the authors' "twist units" (docs/as-run.md section 1.1).

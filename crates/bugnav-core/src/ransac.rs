@@ -152,10 +152,14 @@ fn median_deviation(sorted: &[Real], med: Real) -> Real {
 }
 
 /// `real::log(1 - STOP_PROBABILITY)`, folded (a test checks the bits).
+// The folded `f64` value; under the feature `f32`, rounded to the nearest `f32`.
+#[cfg_attr(feature = "f32", allow(clippy::excessive_precision))]
 const LOG_NOM: Real = -4.60517018598809;
 
 /// `libm::sin` of each wedge ray's angle (`RAY_ANGLES[WEDGE_START + k]`), folded: the
 /// points' x of step 2 without 20 sines a call (a test checks the bits).
+// The folded `f64` value; under the feature `f32`, rounded to the nearest `f32`.
+#[cfg_attr(feature = "f32", allow(clippy::excessive_precision))]
 const SIN_WEDGE: [Real; WEDGE_LEN] = [
     -0.49688013784373675,
     -0.44865800211728984,
@@ -293,11 +297,15 @@ impl WallFit {
 }
 
 /// How near [`WallFit::nearer_than`]'s quick mean must come to the limit before the
-/// exact distance is taken, m: a thousand times its error bound.
-const NEAR_LIMIT: Real = 1e-9;
+/// exact distance is taken, m: in `f64` a thousand times its error bound. In `f32` (the
+/// feature `f32`) the quick sum and the distance each round to about 1e-5 m at the
+/// sensors' 2 m (20 terms, `f32`'s 6e-8), so the margin is ten times that.
+const NEAR_LIMIT: Real = if crate::real::IS_F32 { 1e-4 } else { 1e-9 };
 
 /// `libm::cos` of each wedge ray's angle, for the quick sum only (a test checks them to
 /// within 2e-16; the exact distance never reads them).
+// The folded `f64` value; under the feature `f32`, rounded to the nearest `f32`.
+#[cfg_attr(feature = "f32", allow(clippy::excessive_precision))]
 const COS_WEDGE: [Real; WEDGE_LEN] = [
     0.8678191796776499,
     0.8937035286582021,
@@ -448,6 +456,9 @@ mod tests {
         scan
     }
 
+    // The folded constants are `f64` literals, pinned to `libm`'s double bits; under the
+    // feature `f32` they are those doubles rounded, and this check does not apply.
+    #[cfg(not(feature = "f32"))]
     #[test]
     #[allow(clippy::disallowed_methods)] // libm's bits are what is checked
     fn the_folded_constants_are_libm_s_bits() {
@@ -464,6 +475,9 @@ mod tests {
         }
     }
 
+    // The folded constants are `f64` literals, pinned to `libm`'s double bits; under the
+    // feature `f32` they are those doubles rounded, and this check does not apply.
+    #[cfg(not(feature = "f32"))]
     #[test]
     #[allow(clippy::disallowed_methods)] // libm's values are what is checked
     fn the_quick_cosines_are_libm_s_to_within_2e_16() {
@@ -518,7 +532,7 @@ mod tests {
             for y in ys[..n].iter_mut() {
                 // Ties and repeats as well as spread values.
                 *y = match rng.below(4) {
-                    0 => Real::from(rng.below(4)) * 0.5,
+                    0 => (rng.below(4) as Real) * 0.5,
                     _ => rng.next_real() * 2.0,
                 };
             }

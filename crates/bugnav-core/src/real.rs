@@ -31,9 +31,7 @@ mod imp {
     pub use core::f64::consts;
 
     pub use crate::trig::{cos, sin, sincos};
-    pub use libm::{
-        asin, atan, atan2, ceil, copysign, fabs, floor, fmod, hypot, log, round, sqrt,
-    };
+    pub use libm::{asin, atan, atan2, ceil, copysign, fabs, floor, fmod, hypot, log, round, sqrt};
 }
 
 #[cfg(feature = "f32")]
@@ -45,8 +43,8 @@ mod imp {
 
     pub use libm::{
         asinf as asin, atan2f as atan2, atanf as atan, ceilf as ceil, copysignf as copysign,
-        cosf as cos, fabsf as fabs, floorf as floor, fmodf as fmod, hypotf as hypot,
-        logf as log, roundf as round, sincosf as sincos, sinf as sin, sqrtf as sqrt,
+        cosf as cos, fabsf as fabs, floorf as floor, fmodf as fmod, hypotf as hypot, logf as log,
+        roundf as round, sincosf as sincos, sinf as sin, sqrtf as sqrt,
     };
 }
 

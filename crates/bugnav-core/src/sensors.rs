@@ -235,9 +235,11 @@ impl Scan {
     /// tests of the hit test.
     ///
     /// ```
-    /// use bugnav_core::sensors::{Scan, Range, WEDGE_START};
+    /// use bugnav_core::real::cos;
+    /// use bugnav_core::sensors::{BODY_RADIUS, RAY_ANGLES, Range, Scan, WEDGE_START};
     /// let scan = Scan::straight_wall(0.4);
-    /// assert_eq!(scan.rays[WEDGE_START + 10], Range::Hit(0.4 / bugnav_core::trig::cos(0.52 / 19.0) - 0.085));
+    /// let angle = RAY_ANGLES[WEDGE_START + 10]; // 0.52 / 19
+    /// assert_eq!(scan.rays[WEDGE_START + 10], Range::Hit(0.4 / cos(angle) - BODY_RADIUS));
     /// assert_eq!(scan.rays[0], Range::OutOfRange);
     /// ```
     pub fn straight_wall(d: Real) -> Scan {
@@ -332,7 +334,7 @@ mod closest_tests {
             for r in scan.rays.iter_mut() {
                 *r = match rng.below(4) {
                     0 => Range::OutOfRange,
-                    1 => Range::Hit(Real::from(rng.below(3)) * 0.5),
+                    1 => Range::Hit((rng.below(3) as Real) * 0.5),
                     _ => Range::Hit(rng.next_real() * MAX_RANGE),
                 };
             }

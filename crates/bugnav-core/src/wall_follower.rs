@@ -27,8 +27,8 @@
 //! A follower does not copy them: it carries [`FollowerConstants`], a reference to the
 //! (static) set and its own tick rate, so that every controller's state stays small.
 
-use crate::real::Real;
 use crate::controller::{Observation, Twist};
+use crate::real::Real;
 use crate::sensors::{Scan, Side};
 
 /// The follower's constants. Speeds and rates are twist units (see [`Twist`]).
@@ -176,11 +176,15 @@ fn close(a: Real, b: Real, m: Real) -> bool {
 
 /// The angle between the side ray and the front ray, as the code used it (60 degrees;
 /// the geometric angle of the layout is 60.2 degrees).
-#[cfg_attr(not(test), allow(dead_code))] // kept as the source of the two below
+#[cfg_attr(any(not(test), feature = "f32"), allow(dead_code))] // kept as the source of the two below
 const BETA: Real = crate::real::consts::FRAC_PI_3;
 /// `libm::cos(BETA)`, folded: the step needs it every tick (a test checks the bits).
+// The folded `f64` value; under the feature `f32`, rounded to the nearest `f32`.
+#[cfg_attr(feature = "f32", allow(clippy::excessive_precision))]
 const COS_BETA: Real = 0.4999999999999999;
 /// `libm::sin(BETA)`, folded likewise.
+// The folded `f64` value; under the feature `f32`, rounded to the nearest `f32`.
+#[cfg_attr(feature = "f32", allow(clippy::excessive_precision))]
 const SIN_BETA: Real = 0.8660254037844387;
 /// "Front lost": the front ray reads more than this (i.e. out of range), m.
 const FRONT_LOST: Real = 2.0;
@@ -425,7 +429,8 @@ impl WallFollower {
         let p = self.params();
         let (rs, rf) = (inp.side, inp.front);
         // Paper eq. (1): perpendicular distance from the two rays.
-        let h = rs * rf * SIN_BETA / crate::real::sqrt(rs * rs + rf * rf - 2.0 * rs * rf * COS_BETA);
+        let h =
+            rs * rf * SIN_BETA / crate::real::sqrt(rs * rs + rf * rf - 2.0 * rs * rf * COS_BETA);
         let r_eq = rf * COS_BETA;
         let c = p.correction_rate;
         let w = if crate::real::fabs(h - p.d_ref) < p.band {
@@ -475,6 +480,9 @@ impl WallFollower {
 mod tests {
     use super::*;
 
+    // The folded constants are `f64` literals, pinned to `libm`'s double bits; under the
+    // feature `f32` they are those doubles rounded, and this check does not apply.
+    #[cfg(not(feature = "f32"))]
     #[test]
     #[allow(clippy::disallowed_methods)] // libm's bits are what is checked
     fn the_folded_constants_are_libm_s_bits() {

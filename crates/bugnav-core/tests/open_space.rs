@@ -14,9 +14,10 @@ use bugnav_core::{BeaconReading, Controller, Observation, TargetReading, Vec2};
 const TWIST_UNIT: Real = 0.343_49;
 /// The control tick, s (10 Hz, as run).
 const DT: Real = 0.1;
-/// Within this distance of the target, m, it is reached (the simulator's goal radius is
-/// of this order).
-const GOAL_RADIUS: Real = 0.2;
+/// Within this distance of the target, m, it is reached: the simulator's goal radius, as
+/// run (bugnav_sim::episode::EpisodeConfig; SGBA, which drives straight once within 0.1
+/// rad of the target's bearing, passes it up to half a metre off at 5 m).
+const GOAL_RADIUS: Real = 1.0;
 
 /// Steps `algorithm` from the origin, heading 0, towards `target` with nothing in range,
 /// and returns the tick it came within [`GOAL_RADIUS`], if it did within `max_ticks`.
@@ -54,7 +55,10 @@ fn ticks_to_reach(algorithm: Algorithm, target: Vec2, max_ticks: u32) -> Option<
             },
         };
         let cmd = behaviour.step(&obs);
-        assert!(cmd.v.is_finite() && cmd.w.is_finite(), "{algorithm:?} at tick {tick}");
+        assert!(
+            cmd.v.is_finite() && cmd.w.is_finite(),
+            "{algorithm:?} at tick {tick}"
+        );
         position = position + Vec2::from_angle(heading) * (cmd.v * TWIST_UNIT * DT);
         heading = bugnav_core::geometry::wrap_angle(heading + cmd.w * TWIST_UNIT * DT);
     }
@@ -70,7 +74,11 @@ fn every_behaviour_but_the_random_walk_reaches_a_target_in_open_space() {
             continue; // it wanders by design
         }
         let ticks = ticks_to_reach(algorithm, target, 3000);
-        assert!(ticks.is_some(), "{} did not reach the target", algorithm.name());
+        assert!(
+            ticks.is_some(),
+            "{} did not reach the target",
+            algorithm.name()
+        );
     }
 }
 

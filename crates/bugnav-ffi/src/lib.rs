@@ -58,11 +58,11 @@ use core::mem::{MaybeUninit, align_of, size_of};
 
 use bugnav_core::algorithms::behaviour::{Algorithm, Behaviour, BuildError, BuildParams};
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
+use bugnav_core::real::{from_f64, to_f64};
 use bugnav_core::sensors::{NUM_RAYS, OMNI_MAX_RAYS, OMNI_MIN_RAYS, Range, Scan};
 use bugnav_core::{
     BeaconReading, Controller, Events, Observation as CoreObservation, TargetReading,
 };
-use bugnav_core::real::{from_f64, to_f64};
 use bugnav_core::{Vec2, controller::Twist as CoreTwist};
 
 use abi::{CStruct, c_consts, c_functions, c_struct};

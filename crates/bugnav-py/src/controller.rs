@@ -174,8 +174,10 @@ impl PyController {
         } else {
             o.ring
         };
-        self.values
-            .extend(rays.iter().map(|r| r.distance().map_or(f64::INFINITY, to_f64)));
+        self.values.extend(
+            rays.iter()
+                .map(|r| r.distance().map_or(f64::INFINITY, to_f64)),
+        );
         if self.obs.is_none() {
             let numpy = py.import(intern!(py, "numpy"))?;
             let ranges = numpy.call_method1(intern!(py, "zeros"), (self.values.len(),))?;
@@ -249,7 +251,10 @@ impl PyController {
             )));
         }
         self.read_attributes(py, &obj)?;
-        Ok(Twist::new(from_f64(v / TWIST_UNIT), from_f64(omega / TWIST_UNIT)))
+        Ok(Twist::new(
+            from_f64(v / TWIST_UNIT),
+            from_f64(omega / TWIST_UNIT),
+        ))
     }
 
     /// The optional attribute `name` of the controller: from the instance's `__dict__`

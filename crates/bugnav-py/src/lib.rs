@@ -224,9 +224,11 @@ fn run<'py>(
     let mut readings: Vec<f64> = Vec::new();
     let res = released(py, || {
         spec.run(true, &mut |_, seen| {
-            readings.extend(
-                (0..rays).map(|j| seen.get(j).and_then(|r| r.distance()).map_or(f64::NAN, to_f64)),
-            )
+            readings.extend((0..rays).map(|j| {
+                seen.get(j)
+                    .and_then(|r| r.distance())
+                    .map_or(f64::NAN, to_f64)
+            }))
         })
     })?;
     let summary = spec.summary_json(&res);

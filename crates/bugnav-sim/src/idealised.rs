@@ -44,8 +44,8 @@
 use bugnav_core::algorithms::primitives::{Arclength, MLineCrossing, StoredPoint};
 use bugnav_core::algorithms::range::{Decision, LiveRing, Waypoints, decide};
 use bugnav_core::algorithms::tangentbug::{Boundary, BoundaryStep, HTracker};
-use bugnav_core::sensors::{BODY_RADIUS, MAX_RANGE, ring_angle};
 use bugnav_core::real::{self, Real, from_f64};
+use bugnav_core::sensors::{BODY_RADIUS, MAX_RANGE, ring_angle};
 use bugnav_core::{Observation, Range, Side, TargetReading, Vec2};
 
 use crate::geometry::{Ray, Segment, ray_segment};
@@ -407,7 +407,12 @@ fn to_target(scene: &Scene, x: &mut Vec2, ds: Real, run: &mut Run) -> Option<(us
     hit
 }
 
-fn straight_until_hit(scene: &Scene, x: &mut Vec2, ds: Real, run: &mut Run) -> Option<(usize, Real)> {
+fn straight_until_hit(
+    scene: &Scene,
+    x: &mut Vec2,
+    ds: Real,
+    run: &mut Run,
+) -> Option<(usize, Real)> {
     let t = scene.target;
     while (t - *x).norm() > 0.0 {
         let rest = (t - *x).norm();
@@ -703,7 +708,8 @@ fn ring_at(scene: &Scene, x: Vec2) -> Vec<Range> {
                 .iter()
                 .flat_map(|o| {
                     let v = o.vertices();
-                    (0..v.len()).map(move |i| Segment::new(v[i].into(), v[(i + 1) % v.len()].into()))
+                    (0..v.len())
+                        .map(move |i| Segment::new(v[i].into(), v[(i + 1) % v.len()].into()))
                 })
                 .filter_map(|seg| ray_segment(&ray, &seg))
                 .fold(f64::INFINITY, f64::min);

@@ -12,10 +12,10 @@
 //! ignores, so that front ends can warn instead of silently running a level that
 //! changes nothing.
 
-use bugnav_core::real::{from_f64, to_f64};
 use bugnav_core::Controller;
 use bugnav_core::algorithms::behaviour::{Algorithm, Behaviour, BuildParams};
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
+use bugnav_core::real::{from_f64, to_f64};
 use thiserror::Error;
 
 use crate::noise::{AS_RUN_TICK_RATE, miss_per_tick, rate_per_tick};

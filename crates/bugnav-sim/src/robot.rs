@@ -1,9 +1,9 @@
 //! The robot: a disc with differential drive, as the authors ran the ARGoS FootBot
 //! (docs/as-run.md section 1.1), moved kinematically and blocked by walls (section 1.4).
 
-use bugnav_core::real::to_f64;
 use bugnav_core::Twist;
 use bugnav_core::geometry::double::wrap_angle;
+use bugnav_core::real::to_f64;
 
 use crate::geometry::{Vec2, sweep_disc_circle, sweep_disc_segment};
 use crate::map::FOOTBOT_RADIUS;

@@ -4,7 +4,9 @@
 
 use bugnav_core::real::from_f64;
 use bugnav_core::sensors::double::{MAX_RANGE, RAY_ANGLES, WEDGE_HALF_ANGLE, ring_angle};
-use bugnav_core::sensors::{NUM_RAYS, OMNI_DEFAULT_RAYS, OMNI_MAX_RAYS, OMNI_MIN_RAYS, WEDGE_LEN, WEDGE_START};
+use bugnav_core::sensors::{
+    NUM_RAYS, OMNI_DEFAULT_RAYS, OMNI_MAX_RAYS, OMNI_MIN_RAYS, WEDGE_LEN, WEDGE_START,
+};
 use bugnav_core::{Range, Scan};
 
 #[cfg(target_arch = "x86_64")]
@@ -804,7 +806,9 @@ mod coarse_atan2_tests {
             let a = -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 100_000.0;
             for r in [1e-3, 1.0, 7.5] {
                 let (y, x) = (r * bugnav_core::trig::sin(a), r * bugnav_core::trig::cos(a));
-                let d = bugnav_core::geometry::double::wrap_angle(coarse_atan2(y, x) - libm::atan2(y, x));
+                let d = bugnav_core::geometry::double::wrap_angle(
+                    coarse_atan2(y, x) - libm::atan2(y, x),
+                );
                 worst = worst.max(d.abs());
             }
         }

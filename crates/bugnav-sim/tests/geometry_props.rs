@@ -202,8 +202,9 @@ fn robot_never_overlaps_a_wall_in_100_000_random_ticks() {
                 );
                 prop_assert!(!world.inside_wall(m.pose.position));
                 // Rotation is never blocked.
-                let expected =
-                    bugnav_core::geometry::double::wrap_angle(pose.heading + w * robot.twist_unit * 0.1);
+                let expected = bugnav_core::geometry::double::wrap_angle(
+                    pose.heading + w * robot.twist_unit * 0.1,
+                );
                 prop_assert!((m.pose.heading - expected).abs() < 1e-12);
                 // Unblocked motion is the exact arc.
                 if !m.blocked {

@@ -677,7 +677,8 @@ impl TrajectorySink {
                 rays,
             } => {
                 pending.push(*sample);
-                readings.extend((0..*rays).map(|j| seen.get(j).and_then(|r| r.distance().map(to_f64))));
+                readings
+                    .extend((0..*rays).map(|j| seen.get(j).and_then(|r| r.distance().map(to_f64))));
                 if pending.len() == BATCH {
                     writer
                         .write(&trajectory_batch(pending, readings, *rays, schema))

@@ -2,8 +2,8 @@
 //! idealised harness, the endpoint detection against brute force on random maps, and
 //! the survey's scenes on the full robot (the ring around the target, a corridor).
 
-use bugnav_core::geometry::double::Vec2;
 use bugnav_core::algorithms::range::{DISCONTINUITY, EndpointKind, LiveRing, for_each_endpoint};
+use bugnav_core::geometry::double::Vec2;
 use bugnav_core::sensors::double::{BODY_RADIUS, ring_angle};
 use bugnav_core::sensors::{Range, Side};
 use bugnav_core::{Observation, Range as R};

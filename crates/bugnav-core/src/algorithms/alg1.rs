@@ -25,7 +25,6 @@
 //! old side's rays to the follower together with the new side; here the follower always
 //! gets the rays of the side it follows.
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::com::HIT_MARGIN;
 pub use super::common::ReversingState as State;
@@ -35,6 +34,7 @@ use super::common::{
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};

@@ -21,7 +21,6 @@
 //! the start of the tick; the turn back to the target is Com's corner logic with an arc
 //! of d_ref + 0.3. The reversal machinery is Alg1's: see [`Reversal`].
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::com::{HIT_MARGIN, LEAVE_MARGIN};
 pub use super::common::ReversingState as State;
@@ -31,6 +30,7 @@ use super::common::{
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};

@@ -8,7 +8,6 @@
 //! a heap: its size is that of the largest behaviour ([`super::MAX_STATE_BYTES`] at most),
 //! so that a caller can reserve one block for any of them.
 
-use crate::real::Real;
 use crate::algorithms::common::RecognitionFailures;
 use crate::algorithms::{
     alg1::Alg1,
@@ -35,6 +34,7 @@ use crate::algorithms::{
     wf::{StartState, WallFollowOnly},
 };
 use crate::controller::{Controller, Events, Observation, Twist};
+use crate::real::Real;
 use crate::sensors::Side;
 use crate::wall_follower::{AS_RUN_TICKS_PER_SECOND, FollowerConstants};
 

@@ -17,7 +17,6 @@
 //! 0.1, i.e. 0.05 rad (see [`super::common::MLine`] for the one fix: the authors' slope
 //! test was only correct for a diagonal M-line).
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 pub use super::common::State;
 use super::common::{
@@ -25,6 +24,7 @@ use super::common::{
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};

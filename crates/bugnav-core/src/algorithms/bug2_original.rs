@@ -34,13 +34,13 @@
 //! robot goes round once more (the latch is spent). The false-negative draw is held from
 //! the hit, as Alg1's per-segment model has it.
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
 use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, StoredPoint};
 use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};

@@ -37,13 +37,13 @@
 //! where the wedge or a side ray sees that direction (0 elsewhere), counted from the
 //! hit threshold.
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds, turn_towards};
 use super::distbug::range_leave;
 use super::primitives::{Arclength, StoredPoint, Turnaround, hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};

@@ -17,13 +17,13 @@
 //! RANSAC while turning back sends the robot straight back to wall following.
 //! Com has no memory: in the trap of the paper's Fig. 3(a) it circles forever.
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 pub use super::common::State;
 use super::common::{
     CornerTurn, HitPoint, Phase, away_from, start_as_hit_point, stream_seeds, wall_nearer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};

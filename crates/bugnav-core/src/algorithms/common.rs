@@ -2,10 +2,10 @@
 //! points and the authors' box tests on them, the M-line, the two ways of turning back
 //! to the target, and the recognition failures of Alg1/Alg2 (docs/as-run.md section 3.1).
 
-use crate::real::Real;
 use crate::controller::Twist;
 use crate::geometry::Vec2;
 use crate::ransac::fit_wall;
+use crate::real::Real;
 use crate::rng::{Pcg32, mix64};
 use crate::sensors::{AS_RUN_OUT_OF_RANGE, Scan, Side};
 use crate::wall_follower::{WallFollower, WallFollowerParams};
@@ -129,7 +129,8 @@ pub const MATCH_HALF_WIDTH: Real = 0.5;
 
 /// "Matches a stored hit point": inside the 1 m x 1 m square around it.
 pub fn matches(h: Vec2, p: Vec2) -> bool {
-    crate::real::fabs(h.x - p.x) < MATCH_HALF_WIDTH && crate::real::fabs(h.y - p.y) < MATCH_HALF_WIDTH
+    crate::real::fabs(h.x - p.x) < MATCH_HALF_WIDTH
+        && crate::real::fabs(h.y - p.y) < MATCH_HALF_WIDTH
 }
 
 /// A remembered position in single precision: 8 bytes where a [`Vec2`] takes 16, for
@@ -156,6 +157,7 @@ impl StoredPosition {
     pub const ZERO: StoredPosition = StoredPosition { x: 0.0, y: 0.0 };
 
     /// `p`, rounded to single precision.
+    #[allow(clippy::unnecessary_cast)] // a rounding in the default build, exact under `f32`
     pub fn of(p: Vec2) -> Self {
         StoredPosition {
             x: p.x as f32,
@@ -163,7 +165,7 @@ impl StoredPosition {
         }
     }
 
-    /// The stored point, in double precision (exact).
+    /// The stored point, in the controllers' [`Real`] (exact).
     pub fn get(self) -> Vec2 {
         Vec2::new(Real::from(self.x), Real::from(self.y))
     }
@@ -576,8 +578,8 @@ impl Reversal {
 
     /// True once the turnaround is complete (then no more reversals in this segment).
     pub fn turn_complete(&mut self, heading: Real) -> bool {
-        let done =
-            crate::real::fabs(crate::geometry::wrap_angle(heading - self.start_heading)) > REVERSAL_ANGLE;
+        let done = crate::real::fabs(crate::geometry::wrap_angle(heading - self.start_heading))
+            > REVERSAL_ANGLE;
         self.reversed_in_segment |= done;
         done
     }

@@ -36,7 +36,6 @@
 //! robot goes round once more (the latch is spent). The false-negative draw is held from
 //! the hit, as Alg1's per-segment model has it.
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, Recognition, RecognitionFailures, stream_seeds, turn_towards};
 use super::primitives::hit_distance;
@@ -44,6 +43,7 @@ use super::primitives::{StoredPoint, free_range};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
 use crate::ransac::fit_wall;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};

@@ -41,12 +41,12 @@
 //!      +------ leave: free range towards T >= min(2 m, d(x, T)), |x - H| >= 0.5 m -----+
 //! ```
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds, turn_towards};
 use super::primitives::{free_range, hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{FRONT_LEFT, FRONT_RIGHT, MAX_RANGE, Range, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};

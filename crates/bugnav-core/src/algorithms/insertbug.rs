@@ -10,9 +10,9 @@
 //! leave and loop tests are TangentBug's ([`super::tangentbug`]). Runs on the
 //! omnidirectional robot.
 
-use crate::real::Real;
 use super::range::Waypoints;
 use super::tangentbug::TangentBug;
+use crate::real::Real;
 use crate::wall_follower::FollowerConstants;
 
 /// The safety margin `d_s`: the wall follower's `d_ref`, m.

@@ -27,13 +27,13 @@
 //! leave test itself is the original's: the unwrapped counter back at 0 relative to the
 //! heading at the hit, so the spiral and G traps are escaped as before.
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds};
 use super::primitives::free_range;
 use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::wrap_angle;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};

@@ -8,11 +8,11 @@
 //! follow their original papers, adapted to the robot as documented in each file.
 //! Heap-free and `no_std`, like the rest of the core.
 
-use crate::real::Real;
 use super::com::HIT_MARGIN;
 use super::common::{REVERSAL_ANGLE, wall_nearer};
 use crate::controller::Twist;
 use crate::geometry::{Vec2, wrap_angle};
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::sensors::{

@@ -20,15 +20,15 @@
 //! clear, else it draws again, at most 8 times, then turns pi. The draws come from a
 //! [`Pcg32`] seeded from the controller's seed.
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::{Phase, stream_seeds};
 use super::primitives::hit_distance;
 use crate::controller::{Controller, Observation, Twist};
 use crate::geometry::wrap_angle;
+use crate::real::Real;
+use crate::real::consts::PI;
 use crate::rng::Pcg32;
 use crate::wall_follower::FollowerConstants;
-use crate::real::consts::PI;
 
 /// After the turn the nearest wedge reading must exceed d_hit by this, m.
 pub const CLEAR_MARGIN: Real = 0.2;
@@ -108,7 +108,9 @@ impl Controller for RandomWalk {
                 }
             }
             State::Turn => {
-                if crate::real::fabs(wrap_angle(self.goal_heading - obs.heading)) < BEARING_TOLERANCE {
+                if crate::real::fabs(wrap_angle(self.goal_heading - obs.heading))
+                    < BEARING_TOLERANCE
+                {
                     if nearest > d_hit + CLEAR_MARGIN || self.draws > MAX_DRAWS {
                         self.phase.enter(State::Forward, obs.tick);
                     } else {

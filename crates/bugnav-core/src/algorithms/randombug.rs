@@ -22,12 +22,12 @@
 //! to it is free; the choice is by `d(p, T)`; the fall-back when sampling makes no
 //! progress is Com1's wall following. Its random stream is seeded (same seed, same path).
 
-use crate::real::Real;
 use super::common::stream_seeds;
 use super::primitives::{hit_distance, wall_ahead};
 use super::range::{LiveRing, Reading, Ring, bearing_to, corridor_reaches, ring_free_range, steer};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};

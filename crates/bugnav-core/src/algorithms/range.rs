@@ -10,9 +10,9 @@
 //! [`LiveRing`], read afresh every tick; the wedge robot builds a [`DecisionScan`] by
 //! turning in place. Heap-free and `no_std`.
 
-use crate::real::Real;
 use crate::controller::{Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
+use crate::real::Real;
 use crate::sensors::{
     BODY_RADIUS, MAX_RANGE, RAY_ANGLES, Range, Scan, Side, WEDGE_HALF_ANGLE, WEDGE_LEN,
     WEDGE_START, ring_angle,
@@ -364,7 +364,14 @@ pub fn ring_free_bound(ring: &impl Ring, bearing: Real) -> Real {
 
 /// `real::asin(CORRIDOR_HALF_WIDTH / MAX_RANGE)`, folded (a test checks the bits): the
 /// half angle of the corridor at the rays' reach.
+// The folded `f64` value; under the feature `f32`, rounded to the nearest `f32`.
+#[cfg_attr(feature = "f32", allow(clippy::excessive_precision))]
 const CORRIDOR_AT_MAX_RANGE: Real = 0.06755136319294247;
+
+/// The relative margin of [`within_asin`]'s upper bound: far beyond the rounding of
+/// `x pi/2` and of the arc sine (a few ulps), in either precision (`1 + 1e-12` is 1 in
+/// `f32`).
+const ASIN_MARGIN: Real = if crate::real::IS_F32 { 1e-5 } else { 1e-12 };
 
 /// `angle <= real::asin(x)` for `x` in [0, 1], mostly without the arc sine: `asin x` is
 /// at least `x` there and, being convex with `asin 1 = pi/2`, at most `x pi/2` (`libm`'s
@@ -374,7 +381,7 @@ const CORRIDOR_AT_MAX_RANGE: Real = 0.06755136319294247;
 fn within_asin(angle: Real, x: Real) -> bool {
     if angle <= x {
         true
-    } else if angle > x * crate::real::consts::FRAC_PI_2 * (1.0 + 1e-12) {
+    } else if angle > x * crate::real::consts::FRAC_PI_2 * (1.0 + ASIN_MARGIN) {
         false
     } else {
         angle <= crate::real::asin(x)
@@ -429,7 +436,7 @@ mod window_tests {
         }
         let bearing = match rng.below(4) {
             // On a ray, and a quarter turn from one: where the window's edges are.
-            0 => ring.base + crate::real::consts::TAU * Real::from(rng.below(N as u32)) / N as Real,
+            0 => ring.base + crate::real::consts::TAU * (rng.below(N as u32) as Real) / N as Real,
             1 => ring.angle(rng.below(N as u32) as usize) + crate::real::consts::FRAC_PI_2,
             // Far from the base, where the whole ring is searched.
             2 => (rng.next_real() - 0.5) * 1e16,
@@ -467,6 +474,9 @@ mod window_tests {
 mod folded_tests {
     use crate::real::Real;
 
+    // The folded constants are `f64` literals, pinned to `libm`'s double bits; under the
+    // feature `f32` they are those doubles rounded, and this check does not apply.
+    #[cfg(not(feature = "f32"))]
     #[test]
     fn the_corridor_s_folded_arc_sine_is_libm_s() {
         assert_eq!(
@@ -485,6 +495,7 @@ mod folded_tests {
                 _ => rng.next_real(),
             };
             // Angles on each bound and beside the arc sine itself, and anywhere.
+            #[allow(clippy::useless_conversion)] // to u64's bits, or u32's under `f32`
             let near_asin = crate::real::asin(x)
                 .to_bits()
                 .wrapping_add(rng.below(3).into());
@@ -684,7 +695,9 @@ impl DecisionScan {
             let rel = wrap_angle(k as Real * step - obs.heading);
             if let Some(r) = wedge_reading_at(&obs.scan, rel) {
                 *bin = match r {
-                    Range::Hit(d) => crate::real::round(d * 1000.0).clamp(0.0, (OPEN - 1) as Real) as u16,
+                    Range::Hit(d) => {
+                        crate::real::round(d * 1000.0).clamp(0.0, (OPEN - 1) as Real) as u16
+                    }
                     Range::OutOfRange => OPEN,
                 };
             }

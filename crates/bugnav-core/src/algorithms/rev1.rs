@@ -34,7 +34,6 @@
 //! back — a reconstruction); while following, the meeting of another stored point (a
 //! reversal) and the return to the current one (a reversal, or the unreachable verdict).
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::alg1::LEAVE_MARGIN;
 pub use super::common::ReversingState as State;
@@ -46,6 +45,7 @@ use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, Turnaround,
 use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};

@@ -30,7 +30,6 @@
 //! pocket, where the alternation and a reversal sent it round the whole arena border
 //! until the time limit (docs/survey.md, "Rev1 and Rev2").
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::com::LEAVE_MARGIN;
 pub use super::common::ReversingState as State;
@@ -43,6 +42,7 @@ use super::primitives::{hit_distance, wall_ahead};
 use super::rev1::RevCore;
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};

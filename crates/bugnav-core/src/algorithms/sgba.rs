@@ -41,9 +41,9 @@
 //! It reads odometry (position, bearing) and the range sensors, never the range to the
 //! target, and has no test of unreachability.
 
-use crate::real::Real;
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
+use crate::real::Real;
 use crate::sensors::{RAY_ANGLES, Scan, Side, WEDGE_LEN, WEDGE_START};
 use crate::wall_follower::{FollowerConstants, WallFollower, WfState};
 

@@ -31,7 +31,6 @@
 //!   1 m of the body. The loop test is the survey's stored-point match (0.5 m, armed
 //!   1 m away).
 
-use crate::real::Real;
 use super::primitives::{StoredPoint, hit_distance, wall_ahead};
 use super::range::{
     Decision, LiveRing, Waypoints, bearing_to, decide, driving, free_towards_target, sensed_point,
@@ -39,6 +38,7 @@ use super::range::{
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::BODY_RADIUS;
 use crate::sensors::{MAX_RANGE, RAY_ANGLES, Range, Side, ring_angle};
@@ -171,7 +171,8 @@ fn nearest_followed(obs: &Observation, target: Vec2, mut d_followed: Real) -> Re
     // is already beyond d_followed (with room for rounding), the point cannot lower
     // it and its sine and cosine are not taken. The minimum is the same, bit for bit.
     let from_here = (target - obs.position).norm();
-    let slack = 1e-9 * (1.0 + from_here);
+    // (In `f32`, the feature `f32`, rounding is some 1e-7 of the distances, not 1e-16.)
+    let slack = if crate::real::IS_F32 { 1e-5 } else { 1e-9 } * (1.0 + from_here);
     let mut visit = |angle: Real, r: Range| {
         if let Range::Hit(d) = r
             && d <= FOLLOWED_WITHIN

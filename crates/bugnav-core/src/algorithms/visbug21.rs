@@ -32,13 +32,13 @@
 //! segments, is not implemented: the steps of its procedure are not in the sources we
 //! could read.
 
-use crate::real::Real;
 use super::common::stream_seeds;
 use super::primitives::{M_LINE_EPSILON, MLineCrossing, StoredPoint, hit_distance, wall_ahead};
 use super::range::{LiveRing, bearing_to, corridor_reaches, driving, free_towards_target, steer};
 use super::tangentbug::LEAVE_ROOM;
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{BODY_RADIUS, MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
@@ -155,7 +155,11 @@ fn dist_ok(x: Vec2, p: Vec2, reach: Real) -> bool {
 /// The corridor from `x` to `p` is seen free, and for `beyond` metres past `p`.
 fn corridor_free(ring: &LiveRing, x: Vec2, p: Vec2, beyond: Real) -> bool {
     let to_p = p - x;
-    corridor_reaches(ring, crate::real::atan2(to_p.y, to_p.x), to_p.norm() + beyond)
+    corridor_reaches(
+        ring,
+        crate::real::atan2(to_p.y, to_p.x),
+        to_p.norm() + beyond,
+    )
 }
 
 impl Controller for VisBug21 {

@@ -27,7 +27,6 @@
 //! following); h is compared between decisions (two in a row without a new minimum
 //! means it stopped decreasing); a waypoint is abandoned for a new decision after 15 s.
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::stream_seeds;
 use super::primitives::{free_range, hit_distance, wall_ahead};
@@ -35,6 +34,7 @@ use super::range::{Decision, DecisionScan, Waypoints, bearing_to, decide, steer}
 use super::tangentbug::{Boundary, BoundaryStep, HTracker};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
@@ -60,6 +60,11 @@ pub const GOTO_TICKS: u32 = 150;
 pub const H_STALL_DECISIONS: Real = 2.0;
 /// Clearance of the point steered to beside a node, m.
 pub const CLEARANCE: Real = 0.5;
+
+/// A look has turned a whole turn once within this of 2 pi, rad: room for the rounding of
+/// the sum of its turns (six of pi/3 need not add up to 2 pi exactly; in `f32`, the
+/// feature `f32`, they miss it by some 1e-6).
+const TURNED_ROUNDING: Real = if crate::real::IS_F32 { 1e-4 } else { 1e-9 };
 
 /// What a decision has seen so far: the decision scan, and how far the robot has turned
 /// since it began. It lives only in the states that look ([`State::FaceTarget`],
@@ -195,7 +200,7 @@ impl WedgeBug {
             wall_side,
             ..
         } = decision
-            && look.turned < crate::real::consts::TAU - 1e-9
+            && look.turned < crate::real::consts::TAU - TURNED_ROUNDING
             && !look.scan.complete()
         {
             // The obstacle may go on out of view: look that way (its free side).
