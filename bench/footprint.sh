@@ -15,6 +15,11 @@
 #
 # Usage: bash bench/footprint.sh   (needs qemu-system-arm and arm-none-eabi-objdump, i.e.
 # Debian's qemu-system-arm and binutils-arm-none-eabi; 50 firmware builds, ~10 min)
+#
+# Environment: BUGNAV_FEATURES, features of the firmware crate to build with (`f32`: the
+# controllers compute in single precision, bugnav_core::real; default none);
+# BUGNAV_FOOTPRINT_ONLY, the behaviours to measure, separated by spaces (default all;
+# the baseline and the build of every behaviour are always made).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v qemu-system-arm > /dev/null || { echo "bench/footprint.sh: qemu-system-arm is not installed" >&2; exit 1; }
@@ -28,6 +33,9 @@ export BUGNAV_EPISODES="$work/episodes.bin"
 # The built-in behaviours, as the C header numbers them.
 algorithms=$(sed -n 's/^\/\*\* The behaviour registered as "\(.*\)"\. \*\/$/\1/p' crates/bugnav-ffi/include/bugnav.h)
 [ -n "$algorithms" ] || { echo "bench/footprint.sh: no behaviour found in bugnav.h" >&2; exit 1; }
+algorithms=${BUGNAV_FOOTPRINT_ONLY:-$algorithms}
+features=()
+[ -n "${BUGNAV_FEATURES:-}" ] && features=(--features "$BUGNAV_FEATURES")
 
 # sections ELF: the sizes of .text and .rodata, bytes (an ELF32 little-endian's
 # section headers, read directly: no size tool needed).
@@ -51,7 +59,7 @@ PY
 
 # build PROFILE ONLY: builds the footprint program and prints its ELF's path.
 build() {
-  (cd firmware && BUGNAV_ONLY="$2" cargo build --locked --quiet --profile "$1" --bin footprint)
+  (cd firmware && BUGNAV_ONLY="$2" cargo build --locked --quiet --profile "$1" --bin footprint "${features[@]}")
   echo "$CARGO_TARGET_DIR/thumbv7em-none-eabihf/$1/footprint"
 }
 
