@@ -27,6 +27,7 @@
 //! following); h is compared between decisions (two in a row without a new minimum
 //! means it stopped decreasing); a waypoint is abandoned for a new decision after 15 s.
 
+use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::stream_seeds;
 use super::primitives::{free_range, hit_distance, wall_ahead};
@@ -34,7 +35,6 @@ use super::range::{Decision, DecisionScan, Waypoints, bearing_to, decide, steer}
 use super::tangentbug::{Boundary, BoundaryStep, HTracker};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
-use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
@@ -166,27 +166,43 @@ impl WedgeBug {
         self.state
     }
 
-    /// Begins a decision here.
+    /// Begins a decision here. (The look is built in the state itself, and the decision
+    /// reads it there: a decision scan is 256 bytes, and each copy of it on the way
+    /// would be a frame of that much more on a microcontroller's stack.)
     fn look(&mut self, obs: &Observation) {
-        let mut look = Look {
-            scan: DecisionScan::new(obs.position),
-            turned: 0.0,
-            last_heading: obs.heading,
-        };
-        self.state = match self.looking {
-            Looking::OnDemand => State::FaceTarget { look },
-            Looking::Full => {
-                look.scan.add(obs);
-                State::Scanning {
-                    look,
-                    remaining: crate::real::consts::TAU,
+        let (scan, turned, last_heading) = (DecisionScan::new(obs.position), 0.0, obs.heading);
+        match self.looking {
+            Looking::OnDemand => {
+                self.state = State::FaceTarget {
+                    look: Look {
+                        scan,
+                        turned,
+                        last_heading,
+                    },
                 }
             }
-        };
+            Looking::Full => {
+                self.state = State::Scanning {
+                    look: Look {
+                        scan,
+                        turned,
+                        last_heading,
+                    },
+                    remaining: crate::real::consts::TAU,
+                };
+                if let State::Scanning { look, .. } = &mut self.state {
+                    look.scan.add(obs);
+                }
+            }
+        }
     }
 
-    /// The decision on what `look` has seen, or a further turn to see more.
-    fn decide(&mut self, obs: &Observation, look: Look) {
+    /// The decision on what the current state's look has seen, or a further turn to see
+    /// more. Called only in the looking states.
+    fn decide(&mut self, obs: &Observation) {
+        let (State::FaceTarget { look } | State::Scanning { look, .. }) = &self.state else {
+            return;
+        };
         let target = obs.position + obs.target.rel;
         let decision = decide(
             &look.scan,
@@ -206,10 +222,17 @@ impl WedgeBug {
             // The obstacle may go on out of view: look that way (its free side).
             let sense = wall_side.flipped().sign();
             let turn = EXTENSION_TURN.min(crate::real::consts::TAU - look.turned);
-            self.state = State::Scanning {
-                look,
-                remaining: sense * turn,
-            };
+            match &mut self.state {
+                State::Scanning { remaining, .. } => *remaining = sense * turn,
+                State::FaceTarget { look } => {
+                    let look = *look;
+                    self.state = State::Scanning {
+                        look,
+                        remaining: sense * turn,
+                    };
+                }
+                _ => {}
+            }
             return;
         }
         self.state = match decision {
@@ -255,8 +278,7 @@ impl Controller for WedgeBug {
             State::FaceTarget { look } => {
                 if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     look.scan.add(obs);
-                    let look = *look;
-                    self.decide(obs, look);
+                    self.decide(obs);
                 }
             }
             State::Scanning { look, remaining } => {
@@ -271,8 +293,7 @@ impl Controller for WedgeBug {
                 look.scan.add(obs);
                 *remaining = left;
                 if left == 0.0 || (look.scan.complete() && self.looking == Looking::Full) {
-                    let look = *look;
-                    self.decide(obs, look);
+                    self.decide(obs);
                 }
             }
             State::ToGoal => {
