@@ -27,7 +27,6 @@
 //! following); h is compared between decisions (two in a row without a new minimum
 //! means it stopped decreasing); a waypoint is abandoned for a new decision after 15 s.
 
-use crate::real::Real;
 use super::BEARING_TOLERANCE;
 use super::common::stream_seeds;
 use super::primitives::{free_range, hit_distance, wall_ahead};
@@ -35,6 +34,7 @@ use super::range::{Decision, DecisionScan, Waypoints, bearing_to, decide, steer}
 use super::tangentbug::{Boundary, BoundaryStep, HTracker};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::{Vec2, wrap_angle};
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
