@@ -4,6 +4,7 @@
 //! examples/record.rs (which writes the firmware's fixture).
 
 use bugnav_core::algorithms::common::FalseNegativeModel;
+use bugnav_core::real::{from_f64, to_f64};
 use bugnav_core::{Controller, Events, Observation, Range, Twist};
 use bugnav_ffi::episodes::{MAGIC, VERSION};
 use bugnav_ffi::{BUGNAV_FN_PER_SEGMENT, BUGNAV_FN_PER_TICK};
@@ -59,8 +60,8 @@ const fn with_failures(
     model: FalseNegativeModel,
 ) -> Spec {
     s.params.recognition = bugnav_core::algorithms::common::RecognitionFailures {
-        false_positive,
-        false_negative,
+        false_positive: from_f64(false_positive),
+        false_negative: from_f64(false_negative),
         model,
     };
     s
@@ -143,7 +144,7 @@ fn reading(r: &Range) -> f64 {
                 d.is_finite(),
                 "a reading of {d} cannot cross the C interface"
             );
-            d
+            to_f64(d)
         }
         Range::OutOfRange => f64::INFINITY,
     }
@@ -165,7 +166,8 @@ impl Controller for Recorder {
                 obs.target.bearing,
                 obs.beacon.intensity,
                 obs.beacon.bearing,
-            ],
+            ]
+            .map(to_f64),
         );
         let scan: Vec<f64> = obs.scan.rays.iter().map(reading).collect();
         f64s(o, &scan);
@@ -174,7 +176,7 @@ impl Controller for Recorder {
         let cmd = self.inner.step(obs);
         let label = self.inner.state_label();
         let o = &mut self.out;
-        f64s(o, &[cmd.v, cmd.w]);
+        f64s(o, &[to_f64(cmd.v), to_f64(cmd.w)]);
         o.extend(
             bugnav_ffi::event_bits(self.inner.events(), self.inner.unreachable()).to_le_bytes(),
         );
@@ -226,9 +228,9 @@ pub fn record(specs: &[Spec]) -> Vec<u8> {
         f64s(
             &mut file,
             &[
-                p.tick_rate,
-                p.recognition.false_positive,
-                p.recognition.false_negative,
+                to_f64(p.tick_rate),
+                to_f64(p.recognition.false_positive),
+                to_f64(p.recognition.false_negative),
             ],
         );
         file.extend(
