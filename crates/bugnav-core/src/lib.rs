@@ -14,6 +14,8 @@
 //! - All maths is `f64` through explicit [`libm`] calls, so the host simulation and a
 //!   microcontroller compute bit-identical controller outputs, and so the authors' literal
 //!   double-precision comparisons (docs/as-run.md section 2) keep their exact meaning.
+//!   The float type is named [`real::Real`]: `f64`, or with the feature `f32` single
+//!   precision, for a microcontroller whose FPU has no double ([`real`] says what changes).
 //!   Sines and cosines go through [`trig`], `libm`'s bits for every angle bugnav meets
 //!   without `libm`'s large-argument reduction (kilobytes of code and tables on a firmware).
 //! - Randomness (the RANSAC fit, later recognition failures) comes from a seeded
