@@ -3,7 +3,7 @@
 //! Two copies of the same code: [`Vec2`] and [`wrap_angle`] compute in the controllers'
 //! [`Real`] (`f64`, or `f32` with the feature `f32`), [`double::Vec2`] and
 //! [`double::wrap_angle`] always in `f64`, for the simulator's world, which stays double
-//! precision whatever the controllers compute in (crate::real). In the default build the
+//! precision whatever the controllers compute in ([`crate::real`]). In the default build the
 //! two are distinct types with the same operations, so that a missing conversion at the
 //! boundary is a compile error in either build. A macro writes both from one text, so
 //! that they cannot drift apart.

@@ -154,7 +154,7 @@ fn median_deviation(sorted: &[Real], med: Real) -> Real {
     }
 }
 
-/// `crate::real::log(1 - STOP_PROBABILITY)`, folded (a test checks the bits).
+/// `real::log(1 - STOP_PROBABILITY)`, folded (a test checks the bits).
 // The folded `f64` value; under the feature `f32`, rounded to the nearest `f32`.
 #[cfg_attr(feature = "f32", allow(clippy::excessive_precision))]
 const LOG_NOM: Real = -4.60517018598809;
