@@ -42,6 +42,7 @@ pub mod real;
 pub mod rng;
 pub mod sensors;
 pub mod trig;
+pub mod trig32;
 pub mod wall_follower;
 
 pub use controller::{BeaconReading, Controller, Events, Observation, TargetReading, Twist};

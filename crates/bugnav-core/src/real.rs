@@ -14,7 +14,8 @@
 //! **How.** The core names [`Real`] instead of `f64`, takes its constants from
 //! [`consts`] and its functions from here, which dispatch to `libm`'s `f64` functions
 //! (sines and cosines to [`crate::trig`], `libm`'s bits) in the default build and to
-//! `libm`'s `f32` ones (`sinf`, `atan2f`, ...) under the feature. In the default build
+//! `libm`'s `f32` ones (`atan2f`, `sqrtf`, ...; sines and cosines to [`crate::trig32`])
+//! under the feature. In the default build
 //! every function here is the very call the core made before, so the results are the
 //! same bits. What the simulator computes stays `f64` in both builds (its world is
 //! [`crate::geometry::double`] and [`crate::sensors::double`]); it converts at the
@@ -41,10 +42,13 @@ mod imp {
     /// The constants of [`Real`] (`core::f32::consts`).
     pub use core::f32::consts;
 
+    // Sines and cosines from the core's own single-precision method (crate::trig32):
+    // `libm`'s `sinf` and `cosf` reduce in `f64` and link the large-argument reduction.
+    pub use crate::trig32::{cos, sin, sincos};
     pub use libm::{
         asinf as asin, atan2f as atan2, atanf as atan, ceilf as ceil, copysignf as copysign,
-        cosf as cos, fabsf as fabs, floorf as floor, fmodf as fmod, hypotf as hypot, logf as log,
-        roundf as round, sincosf as sincos, sinf as sin, sqrtf as sqrt,
+        fabsf as fabs, floorf as floor, fmodf as fmod, hypotf as hypot, logf as log,
+        roundf as round, sqrtf as sqrt,
     };
 }
 
