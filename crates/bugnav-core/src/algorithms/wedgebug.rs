@@ -110,6 +110,12 @@ pub enum State {
     BoundaryFollowing {
         /// `d_followed` and where following began.
         boundary: Boundary,
+        /// The wall follower, in this state only: it would be restarted whenever
+        /// following begins, and a restarted follower reads nothing it remembered before
+        /// (it writes every field before reading it), so a fresh one is the same
+        /// follower. It shares the bytes of the look (56 bytes fewer; only its 16 bytes
+        /// of constants are kept beside the state).
+        follower: WallFollower,
     },
 }
 
@@ -126,7 +132,9 @@ pub enum State {
 pub struct WedgeBug {
     state: State,
     looking: Looking,
-    follower: WallFollower,
+    /// The follower's constants, for every state (the follower itself lives in
+    /// [`State::BoundaryFollowing`]).
+    constants: FollowerConstants,
     ransac: Pcg32,
     side: Side,
     h: HTracker,
@@ -152,7 +160,7 @@ impl WedgeBug {
                 },
             },
             looking,
-            follower: WallFollower::new(params),
+            constants: params,
             ransac: Pcg32::new(stream_seeds(seed).0),
             side: Side::Left,
             h: HTracker::new(),
@@ -166,39 +174,34 @@ impl WedgeBug {
         self.state
     }
 
-    /// Begins a decision here. (The look is built in the state itself, and the decision
-    /// reads it there: a decision scan is 256 bytes, and each copy of it on the way
-    /// would be a frame of that much more on a microcontroller's stack.)
+    /// Begins a decision here. Out of line, as [`WedgeBug::decide`] is: each builds a
+    /// look or a state of some 200 bytes, and inlined at their several calls in
+    /// [`Controller::step`] they made its stack frame 536 bytes on the Cortex-M4F (the
+    /// limit is 512; docs/embedded.md, "Footprint").
+    #[inline(never)]
     fn look(&mut self, obs: &Observation) {
-        let (scan, turned, last_heading) = (DecisionScan::new(obs.position), 0.0, obs.heading);
-        match self.looking {
-            Looking::OnDemand => {
-                self.state = State::FaceTarget {
-                    look: Look {
-                        scan,
-                        turned,
-                        last_heading,
-                    },
-                }
-            }
+        let mut look = Look {
+            scan: DecisionScan::new(obs.position),
+            turned: 0.0,
+            last_heading: obs.heading,
+        };
+        self.state = match self.looking {
+            Looking::OnDemand => State::FaceTarget { look },
             Looking::Full => {
-                self.state = State::Scanning {
-                    look: Look {
-                        scan,
-                        turned,
-                        last_heading,
-                    },
+                look.scan.add(obs);
+                State::Scanning {
+                    look,
                     remaining: crate::real::consts::TAU,
-                };
-                if let State::Scanning { look, .. } = &mut self.state {
-                    look.scan.add(obs);
                 }
             }
-        }
+        };
     }
 
     /// The decision on what the current state's look has seen, or a further turn to see
-    /// more. Called only in the looking states.
+    /// more (out of line, see [`WedgeBug::look`]). It reads the look where it is, in the
+    /// state: a copy handed to it would sit in the caller's frame. Called only in the
+    /// looking states.
+    #[inline(never)]
     fn decide(&mut self, obs: &Observation) {
         let (State::FaceTarget { look } | State::Scanning { look, .. }) = &self.state else {
             return;
@@ -254,18 +257,21 @@ impl WedgeBug {
         };
     }
 
+    /// Begins following the obstacle ahead (out of line, see [`WedgeBug::look`]: the
+    /// state it builds holds a wall follower and the boundary).
+    #[inline(never)]
     fn follow(&mut self, obs: &Observation) {
-        self.follower.restart();
         self.events.hit = true;
         self.state = State::BoundaryFollowing {
             boundary: Boundary::start(obs.position),
+            follower: WallFollower::new(self.constants),
         };
     }
 }
 
 impl Controller for WedgeBug {
     fn step(&mut self, obs: &Observation) -> Twist {
-        let p = self.follower.params();
+        let p = self.constants.params();
         let d_hit = hit_distance(&p);
         self.events = Events::NONE;
         if self.unreachable {
@@ -319,7 +325,7 @@ impl Controller for WedgeBug {
                     self.follow(obs);
                 }
             }
-            State::BoundaryFollowing { boundary } => match boundary.update(obs, d_hit) {
+            State::BoundaryFollowing { boundary, .. } => match boundary.update(obs, d_hit) {
                 BoundaryStep::Follow => {}
                 BoundaryStep::Leave => {
                     self.events.leave = true;
@@ -332,7 +338,7 @@ impl Controller for WedgeBug {
                 }
             },
         }
-        match &self.state {
+        match &mut self.state {
             // Turns in place while the bearing is over 0.035 rad; within it (a decision
             // begun this tick while already facing T) it creeps on towards T.
             State::FaceTarget { .. } => steer(&p, obs.target.bearing * 10.0),
@@ -341,7 +347,7 @@ impl Controller for WedgeBug {
             }
             State::ToGoal | State::ToWall => steer(&p, obs.target.bearing),
             State::GoTo { aim, .. } => steer(&p, bearing_to(obs, *aim)),
-            State::BoundaryFollowing { .. } => self.follower.follow(self.side, obs),
+            State::BoundaryFollowing { follower, .. } => follower.follow(self.side, obs),
         }
     }
 
@@ -349,13 +355,13 @@ impl Controller for WedgeBug {
         if self.unreachable {
             return "unreachable";
         }
-        match self.state {
+        match &self.state {
             State::FaceTarget { .. } => "face_target",
             State::Scanning { .. } => "scanning",
             State::ToGoal => "to_goal",
             State::GoTo { .. } => "to_node",
             State::ToWall => "to_wall",
-            State::BoundaryFollowing { .. } => self.follower.state().label(),
+            State::BoundaryFollowing { follower, .. } => follower.state().label(),
         }
     }
 
