@@ -8,6 +8,7 @@ use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
 
 use bugnav_core::algorithms::common::FalseNegativeModel;
+use bugnav_core::real::to_f64;
 use bugnav_sim::registry;
 use bugnav_sim::sensors::SensorConfig;
 use bugnav_sim::{Map, World};
@@ -223,9 +224,11 @@ fn run<'py>(
     let mut readings: Vec<f64> = Vec::new();
     let res = released(py, || {
         spec.run(true, &mut |_, seen| {
-            readings.extend(
-                (0..rays).map(|j| seen.get(j).and_then(|r| r.distance()).unwrap_or(f64::NAN)),
-            )
+            readings.extend((0..rays).map(|j| {
+                seen.get(j)
+                    .and_then(|r| r.distance())
+                    .map_or(f64::NAN, to_f64)
+            }))
         })
     })?;
     let summary = spec.summary_json(&res);
@@ -256,8 +259,8 @@ fn run<'py>(
     }
     cols.set_item("state", PyList::new(py, t.iter().map(|p| p.state))?)?;
     cols.set_item("events", PyList::new(py, t.iter().map(events_text))?)?;
-    cols.set_item("v_cmd", PyBytes::new(py, &floats(&|p| p.cmd.v)))?;
-    cols.set_item("w_cmd", PyBytes::new(py, &floats(&|p| p.cmd.w)))?;
+    cols.set_item("v_cmd", PyBytes::new(py, &floats(&|p| to_f64(p.cmd.v))))?;
+    cols.set_item("w_cmd", PyBytes::new(py, &floats(&|p| to_f64(p.cmd.w))))?;
     cols.set_item(
         "blocked",
         PyBytes::new(py, &ints(&|p| i64::from(p.blocked))),

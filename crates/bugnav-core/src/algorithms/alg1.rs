@@ -34,14 +34,15 @@ use super::common::{
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 /// M-line tolerance, rad (the code's slope tolerance 0.02).
-pub const M_LINE_TOLERANCE: f64 = 0.01;
+pub const M_LINE_TOLERANCE: Real = 0.01;
 /// The leave test's "away from H" margin, m.
-pub const LEAVE_MARGIN: f64 = 0.5;
+pub const LEAVE_MARGIN: Real = 0.5;
 
 /// Alg1.
 ///
@@ -82,7 +83,7 @@ impl Alg1 {
             ransac: Pcg32::new(ransac),
             reversal: Reversal::new(failures, recognition),
             m_line: MLine::new(Vec2::new(1.0, 0.0)),
-            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
+            hit: start_as_hit_point(Vec2::ZERO, Real::INFINITY),
             last_bearing: LeaveBearing::NONE,
             events: Events::NONE,
         }
@@ -109,7 +110,7 @@ impl Controller for Alg1 {
         }
         match self.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.reversal.new_segment();
                     self.state = State::Forward;
                 }

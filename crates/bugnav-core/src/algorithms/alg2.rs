@@ -30,6 +30,7 @@ use super::common::{
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
@@ -70,7 +71,7 @@ impl Alg2 {
             follower: WallFollower::new(params),
             ransac: Pcg32::new(ransac),
             reversal: Reversal::new(failures, recognition),
-            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
+            hit: start_as_hit_point(Vec2::ZERO, Real::INFINITY),
             last_bearing: LeaveBearing::NONE,
             first_rotation: true,
             events: Events::NONE,
@@ -105,7 +106,7 @@ impl Controller for Alg2 {
         }
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.first_rotation = false;
                     self.reversal.new_segment();
                     self.phase.enter(State::Forward, obs.tick);

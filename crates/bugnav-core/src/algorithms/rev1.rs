@@ -45,6 +45,7 @@ use super::primitives::{M_LINE_EPSILON, MATCH_RADIUS, MLineCrossing, Turnaround,
 use super::primitives::{hit_distance, wall_ahead};
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::Side;
 use crate::wall_follower::{FollowerConstants, WallFollower};
@@ -221,7 +222,7 @@ pub struct RevCore {
     pub memory: RevMemory,
     /// The heading at which the turn in progress began (its side is the memory's, which
     /// the reversal has just flipped: kept once, see [`RevCore::turn`]).
-    turn_heading: f64,
+    turn_heading: Real,
     /// The target was concluded unreachable.
     pub unreachable: bool,
     recognition: Recognition,
@@ -260,7 +261,7 @@ impl RevCore {
     /// A following tick at `x` with heading `heading`, current hit point `hit`: true if
     /// a reversal starts (sets [`RevCore::unreachable`] instead when back at the hit
     /// point after a reversal).
-    pub fn while_following(&mut self, x: Vec2, hit: Vec2, heading: f64) -> bool {
+    pub fn while_following(&mut self, x: Vec2, hit: Vec2, heading: Real) -> bool {
         let (other, current) = self.memory.while_following(x);
         let other = self.recognition.while_following(other);
         let current = self.recognition.while_following(current);
@@ -309,7 +310,7 @@ pub struct Rev1 {
     /// box test on it is done on the point widened back, in double precision).
     hit: StoredPosition,
     /// The range to the target at H, `r_H`, m.
-    hit_range: f64,
+    hit_range: Real,
     /// Where it last left an obstacle, in single precision, NaN before its first leave: a
     /// NaN point is within no distance of the robot, exactly as no leave point is, and
     /// saves an `Option`'s 8 bytes and a flag's 8.
@@ -335,8 +336,8 @@ impl Rev1 {
             core: RevCore::new(first_side, failures, recognition),
             m_line: MLineCrossing::new(Vec2::ZERO, Vec2::new(1.0, 0.0), M_LINE_EPSILON),
             hit: StoredPosition::ZERO,
-            hit_range: f64::INFINITY,
-            leave_point: StoredPosition::of(Vec2::new(f64::NAN, f64::NAN)),
+            hit_range: Real::INFINITY,
+            leave_point: StoredPosition::of(Vec2::new(Real::NAN, Real::NAN)),
             last_bearing: LeaveBearing::NONE,
             events: Events::NONE,
         }
@@ -367,7 +368,7 @@ impl Controller for Rev1 {
         let d_hit = hit_distance(&p);
         match self.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.state = State::Forward;
                 }
             }

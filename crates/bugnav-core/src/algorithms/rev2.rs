@@ -42,6 +42,7 @@ use super::primitives::{hit_distance, wall_ahead};
 use super::rev1::RevCore;
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
+use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
@@ -92,7 +93,7 @@ impl Rev2 {
             follower: WallFollower::new(params),
             ransac: Pcg32::new(ransac),
             core: RevCore::new(first_side, failures, recognition),
-            hit: start_as_hit_point(Vec2::ZERO, f64::INFINITY),
+            hit: start_as_hit_point(Vec2::ZERO, Real::INFINITY),
             last_bearing: LeaveBearing::NONE,
             first_rotation: true,
             events: Events::NONE,
@@ -128,7 +129,7 @@ impl Controller for Rev2 {
         let d_hit = hit_distance(&p);
         match self.phase.state {
             State::RotateToGoal => {
-                if libm::fabs(obs.target.bearing) < BEARING_TOLERANCE {
+                if crate::real::fabs(obs.target.bearing) < BEARING_TOLERANCE {
                     self.first_rotation = false;
                     self.phase.enter(State::Forward, obs.tick);
                 } else if !self.first_rotation && wall_ahead(&obs.scan, &mut self.ransac, d_hit) {
