@@ -238,11 +238,16 @@ impl Observation {
     // its own frame rather than adding to its caller's, which holds the observation.
     #[inline(never)]
     pub fn to_core<'a>(&self, ring: &'a [Range]) -> CoreObservation<'a> {
+        // The readings go straight into the scan: an array of them built apart and moved
+        // in would take a frame of its own size beside it (over 512 bytes on the M4F in
+        // single precision).
+        let mut scan = Scan::open();
+        for (ray, &d) in scan.rays.iter_mut().zip(&self.scan) {
+            *ray = reading(d);
+        }
         CoreObservation {
             tick: self.tick,
-            scan: Scan {
-                rays: self.scan.map(reading),
-            },
+            scan,
             ring,
             heading: from_f64(self.heading),
             position: Vec2::new(from_f64(self.position_x), from_f64(self.position_y)),
