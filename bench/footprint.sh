@@ -162,8 +162,8 @@ for name, s in sizes.items():
     mean = (int(r["ticks_total"]) / steps - harness) / PER_INSN
     worst = (int(r["ticks_worst"]) - harness) / PER_INSN
     stack = int(r["stack"])
-    rows.append((name, int(r["state"]), s[0] - base[0], s[1] - base[1], s[2] - base[2], stack, mean, worst,
-                 x86[name][0], x86[name][1]))
+    rows.append((name, int(r["state"]), s[0] - base[0], s[1] - base[1], s[2] - base[2], s[3] - base[3], stack,
+                 mean, worst, x86[name][0], x86[name][1]))
     print(f"{name:<16} {r['state']:>5} {s[0] - base[0]:>8} {s[1] - base[1]:>9} {s[2] - base[2]:>8} "
           f"{s[3] - base[3]:>9} {stack:>6} {steps:>6} {mean:>9.0f} {worst:>7.0f} {x86[name][0]:>8.0f} {x86[name][1]:>9}")
 print()
@@ -186,10 +186,10 @@ for line in open(sys.argv[3]):
 # The README's table (section "On a microcontroller"), as it is pasted there.
 n = lambda v: f"{round(v):,}".replace(",", " ")
 print()
-print("| behaviour | state (B) | .text / .rodata at `z` (B) | .text at 3 (B) | stack (B) | largest frame (B) "
+print("| behaviour | state (B) | .text / .rodata at `z` (B) | .text / .rodata at 3 (B) | stack (B) | largest frame (B) "
       "| M4F instructions per step, mean / worst | x86-64, mean / worst |")
 print("|---|---:|---:|---:|---:|---:|---:|---:|")
-for name, state, tz, rz, t3, stack, mean, worst, xm, xw in rows:
-    print(f"| `{name}` | {state} | {n(tz)} / {n(rz)} | {n(t3)} | {n(stack)} | {frames[name]} | {n(mean)} / {n(worst)} "
-          f"| {n(xm)} / {n(xw)} |")
+for name, state, tz, rz, t3, r3, stack, mean, worst, xm, xw in rows:
+    print(f"| `{name}` | {state} | {n(tz)} / {n(rz)} | {n(t3)} / {n(r3)} | {n(stack)} | {frames[name]} "
+          f"| {n(mean)} / {n(worst)} | {n(xm)} / {n(xw)} |")
 PY
