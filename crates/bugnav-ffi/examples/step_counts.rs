@@ -30,17 +30,12 @@ fn replay_episode(algorithm: Algorithm, e: &Episode) -> Result<u64, String> {
         .build_params()
         .map_err(|s| format!("the episode's parameters are rejected (status {s})"))?;
     let mut controller = Behaviour::build(algorithm, &params);
-    let mut doubles = [0.0f64; 512];
     let mut ring = [Range::OutOfRange; 512];
     let mut steps = 0;
     for t in e.ticks() {
-        let Some(d) = t.ring_into(&mut doubles) else {
+        let Some(obs) = t.to_core(&mut ring) else {
             continue;
         };
-        for (r, &x) in ring.iter_mut().zip(d) {
-            *r = bugnav_ffi::reading(x);
-        }
-        let obs = t.observation.to_core(&ring[..d.len()]);
         std::hint::black_box(step_of(&mut controller, &obs));
         steps += 1;
     }

@@ -14,7 +14,8 @@
 //! | tick | tick `u32`; heading, position x, y, target rel x, y, range, bearing, beacon intensity, bearing (9 `f64`); the 24 scan readings; the ring's readings (`f64`, out of range as +infinity); then the recording: v, w `f64`, events `u32` (`BUGNAV_EVENT_*`), state label length `u32` and bytes |
 
 use crate::{Observation, Params};
-use bugnav_core::sensors::NUM_RAYS;
+use bugnav_core::Observation as CoreObservation;
+use bugnav_core::sensors::{NUM_RAYS, Range};
 
 /// The file's first bytes.
 pub const MAGIC: &[u8; 8] = b"BUGNAVEP";
@@ -289,5 +290,19 @@ impl<'a> Tick<'a> {
             *d = f64::from_le_bytes(a);
         }
         Some(out)
+    }
+
+    /// The core's observation of this tick, its ring's readings converted into `ring` as
+    /// the C interface converts them ([`crate::reading`]), or `None` if `ring` is shorter
+    /// than the recorded ring: what a harness steps a controller with directly.
+    pub fn to_core<'b>(&self, ring: &'b mut [Range]) -> Option<CoreObservation<'b>> {
+        let n = self.ring.len() / 8;
+        let out = ring.get_mut(..n)?;
+        for (r, b) in out.iter_mut().zip(self.ring.chunks_exact(8)) {
+            let mut a = [0; 8];
+            a.copy_from_slice(b);
+            *r = crate::reading(f64::from_le_bytes(a));
+        }
+        Some(self.observation.to_core(out))
     }
 }

@@ -131,16 +131,11 @@ struct Cost {
 /// Steps `controller` through the ticks of `e`, timing each step.
 #[inline(always)]
 fn replay_episode<C: Controller>(mut controller: C, e: &Episode, cost: &mut Cost) {
-    let mut doubles = [0.0f64; 512];
     let mut ring = [Range::OutOfRange; 512];
     for t in e.ticks() {
-        let Some(d) = t.ring_into(&mut doubles) else {
+        let Some(obs) = t.to_core(&mut ring) else {
             continue;
         };
-        for (r, &x) in ring.iter_mut().zip(d) {
-            *r = bugnav_ffi::reading(x);
-        }
-        let obs = t.observation.to_core(&ring[..d.len()]);
         let sp = stack_pointer() & !3;
         paint_below(sp);
         let start = now();
