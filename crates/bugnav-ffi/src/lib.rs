@@ -53,6 +53,20 @@ pub mod abi;
 pub mod episodes;
 pub mod replay;
 
+/// Names the precision the library's controllers compute in, as a symbol of the static
+/// library (not part of `bugnav.h`): the C tests link the static library built with their
+/// own features (`tests/c_api.rs`), which a target directory holding both builds would
+/// otherwise leave to chance.
+#[cfg(not(feature = "f32"))]
+#[unsafe(no_mangle)]
+#[used]
+pub static BUGNAV_FFI_BUILT_F64: u8 = 64;
+/// See [`BUGNAV_FFI_BUILT_F64`]: the feature `f32`.
+#[cfg(feature = "f32")]
+#[unsafe(no_mangle)]
+#[used]
+pub static BUGNAV_FFI_BUILT_F32: u8 = 32;
+
 use core::ffi::{CStr, c_char, c_void};
 use core::mem::{MaybeUninit, align_of, size_of};
 

@@ -11,8 +11,15 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The static library cargo built beside this test (`libbugnav_ffi.a` in the profile's
-/// directory or its `deps`, the newest).
+/// directory or its `deps`) with this test's features: of those whose symbols name this
+/// build's precision (`BUGNAV_FFI_BUILT_F64` or `_F32`), the newest. (A target directory
+/// can hold the library built both ways, the newer not always this test's.)
 fn static_library() -> PathBuf {
+    let marker: &[u8] = if cfg!(feature = "f32") {
+        b"BUGNAV_FFI_BUILT_F32"
+    } else {
+        b"BUGNAV_FFI_BUILT_F64"
+    };
     let exe = std::env::current_exe().expect("the test's path");
     let deps = exe.parent().expect("deps");
     let mut found: Vec<PathBuf> = [deps, deps.parent().expect("the profile's directory")]
@@ -22,6 +29,9 @@ fn static_library() -> PathBuf {
         .filter(|p| {
             let n = p.file_name().unwrap_or_default().to_string_lossy();
             n.starts_with("libbugnav_ffi") && n.ends_with(".a")
+        })
+        .filter(|p| {
+            std::fs::read(p).is_ok_and(|bytes| bytes.windows(marker.len()).any(|w| w == marker))
         })
         .collect();
     found.sort_by_key(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
