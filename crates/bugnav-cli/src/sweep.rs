@@ -43,7 +43,7 @@ pub struct SweepFlags {
     /// Results folder: runs.csv, runs.parquet, study.toml, provenance.json.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Worker threads [default: all cores; at most 4 per core]. Results do not depend on it.
+    /// Worker threads, for the episodes and (`study`) its report's tests [default: all cores; at most 4 per core]. Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = crate::parse::count)]
     jobs: Option<usize>,
     /// Also write every episode's trajectory to DIR/trajectories/episode_ID.csv (or .parquet, see --trajectory-format).
@@ -91,6 +91,9 @@ pub struct ReportArgs {
     /// Figure formats, comma-separated: svg (always written), pdf (also report/figures/NAME.pdf).
     #[arg(long, value_name = "LIST", default_value = "svg", value_parser = crate::parse::formats)]
     format: crate::parse::Formats,
+    /// Threads for the bootstrap tests [default: all cores]. Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = crate::parse::count)]
+    jobs: Option<usize>,
 }
 
 /// Runs `bugnav report`.
@@ -100,6 +103,7 @@ pub fn report(args: &ReportArgs) -> Result<()> {
         trajectories: !args.no_trajectories,
         env: args.env,
         pdf: args.format.pdf,
+        jobs: args.jobs,
     };
     make_report(&args.dir, &opts)
 }
@@ -172,7 +176,11 @@ pub fn study(args: &StudyArgs) -> Result<()> {
     let study = presets::preset_scaled(&args.preset, scale)
         .map_err(|e| anyhow::anyhow!("--scale {}: {}", args.scale, e.message))?;
     execute(&study, &args.flags)?;
-    make_report(&args.flags.out, &ReportOptions::default())
+    let opts = ReportOptions {
+        jobs: args.flags.jobs,
+        ..ReportOptions::default()
+    };
+    make_report(&args.flags.out, &opts)
 }
 
 fn execute(study: &Study, flags: &SweepFlags) -> Result<()> {

@@ -55,6 +55,37 @@ fn report_of_a_small_sweep_has_every_figure_and_table() {
 }
 
 #[test]
+fn the_report_is_the_same_on_one_thread_or_many() {
+    let out = tmp("report-jobs");
+    ok(&bugnav(&[
+        "sweep",
+        &repo("examples/studies/smoke.toml"),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let report = |jobs: &str| {
+        ok(&bugnav(&[
+            "report",
+            out.to_str().unwrap(),
+            "--resamples",
+            "300",
+            "--jobs",
+            jobs,
+        ]));
+        let read = |f: &str| std::fs::read(out.join("report").join(f)).unwrap();
+        (read("index.html"), read("tables/bootstrap.csv"))
+    };
+    let one = report("1");
+    assert!(
+        String::from_utf8_lossy(&one.1).lines().count() > 10,
+        "bootstrap tests were run"
+    );
+    assert_eq!(one, report("3"), "--jobs 1 and --jobs 3 give other bytes");
+    let o = bugnav(&["report", out.to_str().unwrap(), "--jobs", "0"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--jobs"));
+}
+
+#[test]
 fn missing_empty_and_incompatible_folders_give_clear_errors() {
     let missing = tmp("report-missing");
     let o = bugnav(&["report", missing.to_str().unwrap()]);

@@ -42,6 +42,17 @@ pub struct ReportOptions {
     pub env: Option<usize>,
     /// Also write every figure as PDF (`--format svg,pdf`), for papers.
     pub pdf: bool,
+    /// Threads for the bootstrap tests (`--jobs`; `None`: one a core). The results do
+    /// not depend on it: each test has a stream of its own.
+    pub jobs: Option<usize>,
+}
+
+impl ReportOptions {
+    /// The threads to use: [`ReportOptions::jobs`], else one a core.
+    fn threads(&self) -> usize {
+        self.jobs
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+    }
 }
 
 impl Default for ReportOptions {
@@ -51,6 +62,7 @@ impl Default for ReportOptions {
             trajectories: true,
             env: None,
             pdf: false,
+            jobs: None,
         }
     }
 }
@@ -276,6 +288,38 @@ pub fn write_report(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary, R
 fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary, ReportError> {
     let (study, rows) = load(dir)?;
     let env = crate::trajectories::environment(&study, opts.env)?;
+    let (study, rows) = (&study, &rows[..]);
+    // The trajectory figures re-run episodes: with threads to spare, they run beside
+    // the statistics instead of after them.
+    let trajectories = || crate::trajectories::figures(study, env);
+    if !opts.trajectories || opts.threads() < 2 {
+        return write_report_with(dir, opts, study, rows, || {
+            if opts.trajectories {
+                trajectories()
+            } else {
+                Vec::new()
+            }
+        });
+    }
+    std::thread::scope(|scope| {
+        let drawn = scope.spawn(trajectories);
+        write_report_with(dir, opts, study, rows, || {
+            drawn
+                .join()
+                .expect("drawing a trajectory figure does not panic")
+        })
+    })
+}
+
+/// [`write_report`] of the loaded `study` and its `rows`, whose trajectory figures
+/// `trajectories` gives.
+fn write_report_with(
+    dir: &Path,
+    opts: &ReportOptions,
+    study: &Study,
+    rows: &[Row],
+    trajectories: impl FnOnce() -> Vec<(String, String, String)>,
+) -> Result<ReportSummary, ReportError> {
     let is_paper = crate::paper::is_paper_study(&study);
     let out = dir.join("report");
     let io = |p: &Path, e: std::io::Error| ReportError(format!("{}: {e}", p.display()));
@@ -545,7 +589,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
             .iter()
             .map(|(_, va, vb, seed)| (va.as_slice(), vb.as_slice(), *seed))
             .collect();
-        let results = bootstrap_mean_tests(&jobs, opts.resamples);
+        let results = bootstrap_mean_tests(&jobs, opts.resamples, opts.threads());
         for ((mut row, ..), (d, p)) in tests.into_iter().zip(results) {
             row.extend([
                 fmt(d, 4),
@@ -611,9 +655,7 @@ fn write_report_locked(dir: &Path, opts: &ReportOptions) -> Result<ReportSummary
     }
 
     // Trajectory figures: re-run episodes of the chosen environment (trajectories.rs).
-    if opts.trajectories {
-        figures.extend(crate::trajectories::figures(&study, env));
-    }
+    figures.extend(trajectories());
 
     // Paper vs bugnav.
     let paper: PaperData = toml::from_str(PAPER_DATA)

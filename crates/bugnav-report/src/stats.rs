@@ -265,35 +265,42 @@ pub fn bootstrap_mean_test(a: &[f64], b: &[f64], resamples: u32, rng: &mut Pcg32
 }
 
 /// [`bootstrap_mean_test`] of each `(a, b, seed)`, its stream `Pcg32::new(seed)`, on
-/// as many threads as the machine has: the same results, in the same order, as running
-/// them one after the other.
+/// `threads` threads (at most one a test), each taking the next test not yet taken: the
+/// same results, in the same order, as running them one after the other.
 ///
 /// ```
 /// use bugnav_core::rng::Pcg32;
 /// use bugnav_report::stats::{bootstrap_mean_test, bootstrap_mean_tests};
 /// let (a, b) = ([1.0, 2.0, 3.0], [2.0, 4.0, 6.0, 8.0]);
 /// let jobs = [(&a[..], &b[..], 7), (&b[..], &a[..], 8), (&a[..], &a[..], 9)];
-/// let all = bootstrap_mean_tests(&jobs, 500);
+/// let all = bootstrap_mean_tests(&jobs, 500, 2);
 /// for (job, got) in jobs.iter().zip(&all) {
 ///     assert_eq!(*got, bootstrap_mean_test(job.0, job.1, 500, &mut Pcg32::new(job.2)));
 /// }
 /// ```
-pub fn bootstrap_mean_tests(jobs: &[(&[f64], &[f64], u64)], resamples: u32) -> Vec<(f64, f64)> {
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(jobs.len().max(1));
-    let mut out = vec![(f64::NAN, f64::NAN); jobs.len()];
-    let chunk = jobs.len().div_ceil(threads).max(1);
+pub fn bootstrap_mean_tests(
+    jobs: &[(&[f64], &[f64], u64)],
+    resamples: u32,
+    threads: usize,
+) -> Vec<(f64, f64)> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(vec![(f64::NAN, f64::NAN); jobs.len()]);
     std::thread::scope(|scope| {
-        for (part, slots) in jobs.chunks(chunk).zip(out.chunks_mut(chunk)) {
-            scope.spawn(move || {
-                for (&(a, b, seed), slot) in part.iter().zip(slots) {
-                    *slot = bootstrap_mean_test(a, b, resamples, &mut Pcg32::new(seed));
+        for _ in 0..threads.clamp(1, jobs.len().max(1)) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&(a, b, seed)) = jobs.get(i) else {
+                        break;
+                    };
+                    let r = bootstrap_mean_test(a, b, resamples, &mut Pcg32::new(seed));
+                    results.lock().expect("a test does not panic")[i] = r;
                 }
             });
         }
     });
-    out
+    results.into_inner().expect("a test does not panic")
 }
 
 /// The standard normal distribution function, Φ(z) = erfc(-z / √2) / 2.
