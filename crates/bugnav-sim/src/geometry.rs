@@ -49,8 +49,17 @@ impl Segment {
     }
     /// Euclidean distance from `p` to the segment.
     pub fn distance(&self, p: Vec2) -> f64 {
-        (p - self.closest_point(p)).norm()
+        norm(p - self.closest_point(p))
     }
+}
+
+/// [`Vec2::norm`] by the standard library's square root: the same bits (IEEE square
+/// roots are correctly rounded), but in the scans compiled for AVX it is AVX's
+/// instruction. `libm`'s is SSE2 assembly, and an SSE2 instruction among AVX ones
+/// stalls: one such square root a tick made the wedge scan a quarter slower here.
+#[inline]
+pub fn norm(v: Vec2) -> f64 {
+    v.norm2().sqrt()
 }
 
 /// Distance along `ray` to `seg`, if the ray hits it (t >= 0). A ray parallel to the

@@ -75,6 +75,18 @@ fn main() {
         t / poses.len() as f64 * 1e6,
         poses.len()
     );
+    if let Some(avx) = bugnav_sim::batch::Kernel::avx() {
+        let mut ring = RingSensors::new(120, 0.085).with_kernel(avx);
+        let t = best_time(budget, || {
+            for (w, pose) in &poses {
+                ring.scan(&worlds[*w], pose, &mut scratch, &mut out);
+            }
+        });
+        println!(
+            "120-ray scan with the AVX kernel (not the ring's default): {:.2} us per scan",
+            t / poses.len() as f64 * 1e6
+        );
+    }
     let t = best_time(budget, || {
         for (w, pose) in poses.iter().take(1000) {
             ring.scan_brute(&worlds[*w], pose, &mut out);
