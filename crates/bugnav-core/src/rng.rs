@@ -132,6 +132,129 @@ impl Below {
             }
         }
     }
+
+    /// Fills `out` with draws, one [`Below::sample`] after another.
+    ///
+    /// ```
+    /// use bugnav_core::rng::{Below, Pcg32};
+    /// let (mut a, mut b) = (Pcg32::new(5), Pcg32::new(5));
+    /// let seven = Below::new(7);
+    /// let mut draws = [0u32; 50];
+    /// seven.fill(&mut a, &mut draws);
+    /// assert!(draws.iter().all(|&d| d == seven.sample(&mut b)));
+    /// assert_eq!(a, b);
+    /// ```
+    pub fn fill(&self, rng: &mut Pcg32, out: &mut [u32]) {
+        for d in out {
+            *d = self.sample(rng);
+        }
+    }
+
+    /// [`Below::fill`] with AVX2: the same draws, and the stream left in the same place,
+    /// eight at a time. The eight next states go as the lanes of two vectors, each lane
+    /// stepping eight states at once (`s -> s M^8 + c (M + 1) (M^2 + 1) (M^4 + 1)`), so
+    /// that the generator's multiplications no longer wait on one another: for bulk
+    /// draws, such as a report's bootstrap resamples (a few times faster there). A group
+    /// of eight in which a word would be rejected is drawn one by one instead, as
+    /// [`Below::sample`] draws it.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    ///
+    /// ```
+    /// use bugnav_core::rng::{Below, Pcg32};
+    /// if std::arch::is_x86_feature_detected!("avx2") {
+    ///     let (mut a, mut b) = (Pcg32::new(5), Pcg32::new(5));
+    ///     let seven = Below::new(7);
+    ///     let mut draws = [0u32; 50];
+    ///     // SAFETY: the CPU has AVX2 (just checked).
+    ///     unsafe { seven.fill_avx2(&mut a, &mut draws) };
+    ///     assert!(draws.iter().all(|&d| d == seven.sample(&mut b)));
+    ///     assert_eq!(a, b);
+    /// }
+    /// ```
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    pub unsafe fn fill_avx2(&self, rng: &mut Pcg32, out: &mut [u32]) {
+        use core::arch::x86_64::*;
+        // The states k steps on: s_k = s_0 M^k + c_k, c_1 = c, c_2k = c_k (M^k + 1).
+        let mut mk = [MULT; 4]; // M, M^2, M^4, M^8
+        let mut ck = [rng.inc; 4];
+        for i in 1..4 {
+            mk[i] = mk[i - 1].wrapping_mul(mk[i - 1]);
+            ck[i] = ck[i - 1].wrapping_mul(mk[i - 1]).wrapping_add(ck[i - 1]);
+        }
+        let low32 = _mm256_set1_epi64x(0xffff_ffff);
+        let (m8_lo, m8_hi) = (
+            _mm256_set1_epi64x(mk[3] as u32 as i64),
+            _mm256_set1_epi64x((mk[3] >> 32) as i64),
+        );
+        let c8 = _mm256_set1_epi64x(ck[3] as i64);
+        let n = _mm256_set1_epi64x(i64::from(self.n));
+        let threshold = _mm256_set1_epi64x(i64::from(self.threshold));
+        // The four 64-bit lanes' low halves, in order, as 32-bit values.
+        let low_halves = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+        // XSH RR of four states: ((s >> 18) ^ s) >> 27, rotated right by s >> 59 as 32
+        // bits (the low half doubled into the high one, then shifted); then Lemire's
+        // word * n, and whether a low half falls under the threshold (a rejection).
+        let draw4 = |s: __m256i| -> (__m256i, __m256i) {
+            let x = _mm256_srli_epi64::<27>(_mm256_xor_si256(_mm256_srli_epi64::<18>(s), s));
+            let x = _mm256_and_si256(x, low32);
+            let doubled = _mm256_or_si256(x, _mm256_slli_epi64::<32>(x));
+            let word = _mm256_srlv_epi64(doubled, _mm256_srli_epi64::<59>(s));
+            let m = _mm256_mul_epu32(word, n);
+            let under = _mm256_cmpgt_epi64(threshold, _mm256_and_si256(m, low32));
+            let draws = _mm256_permutevar8x32_epi32(_mm256_srli_epi64::<32>(m), low_halves);
+            (draws, under)
+        };
+        // s M^8 + c8, lane by lane: the low product and the two cross products.
+        let step8 = |s: __m256i| -> __m256i {
+            let lo = _mm256_mul_epu32(s, m8_lo);
+            let cross = _mm256_add_epi64(
+                _mm256_mul_epu32(_mm256_srli_epi64::<32>(s), m8_lo),
+                _mm256_mul_epu32(s, m8_hi),
+            );
+            _mm256_add_epi64(_mm256_add_epi64(lo, _mm256_slli_epi64::<32>(cross)), c8)
+        };
+        let mut done = 0;
+        while out.len() - done >= 8 {
+            let mut s = [rng.state; 8];
+            for k in 1..8 {
+                s[k] = s[k - 1].wrapping_mul(MULT).wrapping_add(rng.inc);
+            }
+            let lanes =
+                |q: &[u64]| _mm256_setr_epi64x(q[0] as i64, q[1] as i64, q[2] as i64, q[3] as i64);
+            let (mut first, mut second) = (lanes(&s[..4]), lanes(&s[4..]));
+            let mut rejected = false;
+            while out.len() - done >= 8 {
+                let ((da, ua), (db, ub)) = (draw4(first), draw4(second));
+                let under = _mm256_or_si256(ua, ub);
+                if _mm256_testz_si256(under, under) == 0 {
+                    rejected = true;
+                    break;
+                }
+                // SAFETY: `done + 8 <= out.len()`.
+                unsafe {
+                    let at = out.as_mut_ptr().add(done).cast::<__m128i>();
+                    _mm_storeu_si128(at, _mm256_castsi256_si128(da));
+                    _mm_storeu_si128(at.add(1), _mm256_castsi256_si128(db));
+                }
+                done += 8;
+                (first, second) = (step8(first), step8(second));
+            }
+            // The state of the next word not yet used: the first lane's.
+            rng.state = _mm256_extract_epi64::<0>(first) as u64;
+            if rejected {
+                for d in &mut out[done..done + 8] {
+                    *d = self.sample(rng);
+                }
+                done += 8;
+            }
+        }
+        for d in &mut out[done..] {
+            *d = self.sample(rng);
+        }
+    }
 }
 
 /// FNV-1a, 64 bits, of `bytes`: the hash behind seed derivation and the pinned results,
@@ -183,7 +306,9 @@ impl Fnv1a {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
+    use std::{vec, vec::Vec};
 
     #[test]
     fn golden_values_are_stable() {
@@ -196,6 +321,39 @@ mod tests {
         assert_eq!(first, GOLDEN);
     }
     const GOLDEN: [u32; 3] = [3_253_978_517, 481_878_817, 3_518_207_337];
+
+    #[test]
+    fn below_fill_avx2_is_sample_after_sample_rejections_included() {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                std::eprintln!("no AVX2 here: Below::fill_avx2 not tested");
+                return;
+            }
+            // 2^31 + 1 rejects nearly half the words (most groups of eight fall back to
+            // one by one), 3 and 4 000 almost none, 1 never; lengths around the
+            // groups of eight; streams from fresh seeds and further on.
+            for n in [1, 3, 4_000, (1 << 31) + 1, u32::MAX] {
+                let below = Below::new(n);
+                for len in (0..26).chain([64, 1_001]) {
+                    for skip in 0..3 {
+                        let seed = u64::from(n) ^ len as u64;
+                        let (mut bulk, mut one) = (Pcg32::new(seed), Pcg32::new(seed));
+                        for _ in 0..skip {
+                            bulk.next_u32();
+                            one.next_u32();
+                        }
+                        let mut draws = vec![0u32; len];
+                        // SAFETY: the CPU has AVX2 (checked above).
+                        unsafe { below.fill_avx2(&mut bulk, &mut draws) };
+                        let expected: Vec<u32> = (0..len).map(|_| below.sample(&mut one)).collect();
+                        assert_eq!(draws, expected, "n {n}, {len} draws");
+                        assert_eq!(bulk, one, "n {n}, {len} draws: the stream's place");
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn normal_draws_have_mean_0_and_sd_1() {

@@ -320,7 +320,7 @@ fn write_report_with(
     rows: &[Row],
     trajectories: impl FnOnce() -> Vec<(String, String, String)>,
 ) -> Result<ReportSummary, ReportError> {
-    let is_paper = crate::paper::is_paper_study(&study);
+    let is_paper = crate::paper::is_paper_study(study);
     let out = dir.join("report");
     let io = |p: &Path, e: std::io::Error| ReportError(format!("{}: {e}", p.display()));
     for d in [out.clone(), out.join("figures"), out.join("tables")] {
@@ -409,7 +409,7 @@ fn write_report_with(
             let mut bars = Vec::new();
             let (mut all, mut ok) = (Vec::new(), Vec::new());
             for c in 0..e.cells.len() {
-                let sel = select(&rows, e, c, a);
+                let sel = select(rows, e, c, a);
                 if sel.is_empty() {
                     bars.push(None);
                     all.push(None);
@@ -525,7 +525,7 @@ fn write_report_with(
                 );
                 let (lx, ly): (Vec<f64>, Vec<f64>) = (0..e.cells.len())
                     .filter_map(|c| {
-                        let s = select(&rows, e, c, a);
+                        let s = select(rows, e, c, a);
                         (!s.is_empty()).then(|| {
                             (
                                 e.cells[c].values()[k],
@@ -547,7 +547,7 @@ fn write_report_with(
         for c in (0..e.cells.len()).filter(|_| bootstrap) {
             for i in 0..names.len() {
                 for j in i + 1..names.len() {
-                    let (sa, sb) = (select(&rows, e, c, names[i]), select(&rows, e, c, names[j]));
+                    let (sa, sb) = (select(rows, e, c, names[i]), select(rows, e, c, names[j]));
                     if sa.is_empty() || sb.is_empty() {
                         continue;
                     }
@@ -692,7 +692,7 @@ fn write_report_with(
         }) else {
             continue;
         };
-        let sel = select(&rows, e, c, &p.algorithm);
+        let sel = select(rows, e, c, &p.algorithm);
         if sel.is_empty() {
             continue;
         }
@@ -802,7 +802,7 @@ fn write_report_with(
         } else {
             let (x, y): (Vec<f64>, Vec<f64>) = (0..e.cells.len())
                 .filter_map(|c| {
-                    let s = select(&rows, e, c, &p.algorithm);
+                    let s = select(rows, e, c, &p.algorithm);
                     (!s.is_empty()).then(|| {
                         (
                             e.cells[c].values()[k] * scale,
@@ -830,7 +830,7 @@ fn write_report_with(
         ]);
     }
     // The paper's conclusions, tested (first among the tables, and a section of its own).
-    let claims = crate::conclusions::test_claims(&study, &rows, opts.resamples);
+    let claims = crate::conclusions::test_claims(study, rows, opts.resamples);
     let mut conclusions = Table::new(
         "conclusions",
         "The paper's conclusions, tested on this run's data",
@@ -859,7 +859,7 @@ fn write_report_with(
         .report
         .as_ref()
         .and_then(|r| r.baseline.as_deref())
-        .map(|b| crate::survey::pages(&study, &rows, b));
+        .map(|b| crate::survey::pages(study, rows, b));
     if let Some(s) = &survey {
         figures.splice(0..0, s.figures.iter().cloned());
     }
@@ -945,8 +945,8 @@ success rates, which is what the paper's appendix C tables actually report.</p>
         name = crate::charts::esc(&study.file.name),
         episodes = rows.len(),
         dir = crate::charts::esc(&dir.display().to_string()),
-        no_path = no_path_note(&rows),
-        ignored = ignored_note(&study),
+        no_path = no_path_note(rows),
+        ignored = ignored_note(study),
         seed = study.file.seed,
         version = env!("CARGO_PKG_VERSION"),
         bootstrap_note = if bootstrap {

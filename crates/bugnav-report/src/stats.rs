@@ -252,16 +252,77 @@ pub fn bootstrap_mean_test(a: &[f64], b: &[f64], resamples: u32, rng: &mut Pcg32
     let pool: Vec<f64> = a.iter().chain(b).copied().collect();
     // `rng.below(m)`'s draws, its rejection threshold taken once.
     let draw = Below::new(pool.len() as u32);
+    let fill = fill_for_this_cpu();
+    // The resamples go in blocks of `BLOCK`: a block's draws are made first, in the
+    // stream's order (each resample's |a| then its |b|), then its 2 x BLOCK sums side by
+    // side, each added in its own order from -0.0 as `Iterator::sum` adds: the same sums
+    // as one resample after the other, bit for bit, without each addition waiting on
+    // the last.
+    let per = pool.len();
+    let mut draws = vec![0u32; per * BLOCK];
     let mut extreme = 0u32;
-    for _ in 0..resamples {
-        let sa: f64 = (0..a.len()).map(|_| pool[draw.sample(rng) as usize]).sum();
-        let sb: f64 = (0..b.len()).map(|_| pool[draw.sample(rng) as usize]).sum();
+    let mut count = |(sa, sb): (f64, f64)| {
         let ds = sa / a.len() as f64 - sb / b.len() as f64;
-        if ds.abs() >= d.abs() - 1e-12 {
-            extreme += 1;
-        }
+        extreme += u32::from(ds.abs() >= d.abs() - 1e-12);
+    };
+    let mut left = resamples as usize;
+    while left >= BLOCK {
+        fill(&draw, rng, &mut draws);
+        block_sums::<BLOCK>(&pool, &draws, a.len())
+            .into_iter()
+            .for_each(&mut count);
+        left -= BLOCK;
+    }
+    for _ in 0..left {
+        fill(&draw, rng, &mut draws[..per]);
+        block_sums::<1>(&pool, &draws, a.len())
+            .into_iter()
+            .for_each(&mut count);
     }
     (d, (1.0 + extreme as f64) / (1.0 + resamples as f64))
+}
+
+/// Resamples of a bootstrap test summed side by side ([`bootstrap_mean_test`]).
+const BLOCK: usize = 4;
+
+/// How this CPU fills a buffer with draws: [`Below::fill_avx2`] where it has AVX2 (found
+/// once), else [`Below::fill`]; the same draws either way.
+fn fill_for_this_cpu() -> fn(&Below, &mut Pcg32, &mut [u32]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (just checked).
+        return |draw, rng, out| unsafe { draw.fill_avx2(rng, out) };
+    }
+    |draw, rng, out| draw.fill(rng, out)
+}
+
+/// The sums (a's, b's) of `K` resamples whose pool indices lie one after the other in
+/// `draws`, each resample's `na` for a and then the rest of the pool's length for b:
+/// each sum from -0.0 (the identity, where `Iterator::sum` starts) in its own order.
+#[inline(always)]
+fn block_sums<const K: usize>(pool: &[f64], draws: &[u32], na: usize) -> [(f64, f64); K] {
+    let per = pool.len();
+    let nb = per - na;
+    let (mut sa, mut sb) = ([-0.0f64; K], [-0.0f64; K]);
+    let at = |i: usize| pool[draws[i] as usize];
+    let both = na.min(nb);
+    for j in 0..both {
+        for q in 0..K {
+            sa[q] += at(q * per + j);
+            sb[q] += at(q * per + na + j);
+        }
+    }
+    for j in both..na {
+        for (q, s) in sa.iter_mut().enumerate() {
+            *s += at(q * per + j);
+        }
+    }
+    for j in both..nb {
+        for (q, s) in sb.iter_mut().enumerate() {
+            *s += at(q * per + na + j);
+        }
+    }
+    core::array::from_fn(|q| (sa[q], sb[q]))
 }
 
 /// [`bootstrap_mean_test`] of each `(a, b, seed)`, its stream `Pcg32::new(seed)`, on
@@ -435,4 +496,94 @@ pub fn equivalence(a: Count, b: Count, margin: f64) -> (f64, f64) {
     let lower = normal_cdf(-(d + margin) / se); // H0: d <= -margin
     let upper = normal_cdf((d - margin) / se); // H0: d >= margin
     (d, lower.max(upper))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bootstrap as first written, one resample and one draw at a time: what
+    /// [`bootstrap_mean_test`]'s blocks must give bit for bit.
+    fn one_at_a_time(a: &[f64], b: &[f64], resamples: u32, rng: &mut Pcg32) -> (f64, f64) {
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let d = mean(a) - mean(b);
+        let pool: Vec<f64> = a.iter().chain(b).copied().collect();
+        let mut extreme = 0u32;
+        for _ in 0..resamples {
+            let m = pool.len() as u32;
+            let sa: f64 = (0..a.len()).map(|_| pool[rng.below(m) as usize]).sum();
+            let sb: f64 = (0..b.len()).map(|_| pool[rng.below(m) as usize]).sum();
+            let ds = sa / a.len() as f64 - sb / b.len() as f64;
+            if ds.abs() >= d.abs() - 1e-12 {
+                extreme += 1;
+            }
+        }
+        (d, (1.0 + extreme as f64) / (1.0 + resamples as f64))
+    }
+
+    #[test]
+    fn block_sums_are_the_sums_in_order_bit_for_bit() {
+        let mut r = Pcg32::new(3);
+        for (na, nb) in [(1, 1), (2, 7), (7, 2), (33, 33), (100, 5)] {
+            let per = na + nb;
+            // Values of many scales and both signs, so that another order of the
+            // additions would round otherwise; a -0.0, so that the start shows.
+            let mut pool: Vec<f64> = (0..per)
+                .map(|_| (r.next_f64() - 0.3) * 10f64.powi(r.below(9) as i32 - 4))
+                .collect();
+            pool[0] = -0.0;
+            let draws: Vec<u32> = (0..per * BLOCK).map(|_| r.below(per as u32)).collect();
+            let in_order = |range: std::ops::Range<usize>| -> f64 {
+                draws[range].iter().map(|&i| pool[i as usize]).sum()
+            };
+            for (q, (sa, sb)) in block_sums::<BLOCK>(&pool, &draws, na)
+                .into_iter()
+                .enumerate()
+            {
+                let want = (
+                    in_order(q * per..q * per + na),
+                    in_order(q * per + na..(q + 1) * per),
+                );
+                assert_eq!(
+                    (sa.to_bits(), sb.to_bits()),
+                    (want.0.to_bits(), want.1.to_bits()),
+                    "{na} + {nb}, resample {q}"
+                );
+            }
+            let zeros = vec![0u32; per];
+            let (sa, _) = block_sums::<1>(&pool, &zeros, na)[0];
+            assert_eq!(
+                sa.to_bits(),
+                (-0.0f64).to_bits(),
+                "a sum of -0.0 alone stays -0.0"
+            );
+        }
+    }
+
+    #[test]
+    fn the_blocked_bootstrap_is_the_one_at_a_time_bootstrap() {
+        let mut data = Pcg32::new(77);
+        // Sizes equal and not, single values; resample counts that are and are not
+        // multiples of the block.
+        for (na, nb) in [(1, 1), (1, 9), (9, 1), (40, 40), (37, 120), (300, 17)] {
+            for resamples in [1, 3, 4, 5, 203] {
+                let mut v = |n: usize| -> Vec<f64> {
+                    (0..n)
+                        .map(|_| data.next_f64() * 10f64.powi(data.below(7) as i32 - 3))
+                        .collect()
+                };
+                let (a, b) = (v(na), v(nb));
+                let seed = (na * 1000 + nb) as u64 ^ u64::from(resamples);
+                let (mut fast, mut slow) = (Pcg32::new(seed), Pcg32::new(seed));
+                let got = bootstrap_mean_test(&a, &b, resamples, &mut fast);
+                let want = one_at_a_time(&a, &b, resamples, &mut slow);
+                assert_eq!(
+                    (got.0.to_bits(), got.1.to_bits()),
+                    (want.0.to_bits(), want.1.to_bits()),
+                    "|a| {na}, |b| {nb}, {resamples} resamples"
+                );
+                assert_eq!(fast, slow, "the stream's place after the test");
+            }
+        }
+    }
 }
