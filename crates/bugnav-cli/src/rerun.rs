@@ -4,7 +4,6 @@ use std::path::Path;
 
 use anyhow::{Result, bail};
 
-use bugnav_mapio::write_atomic;
 use bugnav_sim::episode::EpisodeConfig;
 use bugnav_study::output::{csv_field, csv_line, read_rows};
 
@@ -64,10 +63,7 @@ pub(crate) fn rerun(
                 row.algorithm, row.environment, row.experiment, row.outcome
             )
         },
-    )?;
-    write_atomic(
-        &out.join("summary.json"),
-        row_json(&row.columns()).as_bytes(),
+        |(row, _)| row_json(&row.columns()),
     )?;
     // Compare with the folder's row.
     let source = ["runs.csv", "runs.csv.part"]

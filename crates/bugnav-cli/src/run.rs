@@ -23,7 +23,7 @@ use bugnav_viz::replay::Replay;
 use bugnav_viz::{Marker, Picture, Track};
 
 use bugnav_mapio::error::compact;
-use bugnav_mapio::write_atomic;
+use bugnav_mapio::{write_atomic, write_synced};
 use bugnav_study::output::{TrajectoryFormat, stream_trajectory_beside};
 use bugnav_study::study::NoiseLevels;
 
@@ -464,8 +464,9 @@ impl RunFiles<'_> {
     /// Runs the episode (`run` hands each sample and its readings to its observer) and
     /// writes its files as the samples come: the trajectory to disk, the picture's and
     /// the replay's data in memory; then the replay, the GIF and the picture, titled
-    /// `title` of the result. `angles` are the sensor's ray directions, `max_ticks` the
-    /// episode's most ticks.
+    /// `title` of the result, and `summary.json`, `summary` of it. `angles` are the
+    /// sensor's ray directions, `max_ticks` the episode's most ticks.
+    #[allow(clippy::too_many_arguments)]
     pub fn write<T>(
         &self,
         map: &Map,
@@ -474,6 +475,7 @@ impl RunFiles<'_> {
         max_ticks: u64,
         run: impl FnOnce(&mut dyn FnMut(&Sample, &[Range])) -> T,
         title: impl FnOnce(&T) -> String,
+        summary: impl FnOnce(&T) -> String,
     ) -> Result<T> {
         // The samples go to the picture and the replay as they come (`add`), which are
         // then drawn while the trajectory's last rows are written (`render`): one at a
@@ -509,14 +511,19 @@ impl RunFiles<'_> {
                         .render(map, &title)
                         .into_bytes(),
                     gif,
+                    summary(res).into_bytes(),
                 ))
             },
         );
         let written = written?;
-        let (replay_bytes, svg_bytes, gif_bytes) = drawn?;
-        // Each file is synced before it is renamed into place, as always; the syncs
-        // wait on the disk side by side, in threads of their own.
-        std::thread::scope(|scope| -> Result<()> {
+        let (replay_bytes, svg_bytes, gif_bytes, summary_bytes) = drawn?;
+        // Each file is synced before it is renamed into place, as always (the
+        // trajectory already, by its writer, while the pictures were drawn); the syncs
+        // wait on the disk side by side, in threads of their own. summary.json is
+        // synced beside them but renamed last: once it is there, so is everything.
+        let summary = std::thread::scope(|scope| -> Result<_> {
+            let path = self.out.join("summary.json");
+            let summary = scope.spawn(move || write_synced(&path, &summary_bytes));
             let mut syncs =
                 vec![scope.spawn(move || written.commit().map_err(anyhow::Error::from))];
             let path = self.out.join("replay.html");
@@ -528,8 +535,9 @@ impl RunFiles<'_> {
             for sync in syncs {
                 sync.join().expect("a file's sync does not panic")?;
             }
-            Ok(())
+            Ok(summary.join().expect("a file's sync does not panic")?)
         })?;
+        summary.commit()?;
         Ok(res)
     }
 }
@@ -600,10 +608,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         max_ticks,
         |observer| spec.run(false, observer),
         |res| spec.title(res),
-    )?;
-    write_atomic(
-        &args.out.join("summary.json"),
-        spec.summary_json(&res).as_bytes(),
+        |res| spec.summary_json(res),
     )?;
     println!(
         "{} in {}: {} after {:.1} s, path {:.2} m, {} hits, {} leaves, {} reversals, {} contacts ({}); wrote {}",

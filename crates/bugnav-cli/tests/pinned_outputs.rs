@@ -90,6 +90,40 @@ fn smoke_study_pins(env: &[(&str, &str)]) {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// The report's statistics are results too: the smoke study's tables (success rates,
+/// lengths, the bootstrap tests' p-values, the regressions), pinned by hash. Taken on
+/// 2026-12-22 with the report's bootstrap as first written (one draw and one resample at
+/// a time), before its draws went eight at a time and its sums side by side: the same
+/// bytes since, on one thread or many.
+#[test]
+fn the_smoke_study_s_report_tables_are_unchanged() {
+    let out = pinned_sweep("examples/studies/smoke.toml", "pinned-report", &[]);
+    for jobs in ["1", "2"] {
+        ok(&bugnav(&[
+            "report",
+            out.to_str().unwrap(),
+            "--resamples",
+            "2000",
+            "--no-trajectories",
+            "--jobs",
+            jobs,
+        ]));
+        let tables: Vec<_> = sorted_files(&out.join("report/tables"))
+            .into_iter()
+            .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+            .collect();
+        assert_eq!(tables.len(), 7, "{tables:?}");
+        let got = hash_files(&tables);
+        assert_eq!(
+            got, PINNED_REPORT,
+            "the smoke study's report tables changed (--jobs {jobs}): {got:#018x}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+const PINNED_REPORT: u64 = 0xc657_cd15_48c3_352d;
+
 /// The behaviours and example maps whose runs are pinned: the paper's six and the maps
 /// that existed when the pin was taken. Behaviours and maps added since have pins of
 /// their own (or none), so that adding one never moves this hash.

@@ -197,6 +197,7 @@ impl AtomicWriter {
             dir: std::mem::take(&mut self.dir),
             tmp: std::mem::take(&mut self.tmp),
             file: Some(file),
+            synced: false,
         })
     }
 }
@@ -209,18 +210,50 @@ pub struct WrittenFile {
     dir: PathBuf,
     tmp: PathBuf,
     file: Option<File>,
+    /// Whether [`WrittenFile::sync`] has put the temporary file on disk already.
+    synced: bool,
 }
 
 impl WrittenFile {
-    /// Syncs the temporary file, renames it onto the path and syncs the folder: the
-    /// rest of [`AtomicWriter::commit`].
+    /// Syncs the temporary file now, so that [`WrittenFile::commit`] has only the rename
+    /// and the folder left: the disk's wait for the data taken early, beside other work
+    /// (`bugnav run` syncs its trajectory while the pictures are drawn).
+    ///
+    /// ```
+    /// use bugnav_mapio::fileio::AtomicWriter;
+    /// use std::io::Write;
+    /// let path = std::env::temp_dir().join(format!("bugnav-doc-sync-{}", std::process::id()));
+    /// let mut w = AtomicWriter::create(&path).unwrap();
+    /// w.write_all(b"early").unwrap();
+    /// let mut written = w.written().unwrap();
+    /// written.sync().unwrap();
+    /// assert!(!path.exists(), "not in place before the commit");
+    /// written.commit().unwrap();
+    /// assert_eq!(std::fs::read(&path).unwrap(), b"early");
+    /// # std::fs::remove_file(&path).unwrap();
+    /// ```
+    pub fn sync(&mut self) -> Result<(), EnvError> {
+        if !self.synced {
+            let f = self.file.as_ref().expect("not committed");
+            f.sync_all().map_err(|e| {
+                EnvError::new(
+                    self.path.display(),
+                    format!("cannot write (temporary file): {e}"),
+                )
+            })?;
+            self.synced = true;
+        }
+        Ok(())
+    }
+
+    /// Syncs the temporary file (unless [`WrittenFile::sync`] did), renames it onto the
+    /// path and syncs the folder: the rest of [`AtomicWriter::commit`].
     pub fn commit(mut self) -> Result<(), EnvError> {
+        self.sync()?;
         let fail = |what: &str, e: std::io::Error| {
             EnvError::new(self.path.display(), format!("cannot write ({what}): {e}"))
         };
-        let f = self.file.take().expect("committed once");
-        f.sync_all().map_err(|e| fail("temporary file", e))?;
-        drop(f);
+        drop(self.file.take());
         std::fs::rename(&self.tmp, &self.path)
             .map_err(|e| fail("renaming the temporary file", e))?;
         File::open(&self.dir)
@@ -260,20 +293,11 @@ pub fn write_atomic_all(files: &[(PathBuf, Vec<u8>)]) -> Result<(), EnvError> {
     let chunk = written.len().div_ceil(8).max(1);
     std::thread::scope(|scope| {
         let syncs: Vec<_> = written
-            .chunks(chunk)
+            .chunks_mut(chunk)
             .map(|part| {
                 scope.spawn(move || -> Result<(), EnvError> {
                     for f in part {
-                        f.file
-                            .as_ref()
-                            .expect("not committed")
-                            .sync_all()
-                            .map_err(|e| {
-                                EnvError::new(
-                                    f.path.display(),
-                                    format!("cannot write (temporary file): {e}"),
-                                )
-                            })?;
+                        f.sync()?;
                     }
                     Ok(())
                 })

@@ -804,6 +804,31 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), EnvError> {
     w.commit()
 }
 
+/// [`write_atomic`] short of the rename: `bytes` in a synced temporary file beside
+/// `path`, put in place by [`crate::fileio::WrittenFile::commit`] (the file that should
+/// appear last can be synced beside the others and renamed after them).
+///
+/// ```
+/// let path = std::env::temp_dir().join(format!("bugnav-doc-synced-{}", std::process::id()));
+/// let written = bugnav_mapio::write_synced(&path, b"last").unwrap();
+/// assert!(!path.exists());
+/// written.commit().unwrap();
+/// assert_eq!(std::fs::read(&path).unwrap(), b"last");
+/// # std::fs::remove_file(&path).unwrap();
+/// ```
+pub fn write_synced(path: &Path, bytes: &[u8]) -> Result<crate::fileio::WrittenFile, EnvError> {
+    let mut w = crate::fileio::AtomicWriter::create(path)?;
+    w.write_all(bytes).map_err(|e| {
+        EnvError::new(
+            path.display(),
+            format!("cannot write (temporary file): {e}"),
+        )
+    })?;
+    let mut written = w.written()?;
+    written.sync()?;
+    Ok(written)
+}
+
 /// At most 60 characters of `s`, for quoting file content in messages.
 pub(crate) fn truncate_for_message(s: &str) -> &str {
     match s.char_indices().nth(60) {

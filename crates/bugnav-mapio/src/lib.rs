@@ -20,5 +20,5 @@ pub mod options;
 
 pub use error::EnvError;
 pub use grid::{Cell, Grid};
-pub use image::write_atomic;
+pub use image::{write_atomic, write_synced};
 pub use options::{Axes, Endpoints, ImageOptions, WallColor};

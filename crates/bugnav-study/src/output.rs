@@ -832,7 +832,9 @@ impl<'p> Rows<'p> {
 /// [`stream_trajectory_unsynced`] with the rows formatted and written by a thread of
 /// their own, in batches, while `run` goes on, and then while `meanwhile` works on the
 /// result (draws the pictures, say): the same file, byte for byte, in about the time of
-/// the slower of the two (`bugnav run` on a machine with a core to spare).
+/// the slower of the two (`bugnav run` on a machine with a core to spare). That thread
+/// also syncs the file ([`WrittenFile::sync`]) while `meanwhile` works: the commit has
+/// only the rename left.
 pub fn stream_trajectory_beside<T, R>(
     path: &Path,
     format: TrajectoryFormat,
@@ -863,7 +865,12 @@ pub fn stream_trajectory_beside<T, R>(
                     start = end;
                 }
             }
-            rows.written()
+            let mut written = rows.written()?;
+            written.sync().map_err(|e| OutputError {
+                path: e.origin,
+                message: e.message,
+            })?;
+            Ok(written)
         });
         let mut batch = empty();
         let result = run(&mut |sample: &Sample, seen: &[Range]| {
