@@ -5,6 +5,7 @@
 
 use bugnav_core::algorithms::behaviour::{Behaviour, BuildParams};
 use bugnav_core::algorithms::common::{FalseNegativeModel, RecognitionFailures};
+use bugnav_core::real::{IS_F32, from_f64, to_f64};
 use bugnav_core::{BeaconReading, Controller, Observation, Range, Scan, TargetReading, Vec2};
 use bugnav_ffi::BUGNAV_FN_PER_TICK;
 use bugnav_ffi::episodes::{Episode, Episodes};
@@ -13,6 +14,8 @@ use bugnav_ffi::replay::{Fnv1a, algorithms_for, run};
 const FIXTURE: &[u8] = include_bytes!("data/episodes.bin");
 
 fn range(d: f64) -> Range {
+    // Finite as the controllers' `Real`, as the interface reads a range.
+    let d = from_f64(d);
     if d.is_finite() {
         Range::Hit(d)
     } else {
@@ -28,15 +31,15 @@ fn direct_hash(e: &Episode, a: bugnav_core::algorithms::behaviour::Algorithm) ->
         &BuildParams {
             seed: p.seed,
             recognition: RecognitionFailures {
-                false_positive: p.false_positive,
-                false_negative: p.false_negative,
+                false_positive: from_f64(p.false_positive),
+                false_negative: from_f64(p.false_negative),
                 model: if p.false_negative_model == BUGNAV_FN_PER_TICK {
                     FalseNegativeModel::PerTick
                 } else {
                     FalseNegativeModel::PerSegment
                 },
             },
-            tick_rate: p.tick_rate,
+            tick_rate: from_f64(p.tick_rate),
         },
     );
     let mut h = Fnv1a::default();
@@ -55,21 +58,22 @@ fn direct_hash(e: &Episode, a: bugnav_core::algorithms::behaviour::Algorithm) ->
                 rays: o.scan.map(range),
             },
             ring: &ring,
-            heading: o.heading,
-            position: Vec2::new(o.position_x, o.position_y),
+            heading: from_f64(o.heading),
+            position: Vec2::new(from_f64(o.position_x), from_f64(o.position_y)),
             target: TargetReading {
-                rel: Vec2::new(o.target_rel_x, o.target_rel_y),
-                range: o.target_range,
-                bearing: o.target_bearing,
+                rel: Vec2::new(from_f64(o.target_rel_x), from_f64(o.target_rel_y)),
+                range: from_f64(o.target_range),
+                bearing: from_f64(o.target_bearing),
             },
             beacon: BeaconReading {
-                intensity: o.beacon_intensity,
-                bearing: o.beacon_bearing,
+                intensity: from_f64(o.beacon_intensity),
+                bearing: from_f64(o.beacon_bearing),
             },
         });
         let bits = bugnav_ffi::event_bits(b.events(), b.unreachable());
-        h.write(&cmd.v.to_bits().to_le_bytes());
-        h.write(&cmd.w.to_bits().to_le_bytes());
+        // The twist as the interface gives it, in doubles.
+        h.write(&to_f64(cmd.v).to_bits().to_le_bytes());
+        h.write(&to_f64(cmd.w).to_bits().to_le_bytes());
         h.write(&bits.to_le_bytes());
         h.write(b.state_label().as_bytes());
         h.write(&[0]);
@@ -87,7 +91,7 @@ fn the_fixture_s_recordings_are_reproduced_and_the_interface_is_lossless() {
         for a in algorithms_for(&e) {
             let out = run(&e, a, &mut mem, &mut ring).expect("replay");
             assert_eq!(out.ticks, e.tick_count);
-            if a.name() == e.algorithm {
+            if a.name() == e.algorithm && !IS_F32 {
                 assert_eq!(
                     out.first_mismatch, None,
                     "{} no longer reproduces its recording: if the change is meant, re-record \
