@@ -297,8 +297,18 @@ fn episode<C: Controller + ?Sized>(
         // scan's and the motion's, through the memo).
         let (sin_h, cos_h) = scratch.trig.sincos_of_negative(pose.heading);
         let local = rel.rotated_sc(sin_h, cos_h);
-        // (The range noise and the distance error draw from streams of their own: the
-        // wedge's range noise goes on below, onto the observation's scan in place.)
+        let scan = match ring_sensors.as_mut() {
+            None => {
+                let mut scan = sensors.scan(world, &pose, &mut scratch);
+                noise.apply_to_ranges(&mut scan.rays, sensors.max_range);
+                scan
+            }
+            Some(r) => {
+                r.scan(world, &pose, &mut scratch, &mut ring);
+                noise.apply_to_ranges(&mut ring, r.max_range);
+                bugnav_core::Scan::from_ring(&ring)
+            }
+        };
         let distance_error = noise.distance_error();
         // The beacon (IBug's signal) is measured from the true pose: odometry never
         // reaches it; the distance error of this tick does, as it does the range.
@@ -306,17 +316,9 @@ fn episode<C: Controller + ?Sized>(
         let target_bearing = libm::atan2(local.y, local.x);
         // The observation in the controllers' `Real`: what the simulator computed in
         // `f64`, rounded to `f32` under the feature `f32` (the same bits otherwise).
-        let mut obs = Observation {
+        let obs = Observation {
             tick,
-            // The scan made in the observation itself, not moved there.
-            scan: match ring_sensors.as_mut() {
-                None => sensors.scan(world, &pose, &mut scratch),
-                Some(r) => {
-                    r.scan(world, &pose, &mut scratch, &mut ring);
-                    noise.apply_to_ranges(&mut ring, r.max_range);
-                    bugnav_core::Scan::from_ring(&ring)
-                }
-            },
+            scan,
             ring: &ring,
             heading: from_f64(pose.heading),
             position: odo.position.to_real(),
@@ -340,9 +342,6 @@ fn episode<C: Controller + ?Sized>(
                 ),
             },
         };
-        if ring_sensors.is_none() {
-            noise.apply_to_ranges(&mut obs.scan.rays, sensors.max_range);
-        }
         let cmd = controller.step(&obs);
         let events = controller.events();
         gave_up = controller.unreachable();

@@ -142,39 +142,20 @@ impl RangeSensors {
         // Every ray lies within `reach` of the centre.
         let p = pose.position;
         let reach = self.radius + self.max_range + CULL_MARGIN;
-        let near = world.query_near_cached(p, reach, SCAN_CACHE_SLACK, scratch);
-        // Each wall is within its distance from the query's centre plus or minus the
-        // robot's way from there (the triangle inequality): a wall whose bounds settle
-        // both tests below (within reach, not within `CAST_ALL_WITHIN`) needs no distance
-        // of its own. The bounds keep room for rounding (1e-9, where the distances are
-        // good to about 1e-15), so the exact tests would decide the same.
-        let moved = norm(p - near.centre) * (1.0 + 1e-9);
-        let (surely_beyond, surely_within) = (
-            (reach + moved) * (1.0 + 1e-9) + 1e-9,
-            (reach - moved) * (1.0 - 1e-9) - 1e-9,
-        );
-        let surely_apart = (CAST_ALL_WITHIN + moved) * (1.0 + 1e-9) + 1e-9;
+        let candidates = world.query_near_cached(p, reach, SCAN_CACHE_SLACK, scratch);
         let mut best = [f64::INFINITY; NUM_RAYS];
         let rays = l.as_lanes();
         let segments = world.segments();
         // The heading's direction and the edges of a cone a little wider than the
         // wedge's, for the kernels that cast in groups (see `WedgeCone`).
         let cone = WedgeCone::new(Vec2::new(l.dx[0], l.dy[0]));
-        for (&i, &from_centre) in near.ids.iter().zip(near.distances) {
-            if from_centre > surely_beyond {
+        for &i in candidates {
+            let seg = &segments[i as usize];
+            let near2 = world.distance2(i as usize, p);
+            if near2 > reach * reach {
                 continue;
             }
-            let seg = &segments[i as usize];
-            let cast_all = if from_centre < surely_within && from_centre > surely_apart {
-                false
-            } else {
-                let near2 = world.distance2(i as usize, p);
-                if near2 > reach * reach {
-                    continue;
-                }
-                near2 <= CAST_ALL_WITHIN * CAST_ALL_WITHIN
-            };
-            let rays_to_cast = if cast_all {
+            let rays_to_cast = if near2 <= CAST_ALL_WITHIN * CAST_ALL_WITHIN {
                 ALL_RAYS
             } else if C::GROUPS && cone.misses(seg.a - p, seg.b - p) {
                 SINGLE_RAYS
@@ -734,6 +715,8 @@ impl RingSensors {
         }
         for circle in world.circles() {
             let rel = circle.center - p;
+            // (`geometry::norm`: libm's square root is SSE2 assembly, which stalls among
+            // the AVX instructions of this function's AVX build.)
             let dist = norm(rel);
             if dist - circle.radius > reach {
                 continue;

@@ -117,19 +117,6 @@ pub struct World {
     pub map: Map,
 }
 
-/// The walls of [`World::query_near_cached`]: their indices, and each one's distance
-/// from the centre of the query they came from. By the triangle inequality a wall is
-/// within that distance plus or minus `|p - centre|` of a point `p`.
-#[derive(Clone, Copy, Debug)]
-pub struct NearWalls<'s> {
-    /// The segments' indices.
-    pub ids: &'s [u32],
-    /// Each one's distance from `centre` ([`Segment::distance`]).
-    pub distances: &'s [f64],
-    /// Where the walls were gathered from.
-    pub centre: Vec2,
-}
-
 /// Reusable scratch memory for queries (one per thread or episode), so that queries
 /// allocate nothing.
 #[derive(Clone, Debug, Default)]
@@ -142,8 +129,6 @@ pub struct QueryScratch {
     /// the slack it was made for.
     cached_for: Option<(u64, Vec2, f64, f64)>,
     cached: Vec<u32>,
-    /// Each cached segment's distance from the centre.
-    cached_distance: Vec<f64>,
     /// The heading's sine and cosine, shared by a tick's scan, frame and motion
     /// ([`crate::trig`]).
     pub trig: crate::trig::TrigMemo,
@@ -328,15 +313,13 @@ impl World {
     /// from the segments within `reach + slack` of a centre, kept in `scratch` and served
     /// again while `p` stays within `slack` of that centre (a robot moves a few cm a
     /// tick): everything within `reach` of `p` is then within `reach + slack` of it.
-    /// With each segment comes its distance from the centre, so that a caller can
-    /// bound its distance from `p` without working it out ([`NearWalls`]).
     pub fn query_near_cached<'s>(
         &self,
         p: Vec2,
         reach: f64,
         slack: f64,
         scratch: &'s mut QueryScratch,
-    ) -> NearWalls<'s> {
+    ) -> &'s [u32] {
         let fresh = scratch.cached_for.is_some_and(|(id, c, r, s)| {
             id == self.id && r == reach && s == slack && (p - c).norm() <= slack * (1.0 - 1e-9)
         });
@@ -346,21 +329,16 @@ impl World {
             let far = (reach + slack) * (1.0 + 1e-9) + 1e-9;
             self.query_near(p, reach + slack, scratch);
             scratch.cached.clear();
-            scratch.cached_distance.clear();
-            for &i in &scratch.candidates {
-                let d = self.segments[i as usize].distance(p);
-                if d <= far {
-                    scratch.cached.push(i);
-                    scratch.cached_distance.push(d);
-                }
-            }
+            let segments = &self.segments;
+            scratch.cached.extend(
+                scratch
+                    .candidates
+                    .iter()
+                    .filter(|&&i| segments[i as usize].distance(p) <= far),
+            );
             scratch.cached_for = Some((self.id, p, reach, slack));
         }
-        NearWalls {
-            ids: &scratch.cached,
-            distances: &scratch.cached_distance,
-            centre: scratch.cached_for.map_or(p, |(_, c, _, _)| c),
-        }
+        &scratch.cached
     }
 
     /// Collects into `scratch.candidates` every segment that may cross the box `lo..hi`:
