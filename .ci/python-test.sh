@@ -19,6 +19,10 @@ echo "-- pip install . (the README's command)"
 "$py" -c "import bugnav; print(bugnav.run(bugnav.load_map('examples/maps/one_wall.toml'), 'bug2').summary['outcome'])" \
     | tee "$work/outcome"
 grep -qx reached_goal "$work/outcome"
+echo "-- the native module's AVX scans hold no SSE instructions (they stall it: bench/avx_mixing.py)"
+if [ "$(uname -m)" = x86_64 ]; then
+  python3 bench/avx_mixing.py $(find "$work/venv" -name '_native*.so')
+fi
 echo "-- pytest"
 export OPENBLAS_NUM_THREADS=1
 "$py" -m pytest -q python/tests

@@ -10,6 +10,9 @@
 #    instructions of each controller step on its own (callgrind's counters zeroed before
 #    and dumped after every step), as mean, median, 99th percentile and worst.
 #
+# First, on x86-64, `bench/avx_mixing.py` checks that no function compiled for AVX holds
+# SSE instructions (they stall it, whatever the count says).
+#
 # Usage: bash bench/instructions.sh [--no-steps]   (needs valgrind; part 2 takes ~2 min)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +21,9 @@ need_valgrind bench/instructions.sh
 bin=$(bench_binary bugnav-study ticks) && [ -n "$bin" ] || { echo "bench/instructions.sh: the benchmark did not build" >&2; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+# Instruction counts say nothing of an SSE instruction stalling among AVX ones (libm's
+# square root in the AVX scans did): refuse a build that has one.
+[ "$(uname -m)" = x86_64 ] && python3 bench/avx_mixing.py "$bin"
 echo "== simulation only: wf, 300 s episodes, no noise (callgrind)"
 for group in G generated; do
   fn=$([ "$group" = G ] && echo sim_g || echo sim_generated)

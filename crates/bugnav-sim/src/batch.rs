@@ -19,8 +19,13 @@
 //!
 //! The wedge scan casts with [`Kernel::detect`]'s choice (AVX there halves the scan's
 //! instructions and is a third faster per tick). The ring scan defaults to the portable
-//! code: on the development machine the AVX one, though fewer instructions, took longer
+//! code: on the development machine the AVX one, though fewer instructions, is no faster
 //! per scan (see `RingSensors::new`).
+//!
+//! Code compiled for AVX must not hold SSE2 instructions: `libm`'s square root is SSE2
+//! assembly, and one such instruction among AVX ones stalls the CPU here (it made the
+//! AVX ring scan take 4.3 against 1.9 us); the scans take their square roots from
+//! [`crate::geometry::norm`], the standard library's, which compiles to AVX's form.
 
 use crate::geometry::{RayLanes, Segment, ray_segment_lanes};
 

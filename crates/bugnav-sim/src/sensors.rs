@@ -533,8 +533,8 @@ impl RingSensors {
             max_range: MAX_RANGE,
             dirs: (0..n).map(|j| Vec2::from_angle(ring_angle(j, n))).collect(),
             // The portable kernel, whatever the CPU: on the development machine the AVX
-            // one casts the ring's runs in fewer instructions but more time (3.8 against
-            // 2.1 us a scan, `cargo bench -p bugnav-study --bench ring`); `with_kernel`
+            // one casts the ring's runs in fewer instructions but no faster (1.9 us a
+            // scan each, `cargo bench -p bugnav-study --bench ring`); `with_kernel`
             // still chooses it, with the same bits.
             kernel: Kernel::portable(),
             lanes: std::array::from_fn(|_| vec![0.0; n]),
