@@ -794,14 +794,7 @@ pub(crate) fn pgm_bytes(path: &Path, grid: &Grid) -> Result<Vec<u8>, EnvError> {
 /// A crash at any moment leaves the old file or the new one (and perhaps a stale
 /// temporary file, which results folders clean up when they are next opened).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), EnvError> {
-    let mut w = crate::fileio::AtomicWriter::create(path)?;
-    w.write_all(bytes).map_err(|e| {
-        EnvError::new(
-            path.display(),
-            format!("cannot write (temporary file): {e}"),
-        )
-    })?;
-    w.commit()
+    write_synced(path, bytes)?.commit()
 }
 
 /// [`write_atomic`] short of the rename: `bytes` in a synced temporary file beside
