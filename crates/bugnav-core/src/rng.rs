@@ -163,6 +163,7 @@ impl Below {
     ///
     /// ```
     /// use bugnav_core::rng::{Below, Pcg32};
+    /// # #[cfg(target_arch = "x86_64")]
     /// if std::arch::is_x86_feature_detected!("avx2") {
     ///     let (mut a, mut b) = (Pcg32::new(5), Pcg32::new(5));
     ///     let seven = Below::new(7);
