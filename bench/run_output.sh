@@ -66,12 +66,15 @@ total = incl["TOTAL"]
 def get(name):
     return incl.get(name)
 episode = get("bugnav_sim::episode::episode")
-observer = (get("bugnav_study::output::stream_trajectory_beside::{{closure}}") or get("bugnav_study::output::stream_trajectory_unsynced::{{closure}}")
+observer = (get("bugnav_study::output::stream_trajectory_beside::{{closure}}::{{closure}}")
+            or get("bugnav_study::output::stream_trajectory_beside::{{closure}}")
+            or get("bugnav_study::output::stream_trajectory_unsynced::{{closure}}")
             or get("bugnav_study::output::stream_trajectory_with_rays::{{closure}}"))
 parts = [
     ("simulation (the episode, less its observer)",
      episode - observer if episode is not None and observer is not None else None),
-    ("trajectory.csv rows", get("bugnav_study::output::TrajectorySink::push")),
+    ("trajectory.csv rows (on their own thread)",
+     get("bugnav_study::output::Rows::push") or get("bugnav_study::output::TrajectorySink::push")),
     # Its floats: zmij and the layout (before zmij: float_field, through Display).
     ("  of which their floats",
      get("bugnav_study::numtext::push_float_field") or get("bugnav_study::output::float_field")),
