@@ -4,6 +4,7 @@
 
 #![allow(clippy::needless_range_loop)] // cells are indexed in step across several parallel lists
 
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -218,10 +219,42 @@ pub(crate) fn fmt(x: f64, digits: usize) -> String {
     }
 }
 
-/// The rows of one (experiment, cell, algorithm).
-fn select<'a>(rows: &'a [Row], e: &Experiment, cell: usize, algorithm: &str) -> Vec<&'a Row> {
-    rows.iter()
-        .filter(|r| r.experiment == e.name && r.algorithm == algorithm && r.noise == e.cells[cell])
+/// The rows of each (experiment, algorithm), by name, each in the rows' order: gathered
+/// once, so that selecting a cell's rows looks at that pair's rows alone, not at every
+/// row again (a survey's 401 000 rows, once for each of hundreds of cells, took most of
+/// its report's time).
+struct Groups<'a>(HashMap<&'a str, HashMap<&'a str, Vec<&'a Row>>>);
+
+impl<'a> Groups<'a> {
+    fn of(rows: &'a [Row]) -> Self {
+        let mut groups: HashMap<&str, HashMap<&str, Vec<&Row>>> = HashMap::new();
+        for r in rows {
+            groups
+                .entry(r.experiment.as_str())
+                .or_default()
+                .entry(r.algorithm.as_str())
+                .or_default()
+                .push(r);
+        }
+        Groups(groups)
+    }
+
+    /// The rows of experiment `e` (by name) and `algorithm`, in order.
+    fn of_algorithm(&self, e: &Experiment, algorithm: &str) -> &[&'a Row] {
+        self.0
+            .get(e.name.as_str())
+            .and_then(|by_algorithm| by_algorithm.get(algorithm))
+            .map_or(&[], |v| v.as_slice())
+    }
+}
+
+/// The rows of one (experiment, cell, algorithm), in order.
+fn select<'a>(groups: &Groups<'a>, e: &Experiment, cell: usize, algorithm: &str) -> Vec<&'a Row> {
+    groups
+        .of_algorithm(e, algorithm)
+        .iter()
+        .copied()
+        .filter(|r| r.noise == e.cells[cell])
         .collect()
 }
 
@@ -321,6 +354,7 @@ fn write_report_with(
     trajectories: impl FnOnce() -> Vec<(String, String, String)>,
 ) -> Result<ReportSummary, ReportError> {
     let is_paper = crate::paper::is_paper_study(study);
+    let by_pair = Groups::of(rows);
     let out = dir.join("report");
     let io = |p: &Path, e: std::io::Error| ReportError(format!("{}: {e}", p.display()));
     for d in [out.clone(), out.join("figures"), out.join("tables")] {
@@ -409,7 +443,7 @@ fn write_report_with(
             let mut bars = Vec::new();
             let (mut all, mut ok) = (Vec::new(), Vec::new());
             for c in 0..e.cells.len() {
-                let sel = select(rows, e, c, a);
+                let sel = select(&by_pair, e, c, a);
                 if sel.is_empty() {
                     bars.push(None);
                     all.push(None);
@@ -482,10 +516,7 @@ fn write_report_with(
             box_ok.push((*a, ok));
             // Regressions against the axis.
             if let Some(k) = axis {
-                let sel: Vec<&Row> = rows
-                    .iter()
-                    .filter(|r| r.experiment == e.name && r.algorithm == *a)
-                    .collect();
+                let sel = by_pair.of_algorithm(e, a);
                 let xs: Vec<f64> = sel.iter().map(|r| r.noise.values()[k]).collect();
                 let finite: Vec<(f64, f64)> = sel
                     .iter()
@@ -525,7 +556,7 @@ fn write_report_with(
                 );
                 let (lx, ly): (Vec<f64>, Vec<f64>) = (0..e.cells.len())
                     .filter_map(|c| {
-                        let s = select(rows, e, c, a);
+                        let s = select(&by_pair, e, c, a);
                         (!s.is_empty()).then(|| {
                             (
                                 e.cells[c].values()[k],
@@ -547,7 +578,10 @@ fn write_report_with(
         for c in (0..e.cells.len()).filter(|_| bootstrap) {
             for i in 0..names.len() {
                 for j in i + 1..names.len() {
-                    let (sa, sb) = (select(rows, e, c, names[i]), select(rows, e, c, names[j]));
+                    let (sa, sb) = (
+                        select(&by_pair, e, c, names[i]),
+                        select(&by_pair, e, c, names[j]),
+                    );
                     if sa.is_empty() || sb.is_empty() {
                         continue;
                     }
@@ -692,7 +726,7 @@ fn write_report_with(
         }) else {
             continue;
         };
-        let sel = select(rows, e, c, &p.algorithm);
+        let sel = select(&by_pair, e, c, &p.algorithm);
         if sel.is_empty() {
             continue;
         }
@@ -784,10 +818,7 @@ fn write_report_with(
             continue;
         };
         let Some(k) = sweep_axis(e) else { continue };
-        let sel: Vec<&Row> = rows
-            .iter()
-            .filter(|r| r.experiment == e.name && r.algorithm == p.algorithm)
-            .collect();
+        let sel = by_pair.of_algorithm(e, &p.algorithm);
         if sel.is_empty() {
             continue;
         }
@@ -802,7 +833,7 @@ fn write_report_with(
         } else {
             let (x, y): (Vec<f64>, Vec<f64>) = (0..e.cells.len())
                 .filter_map(|c| {
-                    let s = select(rows, e, c, &p.algorithm);
+                    let s = select(&by_pair, e, c, &p.algorithm);
                     (!s.is_empty()).then(|| {
                         (
                             e.cells[c].values()[k] * scale,
