@@ -308,8 +308,9 @@ impl Scan {
             // `u` is in [0, n): truncation is its floor, exactly, without `floor`'s call.
             let u = a / step;
             let k = u as usize;
-            let j0 = k % n;
-            let j1 = (j0 + 1) % n;
+            // `k % n` and `(j0 + 1) % n`, without the divisions where they change nothing.
+            let j0 = if k < n { k } else { k % n };
+            let j1 = if j0 + 1 < n { j0 + 1 } else { 0 };
             let f = u - k as Real;
             *r = match (ring[j0], ring[j1]) {
                 _ if f < 1e-9 => ring[j0],

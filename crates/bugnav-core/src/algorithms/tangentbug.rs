@@ -173,24 +173,26 @@ fn nearest_followed(obs: &Observation, target: Vec2, mut d_followed: Real) -> Re
     let from_here = (target - obs.position).norm();
     // (In `f32`, the feature `f32`, rounding is some 1e-7 of the distances, not 1e-16.)
     let slack = if crate::real::IS_F32 { 1e-5 } else { 1e-9 } * (1.0 + from_here);
-    let mut visit = |angle: Real, r: Range| {
+    // The ray's angle is worked out only for a point that can lower it (on the ring a
+    // division each: most rays are out of range or too far).
+    let mut visit = |angle: &dyn Fn() -> Real, r: Range| {
         if let Range::Hit(d) = r
             && d <= FOLLOWED_WITHIN
         {
             if from_here - (BODY_RADIUS + d) > d_followed + slack {
                 return;
             }
-            d_followed = d_followed.min((target - sensed_point(obs, angle, d)).norm());
+            d_followed = d_followed.min((target - sensed_point(obs, angle(), d)).norm());
         }
     };
     if obs.ring.is_empty() {
         for (angle, r) in RAY_ANGLES.iter().zip(&obs.scan.rays) {
-            visit(*angle, *r);
+            visit(&|| *angle, *r);
         }
     } else {
         let n = obs.ring.len();
         for (j, r) in obs.ring.iter().enumerate() {
-            visit(ring_angle(j, n), *r);
+            visit(&|| ring_angle(j, n), *r);
         }
     }
     d_followed
