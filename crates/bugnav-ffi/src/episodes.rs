@@ -282,26 +282,29 @@ impl<'a> Tick<'a> {
     /// Copies the ring's readings into `buf` and returns them, or `None` if `buf` is
     /// shorter than the ring.
     pub fn ring_into<'b>(&self, buf: &'b mut [f64]) -> Option<&'b [f64]> {
-        let n = self.ring.len() / 8;
-        let out = buf.get_mut(..n)?;
-        for (d, b) in out.iter_mut().zip(self.ring.chunks_exact(8)) {
-            let mut a = [0; 8];
-            a.copy_from_slice(b);
-            *d = f64::from_le_bytes(a);
+        let out = buf.get_mut(..self.ring.len() / 8)?;
+        for (d, v) in out.iter_mut().zip(self.ring_values()) {
+            *d = v;
         }
         Some(out)
+    }
+
+    /// The ring's readings, decoded in order.
+    fn ring_values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.ring.chunks_exact(8).map(|b| {
+            let mut a = [0; 8];
+            a.copy_from_slice(b);
+            f64::from_le_bytes(a)
+        })
     }
 
     /// The core's observation of this tick, its ring's readings converted into `ring` as
     /// the C interface converts them ([`crate::reading`]), or `None` if `ring` is shorter
     /// than the recorded ring: what a harness steps a controller with directly.
     pub fn to_core<'b>(&self, ring: &'b mut [Range]) -> Option<CoreObservation<'b>> {
-        let n = self.ring.len() / 8;
-        let out = ring.get_mut(..n)?;
-        for (r, b) in out.iter_mut().zip(self.ring.chunks_exact(8)) {
-            let mut a = [0; 8];
-            a.copy_from_slice(b);
-            *r = crate::reading(f64::from_le_bytes(a));
+        let out = ring.get_mut(..self.ring.len() / 8)?;
+        for (r, v) in out.iter_mut().zip(self.ring_values()) {
+            *r = crate::reading(v);
         }
         Some(self.observation.to_core(out))
     }

@@ -262,6 +262,19 @@ impl WrittenFile {
     }
 }
 
+/// `bytes` in a temporary file beside `path`, not yet synced or in place: what
+/// [`crate::write_atomic`], [`crate::write_synced`] and [`write_atomic_all`] start from.
+pub(crate) fn write_unsynced(path: &Path, bytes: &[u8]) -> Result<WrittenFile, EnvError> {
+    let mut w = AtomicWriter::create(path)?;
+    w.write_all(bytes).map_err(|e| {
+        EnvError::new(
+            path.display(),
+            format!("cannot write (temporary file): {e}"),
+        )
+    })?;
+    w.written()
+}
+
 /// Writes every `(path, bytes)` as [`crate::write_atomic`] writes one, but waits on the
 /// disk once instead of twice a file: the temporary files are written, synced side by
 /// side, renamed into place, and each folder is synced once at the end. Each path holds
@@ -280,14 +293,7 @@ impl WrittenFile {
 pub fn write_atomic_all(files: &[(PathBuf, Vec<u8>)]) -> Result<(), EnvError> {
     let mut written = Vec::with_capacity(files.len());
     for (path, bytes) in files {
-        let mut w = AtomicWriter::create(path)?;
-        w.write_all(bytes).map_err(|e| {
-            EnvError::new(
-                path.display(),
-                format!("cannot write (temporary file): {e}"),
-            )
-        })?;
-        written.push(w.written()?);
+        written.push(write_unsynced(path, bytes)?);
     }
     // The syncs, on up to eight threads: the disk can take them together.
     let chunk = written.len().div_ceil(8).max(1);

@@ -51,7 +51,7 @@
 //! that does not follow this form is an error naming the file and the key.
 
 use std::fmt::Write as _;
-use std::io::{Cursor, Write as _};
+use std::io::Cursor;
 use std::path::Path;
 
 use crate::error::EnvError;
@@ -810,14 +810,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), EnvError> {
 /// # std::fs::remove_file(&path).unwrap();
 /// ```
 pub fn write_synced(path: &Path, bytes: &[u8]) -> Result<crate::fileio::WrittenFile, EnvError> {
-    let mut w = crate::fileio::AtomicWriter::create(path)?;
-    w.write_all(bytes).map_err(|e| {
-        EnvError::new(
-            path.display(),
-            format!("cannot write (temporary file): {e}"),
-        )
-    })?;
-    let mut written = w.written()?;
+    let mut written = crate::fileio::write_unsynced(path, bytes)?;
     written.sync()?;
     Ok(written)
 }

@@ -56,7 +56,8 @@ impl Segment {
 /// [`Vec2::norm`] by the standard library's square root: the same bits (IEEE square
 /// roots are correctly rounded), but in the scans compiled for AVX it is AVX's
 /// instruction. `libm`'s is SSE2 assembly, and an SSE2 instruction among AVX ones
-/// stalls: one such square root a tick made the wedge scan a quarter slower here.
+/// stalls: in the ring scan's AVX build it made a scan 4.3 us against 1.9
+/// (`bench/avx_mixing.py` refuses such a build).
 #[inline]
 pub fn norm(v: Vec2) -> f64 {
     v.norm2().sqrt()
