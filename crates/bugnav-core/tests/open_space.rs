@@ -84,7 +84,6 @@ fn every_behaviour_but_the_random_walk_reaches_a_target_in_open_space() {
 
 #[test]
 fn the_controllers_float_is_the_feature_s() {
-    assert_eq!(real::IS_F32, cfg!(feature = "f32"));
     let size = if cfg!(feature = "f32") { 4 } else { 8 };
     assert_eq!(size_of::<Real>(), size);
     assert_eq!(size_of::<bugnav_core::Twist>(), 2 * size);

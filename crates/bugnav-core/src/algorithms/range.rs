@@ -604,8 +604,8 @@ pub fn decide(ring: &impl Ring, target: Vec2, waypoints: Waypoints) -> Decision 
 /// (the ring's on the omnidirectional robot, the layout's 24 rays on the paper's),
 /// world frame, from the estimated pose: for TangentBug's `d_followed`.
 pub fn for_each_sensed_point(obs: &Observation, within: Real, mut f: impl FnMut(Vec2)) {
-    for_each_sensed_reading(obs, within, |angle, d| {
-        f(sensed_point(obs, angle, d));
+    for_each_sensed_reading(obs, within, |ray, d| {
+        f(sensed_point(obs, ray.angle(), d));
     });
 }
 
@@ -615,25 +615,57 @@ pub fn sensed_point(obs: &Observation, angle: Real, d: Real) -> Vec2 {
     obs.position + Vec2::from_angle(obs.heading + angle) * (BODY_RADIUS + d)
 }
 
-/// [`for_each_sensed_point`] before the point is worked out: each reading's ray angle
-/// from the heading and range, for a caller that can rule a point out from its range
-/// alone (and so skip the sine and cosine).
-pub fn for_each_sensed_reading(obs: &Observation, within: Real, mut f: impl FnMut(Real, Real)) {
-    let mut visit = |angle: Real, r: Range| {
-        if let Range::Hit(d) = r
+/// A ray of this tick's readings ([`for_each_sensed_reading`]), whose angle is worked
+/// out only if asked for: on the ring that is a division, which a caller that rules a
+/// point out from its range alone never needs.
+#[derive(Clone, Copy, Debug)]
+pub struct SensedRay {
+    index: usize,
+    /// The ring's rays, or 0 for the paper's layout.
+    ring: usize,
+}
+
+impl SensedRay {
+    /// The ray's angle from the heading, rad.
+    pub fn angle(self) -> Real {
+        if self.ring == 0 {
+            RAY_ANGLES[self.index]
+        } else {
+            ring_angle(self.index, self.ring)
+        }
+    }
+}
+
+/// [`for_each_sensed_point`] before the point is worked out: each reading's ray and
+/// range, in order, for a caller that can rule a point out from its range alone (and so
+/// skip the ray's angle, sine and cosine). The scan is walked by reference (by value it
+/// would be copied, 384 bytes on the Cortex-M4F, into the caller's frame).
+///
+/// ```
+/// use bugnav_core::{Observation, sensors::Range, algorithms::range::for_each_sensed_reading};
+/// let mut ring = [Range::OutOfRange; 120];
+/// ring[30] = Range::Hit(0.4);
+/// let obs = Observation { ring: &ring, ..Observation::empty() };
+/// let mut seen = Vec::new();
+/// for_each_sensed_reading(&obs, 1.0, |ray, d| seen.push((ray.angle(), d)));
+/// assert_eq!(seen, [(bugnav_core::sensors::ring_angle(30, 120), 0.4)]);
+/// ```
+pub fn for_each_sensed_reading(
+    obs: &Observation,
+    within: Real,
+    mut f: impl FnMut(SensedRay, Real),
+) {
+    let ring = obs.ring.len();
+    let readings = if ring == 0 {
+        &obs.scan.rays[..]
+    } else {
+        obs.ring
+    };
+    for (index, r) in readings.iter().enumerate() {
+        if let Range::Hit(d) = *r
             && d <= within
         {
-            f(angle, d);
-        }
-    };
-    if obs.ring.is_empty() {
-        for (angle, r) in RAY_ANGLES.iter().zip(obs.scan.rays) {
-            visit(*angle, r);
-        }
-    } else {
-        let n = obs.ring.len();
-        for (j, r) in obs.ring.iter().enumerate() {
-            visit(ring_angle(j, n), *r);
+            f(SensedRay { index, ring }, d);
         }
     }
 }

@@ -33,15 +33,15 @@
 
 use super::primitives::{StoredPoint, hit_distance, wall_ahead};
 use super::range::{
-    Decision, LiveRing, Waypoints, bearing_to, decide, driving, free_towards_target, sensed_point,
-    steer,
+    Decision, LiveRing, Waypoints, bearing_to, decide, driving, for_each_sensed_reading,
+    free_towards_target, sensed_point, steer,
 };
 use crate::controller::{Controller, Events, Observation, Twist};
 use crate::geometry::Vec2;
 use crate::real::Real;
 use crate::rng::Pcg32;
 use crate::sensors::BODY_RADIUS;
-use crate::sensors::{MAX_RANGE, RAY_ANGLES, Range, Side, ring_angle};
+use crate::sensors::{MAX_RANGE, Side};
 use crate::wall_follower::{FollowerConstants, WallFollower};
 
 use super::common::stream_seeds;
@@ -161,10 +161,8 @@ impl Boundary {
 }
 
 /// `d_followed` lowered to the least distance to `target` of the wall points sensed
-/// this tick within [`FOLLOWED_WITHIN`] (those of `range::for_each_sensed_reading`, in
-/// its order). Out of line, and the paper's robot's scan walked by reference: a walk by
-/// value copies it (384 bytes on the Cortex-M4F) into the stack frame
-/// (docs/embedded.md, "Footprint").
+/// this tick within [`FOLLOWED_WITHIN`] (those of [`for_each_sensed_reading`], in its
+/// order), out of line (docs/embedded.md, "Footprint").
 #[inline(never)]
 fn nearest_followed(obs: &Observation, target: Vec2, mut d_followed: Real) -> Real {
     // A point seen at range d is at least `|T - x| - (radius + d)` from T: where that
@@ -173,28 +171,14 @@ fn nearest_followed(obs: &Observation, target: Vec2, mut d_followed: Real) -> Re
     let from_here = (target - obs.position).norm();
     // (In `f32`, the feature `f32`, rounding is some 1e-7 of the distances, not 1e-16.)
     let slack = if crate::real::IS_F32 { 1e-5 } else { 1e-9 } * (1.0 + from_here);
-    // The ray's angle is worked out only for a point that can lower it (on the ring a
-    // division each: most rays are out of range or too far).
-    let mut visit = |angle: &dyn Fn() -> Real, r: Range| {
-        if let Range::Hit(d) = r
-            && d <= FOLLOWED_WITHIN
-        {
-            if from_here - (BODY_RADIUS + d) > d_followed + slack {
-                return;
-            }
-            d_followed = d_followed.min((target - sensed_point(obs, angle(), d)).norm());
+    // The ray's angle (on the ring a division) is worked out only for a point that can
+    // lower it.
+    for_each_sensed_reading(obs, FOLLOWED_WITHIN, |ray, d| {
+        if from_here - (BODY_RADIUS + d) > d_followed + slack {
+            return;
         }
-    };
-    if obs.ring.is_empty() {
-        for (angle, r) in RAY_ANGLES.iter().zip(&obs.scan.rays) {
-            visit(&|| *angle, *r);
-        }
-    } else {
-        let n = obs.ring.len();
-        for (j, r) in obs.ring.iter().enumerate() {
-            visit(&|| ring_angle(j, n), *r);
-        }
-    }
+        d_followed = d_followed.min((target - sensed_point(obs, ray.angle(), d)).norm());
+    });
     d_followed
 }
 
