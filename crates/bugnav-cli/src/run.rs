@@ -23,7 +23,8 @@ use bugnav_viz::replay::Replay;
 use bugnav_viz::{Marker, Picture, Track};
 
 use bugnav_mapio::error::compact;
-use bugnav_mapio::{write_atomic, write_synced};
+use bugnav_mapio::fileio::sync_folders;
+use bugnav_mapio::write_synced;
 use bugnav_study::output::{TrajectoryFormat, stream_trajectory_beside};
 use bugnav_study::study::NoiseLevels;
 
@@ -409,7 +410,8 @@ pub fn check_ticks(time_limit: f64, tick_rate: f64) -> Result<u64> {
 /// Creates the `--out` folder of `run`, refusing one that holds anything unless `force`
 /// (as `sweep` refuses a folder of other results): a run never silently mixes its files
 /// with someone else's. With `force`, a trajectory of the other format is removed, so the
-/// folder holds one run.
+/// folder holds one run; and the old `summary.json` is removed first, so that until the
+/// new one is put in place, last, the folder does not look like a finished run.
 fn prepare_out(out: &Path, force: bool, format: TrajectoryFormat) -> Result<()> {
     if out.exists() && !out.is_dir() {
         anyhow::bail!("--out {}: exists and is not a folder", out.display());
@@ -425,10 +427,13 @@ fn prepare_out(out: &Path, force: bool, format: TrajectoryFormat) -> Result<()> 
     }
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create --out {}", out.display()))?;
-    for other in [TrajectoryFormat::Csv, TrajectoryFormat::Parquet] {
-        if other != format {
-            let _ = std::fs::remove_file(out.join(trajectory_file(other)));
+    if occupied {
+        for other in [TrajectoryFormat::Csv, TrajectoryFormat::Parquet] {
+            if other != format {
+                let _ = std::fs::remove_file(out.join(trajectory_file(other)));
+            }
         }
+        let _ = std::fs::remove_file(out.join("summary.json"));
     }
     Ok(())
 }
@@ -498,45 +503,42 @@ impl RunFiles<'_> {
             },
             |res| -> Result<_> {
                 let title = title(res);
+                let summary = summary(res).into_bytes();
+                let picture = pic.replace(PictureData::new(0));
                 let mut replay = replay.borrow_mut();
-                let gif = match self.gif {
-                    Some(path) => Some(replay.gif(map).with_context(|| {
-                        format!("--gif {}: cannot encode the animation", path.display())
-                    })?),
-                    None => None,
-                };
-                Ok((
-                    replay.render(map, &title).into_bytes(),
-                    pic.replace(PictureData::new(0))
-                        .render(map, &title)
-                        .into_bytes(),
-                    gif,
-                    summary(res).into_bytes(),
-                ))
+                // Each file is written, synced and renamed into place as soon as it is
+                // drawn, while the rest are drawn (and the trajectory's writer does the
+                // same with its file): summary.json and run.svg on a thread of their
+                // own, the replay and the GIF here. summary.json is synced but put in
+                // place last, after one sync of the folder has made the others' renames
+                // durable: once it is there, so is everything.
+                std::thread::scope(|scope| -> Result<_> {
+                    let side = scope.spawn(|| -> Result<_> {
+                        let svg = picture.render(map, &title);
+                        let svg = write_synced(&self.out.join("run.svg"), svg.as_bytes())?;
+                        let svg = svg.place()?;
+                        Ok((write_synced(&self.out.join("summary.json"), &summary)?, svg))
+                    });
+                    let gif = match self.gif {
+                        Some(path) => {
+                            let bytes = replay.gif(map).with_context(|| {
+                                format!("--gif {}: cannot encode the animation", path.display())
+                            })?;
+                            Some(write_synced(path, &bytes)?.place()?)
+                        }
+                        None => None,
+                    };
+                    let page = replay.render(map, &title);
+                    let page = write_synced(&self.out.join("replay.html"), page.as_bytes())?;
+                    let page = page.place()?;
+                    let (summary, svg) = side.join().expect("drawing run.svg does not panic")?;
+                    Ok((summary, [Some(page), Some(svg), gif]))
+                })
             },
         );
-        let written = written?;
-        let (replay_bytes, svg_bytes, gif_bytes, summary_bytes) = drawn?;
-        // Each file is synced before it is renamed into place, as always (the
-        // trajectory already, by its writer, while the pictures were drawn); the syncs
-        // wait on the disk side by side, in threads of their own. summary.json is
-        // synced beside them but renamed last: once it is there, so is everything.
-        let summary = std::thread::scope(|scope| -> Result<_> {
-            let path = self.out.join("summary.json");
-            let summary = scope.spawn(move || write_synced(&path, &summary_bytes));
-            let mut syncs =
-                vec![scope.spawn(move || written.commit().map_err(anyhow::Error::from))];
-            let path = self.out.join("replay.html");
-            syncs.push(scope.spawn(move || write_atomic(&path, &replay_bytes).map_err(Into::into)));
-            if let (Some(path), Some(bytes)) = (self.gif, gif_bytes) {
-                syncs.push(scope.spawn(move || write_atomic(path, &bytes).map_err(Into::into)));
-            }
-            write_atomic(&self.out.join("run.svg"), &svg_bytes)?;
-            for sync in syncs {
-                sync.join().expect("a file's sync does not panic")?;
-            }
-            Ok(summary.join().expect("a file's sync does not panic")?)
-        })?;
+        let trajectory = written?;
+        let (summary, placed) = drawn?;
+        sync_folders(placed.into_iter().flatten().chain([trajectory]))?;
         summary.commit()?;
         Ok(res)
     }
@@ -761,5 +763,36 @@ mod tests {
             );
             assert!(e.contains(&MAX_TICKS_PER_EPISODE.to_string()), "{e}");
         }
+    }
+
+    #[test]
+    fn writing_over_a_run_first_takes_its_summary_away() {
+        let dir = std::env::temp_dir().join(format!("bugnav-prepare-out-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        for name in [
+            "summary.json",
+            "trajectory.csv",
+            "trajectory.parquet",
+            "notes.txt",
+        ] {
+            std::fs::write(dir.join(name), name).unwrap();
+        }
+        let e = prepare_out(&dir, false, TrajectoryFormat::Csv).unwrap_err();
+        assert!(e.to_string().contains("--force"), "{e}");
+        assert!(
+            dir.join("summary.json").exists(),
+            "refused: nothing touched"
+        );
+        prepare_out(&dir, true, TrajectoryFormat::Csv).unwrap();
+        // Until the new run puts its summary in place, last, the folder is not a finished
+        // run; the other format's trajectory is gone, the rest waits to be written over.
+        let mut left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["notes.txt", "trajectory.csv"]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

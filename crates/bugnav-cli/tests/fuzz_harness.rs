@@ -24,7 +24,11 @@ fn check(dir: &Path, index: u64) -> Verdict {
             std::thread::sleep(Duration::from_millis(50));
         },
         // 8 GiB: beyond the 512 MiB address space, so the allocation fails (an abort).
-        9 => Verdict::Violation(format!("{}", vec![1u8; 8 << 30].len())),
+        // (Kept opaque: an optimised build would otherwise drop the unused allocation.)
+        9 => Verdict::Violation(format!(
+            "{}",
+            std::hint::black_box(vec![1u8; 8 << 30]).len()
+        )),
         11 => Verdict::Violation("the robot is in a wall".into()),
         k if k % 2 == 0 => Verdict::Accepted,
         _ => Verdict::Rejected,

@@ -158,6 +158,45 @@ impl AtomicWriter {
         })
     }
 
+    /// Hands what is written so far to the disk without waiting for it (on Linux,
+    /// `sync_file_range` with `SYNC_FILE_RANGE_WRITE`; elsewhere it only writes out the
+    /// buffer): a file written over a while (a trajectory, row by row) is then mostly on
+    /// disk when it is synced, and the sync waits for its last part only. The sync is
+    /// what makes it durable; this changes when the disk works, not what it holds.
+    ///
+    /// ```
+    /// use std::io::Write;
+    /// use bugnav_mapio::fileio::AtomicWriter;
+    /// let path = std::env::temp_dir().join(format!("bugnav-doc-writeback-{}", std::process::id()));
+    /// let mut w = AtomicWriter::create(&path).unwrap();
+    /// w.write_all(b"first rows\n").unwrap();
+    /// w.start_writeback().unwrap();
+    /// w.write_all(b"last rows\n").unwrap();
+    /// w.commit().unwrap();
+    /// assert_eq!(std::fs::read(&path).unwrap(), b"first rows\nlast rows\n");
+    /// # std::fs::remove_file(&path).unwrap();
+    /// ```
+    pub fn start_writeback(&mut self) -> Result<(), EnvError> {
+        let out = self.out.as_mut().expect("not committed");
+        out.flush().map_err(|e| {
+            EnvError::new(
+                self.path.display(),
+                format!("cannot write (temporary file): {e}"),
+            )
+        })?;
+        #[cfg(target_os = "linux")]
+        {
+            use std::os::fd::AsRawFd as _;
+            // SAFETY: the descriptor is this writer's open file, and the call takes no
+            // memory. A failure is left to the sync, which writes every page anyway
+            // and reports what went wrong.
+            let _ = unsafe {
+                libc::sync_file_range(out.get_ref().as_raw_fd(), 0, 0, libc::SYNC_FILE_RANGE_WRITE)
+            };
+        }
+        Ok(())
+    }
+
     /// Syncs the bytes written, renames the temporary file onto the path and syncs the
     /// folder.
     pub fn commit(self) -> Result<(), EnvError> {
@@ -248,18 +287,76 @@ impl WrittenFile {
 
     /// Syncs the temporary file (unless [`WrittenFile::sync`] did), renames it onto the
     /// path and syncs the folder: the rest of [`AtomicWriter::commit`].
-    pub fn commit(mut self) -> Result<(), EnvError> {
+    pub fn commit(self) -> Result<(), EnvError> {
+        self.place()?.sync_folder()
+    }
+
+    /// [`WrittenFile::commit`] short of the folder's sync: the file synced (unless
+    /// [`WrittenFile::sync`] did) and renamed onto its path, its content on disk. The
+    /// rename itself is durable once the folder is synced ([`sync_folders`]: once for
+    /// several files; a file renamed after that sync is never in place before them).
+    ///
+    /// ```
+    /// use std::io::Write;
+    /// use bugnav_mapio::fileio::{AtomicWriter, sync_folders};
+    /// let path = std::env::temp_dir().join(format!("bugnav-doc-place-{}", std::process::id()));
+    /// let mut w = AtomicWriter::create(&path).unwrap();
+    /// w.write_all(b"placed").unwrap();
+    /// let placed = w.written().unwrap().place().unwrap();
+    /// assert_eq!(std::fs::read(&path).unwrap(), b"placed"); // in place
+    /// sync_folders([placed]).unwrap(); // and the rename durable
+    /// # std::fs::remove_file(&path).unwrap();
+    /// ```
+    pub fn place(mut self) -> Result<Placed, EnvError> {
         self.sync()?;
-        let fail = |what: &str, e: std::io::Error| {
-            EnvError::new(self.path.display(), format!("cannot write ({what}): {e}"))
-        };
         drop(self.file.take());
-        std::fs::rename(&self.tmp, &self.path)
-            .map_err(|e| fail("renaming the temporary file", e))?;
+        if let Err(e) = std::fs::rename(&self.tmp, &self.path) {
+            let _ = std::fs::remove_file(&self.tmp);
+            return Err(EnvError::new(
+                self.path.display(),
+                format!("cannot write (renaming the temporary file): {e}"),
+            ));
+        }
+        Ok(Placed {
+            path: std::mem::take(&mut self.path),
+            dir: std::mem::take(&mut self.dir),
+        })
+    }
+}
+
+/// A file synced and renamed into place ([`WrittenFile::place`]) whose folder is not yet
+/// synced: after a power cut the rename might not have happened until it is.
+#[derive(Debug)]
+#[must_use = "the rename is durable only once the folder is synced"]
+pub struct Placed {
+    path: PathBuf,
+    dir: PathBuf,
+}
+
+impl Placed {
+    /// Syncs the file's folder, which makes its rename durable.
+    pub fn sync_folder(self) -> Result<(), EnvError> {
         File::open(&self.dir)
             .and_then(|d| d.sync_all())
-            .map_err(|e| fail("syncing the folder", e))
+            .map_err(|e| {
+                EnvError::new(
+                    self.path.display(),
+                    format!("cannot write (syncing the folder): {e}"),
+                )
+            })
     }
+}
+
+/// Syncs the folders of `placed`, each once: the renames of all of them durable.
+pub fn sync_folders(placed: impl IntoIterator<Item = Placed>) -> Result<(), EnvError> {
+    let mut dirs: Vec<PathBuf> = Vec::new();
+    for p in placed {
+        if !dirs.contains(&p.dir) {
+            dirs.push(p.dir.clone());
+            p.sync_folder()?;
+        }
+    }
+    Ok(())
 }
 
 /// `bytes` in a temporary file beside `path`, not yet synced or in place: what
@@ -276,10 +373,10 @@ pub(crate) fn write_unsynced(path: &Path, bytes: &[u8]) -> Result<WrittenFile, E
 }
 
 /// Writes every `(path, bytes)` as [`crate::write_atomic`] writes one, but waits on the
-/// disk once instead of twice a file: the temporary files are written, synced side by
-/// side, renamed into place, and each folder is synced once at the end. Each path holds
-/// its old content or its new one whatever happens, as with one file at a time; a
-/// report of fifty files is written in the time of a few syncs.
+/// disk once instead of twice a file: the temporary files are written, then
+/// [`commit_all`] syncs them side by side, renames them into place and syncs each folder
+/// once at the end. Each path holds its old content or its new one whatever happens, as
+/// with one file at a time; a report of fifty files is written in the time of a few syncs.
 ///
 /// ```
 /// use bugnav_mapio::fileio::write_atomic_all;
@@ -295,47 +392,52 @@ pub fn write_atomic_all(files: &[(PathBuf, Vec<u8>)]) -> Result<(), EnvError> {
     for (path, bytes) in files {
         written.push(write_unsynced(path, bytes)?);
     }
-    // The syncs, on up to eight threads: the disk can take them together.
+    commit_all(written)
+}
+
+/// Commits every file as [`WrittenFile::commit`] commits one, waiting on the disk for
+/// each folder once instead of once a file: the files are synced (unless they were) and
+/// renamed into place side by side, on up to eight threads (the disk takes the syncs
+/// together), and then each of their folders is synced once. Each path holds its
+/// old content or its new one whatever happens; a file committed after this returns
+/// (`bugnav run`'s `summary.json`) is never in place before these are.
+///
+/// ```
+/// use std::io::Write;
+/// use bugnav_mapio::fileio::{AtomicWriter, commit_all};
+/// let dir = std::env::temp_dir().join(format!("bugnav-doc-commit-all-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let mut files = Vec::new();
+/// for name in ["a.txt", "b.txt"] {
+///     let mut w = AtomicWriter::create(&dir.join(name)).unwrap();
+///     w.write_all(name.as_bytes()).unwrap();
+///     files.push(w.written().unwrap());
+/// }
+/// assert!(!dir.join("a.txt").exists()); // not yet in place
+/// commit_all(files).unwrap();
+/// assert_eq!(std::fs::read(dir.join("b.txt")).unwrap(), b"b.txt");
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// ```
+pub fn commit_all(written: Vec<WrittenFile>) -> Result<(), EnvError> {
     let chunk = written.len().div_ceil(8).max(1);
-    std::thread::scope(|scope| {
-        let syncs: Vec<_> = written
-            .chunks_mut(chunk)
-            .map(|part| {
-                scope.spawn(move || -> Result<(), EnvError> {
-                    for f in part {
-                        f.sync()?;
-                    }
-                    Ok(())
+    let mut files = written.into_iter();
+    let placed = std::thread::scope(|scope| {
+        let threads: Vec<_> = std::iter::from_fn(|| {
+            let part: Vec<WrittenFile> = files.by_ref().take(chunk).collect();
+            (!part.is_empty()).then(|| {
+                scope.spawn(move || -> Result<Vec<Placed>, EnvError> {
+                    part.into_iter().map(WrittenFile::place).collect()
                 })
             })
-            .collect();
-        syncs
-            .into_iter()
-            .try_for_each(|h| h.join().expect("a sync does not panic"))
+        })
+        .collect();
+        let mut placed = Vec::new();
+        for t in threads {
+            placed.extend(t.join().expect("a sync does not panic")?);
+        }
+        Ok::<_, EnvError>(placed)
     })?;
-    let mut dirs: Vec<PathBuf> = Vec::new();
-    for mut f in written {
-        drop(f.file.take());
-        if let Err(e) = std::fs::rename(&f.tmp, &f.path) {
-            let _ = std::fs::remove_file(&f.tmp);
-            return Err(EnvError::new(
-                f.path.display(),
-                format!("cannot write (renaming the temporary file): {e}"),
-            ));
-        }
-        if !dirs.contains(&f.dir) {
-            dirs.push(std::mem::take(&mut f.dir));
-        }
-    }
-    for d in dirs {
-        File::open(&d).and_then(|d| d.sync_all()).map_err(|e| {
-            EnvError::new(
-                d.display(),
-                format!("cannot write (syncing the folder): {e}"),
-            )
-        })?;
-    }
-    Ok(())
+    sync_folders(placed)
 }
 
 impl Drop for WrittenFile {

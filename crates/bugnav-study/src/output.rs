@@ -18,7 +18,7 @@ use arrow_array::{ArrayRef, BooleanArray, Float64Array, Int64Array, RecordBatch,
 use arrow_schema::{DataType, Field, Schema};
 use bugnav_core::Range;
 use bugnav_core::real::to_f64;
-use bugnav_mapio::fileio::{AtomicWriter, WrittenFile};
+use bugnav_mapio::fileio::{AtomicWriter, Placed, WrittenFile};
 use bugnav_sim::episode::{EpisodeResult, Sample};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
@@ -666,6 +666,12 @@ impl TrajectorySink {
                 if pending.len() >= CSV_CHUNK {
                     file.write_all(pending).map_err(|e| out_err(path, e))?;
                     pending.clear();
+                    // On to the disk while the next rows come: the final sync then
+                    // waits for the last chunk only.
+                    file.start_writeback().map_err(|e| OutputError {
+                        path: e.origin,
+                        message: e.message,
+                    })?;
                 }
                 Ok(())
             }
@@ -833,8 +839,9 @@ impl<'p> Rows<'p> {
 /// their own, in batches, while `run` goes on, and then while `meanwhile` works on the
 /// result (draws the pictures, say): the same file, byte for byte, in about the time of
 /// the slower of the two (`bugnav run` on a machine with a core to spare). That thread
-/// also syncs the file ([`WrittenFile::sync`]) while `meanwhile` works: the commit has
-/// only the rename left.
+/// also syncs the file and renames it into place ([`WrittenFile::place`]) while
+/// `meanwhile` works: only its folder's sync is left
+/// ([`bugnav_mapio::fileio::sync_folders`]).
 pub fn stream_trajectory_beside<T, R>(
     path: &Path,
     format: TrajectoryFormat,
@@ -842,45 +849,52 @@ pub fn stream_trajectory_beside<T, R>(
     run: impl FnOnce(&mut dyn FnMut(&Sample, &[Range])) -> T,
     mut also: impl FnMut(&Sample, &[Range]),
     meanwhile: impl FnOnce(&T) -> R,
-) -> (T, R, Result<WrittenFile, OutputError>) {
+) -> (T, R, Result<Placed, OutputError>) {
     /// Samples per batch handed over.
     const BATCH: usize = 256;
     /// A batch: the samples, their readings end to end, and where each one's end.
     type Batch = (Vec<Sample>, Vec<Range>, Vec<usize>);
-    let empty = || -> Batch {
-        (
-            Vec::with_capacity(BATCH),
-            Vec::new(),
-            Vec::with_capacity(BATCH),
-        )
-    };
     std::thread::scope(|scope| {
         let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(4);
+        // The writer hands each batch back emptied, to be filled again: a run's batches
+        // are a few buffers reused, not a fresh one (and its page faults) every 256 ticks.
+        let (back, spent) = std::sync::mpsc::channel::<Batch>();
         let writer = scope.spawn(move || {
             let mut rows = Rows::create(path, format, rays);
-            for (samples, seen, ends) in rx {
+            for (mut samples, mut seen, mut ends) in rx {
                 let mut start = 0;
                 for (sample, &end) in samples.iter().zip(&ends) {
                     rows.push(sample, &seen[start..end]);
                     start = end;
                 }
+                samples.clear();
+                seen.clear();
+                ends.clear();
+                let _ = back.send((samples, seen, ends));
             }
-            let mut written = rows.written()?;
-            written.sync().map_err(|e| OutputError {
+            rows.written()?.place().map_err(|e| OutputError {
                 path: e.origin,
                 message: e.message,
-            })?;
-            Ok(written)
+            })
         });
-        let mut batch = empty();
+        let mut batch: Batch = Default::default();
         let result = run(&mut |sample: &Sample, seen: &[Range]| {
             also(sample, seen);
+            if batch.0.capacity() == 0 {
+                batch = spent.try_recv().unwrap_or_else(|_| {
+                    (
+                        Vec::with_capacity(BATCH),
+                        Vec::with_capacity(BATCH * seen.len()),
+                        Vec::with_capacity(BATCH),
+                    )
+                });
+            }
             batch.0.push(*sample);
             batch.1.extend_from_slice(seen);
             batch.2.push(batch.1.len());
             if batch.0.len() == BATCH {
                 // A writer that has stopped (its file failed) says so when joined.
-                let _ = tx.send(std::mem::replace(&mut batch, empty()));
+                let _ = tx.send(std::mem::take(&mut batch));
             }
         });
         if !batch.0.is_empty() {
