@@ -508,16 +508,16 @@ impl RunFiles<'_> {
                 let mut replay = replay.borrow_mut();
                 // Each file is written, synced and renamed into place as soon as it is
                 // drawn, while the rest are drawn (and the trajectory's writer does the
-                // same with its file): summary.json and run.svg on a thread of their
+                // same with its file): summary.json and run.svg each on a thread of its
                 // own, the replay and the GIF here. summary.json is synced but put in
                 // place last, after one sync of the folder has made the others' renames
                 // durable: once it is there, so is everything.
                 std::thread::scope(|scope| -> Result<_> {
-                    let side = scope.spawn(|| -> Result<_> {
+                    let summary =
+                        scope.spawn(|| write_synced(&self.out.join("summary.json"), &summary));
+                    let svg = scope.spawn(|| -> Result<_> {
                         let svg = picture.render(map, &title);
-                        let svg = write_synced(&self.out.join("run.svg"), svg.as_bytes())?;
-                        let svg = svg.place()?;
-                        Ok((write_synced(&self.out.join("summary.json"), &summary)?, svg))
+                        Ok(write_synced(&self.out.join("run.svg"), svg.as_bytes())?.place()?)
                     });
                     let gif = match self.gif {
                         Some(path) => {
@@ -531,7 +531,8 @@ impl RunFiles<'_> {
                     let page = replay.render(map, &title);
                     let page = write_synced(&self.out.join("replay.html"), page.as_bytes())?;
                     let page = page.place()?;
-                    let (summary, svg) = side.join().expect("drawing run.svg does not panic")?;
+                    let svg = svg.join().expect("drawing run.svg does not panic")?;
+                    let summary = summary.join().expect("a sync does not panic")?;
                     Ok((summary, [Some(page), Some(svg), gif]))
                 })
             },

@@ -120,6 +120,117 @@ pub(crate) fn push_i64(out: &mut Vec<u8>, n: i64) {
     push_u64(out, n.unsigned_abs());
 }
 
+/// `"00"`, `"01"`, ... `"99"`: two digits a lookup.
+const PAIRS: [u8; 200] = {
+    let mut t = [0u8; 200];
+    let mut i = 0;
+    while i < 100 {
+        t[2 * i] = b'0' + (i / 10) as u8;
+        t[2 * i + 1] = b'0' + (i % 10) as u8;
+        i += 1;
+    }
+    t
+};
+
+/// `m < 10^4` as its decimal digits without leading zeros, the first in the lowest byte,
+/// and how many there are.
+#[inline]
+fn four_digits(m: u32) -> (u32, usize) {
+    debug_assert!(m < 10_000);
+    let (hi, lo) = ((m / 100) as usize, (m % 100) as usize);
+    let four = u32::from_le_bytes([
+        PAIRS[2 * hi],
+        PAIRS[2 * hi + 1],
+        PAIRS[2 * lo],
+        PAIRS[2 * lo + 1],
+    ]);
+    let digits = 1 + usize::from(m >= 10) + usize::from(m >= 100) + usize::from(m >= 1000);
+    (four >> (8 * (4 - digits)), digits)
+}
+
+/// Appends `text`'s first `len` bytes, `len <= N`: one store of `N` bytes cut to length,
+/// rather than a copy of variable length.
+#[inline]
+fn push_cut<const N: usize>(out: &mut Vec<u8>, text: [u8; N], len: usize) {
+    let at = out.len();
+    out.extend_from_slice(&text);
+    out.truncate(at + len);
+}
+
+/// Appends a list's next item: `n` as [`push_i64`] writes it, after a `,` unless it is
+/// the `first`. The replay's integers (ticks, states, events and readings in mm, some
+/// ninety thousand in a 300 s run) are nearly all above `-10^4` and below `10^4`, and
+/// each is then one lookup and one store.
+#[inline(always)]
+pub(crate) fn push_item_i64(out: &mut Vec<u8>, first: bool, n: i64) {
+    let m = n.unsigned_abs();
+    if m >= 10_000 {
+        if !first {
+            out.push(b',');
+        }
+        return push_i64(out, n);
+    }
+    let (digits, mut len) = four_digits(m as u32);
+    let mut word = u64::from(digits);
+    if n < 0 {
+        word = word << 8 | u64::from(b'-');
+        len += 1;
+    }
+    if !first {
+        word = word << 8 | u64::from(b',');
+        len += 1;
+    }
+    push_cut(out, word.to_le_bytes(), len);
+}
+
+/// Appends a list's next item: `x` as [`push_thousandths`] writes it, after a `,` unless
+/// it is the `first`. Below 10^4 in magnitude (the replay's positions, headings and
+/// ranges) the text is laid out in one 16-byte store; `x 1000` is rounded half away from
+/// zero in integers (`y - trunc(y)` is exact for `|y| < 2^52`), as `f64::round` does.
+#[inline(always)]
+pub(crate) fn push_item_thousandths(out: &mut Vec<u8>, first: bool, x: f64) {
+    let y = x * 1000.0;
+    if y.is_nan() || y.abs() >= 9_999_999.5 {
+        if !first {
+            out.push(b',');
+        }
+        return push_thousandths(out, x);
+    }
+    let t = y as i64;
+    let f = y - t as f64;
+    let k = t + i64::from(f >= 0.5) - i64::from(f <= -0.5);
+    let mut text = [0u8; 16];
+    let mut len = 0;
+    if !first {
+        text[0] = b',';
+        len = 1;
+    }
+    if k == 0 {
+        text[len] = b'0';
+        return push_cut(out, text, len + 1);
+    }
+    if k < 0 {
+        text[len] = b'-';
+        len += 1;
+    }
+    let k = k.unsigned_abs();
+    let (whole, digits) = four_digits((k / 1000) as u32);
+    text[len..len + 4].copy_from_slice(&whole.to_le_bytes());
+    len += digits;
+    let rest = (k % 1000) as usize;
+    if rest != 0 {
+        let (hi, lo) = (rest / 100, rest % 100);
+        text[len..len + 4].copy_from_slice(&[
+            b'.',
+            b'0' + hi as u8,
+            PAIRS[2 * lo],
+            PAIRS[2 * lo + 1],
+        ]);
+        len += 4 - usize::from(rest.is_multiple_of(10)) - usize::from(rest.is_multiple_of(100));
+    }
+    push_cut(out, text, len);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -149,6 +260,12 @@ mod tests {
             "thousandths of bits {:#018x}",
             x.to_bits()
         );
+        for first in [true, false] {
+            let mut item = b"[".to_vec();
+            push_item_thousandths(&mut item, first, x);
+            let want = format!("[{}{}", if first { "" } else { "," }, thousandths_format(x));
+            assert_eq!(item, want.as_bytes(), "item of bits {:#018x}", x.to_bits());
+        }
     }
 
     #[test]
@@ -210,17 +327,46 @@ mod tests {
 
     #[test]
     fn integers_read_as_display_writes_them() {
-        let mut rng = Pcg32::new(3);
-        for n in (-1000..1000).chain([i64::MIN, i64::MAX, 0]) {
+        let check = |n: i64| {
             let mut s = Vec::new();
             push_i64(&mut s, n);
             assert_eq!(s, n.to_string().as_bytes());
+            for first in [true, false] {
+                let mut item = b"[".to_vec();
+                push_item_i64(&mut item, first, n);
+                let want = format!("[{}{n}", if first { "" } else { "," });
+                assert_eq!(item, want.as_bytes());
+            }
+        };
+        let mut rng = Pcg32::new(3);
+        for n in (-20_000..20_000).chain([i64::MIN, i64::MAX, i64::MIN + 1, 0]) {
+            check(n);
         }
         for _ in 0..10_000 {
-            let n = (rng.next_u64() >> (rng.next_u64() % 64)) as i64;
-            let mut s = Vec::new();
-            push_i64(&mut s, n);
-            assert_eq!(s, n.to_string().as_bytes());
+            check((rng.next_u64() >> (rng.next_u64() % 64)) as i64);
+        }
+    }
+
+    /// Every thousandth (and the doubles either side of it, and of the ties half-way
+    /// between) up to where the item's fast layout ends, and past it.
+    #[test]
+    fn every_thousandth_of_the_fast_range_reads_as_format_writes_it() {
+        for k in (-10_000_500..10_000_500).step_by(7) {
+            let x = k as f64 / 1000.0;
+            for x in [
+                x,
+                x.next_up(),
+                x.next_down(),
+                x + 0.0005,
+                (x + 0.0005).next_down(),
+            ] {
+                for first in [true, false] {
+                    let mut item = Vec::new();
+                    push_item_thousandths(&mut item, first, x);
+                    let want = format!("{}{}", if first { "" } else { "," }, thousandths_format(x));
+                    assert_eq!(item, want.as_bytes(), "bits {:#018x}", x.to_bits());
+                }
+            }
         }
     }
 }

@@ -14,7 +14,7 @@ use bugnav_core::Range;
 use bugnav_sim::episode::Sample;
 use bugnav_sim::map::Map;
 
-use crate::numbers::{push_i64, push_thousandths, push_u64};
+use crate::numbers::{push_item_i64, push_item_thousandths};
 use crate::{MARGIN, Picture, SCALE, TITLE_HEIGHT, escape};
 
 /// Most frames a replay holds, and most readings (frames x rays): longer episodes keep
@@ -195,40 +195,53 @@ impl Replay {
             target.x,
             target.y
         );
-        push_list(&mut data, &self.ray_angles, |v, x| {
+        push_list(&mut data, &self.ray_angles, |v, first, x| {
+            if !first {
+                v.push(b',');
+            }
             let _ = write!(v, "{x:.5}");
         });
         data.extend_from_slice(b",\"states\":");
-        push_list(&mut data, &self.states, |v, s| {
+        push_list(&mut data, &self.states, |v, first, s| {
+            if !first {
+                v.push(b',');
+            }
             v.extend_from_slice(json_string(s).as_bytes());
         });
         data.extend_from_slice(b",\"ticks\":");
-        push_list(&mut data, &self.frames, |v, f| push_u64(v, u64::from(f.0)));
+        push_list(&mut data, &self.frames, |v, first, f| {
+            push_item_i64(v, first, i64::from(f.0))
+        });
         for (k, name) in ["x", "y", "h", "ex", "ey", "d"].iter().enumerate() {
             let _ = write!(data, ",\"{name}\":");
-            push_list(&mut data, &self.frames, |v, f| push_thousandths(v, f.1[k]));
+            push_list(&mut data, &self.frames, |v, first, f| {
+                push_item_thousandths(v, first, f.1[k])
+            });
         }
         data.extend_from_slice(b",\"s\":");
-        push_list(&mut data, &self.frames, |v, f| push_u64(v, f.2 as u64));
+        push_list(&mut data, &self.frames, |v, first, f| {
+            push_item_i64(v, first, f.2 as i64)
+        });
         data.extend_from_slice(b",\"e\":");
-        push_list(&mut data, &self.frames, |v, f| push_u64(v, u64::from(f.3)));
+        push_list(&mut data, &self.frames, |v, first, f| {
+            push_item_i64(v, first, i64::from(f.3))
+        });
         data.extend_from_slice(b",\"r\":");
-        push_list(&mut data, &self.rays, |v, r| push_i64(v, i64::from(*r)));
+        push_list(&mut data, &self.rays, |v, first, r| {
+            push_item_i64(v, first, i64::from(*r))
+        });
         data.push(b'}');
         String::from_utf8(data).expect("JSON text is UTF-8")
     }
 }
 
-/// Appends `items` as a JSON array, each written by `each` straight into `out`: the
-/// replay's arrays hold tens of thousands of numbers, and a `String` per number cost
-/// more than writing them.
-fn push_list<T>(out: &mut Vec<u8>, items: &[T], mut each: impl FnMut(&mut Vec<u8>, &T)) {
+/// Appends `items` as a JSON array, each written by `each` straight into `out` (told
+/// whether it is the first, which has no `,` before it): the replay's arrays hold tens of
+/// thousands of numbers, and a `String` per number cost more than writing them.
+fn push_list<T>(out: &mut Vec<u8>, items: &[T], mut each: impl FnMut(&mut Vec<u8>, bool, &T)) {
     out.push(b'[');
     for (k, x) in items.iter().enumerate() {
-        if k > 0 {
-            out.push(b',');
-        }
-        each(out, x);
+        each(out, k == 0, x);
     }
     out.push(b']');
 }
