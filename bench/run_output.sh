@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # How long `bugnav run` takes to run a 300 s episode and write its files (trajectory.csv
 # with the ray columns, replay.html, run.svg, summary.json): the wall time of the whole
-# process, 30 runs into a temporary folder (median and min), and the instructions of one
+# process, 30 runs each into a fresh folder and 30 with --force over the run before
+# (median and min), on disk and in tmpfs, and the instructions of one
 # run counted by callgrind (repeatable whatever the machine's load), with the share of
 # the simulation and of each file's writing. It prints figures and asserts nothing.
 # Usage: bash bench/run_output.sh   (callgrind figures need valgrind; honours CARGO_TARGET_DIR)
@@ -19,26 +20,34 @@ for l in sys.stdin:
 [ -x "$bin" ] || { echo "bench/run_output.sh: the release build failed" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-args=(run --map examples/maps/mirrored_g.toml --algo wf --force)
+args=(run --map examples/maps/mirrored_g.toml --algo wf)
 
 echo "bugnav run ${args[*]:1} ($(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg))"
-wall() { # wall WHAT OUT: 30 runs writing into OUT
+wall() { # wall WHAT OUT: 30 runs, each into a fresh folder under OUT, then 30 with --force
+  # into one folder, over the files of the run before (replacing a file costs the kernel
+  # its old blocks and pages: some 0.6 ms for a 1 MB trajectory)
   python3 - "$1" "$bin" "$2" "${args[@]}" <<'EOF'
-import statistics, subprocess, sys, time
+import os, statistics, subprocess, sys, time
 what, binary, out, args = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
-cmd = [binary, *args, "--out", out]
-subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)  # warm the caches
-times = []
-for _ in range(30):
+def timed(cmd):
     start = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    times.append((time.perf_counter() - start) * 1000)
-print(f"wall time, 30 runs, {what}: median {statistics.median(times):.2f} ms, min {min(times):.2f} ms")
+    return (time.perf_counter() - start) * 1000
+subprocess.run([binary, *args, "--out", os.path.join(out, "warm")], check=True,
+               stdout=subprocess.DEVNULL)  # warm the caches
+for mode in ("a fresh folder each", "--force over the run before"):
+    if mode.startswith("a fresh"):
+        times = [timed([binary, *args, "--out", os.path.join(out, f"run{k}")]) for k in range(30)]
+    else:
+        times = [timed([binary, *args, "--force", "--out", os.path.join(out, "again")])
+                 for _ in range(30)]
+    print(f"wall time, 30 runs, {what}, {mode}: median {statistics.median(times):.2f} ms, "
+          f"min {min(times):.2f} ms")
 EOF
 }
 wall "files in $(dirname "$tmp")" "$tmp/out"
-# The files are synced to the disk (each, and the folder after each rename): on a busy
-# disk that wait varies from run to run. In memory (tmpfs) a sync costs nothing, which
+# The files are synced to the disk (each file, and the folder before summary.json is
+# renamed into place and after): on a busy disk that wait varies from run to run. In memory (tmpfs) a sync costs nothing, which
 # leaves the process's own time.
 if [ -d /dev/shm ] && [ -w /dev/shm ]; then
   shm=$(mktemp -d -p /dev/shm)
