@@ -298,20 +298,16 @@ impl Scan {
         if n == 0 {
             return scan;
         }
-        let step = crate::real::consts::TAU / n as Real;
-        for (r, angle) in scan.rays.iter_mut().zip(RAY_ANGLES) {
-            let a = if angle < 0.0 {
-                angle + crate::real::consts::TAU
-            } else {
-                angle
-            };
-            // `u` is in [0, n): truncation is its floor, exactly, without `floor`'s call.
-            let u = a / step;
-            let k = u as usize;
-            // `k % n` and `(j0 + 1) % n`, without the divisions where they change nothing.
-            let j0 = if k < n { k } else { k % n };
-            let j1 = if j0 + 1 < n { j0 + 1 } else { 0 };
-            let f = u - k as Real;
+        // The ring rays each layout ray falls between depend on `n` alone: worked out
+        // once, at compile time, for the survey's ring of 120.
+        let computed;
+        let taps = if n == 120 {
+            &RING_120_TAPS
+        } else {
+            computed = ring_taps(n);
+            &computed
+        };
+        for (r, &(j0, j1, f)) in scan.rays.iter_mut().zip(taps) {
             *r = match (ring[j0], ring[j1]) {
                 _ if f < 1e-9 => ring[j0],
                 (Range::Hit(a), Range::Hit(b)) => Range::Hit(a + f * (b - a)),
@@ -320,6 +316,56 @@ impl Scan {
             };
         }
         scan
+    }
+}
+
+/// For each layout ray, on a ring of `n > 0` rays: the ring rays `j0` and `j1 = j0 + 1`
+/// (mod `n`) either side of it and the fraction `f` of the step from `j0` to it, which
+/// [`Scan::from_ring`] interpolates between.
+const fn ring_taps(n: usize) -> [(usize, usize, Real); NUM_RAYS] {
+    let step = crate::real::consts::TAU / n as Real;
+    let mut taps = [(0, 0, 0.0); NUM_RAYS];
+    let mut i = 0;
+    while i < NUM_RAYS {
+        let angle = RAY_ANGLES[i];
+        let a = if angle < 0.0 {
+            angle + crate::real::consts::TAU
+        } else {
+            angle
+        };
+        // `u` is in [0, n): truncation is its floor, exactly, without `floor`'s call.
+        let u = a / step;
+        let k = u as usize;
+        let j0 = k % n;
+        taps[i] = (j0, (j0 + 1) % n, u - k as Real);
+        i += 1;
+    }
+    taps
+}
+
+/// [`ring_taps`] of the survey's ring of 120 rays.
+const RING_120_TAPS: [(usize, usize, Real); NUM_RAYS] = ring_taps(120);
+
+#[cfg(test)]
+mod ring_taps_tests {
+    use super::*;
+
+    #[test]
+    fn the_folded_taps_of_the_ring_of_120_are_those_worked_out_at_run_time() {
+        let at_run_time = ring_taps(core::hint::black_box(120));
+        for (folded, run) in RING_120_TAPS.iter().zip(&at_run_time) {
+            assert_eq!((folded.0, folded.1), (run.0, run.1));
+            assert_eq!(folded.2.to_bits(), run.2.to_bits());
+        }
+        // And they stay in the ring, and in the step, on rings of every size.
+        for n in 1..400 {
+            for (j0, j1, f) in ring_taps(n) {
+                assert!(
+                    j0 < n && j1 == (j0 + 1) % n && (0.0..1.0).contains(&f),
+                    "{n}"
+                );
+            }
+        }
     }
 }
 

@@ -633,8 +633,11 @@ impl RingSensors {
         let (s, c) = scratch.trig.sincos(pose.heading);
         let heading = reference_heading(pose.heading, (s, c));
         let reach = self.radius + self.max_range;
-        world.query_near(pose.position, reach, scratch);
         let p = pose.position;
+        // The walls within reach, from the cache the wedge scan keeps too: a superset of
+        // those in the cells about the reach, and the walls beyond it are skipped below
+        // either way (the readings are minima over the walls cast, in any order).
+        let candidates = world.query_near_cached(p, reach, SCAN_CACHE_SLACK, scratch);
         let edge = self.edge_rays();
         // The rays of this pose, once, as `ray_cs` builds them; each is then cast against
         // the walls that can cover it, exactly as `scan_brute` casts it against every wall.
@@ -663,7 +666,7 @@ impl RingSensors {
         corner.resize(n, false);
         backs.clear();
         let wrap = |j: usize| if j >= n { j - n } else { j };
-        for &i in &scratch.candidates {
+        for &i in candidates {
             let seg = &world.segments()[i as usize];
             let near = seg.distance(p);
             if near > reach {

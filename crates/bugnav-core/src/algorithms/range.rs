@@ -278,17 +278,28 @@ fn corridor_ray(
     unseen_within: Real,
     below: Real,
 ) -> Option<Option<Real>> {
-    let off = crate::real::fabs(wrap_angle(ring.angle(j) - bearing));
-    if off > crate::real::consts::FRAC_PI_2 {
-        return Some(None);
-    }
+    // The reading first: a ray not nearer than `below` (an open one, once any wall is
+    // nearer than the sensor's range) says nothing, whatever its angle, and so costs no
+    // angle (a division on the ring) or wrap. The same answers as testing the angle
+    // first.
+    let off = || crate::real::fabs(wrap_angle(ring.angle(j) - bearing));
     let r = match ring.reading(j) {
         Reading::Hit(r) => r,
         Reading::Open => MAX_RANGE,
-        Reading::Unseen if off <= unseen_within => return None,
-        Reading::Unseen => return Some(None),
+        Reading::Unseen => {
+            let off = off();
+            let near = off <= crate::real::consts::FRAC_PI_2 && off <= unseen_within;
+            return if near { None } else { Some(None) };
+        }
     };
-    Some((r < below && within_asin(off, (CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0))).then_some(r))
+    if r.partial_cmp(&below) != Some(core::cmp::Ordering::Less) {
+        return Some(None);
+    }
+    let off = off();
+    if off > crate::real::consts::FRAC_PI_2 {
+        return Some(None);
+    }
+    Some(within_asin(off, (CORRIDOR_HALF_WIDTH / r.max(1e-9)).min(1.0)).then_some(r))
 }
 
 /// Whether the corridor towards `bearing` is seen free for `need` metres from the
