@@ -84,15 +84,165 @@ impl Pcg32 {
     /// transform of two uniform draws (no cached second value, so every call consumes
     /// exactly two draws).
     pub fn next_normal(&mut self) -> f64 {
-        let u1 = 1.0 - self.next_f64(); // in (0, 1]: the logarithm stays finite
-        let u2 = self.next_f64();
-        libm::sqrt(-2.0 * libm::log(u1)) * crate::trig::cos(2.0 * core::f64::consts::PI * u2)
+        let (u1, u2) = self.next_normal_draws();
+        normal_of(u1, u2)
+    }
+
+    /// The two draws [`Pcg32::next_normal`] makes, as [`normal_of`] takes them: one less
+    /// the first (in (0, 1], so that the logarithm stays finite) and the second. Drawn
+    /// first and transformed later, in a batch ([`normals_avx2`]), they give the same
+    /// normals from the same stream.
+    pub fn next_normal_draws(&mut self) -> (f64, f64) {
+        let u1 = 1.0 - self.next_f64();
+        (u1, self.next_f64())
     }
 
     /// A uniform integer in `0..n` (n > 0), without modulo bias (Lemire's method).
     pub fn below(&mut self, n: u32) -> u32 {
         Below::new(n).sample(self)
     }
+}
+
+/// Box-Muller's standard normal from its two draws ([`Pcg32::next_normal_draws`]):
+/// `sqrt(-2 ln u1) cos(2 pi u2)`, with `libm`'s logarithm and square root and
+/// [`crate::trig::cos`].
+///
+/// ```
+/// use bugnav_core::rng::{Pcg32, normal_of};
+/// let (mut a, mut b) = (Pcg32::new(9), Pcg32::new(9));
+/// let (u1, u2) = b.next_normal_draws();
+/// assert_eq!(a.next_normal().to_bits(), normal_of(u1, u2).to_bits());
+/// ```
+#[inline]
+pub fn normal_of(u1: f64, u2: f64) -> f64 {
+    libm::sqrt(-2.0 * libm::log(u1)) * crate::trig::cos(2.0 * core::f64::consts::PI * u2)
+}
+
+/// [`normal_of`] of each pair `(u1[k], u2[k])` into `out[k]`, bit for bit, four at a
+/// time with AVX2: the logarithm (`libm`'s, which has no branch for these arguments),
+/// the square root and the cosine ([`crate::trig`]'s, both quadrants' kernels in every
+/// lane) side by side, where one at a time each waits on the last and a random angle's
+/// quadrant is mispredicted every other time (a ring of 120 noisy rays takes 120 a
+/// tick). A lane either function would take another path for (about one in a million)
+/// is done by [`normal_of`]. The slices must be of one length.
+///
+/// ```
+/// use bugnav_core::rng::{Pcg32, normal_of, normals_avx2};
+/// if std::arch::is_x86_feature_detected!("avx2") {
+///     let mut rng = Pcg32::new(4);
+///     let (u1, u2): (Vec<f64>, Vec<f64>) = (0..9).map(|_| rng.next_normal_draws()).unzip();
+///     let mut out = [0.0; 9];
+///     // SAFETY: the CPU has AVX2 (just checked).
+///     unsafe { normals_avx2(&u1, &u2, &mut out) };
+///     for k in 0..9 {
+///         assert_eq!(out[k].to_bits(), normal_of(u1[k], u2[k]).to_bits());
+///     }
+/// }
+/// ```
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+pub unsafe fn normals_avx2(u1: &[f64], u2: &[f64], out: &mut [f64]) {
+    use core::arch::x86_64::*;
+    assert!(u1.len() == out.len() && u2.len() == out.len());
+    let whole = out.len() / 4 * 4;
+    for k in (0..whole).step_by(4) {
+        // SAFETY: k + 4 <= the slices' length, and the loads and the store are unaligned.
+        let (a, b) = unsafe {
+            (
+                _mm256_loadu_pd(u1.as_ptr().add(k)),
+                _mm256_loadu_pd(u2.as_ptr().add(k)),
+            )
+        };
+        // SAFETY: the CPU has AVX2 (this function's contract).
+        let (ln, left_ln) = unsafe { log4_avx2(a) };
+        let magnitude = _mm256_sqrt_pd(_mm256_mul_pd(_mm256_set1_pd(-2.0), ln));
+        let angle = _mm256_mul_pd(_mm256_set1_pd(2.0 * core::f64::consts::PI), b);
+        // SAFETY: the CPU has AVX2 (this function's contract).
+        let (cos, left_cos) = unsafe { crate::trig::cos4_avx2(angle) };
+        // SAFETY: as the loads.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr().add(k), _mm256_mul_pd(magnitude, cos)) };
+        let left = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_or_si256(left_ln, left_cos)));
+        if left != 0 {
+            for j in (0..4).filter(|j| left >> j & 1 == 1) {
+                out[k + j] = normal_out_of_line(u1[k + j], u2[k + j]);
+            }
+        }
+    }
+    for k in whole..out.len() {
+        out[k] = normal_out_of_line(u1[k], u2[k]);
+    }
+}
+
+/// [`normal_of`], called from [`normals_avx2`] rather than inlined into it: `libm`'s
+/// square root is SSE2 assembly, and an SSE instruction among AVX ones stalls the CPU
+/// (`bench/avx_mixing.py` refuses a build that has one).
+#[cfg(target_arch = "x86_64")]
+#[inline(never)]
+fn normal_out_of_line(u1: f64, u2: f64) -> f64 {
+    normal_of(u1, u2)
+}
+
+/// `libm::log` of four doubles with AVX2, its bits for every normal positive finite `x`
+/// (its one path there, operation for operation); the second value has all bits set in
+/// the other lanes (zero, subnormal, negative, infinite, NaN), left to `libm::log`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn log4_avx2(
+    x: core::arch::x86_64::__m256d,
+) -> (core::arch::x86_64::__m256d, core::arch::x86_64::__m256i) {
+    use core::arch::x86_64::*;
+    // libm's (FreeBSD's e_log.c) constants, by their bits.
+    const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
+    const LG1: f64 = f64::from_bits(0x3FE5_5555_5555_5593);
+    const LG2: f64 = f64::from_bits(0x3FD9_9999_9997_FA04);
+    const LG3: f64 = f64::from_bits(0x3FD2_4924_9422_9359);
+    const LG4: f64 = f64::from_bits(0x3FCC_71C5_1D8E_78AF);
+    const LG5: f64 = f64::from_bits(0x3FC7_4664_96CB_03DE);
+    const LG6: f64 = f64::from_bits(0x3FC3_9A09_D078_C69F);
+    const LG7: f64 = f64::from_bits(0x3FC2_F112_DF3E_5244);
+    let (c, w64) = (_mm256_set1_pd, _mm256_set1_epi64x);
+    let (add, sub, mul) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
+    let ui = _mm256_castpd_si256(x);
+    let hx = _mm256_srli_epi64::<32>(ui); // the high word, sign included
+    let left = _mm256_or_si256(
+        _mm256_cmpgt_epi64(w64(0x0010_0000), hx),
+        _mm256_cmpgt_epi64(hx, w64(0x7fef_ffff)),
+    );
+    // Reduce x into [sqrt(2)/2, sqrt(2)]: x = 2^k (1 + f).
+    let hx = _mm256_add_epi64(hx, w64(0x3ff0_0000 - 0x3fe6_a09e));
+    let k = _mm256_srli_epi64::<20>(hx); // k + 0x3ff, 0 < k + 0x3ff < 2^11
+    let hx = _mm256_add_epi64(_mm256_and_si256(hx, w64(0x000f_ffff)), w64(0x3fe6_a09e));
+    let ui = _mm256_or_si256(
+        _mm256_slli_epi64::<32>(hx),
+        _mm256_and_si256(ui, w64(0xffff_ffff)),
+    );
+    let x = _mm256_castsi256_pd(ui);
+    let f = sub(x, c(1.0));
+    let hfsq = mul(mul(c(0.5), f), f);
+    let s = _mm256_div_pd(f, add(c(2.0), f));
+    let z = mul(s, s);
+    let w = mul(z, z);
+    let t1 = mul(w, add(c(LG2), mul(w, add(c(LG4), mul(w, c(LG6))))));
+    let t2 = mul(
+        z,
+        add(
+            c(LG1),
+            mul(w, add(c(LG3), mul(w, add(c(LG5), mul(w, c(LG7)))))),
+        ),
+    );
+    let r = add(t2, t1);
+    // SAFETY: the CPU has AVX2 (this function's contract).
+    let dk = sub(unsafe { crate::trig::small_int_to_f64(k) }, c(1023.0));
+    let ln = add(
+        add(sub(add(mul(s, add(hfsq, r)), mul(dk, c(LN2_LO))), hfsq), f),
+        mul(dk, c(LN2_HI)),
+    );
+    (ln, left)
 }
 
 /// [`Pcg32::below`] for one `n`, its rejection threshold (a division) taken once: for
@@ -384,6 +534,148 @@ mod tests {
         }
         for c in counts {
             assert!((9_500..10_500).contains(&c), "{counts:?}");
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    fn has_avx2() -> bool {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+
+    /// [`normals_avx2`] against [`normal_of`] on `u1`, `u2`, bit for bit, at every offset
+    /// of the batch (so that each pair is tried in every lane and in the scalar tail).
+    #[cfg(target_arch = "x86_64")]
+    fn check_normals(u1: &[f64], u2: &[f64]) {
+        let mut out = std::vec![0.0; u1.len()];
+        // SAFETY: the callers checked the CPU has AVX2.
+        unsafe { normals_avx2(u1, u2, &mut out) };
+        for k in 0..u1.len() {
+            let want = normal_of(u1[k], u2[k]);
+            assert!(
+                out[k].to_bits() == want.to_bits() || (out[k].is_nan() && want.is_nan()),
+                "u1 {:#018x} u2 {:#018x}: {} against {}",
+                u1[k].to_bits(),
+                u2[k].to_bits(),
+                out[k],
+                want
+            );
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_batched_normals_are_next_normal_s_bit_for_bit() {
+        if !has_avx2() {
+            return;
+        }
+        // Four million draws as the streams make them.
+        let mut rng = Pcg32::new(0x6e6f_726d);
+        let (u1, u2): (std::vec::Vec<f64>, std::vec::Vec<f64>) =
+            (0..4_000_001).map(|_| rng.next_normal_draws()).unzip();
+        check_normals(&u1, &u2);
+        // And where the two functions change paths: u1 of 1 (a draw of 0), the least,
+        // and either side of powers of two; angles about every multiple of pi/4 (the
+        // quadrants' edges and the near-multiples of pi/2 left to the scalar code), the
+        // tiny ones and 0; and arguments the streams never make (negative, zero,
+        // subnormal, huge, infinite, NaN).
+        let mut edge_u1 = std::vec![1.0, 1.0 - f64::EPSILON / 2.0, f64::EPSILON / 2.0, 0.5, 0.25];
+        for e in 1..60 {
+            let x = 1.0 / (1u64 << e) as f64;
+            edge_u1.extend([x, x.next_up(), x.next_down()]);
+        }
+        edge_u1.extend([
+            0.0,
+            -0.0,
+            -1.0,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE / 3.0,
+            1e300,
+        ]);
+        edge_u1.extend([
+            f64::INFINITY,
+            f64::NAN,
+            2.0,
+            core::f64::consts::FRAC_1_SQRT_2,
+            core::f64::consts::SQRT_2,
+        ]);
+        let mut edge_u2 = std::vec![0.0, -0.0, 1e-300, 1e-12, 1e-9, 1.0, -0.25, 1.125, 3.0];
+        edge_u2.extend([f64::NAN, f64::INFINITY]);
+        for k in 0..=8 {
+            let mut x = k as f64 / 8.0;
+            for _ in 0..2_000 {
+                x = x.next_up();
+                edge_u2.push(x);
+            }
+            let mut x = k as f64 / 8.0;
+            for _ in 0..2_000 {
+                x = x.next_down();
+                edge_u2.push(x);
+            }
+        }
+        let (mut a, mut b) = (std::vec::Vec::new(), std::vec::Vec::new());
+        for (i, &x) in edge_u1.iter().enumerate() {
+            for (j, &y) in edge_u2.iter().enumerate() {
+                if (i + j) % 7 == 0 || edge_u1.len() * edge_u2.len() < 50_000 {
+                    a.push(x);
+                    b.push(y);
+                }
+            }
+        }
+        // Every edge angle with an ordinary u1, and every edge u1 with an ordinary angle.
+        for &y in &edge_u2 {
+            a.push(0.3);
+            b.push(y);
+        }
+        for &x in &edge_u1 {
+            a.push(x);
+            b.push(0.3);
+        }
+        check_normals(&a, &b);
+    }
+
+    /// The batch's logarithm and cosine on their own, on arguments of every magnitude
+    /// (random bit patterns), against `libm::log` and [`crate::trig::cos`].
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(clippy::disallowed_methods)] // libm's bits are what is checked
+    fn the_batch_s_logarithm_and_cosine_are_the_scalar_ones() {
+        use core::arch::x86_64::*;
+        if !has_avx2() {
+            return;
+        }
+        let mut rng = Pcg32::new(0x006c_6f67);
+        for case in 0..2_000_000u32 {
+            let x: [f64; 4] = core::array::from_fn(|_| match case % 3 {
+                0 => f64::from_bits(rng.next_u64()),
+                1 => f64::from_bits(rng.next_u64() >> 1 | 0x3fe0_0000_0000_0000) * 6.3,
+                _ => rng.next_f64() * core::f64::consts::TAU,
+            });
+            // SAFETY: the CPU has AVX2 (checked above).
+            let (ln, left_ln, cos, left_cos) = unsafe {
+                let v = _mm256_loadu_pd(x.as_ptr());
+                let (ln, left_ln) = log4_avx2(v);
+                let (cos, left_cos) = crate::trig::cos4_avx2(v);
+                let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+                _mm256_storeu_pd(a.as_mut_ptr(), ln);
+                _mm256_storeu_pd(b.as_mut_ptr(), cos);
+                let mask = |m: __m256i| _mm256_movemask_pd(_mm256_castsi256_pd(m));
+                (a, mask(left_ln), b, mask(left_cos))
+            };
+            for k in 0..4 {
+                if left_ln >> k & 1 == 0 {
+                    assert_eq!(ln[k].to_bits(), libm::log(x[k]).to_bits(), "log {:e}", x[k]);
+                } else {
+                    assert!(
+                        !(x[k] >= f64::MIN_POSITIVE && x[k] <= f64::MAX),
+                        "log {:e}",
+                        x[k]
+                    );
+                }
+                if left_cos >> k & 1 == 0 {
+                    let want = crate::trig::cos(x[k]);
+                    assert_eq!(cos[k].to_bits(), want.to_bits(), "cos {:e}", x[k]);
+                }
+            }
         }
     }
 }

@@ -284,6 +284,109 @@ pub fn sincos(x: f64) -> (f64, f64) {
     }
 }
 
+/// Four cosines side by side with AVX2, for a batch of angles in [0, 2pi) (Box-Muller's
+/// `cos(2 pi u)`, [`crate::rng::normals_avx2`]): [`cos`]'s bits, the same operations in
+/// the same order in each lane, for every `x` that takes [`cos`]'s direct paths (|x| <=
+/// pi/4, or one subtraction of n pi/2 for n = 1 to 4). The scalar code branches on the
+/// quadrant, which a random angle mispredicts every other time; here every lane computes
+/// both kernels and keeps its quadrant's. The second value has all bits set in the lanes
+/// left to [`cos`] (negative, beyond 9pi/4, not finite, or near a multiple of pi/2 where
+/// [`reduce`] takes the medium reduction: about one angle in a million).
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) unsafe fn cos4_avx2(
+    x: core::arch::x86_64::__m256d,
+) -> (core::arch::x86_64::__m256d, core::arch::x86_64::__m256i) {
+    use core::arch::x86_64::*;
+    let c = _mm256_set1_pd;
+    let w64 = _mm256_set1_epi64x;
+    let bits = _mm256_castpd_si256(x);
+    // `high_word`: the high 32 bits, sign cleared, one per 64-bit lane.
+    let ix = _mm256_and_si256(_mm256_srli_epi64::<32>(bits), w64(0x7fff_ffff));
+    let above = |k: i64| _mm256_cmpgt_epi64(ix, w64(k)); // all ones where ix > k
+    let small = _mm256_cmpgt_epi64(w64(0x3fe9_21fc), ix); // ix <= 0x3fe9_21fb
+    let tiny = _mm256_cmpgt_epi64(w64(0x3e46_a09e), ix);
+    let near = _mm256_or_si256(
+        _mm256_cmpeq_epi64(_mm256_and_si256(ix, w64(0xfffff)), w64(0x921fb)),
+        _mm256_cmpeq_epi64(ix, w64(0x4012_d97c)),
+    );
+    let negative = _mm256_cmpgt_epi64(_mm256_setzero_si256(), bits);
+    let left = _mm256_or_si256(
+        negative,
+        _mm256_andnot_si256(small, _mm256_or_si256(near, above(0x401c_463b))),
+    );
+    // `reduce`'s n (1 to 4 by the high word), 0 where |x| <= pi/4: x - 0 pi/2 is x and
+    // the tail 0, the arguments `cos` gives the kernel there.
+    let n = _mm256_sub_epi64(
+        _mm256_sub_epi64(
+            _mm256_sub_epi64(w64(1), above(0x4002_d97c)),
+            above(0x400f_6a7a),
+        ),
+        above(0x4015_fdbc),
+    );
+    let n = _mm256_andnot_si256(small, n);
+    // SAFETY: the CPU has AVX2 (this function's contract).
+    let f_n = unsafe { small_int_to_f64(n) };
+    let (p, pt) = (_mm256_mul_pd(f_n, c(P1)), _mm256_mul_pd(f_n, c(P1T)));
+    let z = _mm256_sub_pd(x, p);
+    let y0 = _mm256_sub_pd(z, pt);
+    let y1 = _mm256_sub_pd(_mm256_sub_pd(z, y0), pt);
+    let (add, sub, mul) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
+    // `kernel_cos(y0, y1)`
+    let z = mul(y0, y0);
+    let w = mul(z, z);
+    let r = add(
+        mul(z, add(c(C1), mul(z, add(c(C2), mul(z, c(C3)))))),
+        mul(mul(w, w), add(c(C4), mul(z, add(c(C5), mul(z, c(C6)))))),
+    );
+    let hz = mul(c(0.5), z);
+    let w1 = sub(c(1.0), hz);
+    let kc = add(
+        w1,
+        add(sub(sub(c(1.0), w1), hz), sub(mul(z, r), mul(y0, y1))),
+    );
+    // `kernel_sin(y0, y1)`
+    let r = add(
+        add(c(S2), mul(z, add(c(S3), mul(z, c(S4))))),
+        mul(mul(z, w), add(c(S5), mul(z, c(S6)))),
+    );
+    let v = mul(z, y0);
+    let ks = sub(
+        y0,
+        sub(
+            sub(mul(z, sub(mul(c(0.5), y1), mul(v, r))), y1),
+            mul(v, c(S1)),
+        ),
+    );
+    // Quadrant n & 3: 0 cos, 1 -sin, 2 -cos, 3 sin.
+    let q = _mm256_and_si256(n, w64(3));
+    let odd = _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(q, w64(1)), w64(1)));
+    let flip = _mm256_or_si256(_mm256_cmpeq_epi64(q, w64(1)), _mm256_cmpeq_epi64(q, w64(2)));
+    let kept = _mm256_blendv_pd(kc, ks, odd);
+    let signed = _mm256_xor_pd(kept, _mm256_and_pd(_mm256_castsi256_pd(flip), c(-0.0)));
+    let result = _mm256_blendv_pd(signed, c(1.0), _mm256_castsi256_pd(tiny));
+    (result, left)
+}
+
+/// Each lane's integer (0 <= n < 2^31 in the low bits) as a double, exactly: AVX2 has
+/// no conversion from 64-bit integers, so `2^52 + n` is built from its bits and `2^52`
+/// taken away.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) unsafe fn small_int_to_f64(
+    n: core::arch::x86_64::__m256i,
+) -> core::arch::x86_64::__m256d {
+    use core::arch::x86_64::*;
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    let biased = _mm256_or_si256(n, _mm256_set1_epi64x(TWO_52.to_bits() as i64));
+    _mm256_sub_pd(_mm256_castsi256_pd(biased), _mm256_set1_pd(TWO_52))
+}
+
 #[cfg(test)]
 #[allow(clippy::disallowed_methods)] // libm is what these functions are compared with
 mod tests {

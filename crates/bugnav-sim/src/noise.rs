@@ -260,18 +260,59 @@ impl NoiseStreams {
         if sigma <= 0.0 && dropout <= 0.0 {
             return;
         }
-        for r in rays.iter_mut() {
-            if dropout > 0.0 && self.ranges.next_f64() < dropout {
-                *r = Range::OutOfRange;
-            } else if let (Range::Hit(d), true) = (*r, sigma > 0.0) {
-                let noisy = (to_f64(d) + sigma * self.ranges.next_normal()).max(0.0);
-                *r = if noisy <= max_range {
-                    Range::Hit(from_f64(noisy))
-                } else {
-                    Range::OutOfRange
-                };
+        if sigma <= 0.0 {
+            for r in rays.iter_mut() {
+                if self.ranges.next_f64() < dropout {
+                    *r = Range::OutOfRange;
+                }
+            }
+            return;
+        }
+        // Ray by ray, in order: a dropout's draw (if any), then, for a reading kept, its
+        // normal's two draws. The draws are made in that order and the normals taken
+        // afterwards, side by side ([`normals`]): the same numbers from the same stream.
+        const CHUNK: usize = 128;
+        for rays in rays.chunks_mut(CHUNK) {
+            let (mut u1, mut u2, mut at) = ([0.0; CHUNK], [0.0; CHUNK], [0u8; CHUNK]);
+            let mut m = 0;
+            for (j, r) in rays.iter_mut().enumerate() {
+                if dropout > 0.0 && self.ranges.next_f64() < dropout {
+                    *r = Range::OutOfRange;
+                } else if let Range::Hit(_) = *r {
+                    (u1[m], u2[m]) = self.ranges.next_normal_draws();
+                    at[m] = j as u8;
+                    m += 1;
+                }
+            }
+            let mut z = [0.0; CHUNK];
+            normals(&u1[..m], &u2[..m], &mut z[..m]);
+            for (&j, &z) in at[..m].iter().zip(&z[..m]) {
+                let r = &mut rays[usize::from(j)];
+                if let Range::Hit(d) = *r {
+                    let noisy = (to_f64(d) + sigma * z).max(0.0);
+                    *r = if noisy <= max_range {
+                        Range::Hit(from_f64(noisy))
+                    } else {
+                        Range::OutOfRange
+                    };
+                }
             }
         }
+    }
+}
+
+/// [`bugnav_core::rng::normal_of`] of each pair of draws: four at a time with AVX2
+/// ([`bugnav_core::rng::normals_avx2`], the same bits) on a CPU that has it, unless
+/// `BUGNAV_SIMD=portable` asks for the portable code ([`crate::batch::Kernel::detect`]).
+fn normals(u1: &[f64], u2: &[f64], out: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if !crate::batch::Kernel::detect().is_portable() && std::arch::is_x86_feature_detected!("avx2")
+    {
+        // SAFETY: the CPU has AVX2 (just checked).
+        return unsafe { bugnav_core::rng::normals_avx2(u1, u2, out) };
+    }
+    for ((z, &a), &b) in out.iter_mut().zip(u1).zip(u2) {
+        *z = bugnav_core::rng::normal_of(a, b);
     }
 }
 
@@ -406,5 +447,57 @@ mod tests {
         let mut rays = clean;
         quiet.apply_to_ranges(&mut rays, 2.0);
         assert_eq!(rays, clean);
+    }
+
+    /// [`NoiseStreams::apply_to_ranges`] as it was written before its normals were
+    /// batched: ray by ray, each normal drawn and transformed in turn.
+    fn ray_by_ray(s: &mut NoiseStreams, rays: &mut [Range], max_range: f64) {
+        let (sigma, dropout) = (s.model.range_sigma, s.model.range_dropout);
+        for r in rays.iter_mut() {
+            if dropout > 0.0 && s.ranges.next_f64() < dropout {
+                *r = Range::OutOfRange;
+            } else if let (Range::Hit(d), true) = (*r, sigma > 0.0) {
+                let noisy = (to_f64(d) + sigma * s.ranges.next_normal()).max(0.0);
+                *r = if noisy <= max_range {
+                    Range::Hit(from_f64(noisy))
+                } else {
+                    Range::OutOfRange
+                };
+            }
+        }
+    }
+
+    #[test]
+    fn the_batched_range_noise_is_the_ray_by_ray_one() {
+        let mut rng = Pcg32::new(0x7261_6e67);
+        for case in 0..3_000u32 {
+            let model = NoiseModel {
+                range_sigma: [0.0, 0.01, 0.05, 1.0][case as usize % 4],
+                range_dropout: [0.0, 0.1, 0.5][case as usize / 4 % 3],
+                ..Default::default()
+            };
+            // Rings and wedges, and more rays than a batch holds.
+            let n = [24, 120, 300, 1, 0][case as usize % 5];
+            let rays: Vec<Range> = (0..n)
+                .map(|_| match rng.below(3) {
+                    0 => Range::OutOfRange,
+                    _ => Range::Hit(from_f64(rng.next_f64() * 2.0)),
+                })
+                .collect();
+            let (mut a, mut b) = (
+                NoiseStreams::new(model, u64::from(case)),
+                NoiseStreams::new(model, u64::from(case)),
+            );
+            let (mut got, mut want) = (rays.clone(), rays);
+            for _ in 0..3 {
+                a.apply_to_ranges(&mut got, 2.0);
+                ray_by_ray(&mut b, &mut want, 2.0);
+                assert_eq!(got, want, "case {case}");
+            }
+            assert_eq!(
+                a.ranges, b.ranges,
+                "the stream ends where it did, case {case}"
+            );
+        }
     }
 }
