@@ -68,9 +68,8 @@ impl Pcg32 {
     }
     /// A uniform draw in [0, 1) with 53 random bits.
     pub fn next_f64(&mut self) -> f64 {
-        let hi = (self.next_u32() >> 5) as u64; // 27 bits
-        let lo = (self.next_u32() >> 6) as u64; // 26 bits
-        ((hi << 26) | lo) as f64 * (1.0 / (1u64 << 53) as f64)
+        let hi = self.next_u32();
+        unit_f64(hi, self.next_u32())
     }
     /// A uniform draw in [0, 1) as the controllers' [`Real`](crate::real::Real):
     /// [`Pcg32::next_f64`] itself in the default build; under the feature `f32` the same
@@ -101,6 +100,22 @@ impl Pcg32 {
     pub fn below(&mut self, n: u32) -> u32 {
         Below::new(n).sample(self)
     }
+}
+
+/// [`Pcg32::next_f64`]'s draw from its two words, in the order they come: 27 bits of the
+/// first and 26 of the second, as a multiple of 2^-53 in [0, 1) (for words made in bulk,
+/// [`Pcg32::fill_u32`]).
+///
+/// ```
+/// use bugnav_core::rng::{Pcg32, unit_f64};
+/// let (mut a, mut b) = (Pcg32::new(2), Pcg32::new(2));
+/// let hi = b.next_u32();
+/// assert_eq!(a.next_f64(), unit_f64(hi, b.next_u32()));
+/// ```
+#[inline]
+pub fn unit_f64(hi: u32, lo: u32) -> f64 {
+    let (hi, lo) = (u64::from(hi >> 5), u64::from(lo >> 6));
+    ((hi << 26) | lo) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
 /// Box-Muller's standard normal from its two draws ([`Pcg32::next_normal_draws`]):
@@ -328,54 +343,20 @@ impl Below {
     #[target_feature(enable = "avx2")]
     pub unsafe fn fill_avx2(&self, rng: &mut Pcg32, out: &mut [u32]) {
         use core::arch::x86_64::*;
-        // The states k steps on: s_k = s_0 M^k + c_k, c_1 = c, c_2k = c_k (M^k + 1).
-        let mut mk = [MULT; 4]; // M, M^2, M^4, M^8
-        let mut ck = [rng.inc; 4];
-        for i in 1..4 {
-            mk[i] = mk[i - 1].wrapping_mul(mk[i - 1]);
-            ck[i] = ck[i - 1].wrapping_mul(mk[i - 1]).wrapping_add(ck[i - 1]);
-        }
         let low32 = _mm256_set1_epi64x(0xffff_ffff);
-        let (m8_lo, m8_hi) = (
-            _mm256_set1_epi64x(mk[3] as u32 as i64),
-            _mm256_set1_epi64x((mk[3] >> 32) as i64),
-        );
-        let c8 = _mm256_set1_epi64x(ck[3] as i64);
         let n = _mm256_set1_epi64x(i64::from(self.n));
         let threshold = _mm256_set1_epi64x(i64::from(self.threshold));
-        // The four 64-bit lanes' low halves, in order, as 32-bit values.
-        let low_halves = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
-        // XSH RR of four states: ((s >> 18) ^ s) >> 27, rotated right by s >> 59 as 32
-        // bits (the low half doubled into the high one, then shifted); then Lemire's
-        // word * n, and whether a low half falls under the threshold (a rejection).
+        // Lemire's word * n of four words, and whether a low half falls under the
+        // threshold (a rejection).
         let draw4 = |s: __m256i| -> (__m256i, __m256i) {
-            let x = _mm256_srli_epi64::<27>(_mm256_xor_si256(_mm256_srli_epi64::<18>(s), s));
-            let x = _mm256_and_si256(x, low32);
-            let doubled = _mm256_or_si256(x, _mm256_slli_epi64::<32>(x));
-            let word = _mm256_srlv_epi64(doubled, _mm256_srli_epi64::<59>(s));
-            let m = _mm256_mul_epu32(word, n);
+            let m = _mm256_mul_epu32(xsh_rr4(s), n);
             let under = _mm256_cmpgt_epi64(threshold, _mm256_and_si256(m, low32));
-            let draws = _mm256_permutevar8x32_epi32(_mm256_srli_epi64::<32>(m), low_halves);
-            (draws, under)
+            (low_halves(_mm256_srli_epi64::<32>(m)), under)
         };
-        // s M^8 + c8, lane by lane: the low product and the two cross products.
-        let step8 = |s: __m256i| -> __m256i {
-            let lo = _mm256_mul_epu32(s, m8_lo);
-            let cross = _mm256_add_epi64(
-                _mm256_mul_epu32(_mm256_srli_epi64::<32>(s), m8_lo),
-                _mm256_mul_epu32(s, m8_hi),
-            );
-            _mm256_add_epi64(_mm256_add_epi64(lo, _mm256_slli_epi64::<32>(cross)), c8)
-        };
+        let step8 = Step8::of(rng);
         let mut done = 0;
         while out.len() - done >= 8 {
-            let mut s = [rng.state; 8];
-            for k in 1..8 {
-                s[k] = s[k - 1].wrapping_mul(MULT).wrapping_add(rng.inc);
-            }
-            let lanes =
-                |q: &[u64]| _mm256_setr_epi64x(q[0] as i64, q[1] as i64, q[2] as i64, q[3] as i64);
-            let (mut first, mut second) = (lanes(&s[..4]), lanes(&s[4..]));
+            let (mut first, mut second) = step8.lanes(rng);
             let mut rejected = false;
             while out.len() - done >= 8 {
                 let ((da, ua), (db, ub)) = (draw4(first), draw4(second));
@@ -385,13 +366,9 @@ impl Below {
                     break;
                 }
                 // SAFETY: `done + 8 <= out.len()`.
-                unsafe {
-                    let at = out.as_mut_ptr().add(done).cast::<__m128i>();
-                    _mm_storeu_si128(at, _mm256_castsi256_si128(da));
-                    _mm_storeu_si128(at.add(1), _mm256_castsi256_si128(db));
-                }
+                unsafe { store8(out, done, da, db) };
                 done += 8;
-                (first, second) = (step8(first), step8(second));
+                (first, second) = (step8.step(first), step8.step(second));
             }
             // The state of the next word not yet used: the first lane's.
             rng.state = _mm256_extract_epi64::<0>(first) as u64;
@@ -405,6 +382,171 @@ impl Below {
         for d in &mut out[done..] {
             *d = self.sample(rng);
         }
+    }
+}
+
+impl Pcg32 {
+    /// Fills `out` with words, one [`Pcg32::next_u32`] after another.
+    ///
+    /// ```
+    /// use bugnav_core::rng::Pcg32;
+    /// let (mut a, mut b) = (Pcg32::new(5), Pcg32::new(5));
+    /// let mut words = [0u32; 9];
+    /// a.fill_u32(&mut words);
+    /// assert!(words.iter().all(|&w| w == b.next_u32()));
+    /// assert_eq!(a, b);
+    /// ```
+    pub fn fill_u32(&mut self, out: &mut [u32]) {
+        for w in out {
+            *w = self.next_u32();
+        }
+    }
+
+    /// [`Pcg32::fill_u32`] with AVX2, eight words at a time as [`Below::fill_avx2`] draws
+    /// them (the eight next states as lanes, each stepping eight states at once): the
+    /// same words, and the stream left in the same place. A stream's words then come
+    /// without each step waiting on the last (a noisy ring's draws, a few hundred a tick).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    ///
+    /// ```
+    /// use bugnav_core::rng::Pcg32;
+    /// # #[cfg(target_arch = "x86_64")]
+    /// if std::arch::is_x86_feature_detected!("avx2") {
+    ///     let (mut a, mut b) = (Pcg32::new(5), Pcg32::new(5));
+    ///     let mut words = [0u32; 21];
+    ///     // SAFETY: the CPU has AVX2 (just checked).
+    ///     unsafe { a.fill_u32_avx2(&mut words) };
+    ///     assert!(words.iter().all(|&w| w == b.next_u32()));
+    ///     assert_eq!(a, b);
+    /// }
+    /// ```
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    pub unsafe fn fill_u32_avx2(&mut self, out: &mut [u32]) {
+        let step8 = Step8::of(self);
+        let whole = out.len() / 8 * 8;
+        if whole > 0 {
+            let (mut first, mut second) = step8.lanes(self);
+            for done in (0..whole).step_by(8) {
+                let (a, b) = (low_halves(xsh_rr4(first)), low_halves(xsh_rr4(second)));
+                // SAFETY: `done + 8 <= out.len()`.
+                unsafe { store8(out, done, a, b) };
+                (first, second) = (step8.step(first), step8.step(second));
+            }
+            self.state = core::arch::x86_64::_mm256_extract_epi64::<0>(first) as u64;
+        }
+        self.fill_u32(&mut out[whole..]);
+    }
+}
+
+/// A stream's step of eight states, `s -> s M^8 + c (M + 1) (M^2 + 1) (M^4 + 1)`, as
+/// AVX2 lanes: for [`Below::fill_avx2`] and [`Pcg32::fill_u32_avx2`].
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+struct Step8 {
+    m8_lo: core::arch::x86_64::__m256i,
+    m8_hi: core::arch::x86_64::__m256i,
+    c8: core::arch::x86_64::__m256i,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Step8 {
+    /// `rng`'s step of eight. The states k steps on: s_k = s_0 M^k + c_k, c_1 = c,
+    /// c_2k = c_k (M^k + 1).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn of(rng: &Pcg32) -> Step8 {
+        use core::arch::x86_64::*;
+        let mut mk = [MULT; 4]; // M, M^2, M^4, M^8
+        let mut ck = [rng.inc; 4];
+        for i in 1..4 {
+            mk[i] = mk[i - 1].wrapping_mul(mk[i - 1]);
+            ck[i] = ck[i - 1].wrapping_mul(mk[i - 1]).wrapping_add(ck[i - 1]);
+        }
+        Step8 {
+            m8_lo: _mm256_set1_epi64x(mk[3] as u32 as i64),
+            m8_hi: _mm256_set1_epi64x((mk[3] >> 32) as i64),
+            c8: _mm256_set1_epi64x(ck[3] as i64),
+        }
+    }
+
+    /// `rng`'s next eight states, in order, as the lanes of two vectors.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn lanes(&self, rng: &Pcg32) -> (core::arch::x86_64::__m256i, core::arch::x86_64::__m256i) {
+        use core::arch::x86_64::*;
+        let mut s = [rng.state; 8];
+        for k in 1..8 {
+            s[k] = s[k - 1].wrapping_mul(MULT).wrapping_add(rng.inc);
+        }
+        let lanes =
+            |q: &[u64]| _mm256_setr_epi64x(q[0] as i64, q[1] as i64, q[2] as i64, q[3] as i64);
+        (lanes(&s[..4]), lanes(&s[4..]))
+    }
+
+    /// Each lane eight states on: `s M^8 + c8` (the low product and the two cross
+    /// products).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn step(&self, s: core::arch::x86_64::__m256i) -> core::arch::x86_64::__m256i {
+        use core::arch::x86_64::*;
+        let lo = _mm256_mul_epu32(s, self.m8_lo);
+        let cross = _mm256_add_epi64(
+            _mm256_mul_epu32(_mm256_srli_epi64::<32>(s), self.m8_lo),
+            _mm256_mul_epu32(s, self.m8_hi),
+        );
+        _mm256_add_epi64(
+            _mm256_add_epi64(lo, _mm256_slli_epi64::<32>(cross)),
+            self.c8,
+        )
+    }
+}
+
+/// PCG's output (XSH RR) of four states: ((s >> 18) ^ s) >> 27, rotated right by
+/// s >> 59 as 32 bits (the low half doubled into the high one, then shifted); the word in
+/// each 64-bit lane's low half.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn xsh_rr4(s: core::arch::x86_64::__m256i) -> core::arch::x86_64::__m256i {
+    use core::arch::x86_64::*;
+    let x = _mm256_srli_epi64::<27>(_mm256_xor_si256(_mm256_srli_epi64::<18>(s), s));
+    let x = _mm256_and_si256(x, _mm256_set1_epi64x(0xffff_ffff));
+    let doubled = _mm256_or_si256(x, _mm256_slli_epi64::<32>(x));
+    _mm256_srlv_epi64(doubled, _mm256_srli_epi64::<59>(s))
+}
+
+/// The four 64-bit lanes' low halves, in order, as the low four 32-bit values.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn low_halves(x: core::arch::x86_64::__m256i) -> core::arch::x86_64::__m256i {
+    use core::arch::x86_64::*;
+    _mm256_permutevar8x32_epi32(x, _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7))
+}
+
+/// `out[at..at + 8]`: the low four 32-bit values of `a`, then of `b`.
+///
+/// # Safety
+/// `at + 8 <= out.len()`, and the CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn store8(
+    out: &mut [u32],
+    at: usize,
+    a: core::arch::x86_64::__m256i,
+    b: core::arch::x86_64::__m256i,
+) {
+    use core::arch::x86_64::*;
+    debug_assert!(at + 8 <= out.len());
+    // SAFETY: the caller's: eight words from `at` are in `out`; the stores are unaligned.
+    unsafe {
+        let p = out.as_mut_ptr().add(at).cast::<__m128i>();
+        _mm_storeu_si128(p, _mm256_castsi256_si128(a));
+        _mm_storeu_si128(p.add(1), _mm256_castsi256_si128(b));
     }
 }
 
@@ -676,6 +818,23 @@ mod tests {
                     assert_eq!(cos[k].to_bits(), want.to_bits(), "cos {:e}", x[k]);
                 }
             }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn fill_u32_avx2_is_next_u32_after_next_u32() {
+        if !has_avx2() {
+            return;
+        }
+        for (seed, len) in (0..200u64).map(|k| (k * 7919, (k * 37 % 101) as usize)) {
+            let (mut a, mut b) = (Pcg32::new(seed), Pcg32::new(seed));
+            let mut words = std::vec![0u32; len];
+            // SAFETY: the CPU has AVX2 (checked above).
+            unsafe { a.fill_u32_avx2(&mut words) };
+            let want: std::vec::Vec<u32> = (0..len).map(|_| b.next_u32()).collect();
+            assert_eq!(words, want, "seed {seed}, {len} words");
+            assert_eq!(a, b, "the stream ends where it did");
         }
     }
 }

@@ -35,7 +35,7 @@
 //! more chances of a low range reading below r_H), as it would on a real robot.
 
 use bugnav_core::real::{from_f64, to_f64};
-use bugnav_core::rng::Pcg32;
+use bugnav_core::rng::{Pcg32, unit_f64};
 use bugnav_core::{Range, Twist};
 
 use crate::geometry::Vec2;
@@ -260,28 +260,50 @@ impl NoiseStreams {
         if sigma <= 0.0 && dropout <= 0.0 {
             return;
         }
+        // Ray by ray, in order: a dropout's draw (if any), then, for a reading kept, its
+        // normal's two draws. The draws are made in that order and the normals taken
+        // afterwards, side by side ([`normals`]); with one kind of noise alone (as a
+        // study's noise axes have it), how many words the draws take is known first, and
+        // the stream's words are made in bulk ([`words`]). The same numbers from the same
+        // stream.
+        const CHUNK: usize = 128;
+        let mut w = [0u32; 4 * CHUNK];
         if sigma <= 0.0 {
-            for r in rays.iter_mut() {
-                if self.ranges.next_f64() < dropout {
-                    *r = Range::OutOfRange;
+            for rays in rays.chunks_mut(CHUNK) {
+                let w = &mut w[..2 * rays.len()];
+                words(&mut self.ranges, w);
+                for (r, w) in rays.iter_mut().zip(w.chunks_exact(2)) {
+                    if unit_f64(w[0], w[1]) < dropout {
+                        *r = Range::OutOfRange;
+                    }
                 }
             }
             return;
         }
-        // Ray by ray, in order: a dropout's draw (if any), then, for a reading kept, its
-        // normal's two draws. The draws are made in that order and the normals taken
-        // afterwards, side by side ([`normals`]): the same numbers from the same stream.
-        const CHUNK: usize = 128;
         for rays in rays.chunks_mut(CHUNK) {
             let (mut u1, mut u2, mut at) = ([0.0; CHUNK], [0.0; CHUNK], [0u8; CHUNK]);
             let mut m = 0;
-            for (j, r) in rays.iter_mut().enumerate() {
-                if dropout > 0.0 && self.ranges.next_f64() < dropout {
-                    *r = Range::OutOfRange;
-                } else if let Range::Hit(_) = *r {
-                    (u1[m], u2[m]) = self.ranges.next_normal_draws();
-                    at[m] = j as u8;
-                    m += 1;
+            if dropout > 0.0 {
+                for (j, r) in rays.iter_mut().enumerate() {
+                    if self.ranges.next_f64() < dropout {
+                        *r = Range::OutOfRange;
+                    } else if let Range::Hit(_) = *r {
+                        (u1[m], u2[m]) = self.ranges.next_normal_draws();
+                        at[m] = j as u8;
+                        m += 1;
+                    }
+                }
+            } else {
+                for (j, r) in rays.iter().enumerate() {
+                    if let Range::Hit(_) = *r {
+                        at[m] = j as u8;
+                        m += 1;
+                    }
+                }
+                let w = &mut w[..4 * m];
+                words(&mut self.ranges, w);
+                for (k, w) in w.chunks_exact(4).enumerate() {
+                    (u1[k], u2[k]) = (1.0 - unit_f64(w[0], w[1]), unit_f64(w[2], w[3]));
                 }
             }
             let mut z = [0.0; CHUNK];
@@ -301,13 +323,31 @@ impl NoiseStreams {
     }
 }
 
+/// The stream's next words into `out`, eight at a time with AVX2 on a CPU that has it
+/// ([`Pcg32::fill_u32_avx2`], the same words) unless `BUGNAV_SIMD=portable` asks for the
+/// portable code.
+fn words(rng: &mut Pcg32, out: &mut [u32]) {
+    #[cfg(target_arch = "x86_64")]
+    if out.len() >= 8 && has_avx2() {
+        // SAFETY: the CPU has AVX2 (just checked).
+        return unsafe { rng.fill_u32_avx2(out) };
+    }
+    rng.fill_u32(out);
+}
+
+/// Whether the batched noise may use AVX2: the CPU has it and `BUGNAV_SIMD=portable`
+/// does not ask for the portable code ([`crate::batch::Kernel::detect`]).
+#[cfg(target_arch = "x86_64")]
+fn has_avx2() -> bool {
+    !crate::batch::Kernel::detect().is_portable() && std::arch::is_x86_feature_detected!("avx2")
+}
+
 /// [`bugnav_core::rng::normal_of`] of each pair of draws: four at a time with AVX2
 /// ([`bugnav_core::rng::normals_avx2`], the same bits) on a CPU that has it, unless
 /// `BUGNAV_SIMD=portable` asks for the portable code ([`crate::batch::Kernel::detect`]).
 fn normals(u1: &[f64], u2: &[f64], out: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
-    if !crate::batch::Kernel::detect().is_portable() && std::arch::is_x86_feature_detected!("avx2")
-    {
+    if has_avx2() {
         // SAFETY: the CPU has AVX2 (just checked).
         return unsafe { bugnav_core::rng::normals_avx2(u1, u2, out) };
     }
