@@ -96,6 +96,8 @@ pub struct NoiseStreams {
     distance: Pcg32,
     ranges: Pcg32,
     heading_error: f64,
+    /// The range noise's buffers, kept from tick to tick.
+    batch: Batch,
 }
 
 /// The tick period the authors ran and stated their per-tick levels for, s.
@@ -196,6 +198,7 @@ impl NoiseStreams {
             distance: stream(DISTANCE),
             ranges: stream(RANGES),
             heading_error: 0.0,
+            batch: Batch::default(),
         }
     }
 
@@ -265,62 +268,75 @@ impl NoiseStreams {
         // afterwards, side by side ([`normals`]); with one kind of noise alone (as a
         // study's noise axes have it), how many words the draws take is known first, and
         // the stream's words are made in bulk ([`words`]). The same numbers from the same
-        // stream.
-        const CHUNK: usize = 128;
-        let mut w = [0u32; 4 * CHUNK];
+        // stream. (The buffers are the streams' own, kept from tick to tick.)
+        let NoiseStreams { ranges, batch, .. } = self;
+        let Batch { u1, u2, at, w, z } = batch;
         if sigma <= 0.0 {
-            for rays in rays.chunks_mut(CHUNK) {
-                let w = &mut w[..2 * rays.len()];
-                words(&mut self.ranges, w);
-                for (r, w) in rays.iter_mut().zip(w.chunks_exact(2)) {
-                    if unit_f64(w[0], w[1]) < dropout {
-                        *r = Range::OutOfRange;
-                    }
+            let w = grown(w, 2 * rays.len());
+            words(ranges, w);
+            for (r, w) in rays.iter_mut().zip(w.chunks_exact(2)) {
+                if unit_f64(w[0], w[1]) < dropout {
+                    *r = Range::OutOfRange;
                 }
             }
             return;
         }
-        for rays in rays.chunks_mut(CHUNK) {
-            let (mut u1, mut u2, mut at) = ([0.0; CHUNK], [0.0; CHUNK], [0u8; CHUNK]);
-            let mut m = 0;
-            if dropout > 0.0 {
-                for (j, r) in rays.iter_mut().enumerate() {
-                    if self.ranges.next_f64() < dropout {
-                        *r = Range::OutOfRange;
-                    } else if let Range::Hit(_) = *r {
-                        (u1[m], u2[m]) = self.ranges.next_normal_draws();
-                        at[m] = j as u8;
-                        m += 1;
-                    }
-                }
-            } else {
-                for (j, r) in rays.iter().enumerate() {
-                    if let Range::Hit(_) = *r {
-                        at[m] = j as u8;
-                        m += 1;
-                    }
-                }
-                let w = &mut w[..4 * m];
-                words(&mut self.ranges, w);
-                for (k, w) in w.chunks_exact(4).enumerate() {
-                    (u1[k], u2[k]) = (1.0 - unit_f64(w[0], w[1]), unit_f64(w[2], w[3]));
+        u1.clear();
+        u2.clear();
+        at.clear();
+        if dropout > 0.0 {
+            for (j, r) in rays.iter_mut().enumerate() {
+                if ranges.next_f64() < dropout {
+                    *r = Range::OutOfRange;
+                } else if let Range::Hit(_) = *r {
+                    let (a, b) = ranges.next_normal_draws();
+                    u1.push(a);
+                    u2.push(b);
+                    at.push(j);
                 }
             }
-            let mut z = [0.0; CHUNK];
-            normals(&u1[..m], &u2[..m], &mut z[..m]);
-            for (&j, &z) in at[..m].iter().zip(&z[..m]) {
-                let r = &mut rays[usize::from(j)];
-                if let Range::Hit(d) = *r {
-                    let noisy = (to_f64(d) + sigma * z).max(0.0);
-                    *r = if noisy <= max_range {
-                        Range::Hit(from_f64(noisy))
-                    } else {
-                        Range::OutOfRange
-                    };
-                }
+        } else {
+            at.extend((0..rays.len()).filter(|&j| matches!(rays[j], Range::Hit(_))));
+            let w = grown(w, 4 * at.len());
+            words(ranges, w);
+            for w in w.chunks_exact(4) {
+                u1.push(1.0 - unit_f64(w[0], w[1]));
+                u2.push(unit_f64(w[2], w[3]));
+            }
+        }
+        let z = grown(z, at.len());
+        normals(u1, u2, z);
+        for (&j, &z) in at.iter().zip(z.iter()) {
+            if let Range::Hit(d) = rays[j] {
+                let noisy = (to_f64(d) + sigma * z).max(0.0);
+                rays[j] = if noisy <= max_range {
+                    Range::Hit(from_f64(noisy))
+                } else {
+                    Range::OutOfRange
+                };
             }
         }
     }
+}
+
+/// The range noise's buffers ([`NoiseStreams::apply_to_ranges`]): a tick's draws (`u1`,
+/// `u2`), the rays they are for (`at`), the stream's words (`w`) and the normals (`z`).
+#[derive(Clone, Debug, Default)]
+struct Batch {
+    u1: Vec<f64>,
+    u2: Vec<f64>,
+    at: Vec<usize>,
+    w: Vec<u32>,
+    z: Vec<f64>,
+}
+
+/// The first `len` elements of `v`, grown (with zeros) if it is shorter: a buffer reused
+/// from tick to tick is written once, when it first grows, not zeroed each tick.
+fn grown<T: Copy + Default>(v: &mut Vec<T>, len: usize) -> &mut [T] {
+    if v.len() < len {
+        v.resize(len, T::default());
+    }
+    &mut v[..len]
 }
 
 /// The stream's next words into `out`, eight at a time with AVX2 on a CPU that has it
