@@ -93,10 +93,48 @@ fn r2(xs: &[Real], ys: &[Real], line: (Real, Real), mask: impl Fn(usize) -> bool
     }
 }
 
-/// Median of a small slice (sorted in place). Insertion sort: at most 20 values, each
-/// held while the larger ones before it shift up one place.
+/// Median of a small slice (sorted in place, [`sort_small`]).
 fn median(v: &mut [Real]) -> Real {
-    for i in 1..v.len() {
+    sort_small(v);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Sorts at most [`WEDGE_LEN`] values, none NaN. A wall's ranges across the wedge fall
+/// to the ray nearest square to it and rise after it (a valley): those are the two runs
+/// merged, a step a value; anything else is sorted by insertion (each value held while
+/// the larger ones before it shift up one place). Sorted, the values are in the one
+/// order, whichever way it was reached.
+fn sort_small(v: &mut [Real]) {
+    let n = v.len();
+    debug_assert!(n <= WEDGE_LEN);
+    // The valley's bottom: where the values stop falling; from there they must rise.
+    let mut bottom = 0;
+    while bottom + 1 < n && v[bottom + 1] <= v[bottom] {
+        bottom += 1;
+    }
+    if (bottom + 1..n).all(|i| v[i - 1] <= v[i]) {
+        // v[..bottom] falls (read backwards it rises) and v[bottom..] rises: merged.
+        let mut merged = [0.0; WEDGE_LEN];
+        let (mut down, mut up) = (bottom, bottom);
+        for slot in merged[..n].iter_mut() {
+            let take_down = down > 0 && (up == n || v[down - 1] <= v[up]);
+            *slot = if take_down {
+                down -= 1;
+                v[down]
+            } else {
+                up += 1;
+                v[up - 1]
+            };
+        }
+        v.copy_from_slice(&merged[..n]);
+        return;
+    }
+    for i in 1..n {
         let key = v[i];
         let mut j = i;
         while j > 0 && v[j - 1] > key {
@@ -104,12 +142,6 @@ fn median(v: &mut [Real]) -> Real {
             j -= 1;
         }
         v[j] = key;
-    }
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
 
@@ -157,6 +189,7 @@ fn median_deviation(sorted: &[Real], med: Real) -> Real {
 /// `real::log(1 - STOP_PROBABILITY)`, folded (a test checks the bits).
 // The folded `f64` value; under the feature `f32`, rounded to the nearest `f32`.
 #[cfg_attr(feature = "f32", allow(clippy::excessive_precision))]
+#[cfg(test)]
 const LOG_NOM: Real = -4.60517018598809;
 
 /// `libm::sin` of each wedge ray's angle (`RAY_ANGLES[WEDGE_START + k]`), folded: the
@@ -186,7 +219,9 @@ const SIN_WEDGE: [Real; WEDGE_LEN] = [
     0.49688013784373675,
 ];
 
-/// scikit-learn's `_dynamic_max_trials` for 2-point samples.
+/// scikit-learn's `_dynamic_max_trials` for 2-point samples. The fit reads it from
+/// [`TRIAL_BOUNDS`] (a test checks every entry against this).
+#[cfg(test)]
 fn dynamic_max_trials(n_inliers: usize, n_samples: usize) -> Real {
     let inlier_ratio = n_inliers as Real / n_samples as Real;
     let denom = 1.0 - inlier_ratio * inlier_ratio;
@@ -198,6 +233,76 @@ fn dynamic_max_trials(n_inliers: usize, n_samples: usize) -> Real {
         crate::real::ceil(LOG_NOM / crate::real::log(denom)).abs()
     }
 }
+
+/// [`dynamic_max_trials`] of `count` inliers among `n` points, `TRIAL_BOUNDS[n][count]`
+/// for `1 <= count <= n <= 20` (`n >= 2`; the rest 0, never read): the same numbers, in
+/// either precision (all finite integers here), without a logarithm a new best trial.
+/// A test checks every entry.
+const TRIAL_BOUNDS: [[u16; WEDGE_LEN + 1]; WEDGE_LEN + 1] = [
+    [
+        0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 17, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 40, 8, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 72, 17, 6, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 113, 27, 11, 5, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 164, 40, 17, 8, 4, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 224, 55, 23, 12, 7, 4, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 293, 72, 31, 17, 10, 6, 4, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 371, 91, 40, 21, 13, 8, 5, 3, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 459, 113, 49, 27, 17, 11, 7, 5, 3, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 555, 137, 60, 33, 20, 14, 9, 7, 5, 3, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 661, 164, 72, 40, 25, 17, 12, 8, 6, 4, 3, 1, 0, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 776, 193, 85, 47, 29, 20, 14, 10, 8, 6, 4, 3, 1, 0, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 901, 224, 98, 55, 34, 23, 17, 12, 9, 7, 5, 4, 3, 1, 0, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 1034, 257, 113, 63, 40, 27, 19, 14, 11, 8, 6, 5, 4, 3, 1, 0, 0, 0, 0, 0,
+    ],
+    [
+        0, 1177, 293, 129, 72, 45, 31, 22, 17, 13, 10, 8, 6, 5, 4, 3, 1, 0, 0, 0, 0,
+    ],
+    [
+        0, 1329, 331, 146, 81, 51, 35, 25, 19, 15, 11, 9, 7, 6, 5, 4, 3, 1, 0, 0, 0,
+    ],
+    [
+        0, 1490, 371, 164, 91, 58, 40, 29, 21, 17, 13, 10, 8, 7, 5, 4, 3, 3, 1, 0, 0,
+    ],
+    [
+        0, 1661, 414, 183, 102, 65, 44, 32, 24, 19, 15, 12, 10, 8, 6, 5, 4, 3, 3, 1, 0,
+    ],
+    [
+        0, 1840, 459, 203, 113, 72, 49, 36, 27, 21, 17, 13, 11, 9, 7, 6, 5, 4, 3, 2, 1,
+    ],
+];
 
 /// [`least_squares`] through the two points `i` and `j`, operation for operation (the
 /// sums start from 0 and run in index order), without the passes over every point: a
@@ -456,7 +561,7 @@ fn ransac_slope(
             None
         };
         if count > best_inliers {
-            max_trials = max_trials.min(dynamic_max_trials(count, n));
+            max_trials = max_trials.min(Real::from(TRIAL_BOUNDS[n][count]));
         }
         best_inliers = count;
         best_line = line;
@@ -552,6 +657,55 @@ mod tests {
             }
         }
         assert!(fits > 10_000, "{fits}");
+    }
+
+    #[test]
+    fn the_small_sort_sorts_valleys_and_everything_else() {
+        let mut rng = Pcg32::new(41);
+        for case in 0..200_000u32 {
+            let n = case as usize % (WEDGE_LEN + 1);
+            let mut v = [0.0; WEDGE_LEN];
+            match case % 3 {
+                // A wall's valley, with ties and plateaus.
+                0 => {
+                    let bottom = rng.below(n as u32 + 1) as usize;
+                    let (d, phi) = (0.1 + rng.next_real(), (rng.next_real() - 0.5) * 0.8);
+                    for (k, y) in v[..n].iter_mut().enumerate() {
+                        let off = (k as Real - bottom as Real) * 0.05 - phi;
+                        *y = d / crate::real::cos(off);
+                        if rng.below(5) == 0 {
+                            *y = crate::real::round(*y * 8.0) / 8.0;
+                        }
+                    }
+                }
+                // Anything: spread values, repeats and steps.
+                _ => {
+                    for y in v[..n].iter_mut() {
+                        *y = match rng.below(3) {
+                            0 => rng.below(4) as Real * 0.5,
+                            _ => rng.next_real() * 2.0,
+                        };
+                    }
+                }
+            }
+            let mut want = v;
+            want[..n].sort_unstable_by(|a, b| a.partial_cmp(b).unwrap());
+            let mut got = v;
+            sort_small(&mut got[..n]);
+            for (g, w) in got[..n].iter().zip(&want[..n]) {
+                assert_eq!(g.to_bits(), w.to_bits(), "{:?}", &v[..n]);
+            }
+        }
+    }
+
+    #[test]
+    fn the_folded_trial_bounds_are_dynamic_max_trials() {
+        for n in 2..=WEDGE_LEN {
+            for count in 1..=n {
+                let want = dynamic_max_trials(count, n);
+                assert_eq!(Real::from(TRIAL_BOUNDS[n][count]), want, "{count} of {n}");
+            }
+        }
     }
 
     #[test]
