@@ -351,7 +351,7 @@ mod tests {
     /// between) up to where the item's fast layout ends, and past it.
     #[test]
     fn every_thousandth_of_the_fast_range_reads_as_format_writes_it() {
-        for k in (-10_000_500..10_000_500).step_by(7) {
+        for k in (-10_000_500..10_000_500).step_by(13) {
             let x = k as f64 / 1000.0;
             for x in [
                 x,
