@@ -258,11 +258,19 @@ impl NoiseStreams {
 
     /// Applies range noise and dropouts to `rays` in order (a scan's, in place, or the
     /// omnidirectional ring's readings); `max_range`: beyond it, out of range.
+    #[inline]
     pub fn apply_to_ranges(&mut self, rays: &mut [Range], max_range: f64) {
-        let (sigma, dropout) = (self.model.range_sigma, self.model.range_dropout);
-        if sigma <= 0.0 && dropout <= 0.0 {
+        // Most runs have no range noise: only this test is inlined into the tick.
+        if self.model.range_sigma <= 0.0 && self.model.range_dropout <= 0.0 {
             return;
         }
+        self.apply_range_noise(rays, max_range);
+    }
+
+    /// [`NoiseStreams::apply_to_ranges`] where there is range noise.
+    #[inline(never)]
+    fn apply_range_noise(&mut self, rays: &mut [Range], max_range: f64) {
+        let (sigma, dropout) = (self.model.range_sigma, self.model.range_dropout);
         // Ray by ray, in order: a dropout's draw (if any), then, for a reading kept, its
         // normal's two draws. The draws are made in that order and the normals taken
         // afterwards, side by side ([`normals`]); with one kind of noise alone (as a
