@@ -859,6 +859,10 @@ pub fn stream_trajectory_beside<T, R>(
         // The writer hands each batch back emptied, to be filled again: a run's batches
         // are a few buffers reused, not a fresh one (and its page faults) every 256 ticks.
         let (back, spent) = std::sync::mpsc::channel::<Batch>();
+        // Said once the episode has come to its end: only then is the file put in place
+        // (an episode that unwinds drops the sender unsaid, and its rows stay a temporary
+        // file, removed).
+        let (ended, end) = std::sync::mpsc::channel::<()>();
         let writer = scope.spawn(move || {
             let mut rows = Rows::create(path, format, rays);
             for (mut samples, mut seen, mut ends) in rx {
@@ -872,7 +876,11 @@ pub fn stream_trajectory_beside<T, R>(
                 ends.clear();
                 let _ = back.send((samples, seen, ends));
             }
-            rows.written()?.place().map_err(|e| OutputError {
+            let written = rows.written()?;
+            if end.recv().is_err() {
+                return Err(out_err(path, "the episode stopped before its end"));
+            }
+            written.place().map_err(|e| OutputError {
                 path: e.origin,
                 message: e.message,
             })
@@ -901,8 +909,78 @@ pub fn stream_trajectory_beside<T, R>(
             let _ = tx.send(batch);
         }
         drop(tx);
+        let _ = ended.send(());
         let also_done = meanwhile(&result);
         let written = writer.join().expect("the trajectory writer does not panic");
         (result, also_done, written)
     })
+}
+
+#[cfg(test)]
+mod beside_tests {
+    use super::*;
+    use bugnav_core::algorithms::wf::WallFollowOnly;
+    use bugnav_sim::episode::{EpisodeConfig, run_episode_seen};
+    use bugnav_sim::{Map, World};
+
+    fn files(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        names
+    }
+
+    /// The writer puts the trajectory in place once the episode has come to its end,
+    /// and not when it unwinds: then nothing is left, not even the temporary file.
+    #[test]
+    fn only_an_episode_that_ends_puts_its_trajectory_in_place() {
+        let map = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/maps/room_box.toml"
+        );
+        let world = World::new(Map::load(map).unwrap());
+        let cfg = EpisodeConfig {
+            time_limit: 60.0,
+            record_trajectory: false,
+            ..EpisodeConfig::default()
+        };
+        let dir = std::env::temp_dir().join(format!("bugnav-beside-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("trajectory.csv");
+        let unwound = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            stream_trajectory_beside(
+                &path,
+                TrajectoryFormat::Csv,
+                24,
+                |o| {
+                    let mut seen = 0;
+                    run_episode_seen(&world, &mut WallFollowOnly::as_run(0), &cfg, &mut |s, r| {
+                        seen += 1;
+                        assert!(seen < 400, "the episode fails part-way");
+                        o(s, r)
+                    })
+                },
+                |_, _| {},
+                |_| (),
+            )
+        }));
+        assert!(unwound.is_err());
+        assert_eq!(files(&dir), Vec::<String>::new());
+        let (res, (), placed) = stream_trajectory_beside(
+            &path,
+            TrajectoryFormat::Csv,
+            24,
+            |o| run_episode_seen(&world, &mut WallFollowOnly::as_run(0), &cfg, o),
+            |_, _| {},
+            |_| (),
+        );
+        bugnav_mapio::fileio::sync_folders([placed.unwrap()]).unwrap();
+        assert_eq!(files(&dir), ["trajectory.csv"]);
+        let rows = std::fs::read_to_string(&path).unwrap().lines().count();
+        assert_eq!(rows, 1 + res.ticks as usize + 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
