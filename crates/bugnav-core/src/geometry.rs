@@ -241,16 +241,45 @@ mod tests {
         }
     }
 
-    /// `rotated_sc` with the sine and cosine of an angle is `rotated` by that angle, in
-    /// both copies.
+    /// `rotated` by an angle is the rotation by that angle's sine and cosine taken apart
+    /// (`sin` and `cos`, not the one `sincos` it calls), bit for bit, in both copies:
+    /// callers that take the sine and cosine once and call `rotated_sc` turn vectors
+    /// exactly as `rotated` does.
     #[test]
-    fn rotated_sc_is_rotated() {
-        let (s, c) = crate::real::sincos(0.3);
-        let v = super::Vec2::new(1.0, 2.0);
-        assert_eq!(v.rotated_sc(s, c), v.rotated(0.3));
-        let (s, c) = crate::trig::sincos(0.3);
-        let v = super::double::Vec2::new(1.0, 2.0);
-        assert_eq!(v.rotated_sc(s, c), v.rotated(0.3));
+    fn rotated_is_the_rotation_by_sin_and_cos_taken_apart() {
+        let mut rng = Pcg32::new(0x0070_7274);
+        for k in 0..200_000u32 {
+            let u = rng.next_f64();
+            let a = match k % 3 {
+                0 => (u - 0.5) * 8.0,
+                1 => (u - 0.5) * 200.0,
+                _ => (u - 0.5) * 1e-6,
+            };
+            let (x, y) = ((rng.next_f64() - 0.5) * 40.0, (rng.next_f64() - 0.5) * 40.0);
+            let v = super::double::Vec2::new(x, y);
+            let (s, c) = (crate::trig::sin(a), crate::trig::cos(a));
+            let want = super::double::Vec2::new(c * x - s * y, s * x + c * y);
+            let got = v.rotated(a);
+            assert_eq!(
+                (got.x.to_bits(), got.y.to_bits()),
+                (want.x.to_bits(), want.y.to_bits()),
+                "{a}"
+            );
+            let (ar, xr, yr) = (
+                crate::real::from_f64(a),
+                crate::real::from_f64(x),
+                crate::real::from_f64(y),
+            );
+            let v = super::Vec2::new(xr, yr);
+            let (s, c) = (crate::real::sin(ar), crate::real::cos(ar));
+            let want = super::Vec2::new(c * xr - s * yr, s * xr + c * yr);
+            let got = v.rotated(ar);
+            assert_eq!(
+                (got.x.to_bits(), got.y.to_bits()),
+                (want.x.to_bits(), want.y.to_bits()),
+                "{ar}"
+            );
+        }
     }
 
     /// The simulator takes sines and cosines through `libm::sincos` where both are

@@ -649,8 +649,8 @@ mod tests {
                 exact,
                 Real::from_bits(exact.to_bits() + 1),
                 Real::from_bits(exact.to_bits() - 1),
-                exact + 5e-10,
-                exact - 5e-10,
+                exact + NEAR_LIMIT / 2.0,
+                exact - NEAR_LIMIT / 2.0,
                 rng.next_real() * 2.0,
             ] {
                 assert_eq!(fit.nearer_than(limit), exact < limit, "{exact} {limit}");
