@@ -92,8 +92,8 @@ pub struct NoiseModel {
 #[derive(Clone, Debug)]
 pub struct NoiseStreams {
     model: NoiseModel,
-    odometry: Pcg32,
-    distance: Pcg32,
+    odometry: Normals,
+    distance: Normals,
     ranges: Pcg32,
     heading_error: f64,
     /// The range noise's buffers, kept from tick to tick.
@@ -194,8 +194,8 @@ impl NoiseStreams {
         let stream = |k| Pcg32::new(derive(seed, Purpose::Noise, &[k]));
         NoiseStreams {
             model,
-            odometry: stream(ODOMETRY),
-            distance: stream(DISTANCE),
+            odometry: Normals::new(stream(ODOMETRY)),
+            distance: Normals::new(stream(DISTANCE)),
             ranges: stream(RANGES),
             heading_error: 0.0,
             batch: Batch::default(),
@@ -222,7 +222,7 @@ impl NoiseStreams {
             OdometryNoise::AsCoded { sigma_per_tick } => {
                 let mut step = step_per_unit * to_f64(previous.v);
                 if sigma_per_tick > 0.0 {
-                    step += random_walk_sigma(sigma_per_tick, dt) * self.odometry.next_normal();
+                    step += random_walk_sigma(sigma_per_tick, dt) * self.odometry.next();
                 }
                 Vec2::from_angle(heading) * step
             }
@@ -233,12 +233,11 @@ impl NoiseStreams {
                 let assumed_speed = step_per_unit / dt; // 0.35 m/s per unit
                 let mut speed = assumed_speed * to_f64(previous.v);
                 if sigma_speed > 0.0 {
-                    speed += white_noise_sigma(sigma_speed, dt) * self.odometry.next_normal();
+                    speed += white_noise_sigma(sigma_speed, dt) * self.odometry.next();
                 }
                 if sigma_heading_rate > 0.0 {
-                    self.heading_error += white_noise_sigma(sigma_heading_rate, dt)
-                        * dt
-                        * self.odometry.next_normal();
+                    self.heading_error +=
+                        white_noise_sigma(sigma_heading_rate, dt) * dt * self.odometry.next();
                 }
                 Vec2::from_angle(heading + self.heading_error) * (speed * dt)
             }
@@ -250,7 +249,7 @@ impl NoiseStreams {
     /// perceived range is `range + distance_error()`.
     pub fn distance_error(&mut self) -> f64 {
         if self.model.distance_sigma > 0.0 {
-            self.model.distance_sigma * self.distance.next_normal()
+            self.model.distance_sigma * self.distance.next()
         } else {
             0.0
         }
@@ -324,6 +323,41 @@ impl NoiseStreams {
                 };
             }
         }
+    }
+}
+
+/// A stream that gives only normals (the odometry's, the distance's): made eight at a
+/// time ([`normals`]), and handed out one by one in the order [`Pcg32::next_normal`]
+/// would give them. Nothing else reads the stream, so drawing ahead changes no value.
+#[derive(Clone, Debug)]
+struct Normals {
+    rng: Pcg32,
+    ahead: [f64; 8],
+    /// How many of `ahead` are handed out already.
+    used: usize,
+}
+
+impl Normals {
+    fn new(rng: Pcg32) -> Self {
+        Normals {
+            rng,
+            ahead: [0.0; 8],
+            used: 8,
+        }
+    }
+
+    /// The stream's next normal.
+    fn next(&mut self) -> f64 {
+        if self.used == self.ahead.len() {
+            let (mut u1, mut u2) = ([0.0; 8], [0.0; 8]);
+            for k in 0..8 {
+                (u1[k], u2[k]) = self.rng.next_normal_draws();
+            }
+            normals(&u1, &u2, &mut self.ahead);
+            self.used = 0;
+        }
+        self.used += 1;
+        self.ahead[self.used - 1]
     }
 }
 
@@ -562,6 +596,21 @@ mod tests {
                 a.ranges, b.ranges,
                 "the stream ends where it did, case {case}"
             );
+        }
+    }
+
+    #[test]
+    fn a_normals_stream_gives_next_normal_after_next_normal() {
+        for seed in 0..50u64 {
+            let mut ahead = Normals::new(Pcg32::new(seed));
+            let mut one_by_one = Pcg32::new(seed);
+            for _ in 0..(seed as usize * 7 % 40 + 1) {
+                assert_eq!(
+                    ahead.next().to_bits(),
+                    one_by_one.next_normal().to_bits(),
+                    "seed {seed}"
+                );
+            }
         }
     }
 }
