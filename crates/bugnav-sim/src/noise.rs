@@ -574,7 +574,7 @@ mod tests {
                 range_dropout: [0.0, 0.1, 0.5][case as usize / 4 % 3],
                 ..Default::default()
             };
-            // Rings and wedges, and more rays than a batch holds.
+            // Wedges, rings, a ring larger than the survey's, one ray and none.
             let n = [24, 120, 300, 1, 0][case as usize % 5];
             let rays: Vec<Range> = (0..n)
                 .map(|_| match rng.below(3) {

@@ -50,6 +50,16 @@ pub struct OutputError {
     pub message: String,
 }
 
+/// The file and the message of a file helper's error, as they are.
+impl From<bugnav_mapio::error::EnvError> for OutputError {
+    fn from(e: bugnav_mapio::error::EnvError) -> Self {
+        OutputError {
+            path: e.origin,
+            message: e.message,
+        }
+    }
+}
+
 fn out_err(path: &Path, e: impl std::fmt::Display) -> OutputError {
     OutputError {
         path: path.display().to_string(),
@@ -613,10 +623,7 @@ impl TrajectorySink {
         format: TrajectoryFormat,
         rays: usize,
     ) -> Result<TrajectorySink, OutputError> {
-        let file = AtomicWriter::create(path).map_err(|e| OutputError {
-            path: e.origin,
-            message: e.message,
-        })?;
+        let file = AtomicWriter::create(path).map_err(OutputError::from)?;
         Ok(match format {
             TrajectoryFormat::Csv => {
                 let mut file = file;
@@ -668,10 +675,7 @@ impl TrajectorySink {
                     pending.clear();
                     // On to the disk while the next rows come: the final sync then
                     // waits for the last chunk only.
-                    file.start_writeback().map_err(|e| OutputError {
-                        path: e.origin,
-                        message: e.message,
-                    })?;
+                    file.start_writeback().map_err(OutputError::from)?;
                 }
                 Ok(())
             }
@@ -721,10 +725,7 @@ impl TrajectorySink {
                 writer.into_inner().map_err(|e| out_err(path, e))?
             }
         };
-        file.written().map_err(|e| OutputError {
-            path: e.origin,
-            message: e.message,
-        })
+        file.written().map_err(OutputError::from)
     }
 }
 
@@ -781,12 +782,7 @@ pub fn stream_trajectory_with_rays<T>(
     also: impl FnMut(&Sample, &[Range]),
 ) -> (T, Result<(), OutputError>) {
     let (result, written) = stream_trajectory_unsynced(path, format, rays, run, also);
-    let done = written.and_then(|w| {
-        w.commit().map_err(|e| OutputError {
-            path: e.origin,
-            message: e.message,
-        })
-    });
+    let done = written.and_then(|w| w.commit().map_err(OutputError::from));
     (result, done)
 }
 
@@ -839,8 +835,9 @@ impl<'p> Rows<'p> {
 /// their own, in batches, while `run` goes on, and then while `meanwhile` works on the
 /// result (draws the pictures, say): the same file, byte for byte, in about the time of
 /// the slower of the two (`bugnav run` on a machine with a core to spare). That thread
-/// also syncs the file and renames it into place ([`WrittenFile::place`]) while
-/// `meanwhile` works: only its folder's sync is left
+/// also syncs the file and, once the episode has come to its end (not if it unwinds),
+/// renames it into place ([`WrittenFile::place`]) while `meanwhile` works: only its
+/// folder's sync is left
 /// ([`bugnav_mapio::fileio::sync_folders`]).
 pub fn stream_trajectory_beside<T, R>(
     path: &Path,
@@ -880,10 +877,7 @@ pub fn stream_trajectory_beside<T, R>(
             if end.recv().is_err() {
                 return Err(out_err(path, "the episode stopped before its end"));
             }
-            written.place().map_err(|e| OutputError {
-                path: e.origin,
-                message: e.message,
-            })
+            written.place().map_err(OutputError::from)
         });
         let mut batch: Batch = Default::default();
         let result = run(&mut |sample: &Sample, seen: &[Range]| {
